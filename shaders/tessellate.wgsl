@@ -1,0 +1,81 @@
+// Entry point: tessellate a chunk of segments. Helpers come from cardinal.wgsl (prepended).
+// Structs are kept in sync with src/gpu_types.rs; tests/shader_layout.rs checks them.
+
+struct Params {
+    tension: f32,
+    samples: u32,
+    segment_count: u32,
+    blocks_per_segment: u32,
+    point_base: u32,
+    out_base: u32,
+    row_width: u32,
+    _pad: u32,
+}
+
+struct SegmentRecord {
+    first_point: u32,
+    out_offset: u32,
+    count: u32,
+}
+
+// Components per point (2, 3 or 4), set when the pipeline is created.
+override DIMS: u32 = 2u;
+// Keep in sync with WORKGROUP_SIZE and SAMPLES_PER_INVOCATION in src/gpu_types.rs.
+const WORKGROUP_SIZE: u32 = 64u;
+const SAMPLES_PER_INVOCATION: u32 = 8u;
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> points: array<f32>;
+@group(0) @binding(2) var<storage, read> segments: array<SegmentRecord>;
+@group(0) @binding(3) var<storage, read_write> positions: array<f32>;
+
+fn load_point(i: u32) -> vec4<f32> {
+    let b = i * DIMS;
+    var p = vec4<f32>(points[b], points[b + 1u], 0.0, 0.0);
+    if DIMS > 2u {
+        p.z = points[b + 2u];
+    }
+    if DIMS > 3u {
+        p.w = points[b + 3u];
+    }
+    return p;
+}
+
+fn store_point(i: u32, p: vec4<f32>) {
+    let b = i * DIMS;
+    positions[b] = p.x;
+    positions[b + 1u] = p.y;
+    if DIMS > 2u {
+        positions[b + 2u] = p.z;
+    }
+    if DIMS > 3u {
+        positions[b + 3u] = p.w;
+    }
+}
+
+// One invocation evaluates up to SAMPLES_PER_INVOCATION consecutive samples of one segment;
+// the last block of a segment also covers its end point (count = S + 1 on open curves).
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn tessellate(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let invocation = gid.y * params.row_width + gid.x;
+    let segment = invocation / params.blocks_per_segment;
+    if segment >= params.segment_count {
+        return;
+    }
+    let block = invocation % params.blocks_per_segment;
+    let record = segments[segment];
+    let first = record.first_point - params.point_base;
+    let p0 = load_point(first);
+    let p1 = load_point(first + 1u);
+    let p2 = load_point(first + 2u);
+    let p3 = load_point(first + 3u);
+    let start = block * SAMPLES_PER_INVOCATION;
+    var end = min(start + SAMPLES_PER_INVOCATION, params.samples);
+    if block + 1u == params.blocks_per_segment {
+        end = record.count;
+    }
+    let out = record.out_offset - params.out_base;
+    for (var j = start; j < end; j++) {
+        store_point(out + j, sample_segment(p0, p1, p2, p3, j, params.samples, params.tension));
+    }
+}

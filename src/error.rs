@@ -1,0 +1,103 @@
+//! The crate's one error type.
+
+use crate::spline::Ends;
+
+/// Everything that can go wrong in `cardinal_tess`; no public function panics on bad input.
+#[non_exhaustive]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// The tension k is NaN, infinite or outside [0, 1].
+    #[error("tension {0} is not a finite number in [0, 1]")]
+    InvalidTension(f32),
+    /// The samples per segment are outside 1..=65536.
+    #[error("samples per segment {0} is outside 1..=65536")]
+    InvalidSamples(u32),
+    /// The dimension is not 2, 3 or 4.
+    #[error("points must have 2, 3 or 4 components, not {0}")]
+    UnsupportedDimension(usize),
+    /// A curve's points have another dimension than the batch's.
+    #[error("curve {curve} has {found}-component points but the batch holds {expected}-component points")]
+    DimensionMismatch {
+        /// Index of the curve in the batch.
+        curve: usize,
+        /// The batch's dimension.
+        expected: usize,
+        /// The dimension of the offending points.
+        found: usize,
+    },
+    /// A flat coordinate array is not a whole number of points.
+    #[error("{len} coordinates are not a whole number of {dims}-component points")]
+    RaggedCoordinates {
+        /// Number of f32 values given.
+        len: usize,
+        /// The batch's dimension.
+        dims: usize,
+    },
+    /// Per-curve offsets do not start at 0, decrease, or do not end at the point count.
+    #[error("curve offsets are invalid at curve {curve}: {reason}")]
+    InvalidOffsets {
+        /// Index of the first curve whose offsets are wrong.
+        curve: usize,
+        /// What is wrong with them.
+        reason: &'static str,
+    },
+    /// The number of per-curve end modes differs from the number of curves.
+    #[error("{ends} end modes given for {curves} curves")]
+    EndsCountMismatch {
+        /// Number of curves.
+        curves: usize,
+        /// Number of end modes.
+        ends: usize,
+    },
+    /// A coordinate is NaN or infinite.
+    #[error("curve {curve}, point {point}: coordinate {value} is not finite")]
+    NonFinitePoint {
+        /// Index of the curve in the batch.
+        curve: usize,
+        /// Index of the point within its curve.
+        point: usize,
+        /// The offending value.
+        value: f32,
+    },
+    /// A curve has fewer points than its end mode needs.
+    #[error("curve {curve} has {points} points but ends `{ends}` need at least {needed}")]
+    CurveTooShort {
+        /// Index of the curve in the batch.
+        curve: usize,
+        /// Its number of points.
+        points: usize,
+        /// Its end mode.
+        ends: Ends,
+        /// The minimum for that end mode.
+        needed: usize,
+    },
+    /// The batch would produce more points than 32-bit GPU indices address.
+    #[error("the batch produces {points} points; at most {max} fit one tessellation (split the batch)")]
+    BatchTooLarge {
+        /// Points the batch would produce (or control points it holds).
+        points: u64,
+        /// The most one tessellation handles.
+        max: u64,
+    },
+    /// No usable GPU adapter was found.
+    #[error("no GPU adapter: {0}")]
+    NoAdapter(String),
+    /// The adapter refused to create a device.
+    #[error("could not create a GPU device: {0}")]
+    RequestDevice(String),
+    /// wgpu reported a validation or internal error.
+    #[error("GPU error: {0}")]
+    Gpu(String),
+    /// The GPU ran out of memory.
+    #[error("GPU out of memory: {0}")]
+    OutOfMemory(String),
+    /// The GPU device was lost.
+    #[error("GPU device lost: {0}")]
+    DeviceLost(String),
+    /// Reading results back from the GPU failed.
+    #[error("GPU readback failed: {0}")]
+    Readback(String),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,147 @@
+//! Choosing an adapter (Vulkan first, then GL; WGPU_BACKEND and WGPU_ADAPTER_NAME honoured) and
+//! making a device whose errors come back as values instead of panics.
+
+use std::sync::{Arc, Mutex};
+
+use crate::error::{Error, Result};
+use crate::gpu::errors::from_wgpu;
+
+/// Backends to try: `WGPU_BACKEND` (e.g. `vulkan`, `gl`) when set, else Vulkan and GL.
+pub fn preferred_backends() -> wgpu::Backends {
+    wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN | wgpu::Backends::GL)
+}
+
+/// An instance over [`preferred_backends`], without a display.
+pub fn create_instance() -> wgpu::Instance {
+    let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+    desc.backends = preferred_backends();
+    wgpu::Instance::new(desc)
+}
+
+/// Rank of an adapter: Vulkan before GL, then real GPUs before software ones.
+fn preference(info: &wgpu::AdapterInfo) -> (u8, u8) {
+    let backend = match info.backend {
+        wgpu::Backend::Vulkan => 0,
+        wgpu::Backend::Gl => 1,
+        _ => 2,
+    };
+    let device = match info.device_type {
+        wgpu::DeviceType::DiscreteGpu => 0,
+        wgpu::DeviceType::IntegratedGpu => 1,
+        wgpu::DeviceType::VirtualGpu => 2,
+        wgpu::DeviceType::Cpu => 3,
+        wgpu::DeviceType::Other => 4,
+    };
+    (backend, device)
+}
+
+/// Every adapter of `instance`, best first, that can run compute shaders and that matches
+/// `WGPU_ADAPTER_NAME` (a case-insensitive substring) when it is set.
+pub fn adapter_candidates(instance: &wgpu::Instance) -> Vec<wgpu::Adapter> {
+    let wanted = std::env::var("WGPU_ADAPTER_NAME").ok().map(|n| n.to_lowercase());
+    let mut adapters: Vec<wgpu::Adapter> = pollster::block_on(instance.enumerate_adapters(preferred_backends()))
+        .into_iter()
+        .filter(|a| a.get_downlevel_capabilities().flags.contains(wgpu::DownlevelFlags::COMPUTE_SHADERS))
+        .filter(|a| wanted.as_ref().is_none_or(|w| a.get_info().name.to_lowercase().contains(w)))
+        .collect();
+    adapters.sort_by_key(|a| preference(&a.get_info()));
+    adapters
+}
+
+/// An adapter, its device and queue, with errors and device loss captured instead of panicking.
+///
+/// Cloning is cheap and shares the device. Embedders who own a device use
+/// [`GpuContext::from_device`].
+#[derive(Clone, Debug)]
+pub struct GpuContext {
+    info: wgpu::AdapterInfo,
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    faults: Arc<Faults>,
+}
+
+/// What the device's callbacks reported: its loss (for good) and the latest uncaptured error.
+#[derive(Debug, Default)]
+struct Faults {
+    lost: Mutex<Option<String>>,
+    uncaptured: Mutex<Option<Error>>,
+}
+
+impl GpuContext {
+    /// Picks the best adapter (see [`adapter_candidates`]) and creates a device on it.
+    pub fn new() -> Result<Self> {
+        let instance = create_instance();
+        let adapter = adapter_candidates(&instance).into_iter().next().ok_or_else(no_adapter_reason)?;
+        Self::from_adapter(&adapter)
+    }
+
+    /// Creates a device on `adapter` with the adapter's own limits, and installs callbacks that
+    /// record device loss and uncaptured errors (reported by the next call) instead of panicking.
+    pub fn from_adapter(adapter: &wgpu::Adapter) -> Result<Self> {
+        let desc = wgpu::DeviceDescriptor {
+            label: Some("cardinal-tess device"),
+            required_limits: adapter.limits(),
+            ..Default::default()
+        };
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&desc)).map_err(|e| Error::RequestDevice(e.to_string()))?;
+        let context = Self::from_device(adapter.get_info(), device, queue);
+        let faults = context.faults.clone();
+        context.device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut lost) = faults.lost.lock() {
+                *lost = Some(format!("{reason:?}: {message}"));
+            }
+        });
+        let faults = context.faults.clone();
+        context.device.on_uncaptured_error(Arc::new(move |e: wgpu::Error| {
+            if let Ok(mut slot) = faults.uncaptured.lock() {
+                *slot = Some(from_wgpu(e));
+            }
+        }));
+        Ok(context)
+    }
+
+    /// Wraps a device the caller made. Its callbacks stay the caller's: errors are still caught
+    /// by error scopes around this crate's work, but loss shows only as failed calls.
+    pub fn from_device(info: wgpu::AdapterInfo, device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        GpuContext { info, device, queue, faults: Arc::default() }
+    }
+
+    /// The adapter the device runs on.
+    pub fn adapter_info(&self) -> &wgpu::AdapterInfo {
+        &self.info
+    }
+    /// The device.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+    /// The queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// `Err(DeviceLost)` once the device is lost; else the uncaptured error seen since the last
+    /// check, if any.
+    pub fn check(&self) -> Result<()> {
+        if let Some(reason) = self.faults.lost.lock().ok().and_then(|lost| lost.clone()) {
+            return Err(Error::DeviceLost(reason));
+        }
+        match self.faults.uncaptured.lock().ok().and_then(|mut slot| slot.take()) {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Why no adapter was found, with the fix.
+fn no_adapter_reason() -> Error {
+    let name = std::env::var("WGPU_ADAPTER_NAME").ok();
+    let backends = preferred_backends();
+    Error::NoAdapter(match name {
+        Some(n) => format!("no adapter on backends {backends:?} matches WGPU_ADAPTER_NAME={n:?}"),
+        None => format!(
+            "no Vulkan or GL adapter with compute shaders on backends {backends:?} \
+             (for a software Vulkan driver: apt-get install mesa-vulkan-drivers)"
+        ),
+    })
+}

@@ -1,0 +1,45 @@
+//! Structs shared byte for byte between Rust and WGSL.
+//!
+//! Keep in sync with `shaders/tessellate.wgsl`; `tests/shader_layout.rs` checks sizes and
+//! offsets against naga's layouter.
+
+use bytemuck::{Pod, Zeroable};
+
+/// One segment to tessellate. Keep in sync with `SegmentRecord` in shaders/tessellate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct SegmentRecord {
+    /// Index of the segment's first window point P_{i-1}; it reads four consecutive points.
+    pub first_point: u32,
+    /// Index of the segment's first output point.
+    pub out_offset: u32,
+    /// Points the segment emits: S, or S + 1 for the last segment of an open curve.
+    pub count: u32,
+}
+
+/// Per-dispatch parameters (a uniform). Keep in sync with `Params` in shaders/tessellate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Params {
+    /// The tension k.
+    pub tension: f32,
+    /// Samples per segment S.
+    pub samples: u32,
+    /// Segments in this dispatch.
+    pub segment_count: u32,
+    /// Invocations per segment: ceil(S / SAMPLES_PER_INVOCATION).
+    pub blocks_per_segment: u32,
+    /// Subtracted from `first_point`: the window point at index 0 of this chunk's points buffer.
+    pub point_base: u32,
+    /// Subtracted from `out_offset`: the output point at index 0 of this chunk's output buffer.
+    pub out_base: u32,
+    /// Invocations per row of the 2D dispatch (workgroups in x times the workgroup size).
+    pub row_width: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: u32,
+}
+
+/// Workgroup size of the tessellate entry point. Keep in sync with shaders/tessellate.wgsl.
+pub const WORKGROUP_SIZE: u32 = 64;
+/// Consecutive samples of one segment evaluated by one invocation. Keep in sync with the shader.
+pub const SAMPLES_PER_INVOCATION: u32 = 8;

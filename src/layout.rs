@@ -1,0 +1,127 @@
+//! The output layout of a batch: per-curve and per-segment output offsets, and the padded
+//! control-point windows (phantom and wrapped points) that every backend reads.
+
+use crate::error::{Error, Result};
+use crate::gpu_types::SegmentRecord;
+use crate::spline::{CurveBatch, Ends, TessellateOptions};
+
+/// Where each curve's and segment's points go, shared by the GPU and the CPU paths.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layout {
+    /// Samples per segment.
+    pub samples: u32,
+    /// Curve `c` emits output points `curve_out[c]..curve_out[c + 1]`.
+    pub curve_out: Vec<usize>,
+    /// Curve `c` owns segments `curve_segments[c]..curve_segments[c + 1]`.
+    pub curve_segments: Vec<usize>,
+    /// One record per segment, curve after curve.
+    pub segments: Vec<SegmentRecord>,
+}
+
+impl Layout {
+    /// The layout of `batch` sampled as `options` say (options are validated here).
+    pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
+        options.validate()?;
+        let s = options.samples as usize;
+        let curves = batch.len();
+        let mut curve_out = Vec::with_capacity(curves + 1);
+        let mut curve_segments = Vec::with_capacity(curves + 1);
+        let (mut out, mut segs, mut window_points) = (0usize, 0usize, 0usize);
+        curve_out.push(0);
+        curve_segments.push(0);
+        for (c, &ends) in batch.ends().iter().enumerate() {
+            let n = batch.offsets()[c + 1] - batch.offsets()[c];
+            let k = ends.segments(n);
+            segs += k;
+            out += k * s + usize::from(ends.is_open());
+            window_points += window_len(ends, n);
+            curve_out.push(out);
+            curve_segments.push(segs);
+        }
+        // Records hold u32 indices: keep every index of the batch addressable.
+        let max = u32::MAX as u64;
+        let largest = out.max(window_points) as u64;
+        if largest > max {
+            return Err(Error::BatchTooLarge { points: largest, max });
+        }
+        let mut segments = Vec::with_capacity(segs);
+        let mut window_start = 0u32;
+        for (c, &ends) in batch.ends().iter().enumerate() {
+            let n = batch.offsets()[c + 1] - batch.offsets()[c];
+            let k = ends.segments(n);
+            let first_out = curve_out[c];
+            for i in 0..k {
+                let last_open = ends.is_open() && i + 1 == k;
+                segments.push(SegmentRecord {
+                    first_point: window_start + i as u32,
+                    out_offset: (first_out + i * s) as u32,
+                    count: options.samples + u32::from(last_open),
+                });
+            }
+            window_start += window_len(ends, n) as u32;
+        }
+        Ok(Layout { samples: options.samples, curve_out, curve_segments, segments })
+    }
+
+    /// Total output points.
+    pub fn point_count(&self) -> usize {
+        *self.curve_out.last().unwrap_or(&0)
+    }
+}
+
+/// Window points of a curve of `n` points: its points plus the phantom or wrapped ones, so that
+/// segment i reads window points i..i + 4.
+pub const fn window_len(ends: Ends, n: usize) -> usize {
+    match ends {
+        Ends::Reflect | Ends::Clamp => n + 2,
+        Ends::Phantom => n,
+        Ends::Closed => n + 3,
+    }
+}
+
+/// Appends the window of one curve (`dims` components per point) to `out`, converting to `T`.
+///
+/// Reflect: [2P0 - P1, P0..Pn-1, 2Pn-1 - Pn-2]; clamp: [P0, P0..Pn-1, Pn-1]; phantom: the points;
+/// closed: [Pn-1, P0..Pn-1, P0, P1]. Generic so the f64 reference builds its own in f64.
+pub fn push_window<T>(coords: &[f32], dims: usize, ends: Ends, out: &mut Vec<T>)
+where
+    T: Copy + From<f32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
+{
+    let n = coords.len() / dims;
+    let point = |i: usize| coords[i * dims..(i + 1) * dims].iter().map(|&v| T::from(v));
+    let reflected = |a: usize, b: usize| {
+        point(a).zip(point(b)).map(|(pa, pb)| T::from(2.0) * pa - pb)
+    };
+    match ends {
+        Ends::Reflect => out.extend(reflected(0, 1)),
+        Ends::Clamp => out.extend(point(0)),
+        Ends::Phantom => {}
+        Ends::Closed => out.extend(point(n - 1)),
+    }
+    out.extend(coords.iter().map(|&v| T::from(v)));
+    match ends {
+        Ends::Reflect => out.extend(reflected(n - 1, n - 2)),
+        Ends::Clamp => out.extend(point(n - 1)),
+        Ends::Phantom => {}
+        Ends::Closed => {
+            out.extend(point(0));
+            out.extend(point(1));
+        }
+    }
+}
+
+/// The windows of every curve of `batch`, in the order of the layout's records.
+pub fn windows<T>(batch: &CurveBatch) -> Vec<T>
+where
+    T: Copy + From<f32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
+{
+    let d = batch.dims().count();
+    let total: usize = (0..batch.len())
+        .map(|c| window_len(batch.ends()[c], batch.offsets()[c + 1] - batch.offsets()[c]))
+        .sum();
+    let mut out = Vec::with_capacity(total * d);
+    for c in 0..batch.len() {
+        push_window(batch.curve(c), d, batch.ends()[c], &mut out);
+    }
+    out
+}

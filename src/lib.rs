@@ -1,0 +1,73 @@
+//! # cardinal-tess
+//!
+//! Tessellates Cardinal splines (Catmull-Rom is tension k = 1/2) on the GPU with a WGSL compute
+//! shader through wgpu, and on the CPU with an f64 reference the GPU is tested against.
+//!
+//! ## The curve
+//!
+//! Segment i between P_i and P_{i+1}, for u in [0, 1], is
+//! `F(u) = eta_0(u) P_{i-1} + eta_1(u) P_i + eta_2(u) P_{i+1} + eta_3(u) P_{i+2}` with the
+//! cardinal basis of tension k:
+//!
+//! ```text
+//! eta = { -k u + 2k u^2 - k u^3,  1 + (k-3) u^2 + (2-k) u^3,  k u + (3-2k) u^2 + (k-2) u^3,  -k u^2 + k u^3 }
+//! ```
+//!
+//! * **Interpolation**: the curve passes through every control point it spans; a sample at
+//!   u = 0 equals its control point bit for bit, and so does an open curve's last point.
+//! * **Tangency**: the tangent at P_i is k (P_{i+1} - P_{i-1}).
+//! * **Continuity**: C1 across segments (equal tangents), C2 in general not.
+//! * **Parametrization**: uniform, each segment with its own u (never one global t, which loses
+//!   precision on long curves).
+//!
+//! ## The tension convention
+//!
+//! `k` is finite and in [0, 1]; k = 0.5 is Catmull-Rom, k = 0 gives straight tangents of zero
+//! length. It is exactly bevy's `CubicCardinalSpline::tension` and three.js's
+//! `CatmullRomCurve3.tension`; d3's `curveCardinal.tension(t)` is k = (1 - t) / 2.
+//!
+//! ## Ends
+//!
+//! | [`Ends`] | phantom points | segments | min points |
+//! |---|---|---|---|
+//! | `Reflect` (default) | P_-1 = 2P_0 - P_1, P_n = 2P_{n-1} - P_{n-2} | n - 1 | 2 |
+//! | `Clamp` | P_-1 = P_0, P_n = P_{n-1} | n - 1 | 2 |
+//! | `Phantom` | none: P_0 and P_{n-1} only shape the ends | n - 3 | 4 |
+//! | `Closed` | wrap around | n | 3 |
+//!
+//! With S samples per segment, segment i emits u = j / S for j = 0..S; an open curve then adds
+//! its end point, so it gives segments * S + 1 points and a closed one segments * S.
+//!
+//! ## Example
+//!
+//! ```
+//! use cardinal_tess::{CurveBatch, Ends, TessellateOptions, cpu};
+//! use glam::Vec2;
+//!
+//! let curve = [Vec2::new(0.0, 1.0), Vec2::new(1.0, 3.0), Vec2::new(2.0, 1.0), Vec2::new(3.0, 3.0)];
+//! let batch = CurveBatch::from_curves([curve], Ends::Reflect)?;
+//! let options = TessellateOptions::DEFAULT.with_tension(0.5).with_samples(4);
+//! let points = cpu::tessellate(&batch, &options)?;
+//! assert_eq!(points.len(), 3 * 4 + 1);
+//! assert_eq!(points.point(2), &[0.5, 2.25]);
+//!
+//! // The same on the GPU, when there is an adapter:
+//! if let Ok(context) = cardinal_tess::gpu::GpuContext::new() {
+//!     let mut gpu = cardinal_tess::gpu::GpuTessellator::new(&context)?;
+//!     let on_gpu = gpu.tessellate(&batch, &options)?;
+//!     assert_eq!(on_gpu.len(), points.len());
+//! }
+//! # Ok::<(), cardinal_tess::Error>(())
+//! ```
+
+pub mod cpu;
+pub mod error;
+pub mod gpu;
+pub mod gpu_types;
+pub mod layout;
+pub mod output;
+pub mod spline;
+
+pub use error::{Error, Result};
+pub use output::{PointInfo, Tessellation};
+pub use spline::{ControlPoint, CurveBatch, Dims, Ends, TessellateOptions};

@@ -1,0 +1,111 @@
+//! Tessellated output: positions, per-curve output offsets, and each point's curve, segment and u.
+
+use crate::layout::Layout;
+use crate::spline::Dims;
+
+/// Where an output point comes from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointInfo {
+    /// Index of the curve in the batch.
+    pub curve: usize,
+    /// Segment within the curve, counting from 0.
+    pub segment: usize,
+    /// The segment's own parameter, `j as f32 / S as f32` (1 for an open curve's last point).
+    pub u: f32,
+}
+
+/// The points of a tessellated batch: `dims` components per point, curve after curve.
+///
+/// `T` is `f32` for the GPU and fast CPU paths and `f64` for the CPU reference.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tessellation<T = f32> {
+    dims: Dims,
+    samples: u32,
+    positions: Vec<T>,
+    curve_out: Vec<usize>,
+    curve_segments: Vec<usize>,
+}
+
+impl<T> Tessellation<T> {
+    /// Wraps positions computed for `layout` (`dims` per point, in layout order).
+    pub(crate) fn from_layout(dims: Dims, layout: Layout, positions: Vec<T>) -> Self {
+        debug_assert_eq!(positions.len(), layout.point_count() * dims.count());
+        Tessellation {
+            dims,
+            samples: layout.samples,
+            positions,
+            curve_out: layout.curve_out,
+            curve_segments: layout.curve_segments,
+        }
+    }
+
+    /// Components per point.
+    pub fn dims(&self) -> Dims {
+        self.dims
+    }
+    /// Samples per segment used.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+    /// Number of output points.
+    pub fn len(&self) -> usize {
+        self.positions.len() / self.dims.count()
+    }
+    /// Whether there is no output point.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+    /// Number of curves.
+    pub fn curve_count(&self) -> usize {
+        self.curve_out.len() - 1
+    }
+    /// All positions, `dims` per point.
+    pub fn positions(&self) -> &[T] {
+        &self.positions
+    }
+    /// Takes the positions out.
+    pub fn into_positions(self) -> Vec<T> {
+        self.positions
+    }
+    /// Output offsets: curve `c` emits points `curve_offsets()[c]..curve_offsets()[c + 1]`.
+    pub fn curve_offsets(&self) -> &[usize] {
+        &self.curve_out
+    }
+    /// Segments of curve `c`.
+    pub fn segment_count(&self, c: usize) -> usize {
+        self.curve_segments[c + 1] - self.curve_segments[c]
+    }
+    /// The position of output point `i`.
+    pub fn point(&self, i: usize) -> &[T] {
+        let d = self.dims.count();
+        &self.positions[i * d..(i + 1) * d]
+    }
+
+    /// The curve, segment and u of output point `i` (derived, not stored).
+    pub fn point_info(&self, i: usize) -> PointInfo {
+        let curve = self.curve_out.partition_point(|&o| o <= i) - 1;
+        let (segment, j) = self.segment_and_sample(curve, i - self.curve_out[curve]);
+        PointInfo { curve, segment, u: sample_u(j, self.samples) }
+    }
+
+    /// The points of curve `c` with their segment and u, in order.
+    pub fn curve_points(&self, c: usize) -> impl Iterator<Item = (usize, f32, &[T])> + '_ {
+        (self.curve_out[c]..self.curve_out[c + 1]).map(move |i| {
+            let (segment, j) = self.segment_and_sample(c, i - self.curve_out[c]);
+            (segment, sample_u(j, self.samples), self.point(i))
+        })
+    }
+
+    /// Segment and sample index j of the `local`-th point of curve `c`.
+    fn segment_and_sample(&self, c: usize, local: usize) -> (usize, u32) {
+        let s = self.samples as usize;
+        // The end point of an open curve belongs to the last segment, at j = S.
+        let segment = (local / s).min(self.segment_count(c) - 1);
+        (segment, (local - segment * s) as u32)
+    }
+}
+
+/// The parameter of sample j of S: `j as f32 / S as f32`, as every backend computes it.
+pub fn sample_u(j: u32, samples: u32) -> f32 {
+    j as f32 / samples as f32
+}

@@ -1,0 +1,350 @@
+//! Curve batches (flat points with per-curve offsets), end modes and tessellation options.
+
+use std::fmt;
+use std::str::FromStr;
+
+use crate::error::{Error, Result};
+
+/// Number of components per point; every curve in a batch shares it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Dims {
+    /// (x, y)
+    D2,
+    /// (x, y, z)
+    D3,
+    /// (x, y, z, w)
+    D4,
+}
+
+impl Dims {
+    /// Components per point: 2, 3 or 4.
+    pub const fn count(self) -> usize {
+        match self {
+            Dims::D2 => 2,
+            Dims::D3 => 3,
+            Dims::D4 => 4,
+        }
+    }
+
+    /// The dimension with `count` components, or [`Error::UnsupportedDimension`].
+    pub fn from_count(count: usize) -> Result<Self> {
+        match count {
+            2 => Ok(Dims::D2),
+            3 => Ok(Dims::D3),
+            4 => Ok(Dims::D4),
+            n => Err(Error::UnsupportedDimension(n)),
+        }
+    }
+}
+
+/// How a curve's first and last segments are shaped (see the table in the crate docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Ends {
+    /// Phantom points mirrored through the ends: P_-1 = 2P_0 - P_1, P_n = 2P_{n-1} - P_{n-2}
+    /// (bevy, three.js). n - 1 segments; at least 2 points.
+    #[default]
+    Reflect,
+    /// Ends repeated: P_-1 = P_0, P_n = P_{n-1}. n - 1 segments; at least 2 points.
+    Clamp,
+    /// No phantom points: P_0 and P_{n-1} only shape the ends. n - 3 segments; at least 4 points.
+    Phantom,
+    /// The curve wraps around: n segments, the last from P_{n-1} back to P_0; at least 3 points.
+    Closed,
+}
+
+impl Ends {
+    /// Every end mode, in the order of the docs.
+    pub const ALL: [Ends; 4] = [Ends::Reflect, Ends::Clamp, Ends::Phantom, Ends::Closed];
+
+    /// The fewest control points a curve with these ends needs.
+    pub const fn min_points(self) -> usize {
+        match self {
+            Ends::Reflect | Ends::Clamp => 2,
+            Ends::Phantom => 4,
+            Ends::Closed => 3,
+        }
+    }
+
+    /// Segments of a curve of `n` points (n at least [`Ends::min_points`]).
+    pub const fn segments(self, n: usize) -> usize {
+        match self {
+            Ends::Reflect | Ends::Clamp => n - 1,
+            Ends::Phantom => n - 3,
+            Ends::Closed => n,
+        }
+    }
+
+    /// Whether the curve is open, and so emits its end point after the last segment.
+    pub const fn is_open(self) -> bool {
+        !matches!(self, Ends::Closed)
+    }
+
+    /// The name used on the command line and in messages.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Ends::Reflect => "reflect",
+            Ends::Clamp => "clamp",
+            Ends::Phantom => "phantom",
+            Ends::Closed => "closed",
+        }
+    }
+}
+
+impl fmt::Display for Ends {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Ends {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        Ends::ALL
+            .into_iter()
+            .find(|e| e.name() == s)
+            .ok_or_else(|| format!("unknown end mode `{s}` (expected reflect, clamp, phantom or closed)"))
+    }
+}
+
+/// A point type a curve can be built from: glam vectors or plain `[f32; N]` arrays.
+pub trait ControlPoint: Copy {
+    /// Components per point.
+    const DIMS: Dims;
+    /// The components, in order.
+    fn components(&self) -> &[f32];
+}
+
+macro_rules! control_point {
+    ($ty:ty, $dims:expr, |$p:ident| $components:expr) => {
+        impl ControlPoint for $ty {
+            const DIMS: Dims = $dims;
+            fn components(&self) -> &[f32] {
+                let $p = self;
+                $components
+            }
+        }
+    };
+}
+control_point!(glam::Vec2, Dims::D2, |p| AsRef::<[f32; 2]>::as_ref(p));
+control_point!(glam::Vec3, Dims::D3, |p| AsRef::<[f32; 3]>::as_ref(p));
+control_point!(glam::Vec4, Dims::D4, |p| AsRef::<[f32; 4]>::as_ref(p));
+control_point!([f32; 2], Dims::D2, |p| p);
+control_point!([f32; 3], Dims::D3, |p| p);
+control_point!([f32; 4], Dims::D4, |p| p);
+
+/// Many curves of one dimension, stored flat with per-curve offsets (CSR), each with its end mode.
+///
+/// A batch is always valid: every constructor checks that points are finite and that each curve
+/// has the points its end mode needs, and reports the curve and point index otherwise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CurveBatch {
+    dims: Dims,
+    coords: Vec<f32>,
+    offsets: Vec<usize>,
+    ends: Vec<Ends>,
+}
+
+impl CurveBatch {
+    /// An empty batch of `dims`-component curves.
+    pub fn new(dims: Dims) -> Self {
+        CurveBatch { dims, coords: Vec::new(), offsets: vec![0], ends: Vec::new() }
+    }
+
+    /// A batch built from curves of glam vectors or arrays, all with the same end mode.
+    pub fn from_curves<P, C>(curves: impl IntoIterator<Item = C>, ends: Ends) -> Result<Self>
+    where
+        P: ControlPoint,
+        C: AsRef<[P]>,
+    {
+        let mut batch = CurveBatch::new(P::DIMS);
+        for curve in curves {
+            batch.push_curve(curve.as_ref(), ends)?;
+        }
+        Ok(batch)
+    }
+
+    /// A batch from flat coordinates (`dims` per point) and offsets (in points, one per curve
+    /// plus one, starting at 0), every curve with the same end mode.
+    pub fn from_flat(dims: Dims, coords: Vec<f32>, offsets: Vec<usize>, ends: Ends) -> Result<Self> {
+        let curves = offsets.len().saturating_sub(1);
+        Self::from_flat_per_curve(dims, coords, offsets, vec![ends; curves])
+    }
+
+    /// As [`CurveBatch::from_flat`], with one end mode per curve.
+    pub fn from_flat_per_curve(
+        dims: Dims,
+        coords: Vec<f32>,
+        offsets: Vec<usize>,
+        ends: Vec<Ends>,
+    ) -> Result<Self> {
+        let d = dims.count();
+        if coords.len() % d != 0 {
+            return Err(Error::RaggedCoordinates { len: coords.len(), dims: d });
+        }
+        if offsets.first() != Some(&0) {
+            return Err(Error::InvalidOffsets { curve: 0, reason: "the first offset must be 0" });
+        }
+        let curves = offsets.len() - 1;
+        if ends.len() != curves {
+            return Err(Error::EndsCountMismatch { curves, ends: ends.len() });
+        }
+        for (curve, pair) in offsets.windows(2).enumerate() {
+            if pair[1] < pair[0] {
+                return Err(Error::InvalidOffsets { curve, reason: "offsets must not decrease" });
+            }
+            if pair[1] * d > coords.len() {
+                return Err(Error::InvalidOffsets { curve, reason: "offset past the last point" });
+            }
+            check_curve(curve, &coords[pair[0] * d..pair[1] * d], d, ends[curve])?;
+        }
+        if offsets[curves] * d != coords.len() {
+            return Err(Error::InvalidOffsets {
+                curve: curves.saturating_sub(1),
+                reason: "the last offset must equal the number of points",
+            });
+        }
+        Ok(CurveBatch { dims, coords, offsets, ends })
+    }
+
+    /// Appends one curve of glam vectors or arrays; returns its index. On error nothing is added.
+    pub fn push_curve<P: ControlPoint>(&mut self, points: &[P], ends: Ends) -> Result<usize> {
+        if P::DIMS != self.dims {
+            return Err(Error::DimensionMismatch {
+                curve: self.len(),
+                expected: self.dims.count(),
+                found: P::DIMS.count(),
+            });
+        }
+        let start = self.coords.len();
+        self.coords.extend(points.iter().flat_map(|p| p.components().iter().copied()));
+        self.commit_pushed(start, ends)
+    }
+
+    /// Appends one curve from flat coordinates (`dims` per point); returns its index.
+    pub fn push_curve_flat(&mut self, coords: &[f32], ends: Ends) -> Result<usize> {
+        let d = self.dims.count();
+        if coords.len() % d != 0 {
+            return Err(Error::RaggedCoordinates { len: coords.len(), dims: d });
+        }
+        let start = self.coords.len();
+        self.coords.extend_from_slice(coords);
+        self.commit_pushed(start, ends)
+    }
+
+    /// Checks the coordinates appended from `start` as a new curve; keeps or drops them.
+    fn commit_pushed(&mut self, start: usize, ends: Ends) -> Result<usize> {
+        let curve = self.len();
+        let d = self.dims.count();
+        if let Err(e) = check_curve(curve, &self.coords[start..], d, ends) {
+            self.coords.truncate(start);
+            return Err(e);
+        }
+        self.offsets.push(self.coords.len() / d);
+        self.ends.push(ends);
+        Ok(curve)
+    }
+
+    /// The dimension shared by every curve.
+    pub fn dims(&self) -> Dims {
+        self.dims
+    }
+    /// Number of curves.
+    pub fn len(&self) -> usize {
+        self.ends.len()
+    }
+    /// Whether the batch holds no curve.
+    pub fn is_empty(&self) -> bool {
+        self.ends.is_empty()
+    }
+    /// Number of control points over all curves.
+    pub fn point_count(&self) -> usize {
+        self.coords.len() / self.dims.count()
+    }
+    /// All coordinates, `dims` per point, curve after curve.
+    pub fn coords(&self) -> &[f32] {
+        &self.coords
+    }
+    /// Point offsets: curve `c` holds points `offsets[c]..offsets[c + 1]`.
+    pub fn offsets(&self) -> &[usize] {
+        &self.offsets
+    }
+    /// The end mode of every curve.
+    pub fn ends(&self) -> &[Ends] {
+        &self.ends
+    }
+    /// The coordinates of curve `c` (`dims` per point).
+    pub fn curve(&self, c: usize) -> &[f32] {
+        let d = self.dims.count();
+        &self.coords[self.offsets[c] * d..self.offsets[c + 1] * d]
+    }
+    /// Sets every curve's end mode, checking that each curve still has enough points.
+    pub fn set_all_ends(&mut self, ends: Ends) -> Result<()> {
+        let d = self.dims.count();
+        for c in 0..self.len() {
+            check_curve(c, self.curve(c), d, ends)?;
+        }
+        self.ends.fill(ends);
+        Ok(())
+    }
+}
+
+/// Validates one curve's coordinates: finite, and enough points for its end mode.
+fn check_curve(curve: usize, coords: &[f32], dims: usize, ends: Ends) -> Result<()> {
+    if let Some(i) = coords.iter().position(|v| !v.is_finite()) {
+        return Err(Error::NonFinitePoint { curve, point: i / dims, value: coords[i] });
+    }
+    let points = coords.len() / dims;
+    if points < ends.min_points() {
+        return Err(Error::CurveTooShort { curve, points, ends, needed: ends.min_points() });
+    }
+    Ok(())
+}
+
+/// How to tessellate: tension and samples per segment.
+#[non_exhaustive]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TessellateOptions {
+    /// The tension k in [0, 1]: the tangent at P_i is k (P_{i+1} - P_{i-1}); 0.5 is Catmull-Rom.
+    ///
+    /// Default value: 0.5.
+    pub tension: f32,
+    /// Samples per segment S in 1..=65536: segment i emits u = j / S for j = 0..S.
+    ///
+    /// Default value: 16.
+    pub samples: u32,
+}
+
+impl TessellateOptions {
+    /// Catmull-Rom (k = 0.5), 16 samples per segment.
+    pub const DEFAULT: Self = TessellateOptions { tension: 0.5, samples: 16 };
+    /// The largest number of samples per segment.
+    pub const MAX_SAMPLES: u32 = 65536;
+
+    /// These options with tension `k`.
+    pub const fn with_tension(mut self, k: f32) -> Self {
+        self.tension = k;
+        self
+    }
+    /// These options with `s` samples per segment.
+    pub const fn with_samples(mut self, s: u32) -> Self {
+        self.samples = s;
+        self
+    }
+
+    /// Checks the tension and the sample count.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.tension.is_finite() && (0.0..=1.0).contains(&self.tension)) {
+            return Err(Error::InvalidTension(self.tension));
+        }
+        if !(1..=Self::MAX_SAMPLES).contains(&self.samples) {
+            return Err(Error::InvalidSamples(self.samples));
+        }
+        Ok(())
+    }
+}
+
+impl Default for TessellateOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}

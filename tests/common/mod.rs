@@ -1,0 +1,82 @@
+//! Shared by the integration tests: one GPU device per test binary, and GPU-vs-CPU comparison.
+#![allow(dead_code)]
+
+use std::sync::{Mutex, MutexGuard, OnceLock};
+
+use cardinal_tess::gpu::{GpuContext, GpuTessellator};
+use cardinal_tess::{CurveBatch, Ends, Tessellation, TessellateOptions, cpu};
+
+/// The golden control points of GOLDEN.md.
+pub const GOLDEN_POINTS: [[f32; 2]; 4] = [[0.0, 1.0], [1.0, 3.0], [2.0, 1.0], [3.0, 3.0]];
+
+/// The shared GPU tessellator, or `None` when CARDINAL_TESS_SKIP_GPU=1 (the skip is printed).
+/// Without an adapter this panics, naming the package to install: a GPU test never passes silently.
+pub fn gpu(test: &str) -> Option<MutexGuard<'static, GpuTessellator>> {
+    if std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1") {
+        eprintln!("SKIPPED GPU test `{test}`: CARDINAL_TESS_SKIP_GPU=1");
+        return None;
+    }
+    static SHARED: OnceLock<Mutex<GpuTessellator>> = OnceLock::new();
+    let shared = SHARED.get_or_init(|| {
+        let context = GpuContext::new().unwrap_or_else(|e| {
+            panic!(
+                "GPU test `{test}` needs a GPU adapter: {e}. Install lavapipe with \
+                 `apt-get install mesa-vulkan-drivers`, or set CARDINAL_TESS_SKIP_GPU=1 to skip GPU tests"
+            )
+        });
+        eprintln!("GPU tests run on: {} ({:?})", context.adapter_info().name, context.adapter_info().backend);
+        Mutex::new(GpuTessellator::new(&context).expect("pipelines compile"))
+    });
+    // A failed test must not poison the device for the others.
+    Some(shared.lock().unwrap_or_else(|e| e.into_inner()))
+}
+
+/// Largest |coordinate| of a batch, at least 1: the scale of the GPU-vs-CPU tolerance.
+pub fn extent(batch: &CurveBatch) -> f64 {
+    batch.coords().iter().fold(1.0f64, |m, &v| m.max(f64::from(v.abs())))
+}
+
+/// Relative tolerance of GPU (f32) against the f64 reference, times the batch's extent.
+pub const RELATIVE_TOLERANCE: f64 = 4e-6;
+
+/// Largest |f32 - f64| over all coordinates; panics if layouts differ.
+pub fn max_error(got: &Tessellation<f32>, reference: &Tessellation<f64>) -> f64 {
+    assert_eq!(got.curve_offsets(), reference.curve_offsets(), "same per-curve output offsets");
+    assert_eq!(got.positions().len(), reference.positions().len(), "same number of coordinates");
+    got.positions()
+        .iter()
+        .zip(reference.positions())
+        .map(|(&a, &b)| (f64::from(a) - b).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Asserts that `got` matches the reference of `batch` within the extent-scaled tolerance.
+pub fn assert_matches_reference(got: &Tessellation<f32>, batch: &CurveBatch, options: &TessellateOptions) -> f64 {
+    let reference = cpu::reference(batch, options).expect("reference");
+    let error = max_error(got, &reference);
+    let tolerance = RELATIVE_TOLERANCE * extent(batch);
+    assert!(error <= tolerance, "max error {error:e} exceeds {tolerance:e} (k = {}, S = {})", options.tension, options.samples);
+    error
+}
+
+/// The golden curve as a one-curve batch with `ends`.
+pub fn golden_batch(ends: Ends) -> CurveBatch {
+    CurveBatch::from_curves([GOLDEN_POINTS], ends).expect("golden batch")
+}
+
+/// A deterministic pseudo-random batch: `curves` curves of `dims` components, all end modes.
+pub fn sample_batch(curves: usize, dims: usize, seed: u64) -> CurveBatch {
+    let mut state = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+    let mut next = move || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 33) as f64 / (1u64 << 31) as f64) as f32
+    };
+    let mut batch = CurveBatch::new(cardinal_tess::Dims::from_count(dims).unwrap());
+    for c in 0..curves {
+        let ends = Ends::ALL[c % 4];
+        let n = ends.min_points() + (next() * 9.0) as usize;
+        let coords: Vec<f32> = (0..n * dims).map(|_| next() * 200.0 - 100.0).collect();
+        batch.push_curve_flat(&coords, ends).unwrap();
+    }
+    batch
+}

@@ -1,0 +1,75 @@
+//! Shader validation and Rust/WGSL struct layout through naga, with no GPU.
+
+use cardinal_tess::gpu::SHADER_SOURCE;
+use cardinal_tess::gpu_types::{Params, SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
+use wgpu::naga;
+
+fn module() -> naga::Module {
+    naga::front::wgsl::parse_str(SHADER_SOURCE).unwrap_or_else(|e| panic!("{}", e.emit_to_string(SHADER_SOURCE)))
+}
+
+#[test]
+fn shader_parses_and_validates() {
+    let module = module();
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(SHADER_SOURCE)));
+    let entry = module.entry_points.iter().find(|e| e.name == "tessellate").expect("tessellate entry point");
+    assert_eq!(entry.workgroup_size, [WORKGROUP_SIZE, 1, 1], "workgroup size matches gpu_types");
+}
+
+/// Size and member offsets of the WGSL struct `name`.
+fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).unwrap();
+    let (handle, ty) = module.types.iter().find(|(_, t)| t.name.as_deref() == Some(name)).expect(name);
+    let naga::TypeInner::Struct { members, span } = &ty.inner else { panic!("{name} is not a struct") };
+    assert_eq!(layouter[handle].size, *span);
+    (*span, members.iter().map(|m| (m.name.clone().unwrap(), m.offset)).collect())
+}
+
+#[test]
+fn params_layout_matches_rust() {
+    let (size, members) = wgsl_layout(&module(), "Params");
+    assert_eq!(size as usize, size_of::<Params>());
+    let rust = [
+        ("tension", std::mem::offset_of!(Params, tension)),
+        ("samples", std::mem::offset_of!(Params, samples)),
+        ("segment_count", std::mem::offset_of!(Params, segment_count)),
+        ("blocks_per_segment", std::mem::offset_of!(Params, blocks_per_segment)),
+        ("point_base", std::mem::offset_of!(Params, point_base)),
+        ("out_base", std::mem::offset_of!(Params, out_base)),
+        ("row_width", std::mem::offset_of!(Params, row_width)),
+        ("_pad", std::mem::offset_of!(Params, _pad)),
+    ];
+    let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
+    assert_eq!(members, rust);
+    assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");
+}
+
+#[test]
+fn segment_record_layout_matches_rust() {
+    let (size, members) = wgsl_layout(&module(), "SegmentRecord");
+    assert_eq!(size as usize, size_of::<SegmentRecord>());
+    let rust = [
+        ("first_point", std::mem::offset_of!(SegmentRecord, first_point)),
+        ("out_offset", std::mem::offset_of!(SegmentRecord, out_offset)),
+        ("count", std::mem::offset_of!(SegmentRecord, count)),
+    ];
+    let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
+    assert_eq!(members, rust);
+}
+
+#[test]
+fn shader_constants_match_rust() {
+    let module = module();
+    let value = |name: &str| {
+        let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).expect(name);
+        match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => v,
+            ref other => panic!("{name} is {other:?}"),
+        }
+    };
+    assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
+    assert_eq!(value("SAMPLES_PER_INVOCATION"), SAMPLES_PER_INVOCATION);
+}
