@@ -80,3 +80,30 @@ pub fn sample_batch(curves: usize, dims: usize, seed: u64) -> CurveBatch {
     }
     batch
 }
+
+/// Asserts that every u = 0 sample and every open curve's last point equal their control points
+/// bit for bit.
+pub fn assert_control_points_exact(batch: &CurveBatch, t: &Tessellation<f32>) {
+    let d = batch.dims().count();
+    for c in 0..batch.len() {
+        let points: Vec<&[f32]> = batch.curve(c).chunks(d).collect();
+        let ends = batch.ends()[c];
+        let first = if ends == Ends::Phantom { 1 } else { 0 };
+        let mut last_index = None;
+        for (i, (segment, u, p)) in t.curve_points(c).enumerate() {
+            let expected = if u == 0.0 {
+                points[(first + segment) % points.len()]
+            } else if u == 1.0 {
+                points[first + segment + 1]
+            } else {
+                continue;
+            };
+            let (got, want): (Vec<u32>, Vec<u32>) = (p.iter().map(|v| v.to_bits()).collect(), expected.iter().map(|v| v.to_bits()).collect());
+            assert_eq!(got, want, "curve {c} ({ends}) segment {segment} u {u}");
+            last_index = Some(i);
+        }
+        if ends.is_open() {
+            assert_eq!(last_index, Some(t.curve_offsets()[c + 1] - t.curve_offsets()[c] - 1), "curve {c} ends on its end point");
+        }
+    }
+}
