@@ -1,0 +1,57 @@
+//! Choosing where to tessellate: `--backend auto|gpu|cpu`.
+
+use cardinal_tess::gpu::{GpuContext, GpuTessellator};
+use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
+
+/// Where to run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Backend {
+    /// A GPU adapter when there is one (Vulkan first, then GL), else the CPU.
+    Auto,
+    /// A GPU adapter, or fail.
+    Gpu,
+    /// The CPU path (f32, the same layout as the GPU's).
+    Cpu,
+}
+
+/// A chosen backend, ready to run.
+pub enum Runner {
+    Gpu(Box<GpuTessellator>),
+    Cpu,
+}
+
+impl Runner {
+    /// Opens `backend`; `auto` falls back to the CPU and says why on stderr.
+    pub fn open(backend: Backend) -> Result<Runner, String> {
+        if backend == Backend::Cpu {
+            return Ok(Runner::Cpu);
+        }
+        match GpuContext::new().and_then(|c| GpuTessellator::new(&c)) {
+            Ok(gpu) => Ok(Runner::Gpu(Box::new(gpu))),
+            Err(e) if backend == Backend::Auto => {
+                eprintln!("cardinal-tess: {e}; using the CPU");
+                Ok(Runner::Cpu)
+            }
+            Err(e) => Err(e.to_string()),
+        }
+    }
+
+    /// Which backend this is, for messages.
+    pub fn describe(&self) -> String {
+        match self {
+            Runner::Gpu(gpu) => {
+                let info = gpu.context().adapter_info();
+                format!("GPU {} ({:?})", info.name, info.backend)
+            }
+            Runner::Cpu => "CPU".to_string(),
+        }
+    }
+
+    /// Tessellates `batch`.
+    pub fn run(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Tessellation> {
+        match self {
+            Runner::Gpu(gpu) => gpu.tessellate(batch, options),
+            Runner::Cpu => cpu::tessellate(batch, options),
+        }
+    }
+}

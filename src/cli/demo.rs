@@ -1,0 +1,135 @@
+//! `cardinal-tess demo` (the main job): a bundled sample batch tessellated on the GPU, checked
+//! against the CPU reference, timed against the CPU path, and drawn as SVG.
+
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu};
+
+use crate::cli::backend::{Backend, Runner};
+use crate::cli::{output_file, svg};
+
+const CURVES_PER_MODE: usize = 600;
+const PANEL: f32 = 1000.0;
+const GAP: f32 = 120.0;
+const COLORS: [&str; 4] = ["#1f77b4", "#2ca02c", "#d62728", "#9467bd"];
+
+/// A deterministic generator (64-bit LCG) so the sample batch is the same on every machine.
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f32 {
+        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// The bundled sample: four panels, one per end mode. Open curves follow a swirling flow field;
+/// closed ones are small stars.
+pub fn sample_batch() -> CurveBatch {
+    let mut rng = Lcg(0x5eed);
+    let mut batch = CurveBatch::new(Dims::D2);
+    for (mode, ends) in Ends::ALL.into_iter().enumerate() {
+        let origin = [(mode % 2) as f32 * (PANEL + GAP), -((mode / 2) as f32) * (PANEL + GAP)];
+        let mut made = 0;
+        while made < CURVES_PER_MODE {
+            let mut p = [0.04 + 0.92 * rng.next(), 0.04 + 0.92 * rng.next()].map(|v| v * PANEL);
+            let mut points: Vec<[f32; 2]> = Vec::new();
+            if ends == Ends::Closed {
+                let n = 5 + (rng.next() * 5.0) as usize;
+                let r = 10.0 + 18.0 * rng.next();
+                let turn = rng.next() * std::f32::consts::TAU;
+                for i in 0..2 * n {
+                    let a = turn + std::f32::consts::PI * i as f32 / n as f32;
+                    let radius = if i % 2 == 0 { r } else { 0.45 * r };
+                    points.push([p[0] + radius * a.cos(), p[1] + radius * a.sin()]);
+                }
+            } else {
+                // Follow the flow until the curve has its points or would leave the panel.
+                let n = 6 + (rng.next() * 5.0) as usize;
+                while points.len() < n {
+                    points.push(p);
+                    let a = 2.2 * (p[0] / 170.0).sin() + 2.2 * (p[1] / 190.0).cos() + mode as f32;
+                    p = [p[0] + 32.0 * a.cos(), p[1] + 32.0 * a.sin()];
+                    if !p.iter().all(|v| (10.0..PANEL - 10.0).contains(v)) {
+                        break;
+                    }
+                }
+                if points.len() < Ends::Phantom.min_points() + 1 {
+                    continue;
+                }
+            }
+            let placed: Vec<[f32; 2]> = points.iter().map(|q| [origin[0] + q[0], origin[1] + q[1]]).collect();
+            batch.push_curve(&placed, ends).expect("sample curves are valid");
+            made += 1;
+        }
+    }
+    batch
+}
+
+/// Median wall time of `runs` calls after one warm-up call, and the last result.
+fn timed<T>(runs: usize, mut f: impl FnMut() -> T) -> (Duration, T) {
+    let mut last = f();
+    let mut times = Vec::with_capacity(runs);
+    for _ in 0..runs {
+        let start = Instant::now();
+        last = f();
+        times.push(start.elapsed());
+    }
+    times.sort();
+    (times[runs / 2], last)
+}
+
+/// Largest |f32 - f64| over all coordinates.
+fn max_error(got: &Tessellation, reference: &Tessellation<f64>) -> f64 {
+    got.positions().iter().zip(reference.positions()).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max)
+}
+
+pub fn run(svg_path: &Path) -> Result<(), String> {
+    let batch = sample_batch();
+    let options = TessellateOptions::DEFAULT;
+    let reference = cpu::reference(&batch, &options).map_err(|e| e.to_string())?;
+    let extent = batch.coords().iter().fold(1.0f32, |m, v| m.max(v.abs()));
+    let runs = 5;
+    let (cpu_time, on_cpu) = timed(runs, || cpu::tessellate(&batch, &options));
+    let on_cpu = on_cpu.map_err(|e| e.to_string())?;
+
+    println!("cardinal-tess demo: {} curves ({CURVES_PER_MODE} per end mode: reflect, clamp, phantom, closed), 2D", batch.len());
+    println!("  tension k = {}, {} samples per segment", options.tension, options.samples);
+    println!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len());
+    let mut picture = &on_cpu;
+    let on_gpu;
+    match Runner::open(Backend::Gpu) {
+        Ok(mut gpu) => {
+            println!("  adapter: {}", gpu.describe());
+            let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));
+            on_gpu = result.map_err(|e| e.to_string())?;
+            let error = max_error(&on_gpu, &reference);
+            println!("  GPU time: {:.3} ms (upload, dispatch, readback; median of {runs} after a warm-up)", ms(gpu_time));
+            println!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time));
+            println!("  max error GPU vs f64 reference: {error:.3e} ({:.2e} of the extent {extent})", error / f64::from(extent));
+            picture = &on_gpu;
+        }
+        Err(e) => {
+            println!("  adapter: none ({e}); ran on the CPU only");
+            println!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time));
+        }
+    }
+    println!("  max error CPU f32 vs f64 reference: {:.3e}", max_error(&on_cpu, &reference));
+
+    let labels: Vec<(String, f32, f32)> = Ends::ALL
+        .iter()
+        .enumerate()
+        .map(|(m, e)| (e.name().to_string(), (m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0))
+        .collect();
+    let style = |c: usize| {
+        let ends = batch.ends()[c];
+        (COLORS[ends as usize], ends == Ends::Closed)
+    };
+    output_file::write_atomically(svg_path, |w| svg::write(picture, style, &labels, w))?;
+    println!("  wrote {}", svg_path.display());
+    Ok(())
+}
+
+fn ms(d: Duration) -> f64 {
+    d.as_secs_f64() * 1e3
+}

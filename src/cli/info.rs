@@ -1,0 +1,37 @@
+//! `cardinal-tess info`: the adapters, the one chosen and its limits.
+
+use cardinal_tess::gpu::{adapter_candidates, create_instance, preferred_backends};
+
+pub fn run() -> Result<(), String> {
+    let instance = create_instance();
+    let all = pollster::block_on(instance.enumerate_adapters(preferred_backends()));
+    println!("backends: {:?}", preferred_backends());
+    if let Ok(name) = std::env::var("WGPU_ADAPTER_NAME") {
+        println!("WGPU_ADAPTER_NAME: {name:?}");
+    }
+    println!("adapters:");
+    for adapter in &all {
+        let info = adapter.get_info();
+        println!("  {} ({:?}, {:?}, driver {} {})", info.name, info.backend, info.device_type, info.driver, info.driver_info);
+    }
+    if all.is_empty() {
+        println!("  (none)");
+    }
+    let Some(chosen) = adapter_candidates(&instance).into_iter().next() else {
+        return Err("no usable GPU adapter (for a software Vulkan driver: apt-get install mesa-vulkan-drivers); \
+                    tessellate --backend auto runs on the CPU"
+            .into());
+    };
+    let info = chosen.get_info();
+    let limits = chosen.limits();
+    println!("chosen: {} ({:?}, {:?})", info.name, info.backend, info.device_type);
+    println!("limits:");
+    println!("  max_storage_buffer_binding_size: {}", limits.max_storage_buffer_binding_size);
+    println!("  max_buffer_size: {}", limits.max_buffer_size);
+    println!("  max_compute_workgroups_per_dimension: {}", limits.max_compute_workgroups_per_dimension);
+    println!("  max_compute_invocations_per_workgroup: {}", limits.max_compute_invocations_per_workgroup);
+    println!("  max_compute_workgroup_size_x: {}", limits.max_compute_workgroup_size_x);
+    println!("  min_storage_buffer_offset_alignment: {}", limits.min_storage_buffer_offset_alignment);
+    println!("features: {:?}", chosen.features());
+    Ok(())
+}

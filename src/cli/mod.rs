@@ -1,0 +1,9 @@
+//! The command-line tool's pieces (not part of the library).
+
+pub mod backend;
+pub mod csv;
+pub mod demo;
+pub mod info;
+pub mod output_file;
+pub mod svg;
+pub mod tessellate;

@@ -1,0 +1,30 @@
+//! Output that is complete or absent: a temporary file beside the target, renamed on success.
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+/// Writes `path` through `fill`: into a temporary file in the same folder, renamed over `path`
+/// only when everything was written, so a failure leaves no partial file and clobbers nothing.
+pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), String> {
+    let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
+    let temp: PathBuf =
+        path.with_file_name(format!(".{}.cardinal-tess-{}.tmp", name.to_string_lossy(), std::process::id()));
+    let result = (|| {
+        let mut writer = BufWriter::new(File::create(&temp)?);
+        fill(&mut writer)?;
+        let file = writer.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        format!("cannot write {}: {e}", path.display())
+    })
+}
+
+/// Writes to stdout through `fill`.
+pub fn write_stdout(fill: impl FnOnce(&mut BufWriter<std::io::StdoutLock>) -> std::io::Result<()>) -> Result<(), String> {
+    let mut writer = BufWriter::new(std::io::stdout().lock());
+    fill(&mut writer).and_then(|_| writer.flush()).map_err(|e| format!("cannot write to stdout: {e}"))
+}
