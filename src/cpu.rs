@@ -16,10 +16,7 @@ pub trait Real:
     Copy + From<f32> + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self>
 {
 }
-impl<T> Real for T where
-    T: Copy + From<f32> + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T>
-{
-}
+impl<T> Real for T where T: Copy + From<f32> + Add<Output = T> + Sub<Output = T> + Mul<Output = T> + Neg<Output = T> {}
 
 /// The cardinal basis eta(u) for tension k: weights of P_{i-1}, P_i, P_{i+1}, P_{i+2}.
 /// Mirrors `cardinal_basis` in shaders/cardinal.wgsl.

@@ -89,9 +89,7 @@ where
 {
     let n = coords.len() / dims;
     let point = |i: usize| coords[i * dims..(i + 1) * dims].iter().map(|&v| T::from(v));
-    let reflected = |a: usize, b: usize| {
-        point(a).zip(point(b)).map(|(pa, pb)| T::from(2.0) * pa - pb)
-    };
+    let reflected = |a: usize, b: usize| point(a).zip(point(b)).map(|(pa, pb)| T::from(2.0) * pa - pb);
     match ends {
         Ends::Reflect => out.extend(reflected(0, 1)),
         Ends::Clamp => out.extend(point(0)),
@@ -116,9 +114,8 @@ where
     T: Copy + From<f32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
 {
     let d = batch.dims().count();
-    let total: usize = (0..batch.len())
-        .map(|c| window_len(batch.ends()[c], batch.offsets()[c + 1] - batch.offsets()[c]))
-        .sum();
+    let total: usize =
+        (0..batch.len()).map(|c| window_len(batch.ends()[c], batch.offsets()[c + 1] - batch.offsets()[c])).sum();
     let mut out = Vec::with_capacity(total * d);
     for c in 0..batch.len() {
         push_window(batch.curve(c), d, batch.ends()[c], &mut out);

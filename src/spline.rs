@@ -171,12 +171,7 @@ impl CurveBatch {
     }
 
     /// As [`CurveBatch::from_flat`], with one end mode per curve.
-    pub fn from_flat_per_curve(
-        dims: Dims,
-        coords: Vec<f32>,
-        offsets: Vec<usize>,
-        ends: Vec<Ends>,
-    ) -> Result<Self> {
+    pub fn from_flat_per_curve(dims: Dims, coords: Vec<f32>, offsets: Vec<usize>, ends: Vec<Ends>) -> Result<Self> {
         let d = dims.count();
         if coords.len() % d != 0 {
             return Err(Error::RaggedCoordinates { len: coords.len(), dims: d });

@@ -74,7 +74,8 @@ fn tension_zero_keeps_each_segment_on_its_chord() {
         let (a, b) = (common::GOLDEN_POINTS[info.segment], common::GOLDEN_POINTS[info.segment + 1]);
         let p = t.point(i);
         // (p - a) x (b - a) = 0: the point is on the line through a and b.
-        let cross = (p[0] - f64::from(a[0])) * f64::from(b[1] - a[1]) - (p[1] - f64::from(a[1])) * f64::from(b[0] - a[0]);
+        let cross =
+            (p[0] - f64::from(a[0])) * f64::from(b[1] - a[1]) - (p[1] - f64::from(a[1])) * f64::from(b[0] - a[0]);
         assert!(cross.abs() < 1e-12, "point {i} off its chord by {cross}");
     }
 }
@@ -166,7 +167,10 @@ fn invalid_tension_is_a_typed_error() {
 fn invalid_samples_is_a_typed_error() {
     let batch = golden_batch(Ends::Reflect);
     for s in [0, 65537, u32::MAX] {
-        assert_eq!(cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(s)).unwrap_err(), Error::InvalidSamples(s));
+        assert_eq!(
+            cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(s)).unwrap_err(),
+            Error::InvalidSamples(s)
+        );
     }
     let t = cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(65536)).unwrap();
     assert_eq!(t.len(), 3 * 65536 + 1);
@@ -182,7 +186,8 @@ fn non_finite_points_name_curve_and_point() {
     }
     assert_eq!(batch.len(), 1, "a failed push adds nothing");
     assert_eq!(batch.point_count(), 2);
-    let err = CurveBatch::from_flat(Dims::D3, vec![0.0, 0.0, 0.0, 1.0, f32::NAN, 1.0], vec![0, 2], Ends::Clamp).unwrap_err();
+    let err =
+        CurveBatch::from_flat(Dims::D3, vec![0.0, 0.0, 0.0, 1.0, f32::NAN, 1.0], vec![0, 2], Ends::Clamp).unwrap_err();
     assert!(matches!(err, Error::NonFinitePoint { curve: 0, point: 1, .. }), "{err:?}");
 }
 
@@ -205,21 +210,43 @@ fn short_curves_name_the_curve_and_the_end_mode() {
 #[test]
 fn malformed_flat_batches_are_typed_errors() {
     let coords = vec![0.0f32; 8];
-    assert!(matches!(CurveBatch::from_flat(Dims::D3, coords.clone(), vec![0, 2], Ends::Reflect), Err(Error::RaggedCoordinates { .. })));
-    assert!(matches!(CurveBatch::from_flat(Dims::D2, coords.clone(), vec![1, 4], Ends::Reflect), Err(Error::InvalidOffsets { .. })));
-    assert!(matches!(CurveBatch::from_flat(Dims::D2, coords.clone(), vec![], Ends::Reflect), Err(Error::InvalidOffsets { .. })));
-    assert!(matches!(CurveBatch::from_flat(Dims::D2, coords.clone(), vec![0, 3, 2, 4], Ends::Reflect), Err(Error::InvalidOffsets { curve: 1, .. })));
-    assert!(matches!(CurveBatch::from_flat(Dims::D2, coords.clone(), vec![0, 2, 9], Ends::Reflect), Err(Error::InvalidOffsets { curve: 1, .. })));
-    assert!(matches!(CurveBatch::from_flat(Dims::D2, coords.clone(), vec![0, 2], Ends::Reflect), Err(Error::InvalidOffsets { .. })));
+    assert!(matches!(
+        CurveBatch::from_flat(Dims::D3, coords.clone(), vec![0, 2], Ends::Reflect),
+        Err(Error::RaggedCoordinates { .. })
+    ));
+    assert!(matches!(
+        CurveBatch::from_flat(Dims::D2, coords.clone(), vec![1, 4], Ends::Reflect),
+        Err(Error::InvalidOffsets { .. })
+    ));
+    assert!(matches!(
+        CurveBatch::from_flat(Dims::D2, coords.clone(), vec![], Ends::Reflect),
+        Err(Error::InvalidOffsets { .. })
+    ));
+    assert!(matches!(
+        CurveBatch::from_flat(Dims::D2, coords.clone(), vec![0, 3, 2, 4], Ends::Reflect),
+        Err(Error::InvalidOffsets { curve: 1, .. })
+    ));
+    assert!(matches!(
+        CurveBatch::from_flat(Dims::D2, coords.clone(), vec![0, 2, 9], Ends::Reflect),
+        Err(Error::InvalidOffsets { curve: 1, .. })
+    ));
+    assert!(matches!(
+        CurveBatch::from_flat(Dims::D2, coords.clone(), vec![0, 2], Ends::Reflect),
+        Err(Error::InvalidOffsets { .. })
+    ));
     assert!(matches!(
         CurveBatch::from_flat_per_curve(Dims::D2, coords.clone(), vec![0, 2, 4], vec![Ends::Clamp]),
         Err(Error::EndsCountMismatch { curves: 2, ends: 1 })
     ));
     assert!(matches!(Dims::from_count(5), Err(Error::UnsupportedDimension(5))));
     let mut batch = CurveBatch::new(Dims::D2);
-    assert!(matches!(batch.push_curve(&[glam::Vec3::ZERO; 3], Ends::Reflect), Err(Error::DimensionMismatch { expected: 2, found: 3, .. })));
+    assert!(matches!(
+        batch.push_curve(&[glam::Vec3::ZERO; 3], Ends::Reflect),
+        Err(Error::DimensionMismatch { expected: 2, found: 3, .. })
+    ));
     assert!(matches!(batch.push_curve_flat(&[1.0; 5], Ends::Reflect), Err(Error::RaggedCoordinates { .. })));
-    let ok = CurveBatch::from_flat_per_curve(Dims::D2, coords, vec![0, 2, 4], vec![Ends::Clamp, Ends::Reflect]).unwrap();
+    let ok =
+        CurveBatch::from_flat_per_curve(Dims::D2, coords, vec![0, 2, 4], vec![Ends::Clamp, Ends::Reflect]).unwrap();
     assert_eq!(ok.len(), 2);
 }
 

@@ -2,7 +2,7 @@
 
 mod common;
 
-use cardinal_tess::{Ends, Tessellation, TessellateOptions, cpu};
+use cardinal_tess::{Ends, TessellateOptions, Tessellation, cpu};
 use common::{golden_batch, gpu};
 
 /// (ends, tension, segment, u, position) from GOLDEN.md, to 6 significant digits.

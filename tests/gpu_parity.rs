@@ -66,13 +66,15 @@ fn output_beyond_one_binding_is_chunked_transparently() {
     // 4D: 1000 curves x 9 segments x 1024 samples = 9.2M points = 147 MB of output.
     let mut batch = CurveBatch::new(Dims::D4);
     for c in 0..1000 {
-        let curve: Vec<glam::Vec4> = (0..10).map(|i| glam::Vec4::new(i as f32, (c + i) as f32 % 7.0, c as f32 * 0.01, (i * c) as f32 % 3.0)).collect();
+        let curve: Vec<glam::Vec4> = (0..10)
+            .map(|i| glam::Vec4::new(i as f32, (c + i) as f32 % 7.0, c as f32 * 0.01, (i * c) as f32 % 3.0))
+            .collect();
         batch.push_curve(&curve, Ends::ALL[c % 4]).unwrap();
     }
     let options = TessellateOptions::DEFAULT.with_samples(1024);
     let t = gpu.tessellate(&batch, &options).unwrap();
     let bytes = (t.positions().len() * 4) as u64;
-    let binding = u64::from(gpu.context().device().limits().max_storage_buffer_binding_size);
+    let binding = gpu.context().device().limits().max_storage_buffer_binding_size;
     assert!(bytes > binding && bytes > 128 << 20, "{bytes} bytes of output exceed one {binding}-byte binding");
     let error = assert_matches_reference(&t, &batch, &options);
     assert_control_points_exact(&batch, &t);
@@ -106,8 +108,14 @@ fn empty_batch_gives_empty_output_on_gpu() {
 fn invalid_options_are_typed_errors_on_gpu() {
     let Some(mut gpu) = gpu("invalid_options_are_typed_errors_on_gpu") else { return };
     let batch = common::golden_batch(Ends::Reflect);
-    assert!(matches!(gpu.tessellate(&batch, &TessellateOptions::DEFAULT.with_tension(f32::NAN)), Err(Error::InvalidTension(_))));
-    assert!(matches!(gpu.tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(0)), Err(Error::InvalidSamples(0))));
+    assert!(matches!(
+        gpu.tessellate(&batch, &TessellateOptions::DEFAULT.with_tension(f32::NAN)),
+        Err(Error::InvalidTension(_))
+    ));
+    assert!(matches!(
+        gpu.tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(0)),
+        Err(Error::InvalidSamples(0))
+    ));
 }
 
 #[test]

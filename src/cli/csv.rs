@@ -20,7 +20,11 @@ pub fn read(text: &str, source: &str, ends: Ends) -> Result<CsvBatch, String> {
     let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
     let header = loop {
         match lines.next() {
-            None => return Err(format!("{source} is empty: expected a header `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`")),
+            None => {
+                return Err(format!(
+                    "{source} is empty: expected a header `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`"
+                ));
+            }
             Some((_, l)) if l.trim().is_empty() => continue,
             Some((n, l)) => break (n, l.trim_start_matches('\u{feff}')),
         }
@@ -49,9 +53,8 @@ pub fn read(text: &str, source: &str, ends: Ends) -> Result<CsvBatch, String> {
         }
         let mut fields = line.split(',').map(str::trim);
         let id_text = fields.next().unwrap_or("");
-        let id: i64 = id_text
-            .parse()
-            .map_err(|_| format!("{source} line {n}: curve id `{id_text}` is not an integer"))?;
+        let id: i64 =
+            id_text.parse().map_err(|_| format!("{source} line {n}: curve id `{id_text}` is not an integer"))?;
         for (c, value) in row.iter_mut().enumerate() {
             let name = ["x", "y", "z", "w"][c];
             let text = fields.next().ok_or_else(|| {

@@ -93,7 +93,10 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     let (cpu_time, on_cpu) = timed(runs, || cpu::tessellate(&batch, &options));
     let on_cpu = on_cpu.map_err(|e| e.to_string())?;
 
-    println!("cardinal-tess demo: {} curves ({CURVES_PER_MODE} per end mode: reflect, clamp, phantom, closed), 2D", batch.len());
+    println!(
+        "cardinal-tess demo: {} curves ({CURVES_PER_MODE} per end mode: reflect, clamp, phantom, closed), 2D",
+        batch.len()
+    );
     println!("  tension k = {}, {} samples per segment", options.tension, options.samples);
     println!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len());
     let mut picture = &on_cpu;
@@ -104,9 +107,15 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));
             on_gpu = result.map_err(|e| e.to_string())?;
             let error = max_error(&on_gpu, &reference);
-            println!("  GPU time: {:.3} ms (upload, dispatch, readback; median of {runs} after a warm-up)", ms(gpu_time));
+            println!(
+                "  GPU time: {:.3} ms (upload, dispatch, readback; median of {runs} after a warm-up)",
+                ms(gpu_time)
+            );
             println!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time));
-            println!("  max error GPU vs f64 reference: {error:.3e} ({:.2e} of the extent {extent})", error / f64::from(extent));
+            println!(
+                "  max error GPU vs f64 reference: {error:.3e} ({:.2e} of the extent {extent})",
+                error / f64::from(extent)
+            );
             picture = &on_gpu;
         }
         Err(e) => {
@@ -119,7 +128,9 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     let labels: Vec<(String, f32, f32)> = Ends::ALL
         .iter()
         .enumerate()
-        .map(|(m, e)| (e.name().to_string(), (m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0))
+        .map(|(m, e)| {
+            (e.name().to_string(), (m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0)
+        })
         .collect();
     let style = |c: usize| {
         let ends = batch.ends()[c];

@@ -12,7 +12,10 @@ pub fn run() -> Result<(), String> {
     println!("adapters:");
     for adapter in &all {
         let info = adapter.get_info();
-        println!("  {} ({:?}, {:?}, driver {} {})", info.name, info.backend, info.device_type, info.driver, info.driver_info);
+        println!(
+            "  {} ({:?}, {:?}, driver {} {})",
+            info.name, info.backend, info.device_type, info.driver, info.driver_info
+        );
     }
     if all.is_empty() {
         println!("  (none)");

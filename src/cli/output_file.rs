@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 
 /// Writes `path` through `fill`: into a temporary file in the same folder, renamed over `path`
 /// only when everything was written, so a failure leaves no partial file and clobbers nothing.
-pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>) -> Result<(), String> {
+pub fn write_atomically(
+    path: &Path,
+    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
+) -> Result<(), String> {
     let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
     let temp: PathBuf =
         path.with_file_name(format!(".{}.cardinal-tess-{}.tmp", name.to_string_lossy(), std::process::id()));
@@ -24,7 +27,9 @@ pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut BufWriter<File>) -> 
 }
 
 /// Writes to stdout through `fill`.
-pub fn write_stdout(fill: impl FnOnce(&mut BufWriter<std::io::StdoutLock>) -> std::io::Result<()>) -> Result<(), String> {
+pub fn write_stdout(
+    fill: impl FnOnce(&mut BufWriter<std::io::StdoutLock>) -> std::io::Result<()>,
+) -> Result<(), String> {
     let mut writer = BufWriter::new(std::io::stdout().lock());
     fill(&mut writer).and_then(|_| writer.flush()).map_err(|e| format!("cannot write to stdout: {e}"))
 }

@@ -43,7 +43,12 @@ pub fn write(
         size[0] + 2.0 * margin,
         size[1] + 2.0 * margin
     )?;
-    writeln!(out, r#"<rect x="{}" y="{}" width="100%" height="100%" fill="white"/>"#, min[0] - margin, -max[1] - margin)?;
+    writeln!(
+        out,
+        r#"<rect x="{}" y="{}" width="100%" height="100%" fill="white"/>"#,
+        min[0] - margin,
+        -max[1] - margin
+    )?;
     writeln!(out, r#"<g fill="none" stroke-width="{stroke}" stroke-linejoin="round">"#)?;
     for c in 0..t.curve_count() {
         let range = t.curve_offsets()[c]..t.curve_offsets()[c + 1];

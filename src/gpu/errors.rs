@@ -18,9 +18,7 @@ pub fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> Result<T, Error>)
     let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let result = work();
     // Scopes pop innermost first.
-    let caught = [validation.pop(), internal.pop(), oom.pop()]
-        .into_iter()
-        .find_map(pollster::block_on);
+    let caught = [validation.pop(), internal.pop(), oom.pop()].into_iter().find_map(pollster::block_on);
     match caught {
         Some(e) => Err(from_wgpu(e)),
         None => result,

@@ -42,7 +42,7 @@ impl GpuTessellator {
         context.check()?;
         let pipelines = TessellatePipelines::new(context.device())?;
         let limits = context.device().limits();
-        let max_chunk_bytes = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+        let max_chunk_bytes = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
         Ok(GpuTessellator { context: context.clone(), pipelines, max_chunk_bytes, buffers: None })
     }
 
@@ -112,12 +112,15 @@ impl GpuTessellator {
             _pad: 0,
         };
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
-        queue.write_buffer(&buffers.points, 0, bytemuck::cast_slice(&windows[chunk.points.start * d..chunk.points.end * d]));
+        queue.write_buffer(
+            &buffers.points,
+            0,
+            bytemuck::cast_slice(&windows[chunk.points.start * d..chunk.points.end * d]),
+        );
         queue.write_buffer(&buffers.segments, 0, bytemuck::cast_slice(&records[chunk.segments.clone()]));
 
-        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("cardinal-tess headless encoder"),
-        });
+        let mut encoder = device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess headless encoder") });
         {
             let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
                 label: Some("cardinal-tess tessellate pass"),
@@ -148,7 +151,6 @@ impl GpuTessellator {
         buffers.readback.unmap();
         Ok(())
     }
-
 }
 
 impl ChunkBuffers {

@@ -4,7 +4,7 @@
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use cardinal_tess::gpu::{GpuContext, GpuTessellator};
-use cardinal_tess::{CurveBatch, Ends, Tessellation, TessellateOptions, cpu};
+use cardinal_tess::{CurveBatch, Ends, TessellateOptions, Tessellation, cpu};
 
 /// The golden control points of GOLDEN.md.
 pub const GOLDEN_POINTS: [[f32; 2]; 4] = [[0.0, 1.0], [1.0, 3.0], [2.0, 1.0], [3.0, 3.0]];
@@ -43,11 +43,7 @@ pub const RELATIVE_TOLERANCE: f64 = 4e-6;
 pub fn max_error(got: &Tessellation<f32>, reference: &Tessellation<f64>) -> f64 {
     assert_eq!(got.curve_offsets(), reference.curve_offsets(), "same per-curve output offsets");
     assert_eq!(got.positions().len(), reference.positions().len(), "same number of coordinates");
-    got.positions()
-        .iter()
-        .zip(reference.positions())
-        .map(|(&a, &b)| (f64::from(a) - b).abs())
-        .fold(0.0, f64::max)
+    got.positions().iter().zip(reference.positions()).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max)
 }
 
 /// Asserts that `got` matches the reference of `batch` within the extent-scaled tolerance.
@@ -55,7 +51,12 @@ pub fn assert_matches_reference(got: &Tessellation<f32>, batch: &CurveBatch, opt
     let reference = cpu::reference(batch, options).expect("reference");
     let error = max_error(got, &reference);
     let tolerance = RELATIVE_TOLERANCE * extent(batch);
-    assert!(error <= tolerance, "max error {error:e} exceeds {tolerance:e} (k = {}, S = {})", options.tension, options.samples);
+    assert!(
+        error <= tolerance,
+        "max error {error:e} exceeds {tolerance:e} (k = {}, S = {})",
+        options.tension,
+        options.samples
+    );
     error
 }
 
@@ -98,12 +99,17 @@ pub fn assert_control_points_exact(batch: &CurveBatch, t: &Tessellation<f32>) {
             } else {
                 continue;
             };
-            let (got, want): (Vec<u32>, Vec<u32>) = (p.iter().map(|v| v.to_bits()).collect(), expected.iter().map(|v| v.to_bits()).collect());
+            let (got, want): (Vec<u32>, Vec<u32>) =
+                (p.iter().map(|v| v.to_bits()).collect(), expected.iter().map(|v| v.to_bits()).collect());
             assert_eq!(got, want, "curve {c} ({ends}) segment {segment} u {u}");
             last_index = Some(i);
         }
         if ends.is_open() {
-            assert_eq!(last_index, Some(t.curve_offsets()[c + 1] - t.curve_offsets()[c] - 1), "curve {c} ends on its end point");
+            assert_eq!(
+                last_index,
+                Some(t.curve_offsets()[c + 1] - t.curve_offsets()[c] - 1),
+                "curve {c} ends on its end point"
+            );
         }
     }
 }

@@ -1,0 +1,256 @@
+//! The real `cardinal-tess` binary: CSV contract, backends, exit codes, no partial or clobbered output.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use cardinal_tess::{CurveBatch, Ends, TessellateOptions, cpu};
+
+const GOLDEN_CSV: &str = "curve,x,y\n0,0,1\n0,1,3\n0,2,1\n0,3,3\n";
+
+fn gpu_skipped() -> bool {
+    std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1")
+}
+
+/// Runs the binary with `args` and `stdin`.
+fn run(args: &[&str], stdin: &str) -> Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary starts");
+    // A process that rejects its flags exits before reading: a broken pipe here is expected.
+    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
+    child.wait_with_output().unwrap()
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8(o.stdout.clone()).unwrap()
+}
+fn stderr(o: &Output) -> String {
+    String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// A fresh empty folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("cardinal-tess-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn files_in(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+#[test]
+fn tessellates_stdin_to_stdout_with_the_golden_values() {
+    let o = run(&["tessellate", "--samples", "4", "--backend", "cpu"], GOLDEN_CSV);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "curve,segment,u,x,y");
+    assert_eq!(lines.len(), 1 + 3 * 4 + 1);
+    assert_eq!(lines[1], "0,0,0,0,1");
+    assert_eq!(lines[2], "0,0,0.25,0.25,1.59375");
+    assert_eq!(lines[3], "0,0,0.5,0.5,2.25");
+    assert_eq!(lines[13], "0,2,1,3,3", "the open curve ends on its end point at u = 1");
+    assert!(stderr(&o).contains("on the CPU"), "says which backend ran: {}", stderr(&o));
+}
+
+#[test]
+fn floats_are_the_shortest_text_of_the_library_values() {
+    let input = "curve,x,y,z\n7,0.1,0.2,0.3\n7,1.7,-2.25,1e-3\n7,3.3,0.001,-7\n-3,5,5,5\n-3,6,1,2\n";
+    let o = run(&["tessellate", "--samples", "5", "--tension", "0.3", "--ends", "clamp", "--backend", "cpu"], input);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let mut batch = CurveBatch::new(cardinal_tess::Dims::D3);
+    batch.push_curve(&[[0.1f32, 0.2, 0.3], [1.7, -2.25, 1e-3], [3.3, 0.001, -7.0]], Ends::Clamp).unwrap();
+    batch.push_curve(&[[5.0f32, 5.0, 5.0], [6.0, 1.0, 2.0]], Ends::Clamp).unwrap();
+    let t = cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_tension(0.3).with_samples(5)).unwrap();
+    let out = stdout(&o);
+    let rows: Vec<&str> = out.lines().skip(1).collect();
+    assert_eq!(rows.len(), t.len());
+    for (i, row) in rows.iter().enumerate() {
+        let fields: Vec<&str> = row.split(',').collect();
+        let info = t.point_info(i);
+        assert_eq!(fields[0], if info.curve == 0 { "7" } else { "-3" }, "input ids are kept");
+        assert_eq!(fields[1].parse::<usize>().unwrap(), info.segment);
+        assert_eq!(fields[2].parse::<f32>().unwrap(), info.u);
+        for (c, text) in fields[3..].iter().enumerate() {
+            let v: f32 = text.parse().unwrap();
+            assert_eq!(v.to_bits(), t.point(i)[c].to_bits(), "row {i}");
+            assert_eq!(*text, v.to_string(), "shortest round-trip text");
+        }
+    }
+}
+
+#[test]
+fn gpu_and_cpu_backends_agree() {
+    if gpu_skipped() {
+        eprintln!("SKIPPED GPU test `gpu_and_cpu_backends_agree`: CARDINAL_TESS_SKIP_GPU=1");
+        return;
+    }
+    let mut input = String::from("curve,x,y,z,w\n");
+    for c in 0..50 {
+        for i in 0..(3 + c % 5) {
+            input += &format!("{c},{},{},{},{}\n", i as f32 * 1.5, (c * i % 7) as f32, c as f32 * 0.25, -(i as f32));
+        }
+    }
+    let gpu = run(&["tessellate", "--ends", "closed", "--backend", "gpu", "--samples", "9"], &input);
+    let cpu = run(&["tessellate", "--ends", "closed", "--backend", "cpu", "--samples", "9"], &input);
+    assert!(gpu.status.success(), "GPU backend failed (needs mesa-vulkan-drivers): {}", stderr(&gpu));
+    assert!(stderr(&gpu).contains("on the GPU"), "{}", stderr(&gpu));
+    let (g, c) = (stdout(&gpu), stdout(&cpu));
+    assert_eq!(g.lines().count(), c.lines().count());
+    for (a, b) in g.lines().zip(c.lines()).skip(1) {
+        let (a, b): (Vec<&str>, Vec<&str>) = (a.split(',').collect(), b.split(',').collect());
+        assert_eq!(a[..3], b[..3], "same curve, segment and u");
+        for (x, y) in a[3..].iter().zip(&b[3..]) {
+            let (x, y): (f32, f32) = (x.parse().unwrap(), y.parse().unwrap());
+            assert!((x - y).abs() <= 1e-5 * 10.0, "{x} vs {y}");
+        }
+    }
+}
+
+#[test]
+fn file_to_file_leaves_only_the_output() {
+    let dir = scratch("files");
+    std::fs::write(dir.join("in.csv"), GOLDEN_CSV).unwrap();
+    let (input, output) = (dir.join("in.csv"), dir.join("out.csv"));
+    let o = run(&["tessellate", input.to_str().unwrap(), "-o", output.to_str().unwrap(), "--backend", "cpu"], "");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).is_empty(), "nothing but data on stdout, and the data went to the file");
+    assert_eq!(std::fs::read_to_string(&output).unwrap().lines().count(), 1 + 3 * 16 + 1);
+    assert_eq!(files_in(&dir), ["in.csv", "out.csv"]);
+    // A second run replaces it whole.
+    let o = run(
+        &["tessellate", input.to_str().unwrap(), "-o", output.to_str().unwrap(), "--samples", "2", "--backend", "cpu"],
+        "",
+    );
+    assert!(o.status.success());
+    assert_eq!(std::fs::read_to_string(&output).unwrap().lines().count(), 1 + 3 * 2 + 1);
+}
+
+/// Bad data: exit 1, one sentence naming what and where, no output, existing output untouched.
+fn assert_rejected(input: &str, args: &[&str], expected: &[&str]) {
+    let dir = scratch(&format!("bad-{:x}", input.len() * 31 + expected[0].len()));
+    let output = dir.join("out.csv");
+    std::fs::write(&output, "keep me\n").unwrap();
+    let mut all = vec!["tessellate", "-o", output.to_str().unwrap(), "--backend", "cpu"];
+    all.extend_from_slice(args);
+    let o = run(&all, input);
+    assert_eq!(o.status.code(), Some(1), "input {input:?}: {}", stderr(&o));
+    let message = stderr(&o);
+    for part in expected {
+        assert!(message.contains(part), "message {message:?} lacks {part:?}");
+    }
+    assert_eq!(message.trim().lines().count(), 1, "one sentence: {message:?}");
+    assert_eq!(std::fs::read_to_string(&output).unwrap(), "keep me\n", "output not clobbered");
+    assert_eq!(files_in(&dir), ["out.csv"], "no temporary file left behind");
+}
+
+#[test]
+fn bad_data_is_one_sentence_and_exit_1() {
+    assert_rejected("", &[], &["stdin is empty", "header"]);
+    assert_rejected("curve,x\n0,1\n", &[], &["stdin line 1", "header"]);
+    assert_rejected("curve,x,y\n0,1,zz\n0,2,3\n", &[], &["line 2", "curve 0", "`y`", "zz"]);
+    assert_rejected("curve,x,y\n0,1,2\n0,2\n", &[], &["line 3", "curve 0", "missing column `y`"]);
+    assert_rejected("curve,x,y\n0,1,2,3\n", &[], &["line 2", "more than"]);
+    assert_rejected("curve,x,y\nA,1,2\n", &[], &["line 2", "`A`", "not an integer"]);
+    assert_rejected("curve,x,y\n0,1,NaN\n0,2,3\n", &[], &["line 2", "curve 0", "not finite"]);
+    assert_rejected("curve,x,y\n0,inf,1\n0,2,3\n", &[], &["line 2", "not finite"]);
+    assert_rejected("curve,x,y\n0,0,0\n0,1,1\n1,0,0\n1,1,1\n0,5,5\n", &[], &["line 6", "curve 0", "contiguous"]);
+    assert_rejected(
+        "curve,x,y\n0,0,0\n0,1,1\n0,2,2\n",
+        &["--ends", "phantom"],
+        &["line 2", "curve 0", "3 points", "phantom", "at least 4"],
+    );
+    assert_rejected("curve,x,y\n4,0,0\n", &[], &["line 2", "curve 4", "1 point ", "reflect"]);
+}
+
+#[test]
+fn a_missing_input_file_is_exit_1() {
+    let o = run(&["tessellate", "/nonexistent/in.csv"], "");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("cannot read /nonexistent/in.csv"), "{}", stderr(&o));
+}
+
+#[test]
+fn an_unwritable_output_is_exit_1() {
+    let o = run(&["tessellate", "-o", "/nonexistent/dir/out.csv", "--backend", "cpu"], GOLDEN_CSV);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("cannot write /nonexistent/dir/out.csv"), "{}", stderr(&o));
+}
+
+#[test]
+fn bad_flags_are_exit_2() {
+    for args in [
+        &["tessellate", "--tension", "1.5"][..],
+        &["tessellate", "--tension", "-0.1"],
+        &["tessellate", "--tension", "NaN"],
+        &["tessellate", "--tension", "abc"],
+        &["tessellate", "--samples", "0"],
+        &["tessellate", "--samples", "65537"],
+        &["tessellate", "--ends", "open"],
+        &["tessellate", "--backend", "tpu"],
+        &["tessellate", "--frobnicate"],
+        &["frobnicate"],
+    ] {
+        let o = run(args, GOLDEN_CSV);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stdout(&o).is_empty());
+    }
+}
+
+#[test]
+fn header_only_gives_header_only() {
+    let o = run(&["tessellate", "--backend", "cpu"], "curve,x,y,z,w\n");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o), "curve,segment,u,x,y,z,w\n");
+}
+
+#[test]
+fn closed_curves_do_not_repeat_their_first_point() {
+    let o = run(&["tessellate", "--ends", "closed", "--samples", "3", "--backend", "cpu"], GOLDEN_CSV);
+    assert!(o.status.success());
+    let out = stdout(&o);
+    let rows: Vec<&str> = out.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4 * 3);
+    assert_eq!(rows[0], "0,0,0,0,1");
+    assert!(rows[11].starts_with("0,3,0.6666667,"), "{}", rows[11]);
+}
+
+#[test]
+fn demo_writes_the_svg_and_the_summary() {
+    let dir = scratch("demo");
+    let svg = dir.join("demo.svg");
+    let o = run(&["demo", "-o", svg.to_str().unwrap()], "");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for part in ["2400 curves", "tessellated", "adapter:", "CPU time", "max error"] {
+        assert!(out.contains(part), "summary lacks {part:?}: {out}");
+    }
+    if !gpu_skipped() {
+        assert!(out.contains("GPU time"), "the demo ran on the GPU: {out}");
+    }
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(picture.starts_with("<svg") && picture.trim_end().ends_with("</svg>"));
+    assert_eq!(picture.matches("<polyline").count() + picture.matches("<polygon").count(), 2400);
+}
+
+#[test]
+fn info_names_the_chosen_adapter() {
+    if gpu_skipped() {
+        eprintln!("SKIPPED GPU test `info_names_the_chosen_adapter`: CARDINAL_TESS_SKIP_GPU=1");
+        return;
+    }
+    let o = run(&["info"], "");
+    assert!(o.status.success(), "info needs an adapter (mesa-vulkan-drivers): {}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("chosen: ") && out.contains("max_storage_buffer_binding_size"), "{out}");
+}
