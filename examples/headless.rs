@@ -21,7 +21,11 @@ fn main() -> Result<(), cardinal_tess::Error> {
     let on_cpu = cpu::tessellate(&batch, &options)?;
 
     for c in 0..on_gpu.curve_count() {
-        println!("curve {c}: {} points, {} segments", on_gpu.curve_points(c).count(), on_gpu.segment_count(c));
+        println!(
+            "curve {c}: {} points, {} segments",
+            on_gpu.curve_points(c).count(),
+            on_gpu.segment_count(c).unwrap_or(0)
+        );
     }
     let error = on_gpu.positions().iter().zip(on_cpu.positions()).map(|(a, b)| (a - b).abs()).fold(0.0, f32::max);
     for (segment, u, p) in on_gpu.curve_points(1).take(4) {

@@ -117,8 +117,8 @@ where
     let total: usize =
         (0..batch.len()).map(|c| window_len(batch.ends()[c], batch.offsets()[c + 1] - batch.offsets()[c])).sum();
     let mut out = Vec::with_capacity(total * d);
-    for c in 0..batch.len() {
-        push_window(batch.curve(c), d, batch.ends()[c], &mut out);
+    for (coords, ends) in batch.curves() {
+        push_window(coords, d, ends, &mut out);
     }
     out
 }

@@ -49,7 +49,7 @@
 //! let options = TessellateOptions::DEFAULT.with_tension(0.5).with_samples(4);
 //! let points = cpu::tessellate(&batch, &options)?;
 //! assert_eq!(points.len(), 3 * 4 + 1);
-//! assert_eq!(points.point(2), &[0.5, 2.25]);
+//! assert_eq!(points.point(2), Some(&[0.5, 2.25][..]));
 //!
 //! // The same on the GPU, when there is an adapter:
 //! if let Ok(context) = cardinal_tess::gpu::GpuContext::new() {

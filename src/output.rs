@@ -71,36 +71,46 @@ impl<T> Tessellation<T> {
     pub fn curve_offsets(&self) -> &[usize] {
         &self.curve_out
     }
-    /// Segments of curve `c`.
-    pub fn segment_count(&self, c: usize) -> usize {
-        self.curve_segments[c + 1] - self.curve_segments[c]
+    /// Segments of curve `c`, or `None` past the last curve.
+    pub fn segment_count(&self, c: usize) -> Option<usize> {
+        Some(self.curve_segments.get(c + 1)? - self.curve_segments[c])
     }
-    /// The position of output point `i`.
-    pub fn point(&self, i: usize) -> &[T] {
+    /// The position of output point `i`, or `None` past the last point.
+    pub fn point(&self, i: usize) -> Option<&[T]> {
         let d = self.dims.count();
-        &self.positions[i * d..(i + 1) * d]
+        self.positions.get(i * d..(i + 1) * d)
     }
 
-    /// The curve, segment and u of output point `i` (derived, not stored).
-    pub fn point_info(&self, i: usize) -> PointInfo {
+    /// The curve, segment and u of output point `i` (derived, not stored), or `None` past the end.
+    pub fn point_info(&self, i: usize) -> Option<PointInfo> {
+        if i >= self.len() {
+            return None;
+        }
         let curve = self.curve_out.partition_point(|&o| o <= i) - 1;
         let (segment, j) = self.segment_and_sample(curve, i - self.curve_out[curve]);
-        PointInfo { curve, segment, u: sample_u(j, self.samples) }
+        Some(PointInfo { curve, segment, u: sample_u(j, self.samples) })
     }
 
-    /// The points of curve `c` with their segment and u, in order.
+    /// The points of curve `c` with their segment and u, in order (none past the last curve).
     pub fn curve_points(&self, c: usize) -> impl Iterator<Item = (usize, f32, &[T])> + '_ {
-        (self.curve_out[c]..self.curve_out[c + 1]).map(move |i| {
-            let (segment, j) = self.segment_and_sample(c, i - self.curve_out[c]);
-            (segment, sample_u(j, self.samples), self.point(i))
+        let d = self.dims.count();
+        let range = match self.curve_out.get(c..c + 2) {
+            Some(&[start, end]) => start..end,
+            _ => 0..0,
+        };
+        let first = range.start;
+        range.map(move |i| {
+            let (segment, j) = self.segment_and_sample(c, i - first);
+            (segment, sample_u(j, self.samples), &self.positions[i * d..(i + 1) * d])
         })
     }
 
-    /// Segment and sample index j of the `local`-th point of curve `c`.
+    /// Segment and sample index j of the `local`-th point of curve `c` (both in range).
     fn segment_and_sample(&self, c: usize, local: usize) -> (usize, u32) {
         let s = self.samples as usize;
+        let segments = self.curve_segments[c + 1] - self.curve_segments[c];
         // The end point of an open curve belongs to the last segment, at j = S.
-        let segment = (local / s).min(self.segment_count(c) - 1);
+        let segment = (local / s).min(segments - 1);
         (segment, (local - segment * s) as u32)
     }
 }

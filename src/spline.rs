@@ -65,11 +65,11 @@ impl Ends {
         }
     }
 
-    /// Segments of a curve of `n` points (n at least [`Ends::min_points`]).
+    /// Segments of a curve of `n` points (0 when n is below [`Ends::min_points`]).
     pub const fn segments(self, n: usize) -> usize {
         match self {
-            Ends::Reflect | Ends::Clamp => n - 1,
-            Ends::Phantom => n - 3,
+            Ends::Reflect | Ends::Clamp => n.saturating_sub(1),
+            Ends::Phantom => n.saturating_sub(3),
             Ends::Closed => n,
         }
     }
@@ -187,7 +187,7 @@ impl CurveBatch {
             if pair[1] < pair[0] {
                 return Err(Error::InvalidOffsets { curve, reason: "offsets must not decrease" });
             }
-            if pair[1] * d > coords.len() {
+            if pair[1].checked_mul(d).is_none_or(|end| end > coords.len()) {
                 return Err(Error::InvalidOffsets { curve, reason: "offset past the last point" });
             }
             check_curve(curve, &coords[pair[0] * d..pair[1] * d], d, ends[curve])?;
@@ -267,16 +267,23 @@ impl CurveBatch {
     pub fn ends(&self) -> &[Ends] {
         &self.ends
     }
-    /// The coordinates of curve `c` (`dims` per point).
-    pub fn curve(&self, c: usize) -> &[f32] {
+    /// The coordinates of curve `c` (`dims` per point), or `None` past the last curve.
+    pub fn curve(&self, c: usize) -> Option<&[f32]> {
         let d = self.dims.count();
-        &self.coords[self.offsets[c] * d..self.offsets[c + 1] * d]
+        let (start, end) = (*self.offsets.get(c)?, *self.offsets.get(c + 1)?);
+        Some(&self.coords[start * d..end * d])
+    }
+
+    /// Every curve's coordinates with its end mode, in order.
+    pub fn curves(&self) -> impl Iterator<Item = (&[f32], Ends)> + '_ {
+        let d = self.dims.count();
+        self.offsets.windows(2).zip(&self.ends).map(move |(o, &e)| (&self.coords[o[0] * d..o[1] * d], e))
     }
     /// Sets every curve's end mode, checking that each curve still has enough points.
     pub fn set_all_ends(&mut self, ends: Ends) -> Result<()> {
         let d = self.dims.count();
-        for c in 0..self.len() {
-            check_curve(c, self.curve(c), d, ends)?;
+        for (c, (coords, _)) in self.curves().enumerate() {
+            check_curve(c, coords, d, ends)?;
         }
         self.ends.fill(ends);
         Ok(())

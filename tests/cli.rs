@@ -1,3 +1,4 @@
+#![cfg(feature = "cli")]
 //! The real `cardinal-tess` binary: CSV contract, backends, exit codes, no partial or clobbered output.
 
 use std::io::Write;
@@ -77,13 +78,13 @@ fn floats_are_the_shortest_text_of_the_library_values() {
     assert_eq!(rows.len(), t.len());
     for (i, row) in rows.iter().enumerate() {
         let fields: Vec<&str> = row.split(',').collect();
-        let info = t.point_info(i);
+        let info = t.point_info(i).unwrap();
         assert_eq!(fields[0], if info.curve == 0 { "7" } else { "-3" }, "input ids are kept");
         assert_eq!(fields[1].parse::<usize>().unwrap(), info.segment);
         assert_eq!(fields[2].parse::<f32>().unwrap(), info.u);
         for (c, text) in fields[3..].iter().enumerate() {
             let v: f32 = text.parse().unwrap();
-            assert_eq!(v.to_bits(), t.point(i)[c].to_bits(), "row {i}");
+            assert_eq!(v.to_bits(), t.point(i).unwrap()[c].to_bits(), "row {i}");
             assert_eq!(*text, v.to_string(), "shortest round-trip text");
         }
     }

@@ -70,9 +70,9 @@ fn curves_are_c1_across_segments_in_every_end_mode() {
 fn tension_zero_keeps_each_segment_on_its_chord() {
     let t = cpu::reference(&golden_batch(Ends::Reflect), &TessellateOptions::DEFAULT.with_tension(0.0)).unwrap();
     for i in 0..t.len() {
-        let info = t.point_info(i);
+        let info = t.point_info(i).unwrap();
         let (a, b) = (common::GOLDEN_POINTS[info.segment], common::GOLDEN_POINTS[info.segment + 1]);
-        let p = t.point(i);
+        let p = t.point(i).unwrap();
         // (p - a) x (b - a) = 0: the point is on the line through a and b.
         let cross =
             (p[0] - f64::from(a[0])) * f64::from(b[1] - a[1]) - (p[1] - f64::from(a[1])) * f64::from(b[0] - a[0]);
@@ -91,8 +91,12 @@ fn point_counts_follow_the_sampling_rule() {
                 let segments = ends.segments(n);
                 let expected = segments * s as usize + usize::from(ends != Ends::Closed);
                 assert_eq!(t.len(), expected, "{ends} n={n} S={s}");
-                assert_eq!(t.segment_count(0), segments);
-                let last = t.point_info(t.len() - 1);
+                assert_eq!(t.segment_count(0), Some(segments));
+                assert_eq!(t.segment_count(1), None);
+                assert_eq!(t.point(t.len()), None);
+                assert_eq!(t.point_info(t.len()), None);
+                assert_eq!(t.curve_points(1).count(), 0);
+                let last = t.point_info(t.len() - 1).unwrap();
                 assert_eq!(last.segment, segments - 1);
                 let last_u = if ends == Ends::Closed { (s - 1) as f32 / s as f32 } else { 1.0 };
                 assert_eq!(last.u, last_u, "{ends} n={n} S={s}");
@@ -110,7 +114,7 @@ fn point_info_recovers_curve_segment_and_u() {
     for c in 0..batch.len() {
         assert_eq!(t.curve_offsets()[c], i);
         for (segment, u, _) in t.curve_points(c) {
-            let info = t.point_info(i);
+            let info = t.point_info(i).unwrap();
             assert_eq!((info.curve, info.segment, info.u), (c, segment, u));
             i += 1;
         }
@@ -248,6 +252,8 @@ fn malformed_flat_batches_are_typed_errors() {
     let ok =
         CurveBatch::from_flat_per_curve(Dims::D2, coords, vec![0, 2, 4], vec![Ends::Clamp, Ends::Reflect]).unwrap();
     assert_eq!(ok.len(), 2);
+    assert_eq!(ok.curve(1), Some(&[0.0f32; 4][..]));
+    assert_eq!(ok.curve(2), None);
 }
 
 #[test]

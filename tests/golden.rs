@@ -34,11 +34,12 @@ const SAMPLES: u32 = 4;
 fn point_at<T: Copy + Into<f64>>(t: &Tessellation<T>, segment: usize, u: f32) -> [f64; 2] {
     let i = (0..t.len())
         .find(|&i| {
-            let info = t.point_info(i);
+            let info = t.point_info(i).unwrap();
             info.segment == segment && info.u == u
         })
         .unwrap_or_else(|| panic!("no point at segment {segment}, u {u}"));
-    [t.point(i)[0].into(), t.point(i)[1].into()]
+    let p = t.point(i).unwrap();
+    [p[0].into(), p[1].into()]
 }
 
 /// Checks each golden row against `run` within `tolerance` (6 significant digits in GOLDEN.md).

@@ -51,12 +51,10 @@ pub fn write(
     )?;
     writeln!(out, r#"<g fill="none" stroke-width="{stroke}" stroke-linejoin="round">"#)?;
     for c in 0..t.curve_count() {
-        let range = t.curve_offsets()[c]..t.curve_offsets()[c + 1];
         let (color, closed) = style(c);
         let shape = if closed { "polygon" } else { "polyline" };
         write!(out, r#"<{shape} stroke="{color}" points=""#)?;
-        for i in range {
-            let p = t.point(i);
+        for (_, _, p) in t.curve_points(c) {
             write!(out, "{:.2},{:.2} ", p[0], -p[1])?;
         }
         writeln!(out, r#""/>"#)?;

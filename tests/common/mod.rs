@@ -87,7 +87,7 @@ pub fn sample_batch(curves: usize, dims: usize, seed: u64) -> CurveBatch {
 pub fn assert_control_points_exact(batch: &CurveBatch, t: &Tessellation<f32>) {
     let d = batch.dims().count();
     for c in 0..batch.len() {
-        let points: Vec<&[f32]> = batch.curve(c).chunks(d).collect();
+        let points: Vec<&[f32]> = batch.curve(c).unwrap().chunks(d).collect();
         let ends = batch.ends()[c];
         let first = if ends == Ends::Phantom { 1 } else { 0 };
         let mut last_index = None;
