@@ -12,6 +12,15 @@ struct Params {
     _pad: u32,
 }
 
+// Where this chunk's points go in the bound output (owned by the output, not the batch).
+struct OutputParams {
+    // f32 index in the binding of output point `out_base`'s first coordinate.
+    float_offset: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
 struct SegmentRecord {
     first_point: u32,
     out_offset: u32,
@@ -27,7 +36,8 @@ const SAMPLES_PER_INVOCATION: u32 = 8u;
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> points: array<f32>;
 @group(0) @binding(2) var<storage, read> segments: array<SegmentRecord>;
-@group(0) @binding(3) var<storage, read_write> positions: array<f32>;
+@group(1) @binding(0) var<storage, read_write> positions: array<f32>;
+@group(1) @binding(1) var<uniform> output: OutputParams;
 
 fn load_point(i: u32) -> vec4<f32> {
     let b = i * DIMS;
@@ -42,7 +52,7 @@ fn load_point(i: u32) -> vec4<f32> {
 }
 
 fn store_point(i: u32, p: vec4<f32>) {
-    let b = i * DIMS;
+    let b = output.float_offset + i * DIMS;
     positions[b] = p.x;
     positions[b + 1u] = p.y;
     if DIMS > 2u {

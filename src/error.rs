@@ -94,6 +94,34 @@ pub enum Error {
     /// The GPU device was lost.
     #[error("GPU device lost: {0}")]
     DeviceLost(String),
+    /// A prepared batch or output was made by another tessellator than the one given it.
+    #[error("the prepared batch or output belongs to another Tessellator")]
+    ForeignTessellator,
+    /// An output was made for another prepared batch, or for this one before its layout changed.
+    #[error("the output does not fit this prepared batch: {0}")]
+    OutputMismatch(&'static str),
+    /// The output buffer is too small for the batch's points from its offset.
+    #[error("the output needs {needed} bytes from its offset but the buffer has {available}")]
+    OutputTooSmall {
+        /// Bytes the batch's points take.
+        needed: u64,
+        /// Bytes in the buffer from the offset.
+        available: u64,
+    },
+    /// The output buffer lacks a usage it needs.
+    #[error("the output buffer lacks the {0} usage")]
+    OutputUsage(&'static str),
+    /// The output offset is not a multiple of 4 bytes.
+    #[error("the output offset {0} is not a multiple of 4 bytes")]
+    OutputMisaligned(u64),
+    /// A buffer would exceed the device's largest buffer.
+    #[error("a {needed}-byte buffer exceeds the device's limit of {max} bytes (split the batch)")]
+    BufferTooLarge {
+        /// Bytes needed.
+        needed: u64,
+        /// The device's max_buffer_size.
+        max: u64,
+    },
     /// Reading results back from the GPU failed.
     #[error("GPU readback failed: {0}")]
     Readback(String),

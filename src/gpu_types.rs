@@ -39,6 +39,37 @@ pub struct Params {
     pub _pad: u32,
 }
 
+/// Where a chunk's points go in the bound output. Keep in sync with `OutputParams` in
+/// shaders/tessellate.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct OutputParams {
+    /// f32 index in the binding of output point `out_base`'s first coordinate.
+    pub float_offset: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: [u32; 3],
+}
+
+/// Counts the draw arguments are written from. Keep in sync with `DrawCounts` in
+/// shaders/draw_args.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct DrawCounts {
+    /// Indices of the line-strip index buffer.
+    pub index_count: u32,
+    /// Output points.
+    pub vertex_count: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: [u32; 2],
+}
+
+/// Byte offset of the `wgpu::util::DrawIndexedIndirectArgs` in a prepared batch's indirect buffer.
+pub const DRAW_INDEXED_ARGS_OFFSET: u64 = 0;
+/// Byte offset of the `wgpu::util::DrawIndirectArgs` in a prepared batch's indirect buffer.
+pub const DRAW_ARGS_OFFSET: u64 = 20;
+/// Size of a prepared batch's indirect buffer.
+pub const DRAW_ARGS_BUFFER_SIZE: u64 = 36;
+
 /// Workgroup size of the tessellate entry point. Keep in sync with shaders/tessellate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Consecutive samples of one segment evaluated by one invocation. Keep in sync with the shader.

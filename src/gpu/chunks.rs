@@ -2,7 +2,8 @@
 
 use std::ops::Range;
 
-use crate::gpu_types::{SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu_types::{Params, SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
+use crate::spline::TessellateOptions;
 
 /// The most workgroups one dispatch covers: 65535 in x times 65535 in y.
 const MAX_WORKGROUPS: u64 = 65535 * 65535;
@@ -19,6 +20,23 @@ pub struct Chunk {
 }
 
 impl Chunk {
+    /// The uniform parameters of this chunk's dispatch and its workgroups in x and y.
+    pub fn dispatch(&self, options: &TessellateOptions) -> (Params, [u32; 2]) {
+        let blocks_per_segment = options.samples.div_ceil(SAMPLES_PER_INVOCATION);
+        let groups = dispatch_size(self.segments.len() as u64 * blocks_per_segment as u64);
+        let params = Params {
+            tension: options.tension,
+            samples: options.samples,
+            segment_count: self.segments.len() as u32,
+            blocks_per_segment,
+            point_base: self.points.start as u32,
+            out_base: self.out.start as u32,
+            row_width: groups[0] * WORKGROUP_SIZE,
+            _pad: 0,
+        };
+        (params, groups)
+    }
+
     fn of(records: &[SegmentRecord], segments: Range<usize>) -> Chunk {
         let (first, last) = (&records[segments.start], &records[segments.end - 1]);
         Chunk {
@@ -56,4 +74,11 @@ pub fn plan_chunks(records: &[SegmentRecord], dims: usize, samples: u32, max_bin
         chunks.push(Chunk::of(records, start..records.len()));
     }
     chunks
+}
+
+/// Workgroups in x and y for `invocations` (x at most 65535; the shader bounds-checks the rest).
+pub fn dispatch_size(invocations: u64) -> [u32; 2] {
+    let groups = invocations.div_ceil(WORKGROUP_SIZE as u64).max(1);
+    let x = groups.min(65535);
+    [x as u32, groups.div_ceil(x) as u32]
 }

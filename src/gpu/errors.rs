@@ -6,12 +6,27 @@ use crate::error::Error;
 pub fn from_wgpu(error: wgpu::Error) -> Error {
     match error {
         wgpu::Error::OutOfMemory { .. } => Error::OutOfMemory(error.to_string()),
+        // wgpu reports work on a lost device as a validation error whose cause says so.
+        other if error_chain(&other).contains("device is lost") => Error::DeviceLost(error_chain(&other)),
         other => Error::Gpu(other.to_string()),
     }
 }
 
+/// The error and all its sources, joined: wgpu puts the useful part in the sources.
+fn error_chain(error: &dyn std::error::Error) -> String {
+    let mut text = error.to_string();
+    let mut source = error.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
 /// Runs `work` inside validation, out-of-memory and internal error scopes on this thread and
-/// returns the first error that any of them, or `work` itself, reports.
+/// returns the first error that any of them, or `work` itself, reports; `DeviceLost` if the
+/// device turns out to be lost (work on a lost device silently does nothing).
 pub fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> Result<T, Error>) -> Result<T, Error> {
     let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
     let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
@@ -19,8 +34,27 @@ pub fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> Result<T, Error>)
     let result = work();
     // Scopes pop innermost first.
     let caught = [validation.pop(), internal.pop(), oom.pop()].into_iter().find_map(pollster::block_on);
+    if is_lost(device) {
+        return Err(Error::DeviceLost("the device was lost (or destroyed)".into()));
+    }
     match caught {
         Some(e) => Err(from_wgpu(e)),
         None => result,
     }
+}
+
+/// Whether `device` is lost. WebGPU reports no errors for work on a lost device, but every
+/// buffer it makes is invalid: even one mapped at creation cannot be read.
+pub fn is_lost(device: &wgpu::Device) -> bool {
+    let probe = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("cardinal-tess device-loss probe"),
+        size: wgpu::COPY_BUFFER_ALIGNMENT,
+        usage: wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: true,
+    });
+    let lost = probe.slice(..).get_mapped_range_mut().is_err();
+    if !lost {
+        probe.unmap();
+    }
+    lost
 }

@@ -1,14 +1,13 @@
 //! Tessellating a whole batch on the GPU and reading it back, chunk by chunk, with buffers
 //! that are kept and reused between calls.
 
-use std::sync::mpsc;
-
 use crate::error::{Error, Result};
 use crate::gpu::chunks::{Chunk, plan_chunks};
 use crate::gpu::context::GpuContext;
 use crate::gpu::errors::scoped;
-use crate::gpu::pipeline::TessellatePipelines;
-use crate::gpu_types::{Params, SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu::pipeline::{TessellatePipelines, bind_group};
+use crate::gpu::readback::map_and_wait;
+use crate::gpu_types::{OutputParams, Params, SegmentRecord};
 use crate::layout::{self, Layout};
 use crate::output::Tessellation;
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
@@ -33,7 +32,9 @@ struct ChunkBuffers {
     segments: wgpu::Buffer,
     output: wgpu::Buffer,
     readback: wgpu::Buffer,
-    bind_group: wgpu::BindGroup,
+    inputs: wgpu::BindGroup,
+    /// The output bound whole, its points starting at f32 0.
+    output_group: wgpu::BindGroup,
 }
 
 impl GpuTessellator {
@@ -98,19 +99,7 @@ impl GpuTessellator {
         let (device, queue) = (context.device(), context.queue());
         let buffers = ChunkBuffers::ensure(buffers, device, pipelines, needed, *max_chunk_bytes);
 
-        let segment_count = chunk.segments.len() as u32;
-        let blocks_per_segment = options.samples.div_ceil(SAMPLES_PER_INVOCATION);
-        let (groups_x, groups_y) = dispatch_size(segment_count as u64 * blocks_per_segment as u64);
-        let params = Params {
-            tension: options.tension,
-            samples: options.samples,
-            segment_count,
-            blocks_per_segment,
-            point_base: chunk.points.start as u32,
-            out_base: chunk.out.start as u32,
-            row_width: groups_x * WORKGROUP_SIZE,
-            _pad: 0,
-        };
+        let (params, [groups_x, groups_y]) = chunk.dispatch(options);
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
         queue.write_buffer(
             &buffers.points,
@@ -126,24 +115,16 @@ impl GpuTessellator {
                 label: Some("cardinal-tess tessellate pass"),
                 timestamp_writes: None,
             });
-            pass.set_pipeline(pipelines.pipeline(dims));
-            pass.set_bind_group(0, &buffers.bind_group, &[]);
+            pass.set_pipeline(pipelines.tessellate(dims));
+            pass.set_bind_group(0, &buffers.inputs, &[]);
+            pass.set_bind_group(1, &buffers.output_group, &[]);
             pass.dispatch_workgroups(groups_x, groups_y, 1);
         }
         encoder.copy_buffer_to_buffer(&buffers.output, 0, &buffers.readback, 0, out_bytes);
         queue.submit([encoder.finish()]);
 
         let slice = buffers.readback.slice(..out_bytes);
-        let (sender, receiver) = mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = sender.send(r);
-        });
-        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| Error::DeviceLost(e.to_string()))?;
-        match receiver.try_recv() {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(Error::Readback(e.to_string())),
-            Err(_) => return Err(Error::Readback("the mapping never completed".into())),
-        }
+        map_and_wait(device, &slice)?;
         {
             let view = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?;
             positions[chunk.out.start * d..chunk.out.end * d].copy_from_slice(bytemuck::cast_slice(&view));
@@ -151,6 +132,11 @@ impl GpuTessellator {
         buffers.readback.unmap();
         Ok(())
     }
+}
+
+/// A binding of all of `b`.
+fn whole(b: &wgpu::Buffer) -> (&wgpu::Buffer, u64, u64) {
+    (b, 0, b.size())
 }
 
 impl ChunkBuffers {
@@ -181,23 +167,12 @@ impl ChunkBuffers {
         let segments = buffer("cardinal-tess segments", capacity, U::STORAGE | U::COPY_DST);
         let output = buffer("cardinal-tess output", capacity, U::STORAGE | U::COPY_SRC);
         let readback = buffer("cardinal-tess readback", capacity, U::MAP_READ | U::COPY_DST);
-        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("cardinal-tess tessellate bind group"),
-            layout: pipelines.bind_group_layout(),
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: points.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: segments.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: output.as_entire_binding() },
-            ],
-        });
-        ChunkBuffers { capacity, params, points, segments, output, readback, bind_group }
+        // Zero-filled by wgpu: float_offset 0, the chunk's points start the binding.
+        let output_params = buffer("cardinal-tess output params", size_of::<OutputParams>() as u64, U::UNIFORM);
+        let (params_group, output_group) =
+            ([whole(&params), whole(&points), whole(&segments)], [whole(&output), whole(&output_params)]);
+        let inputs = bind_group(device, "cardinal-tess inputs", &pipelines.inputs_layout, &params_group);
+        let output_group = bind_group(device, "cardinal-tess output", &pipelines.output_layout, &output_group);
+        ChunkBuffers { capacity, params, points, segments, output, readback, inputs, output_group }
     }
-}
-
-/// Workgroups in x and y for `invocations` (x at most 65535; the shader bounds-checks the rest).
-pub fn dispatch_size(invocations: u64) -> (u32, u32) {
-    let groups = invocations.div_ceil(WORKGROUP_SIZE as u64).max(1);
-    let x = groups.min(65535);
-    (x as u32, groups.div_ceil(x) as u32)
 }

@@ -1,66 +1,76 @@
-//! The compute pipelines, compiled once per device.
+//! The compute pipelines and their bind group layouts, compiled once per device.
 
 use crate::error::Result;
 use crate::gpu::errors::scoped;
 use crate::spline::Dims;
 
-/// The WGSL the pipelines are built from: shared helpers, then the entry point.
+/// The WGSL of the `tessellate` entry point: shared helpers, then the entry point.
 pub const SHADER_SOURCE: &str =
     concat!(include_str!("../../shaders/cardinal.wgsl"), "\n", include_str!("../../shaders/tessellate.wgsl"));
+/// The WGSL of the `write_draw_args` entry point.
+pub const DRAW_ARGS_SOURCE: &str = include_str!("../../shaders/draw_args.wgsl");
 
-/// The bind group layout and one `tessellate` pipeline per dimension.
+/// Bind group layouts and pipelines: `tessellate` per dimension and `write_draw_args`.
 #[derive(Debug)]
 pub struct TessellatePipelines {
-    bind_group_layout: wgpu::BindGroupLayout,
+    /// Group 0 of `tessellate`: params, window points, segment records.
+    pub inputs_layout: wgpu::BindGroupLayout,
+    /// Group 1 of `tessellate`: the output positions and where the chunk goes in them.
+    pub output_layout: wgpu::BindGroupLayout,
+    /// Group 0 of `write_draw_args`: counts and the indirect buffer.
+    pub draw_args_layout: wgpu::BindGroupLayout,
     by_dims: [wgpu::ComputePipeline; 3],
+    draw_args: wgpu::ComputePipeline,
 }
 
+fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
+        count: None,
+    }
+}
+
+const UNIFORM: wgpu::BufferBindingType = wgpu::BufferBindingType::Uniform;
+const READ: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
+const READ_WRITE: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: false };
+
 impl TessellatePipelines {
-    /// Compiles the shader and pipelines on `device`; shader or pipeline errors come back as errors.
+    /// Compiles the shaders and pipelines on `device`; their errors come back as errors.
     pub fn new(device: &wgpu::Device) -> Result<Self> {
         scoped(device, || {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("cardinal-tess tessellate shader"),
-                source: wgpu::ShaderSource::Wgsl(SHADER_SOURCE.into()),
-            });
-            let storage = |binding, read_only| wgpu::BindGroupLayoutEntry {
-                binding,
-                visibility: wgpu::ShaderStages::COMPUTE,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only },
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
+            let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+                device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
             };
-            let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("cardinal-tess tessellate bind group layout"),
-                entries: &[
-                    wgpu::BindGroupLayoutEntry {
-                        binding: 0,
-                        visibility: wgpu::ShaderStages::COMPUTE,
-                        ty: wgpu::BindingType::Buffer {
-                            ty: wgpu::BufferBindingType::Uniform,
-                            has_dynamic_offset: false,
-                            min_binding_size: None,
-                        },
-                        count: None,
-                    },
-                    storage(1, true),
-                    storage(2, true),
-                    storage(3, false),
-                ],
-            });
-            let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("cardinal-tess tessellate pipeline layout"),
-                bind_group_layouts: &[Some(&bind_group_layout)],
-                immediate_size: 0,
-            });
+            let inputs_layout =
+                layout("cardinal-tess inputs bind group layout", &[entry(0, UNIFORM), entry(1, READ), entry(2, READ)]);
+            let output_layout =
+                layout("cardinal-tess output bind group layout", &[entry(0, READ_WRITE), entry(1, UNIFORM)]);
+            let draw_args_layout =
+                layout("cardinal-tess draw args bind group layout", &[entry(0, UNIFORM), entry(1, READ_WRITE)]);
+
+            let module = |label, source: &'static str| {
+                device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(label),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                })
+            };
+            let pipeline_layout = |label, groups: &[Option<&wgpu::BindGroupLayout>]| {
+                device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some(label),
+                    bind_group_layouts: groups,
+                    immediate_size: 0,
+                })
+            };
+            let tessellate_module = module("cardinal-tess tessellate shader", SHADER_SOURCE);
+            let tessellate_layout =
+                pipeline_layout("cardinal-tess tessellate layout", &[Some(&inputs_layout), Some(&output_layout)]);
             let pipeline = |dims: Dims| {
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(&format!("cardinal-tess tessellate {}D", dims.count())),
-                    layout: Some(&layout),
-                    module: &module,
+                    layout: Some(&tessellate_layout),
+                    module: &tessellate_module,
                     entry_point: Some("tessellate"),
                     compilation_options: wgpu::PipelineCompilationOptions {
                         constants: &[("DIMS", dims.count() as f64)],
@@ -70,17 +80,47 @@ impl TessellatePipelines {
                 })
             };
             let by_dims = [pipeline(Dims::D2), pipeline(Dims::D3), pipeline(Dims::D4)];
-            Ok(TessellatePipelines { bind_group_layout, by_dims })
+            let draw_args = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("cardinal-tess write_draw_args"),
+                layout: Some(&pipeline_layout("cardinal-tess draw args layout", &[Some(&draw_args_layout)])),
+                module: &module("cardinal-tess draw args shader", DRAW_ARGS_SOURCE),
+                entry_point: Some("write_draw_args"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+            Ok(TessellatePipelines { inputs_layout, output_layout, draw_args_layout, by_dims, draw_args })
         })
     }
 
-    /// The layout of the bind group every pipeline takes.
-    pub fn bind_group_layout(&self) -> &wgpu::BindGroupLayout {
-        &self.bind_group_layout
-    }
-
-    /// The pipeline for `dims`-component points.
-    pub fn pipeline(&self, dims: Dims) -> &wgpu::ComputePipeline {
+    /// The `tessellate` pipeline for `dims`-component points.
+    pub fn tessellate(&self, dims: Dims) -> &wgpu::ComputePipeline {
         &self.by_dims[dims.count() - 2]
     }
+
+    /// The `write_draw_args` pipeline.
+    pub fn draw_args(&self) -> &wgpu::ComputePipeline {
+        &self.draw_args
+    }
+}
+
+/// A bind group over whole or partial buffers, `(buffer, offset, size)` per binding in order.
+pub fn bind_group(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    buffers: &[(&wgpu::Buffer, u64, u64)],
+) -> wgpu::BindGroup {
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .enumerate()
+        .map(|(i, &(buffer, offset, size))| wgpu::BindGroupEntry {
+            binding: i as u32,
+            resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                buffer,
+                offset,
+                size: wgpu::BufferSize::new(size),
+            }),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
 }

@@ -1,0 +1,388 @@
+//! The middleware: create once from a device, `prepare`/`update` batches (uploads), and
+//! `record` their tessellation into the caller's encoder. It never submits, polls or writes
+//! through the queue while recording, and stores no Device or Queue.
+
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use crate::error::{Error, Result};
+use crate::gpu::chunks::plan_chunks;
+use crate::gpu::errors::scoped;
+use crate::gpu::pipeline::{TessellatePipelines, bind_group};
+use crate::gpu::prepared::{DRAW_ARGS_SIZE, PreparedBatch, PreparedChunk, Topology, line_strip_indices, out_ranges};
+use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, SegmentRecord};
+use crate::layout::{self, Layout};
+use crate::spline::{CurveBatch, Dims, TessellateOptions};
+
+/// Gives every tessellator, prepared batch and output an identity, to catch mixed-up use.
+fn next_id() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Tessellates prepared batches into outputs, recording into the caller's command encoder.
+///
+/// ```no_run
+/// # fn frame(device: &wgpu::Device, queue: &wgpu::Queue, batch: &cardinal_tess::CurveBatch) -> cardinal_tess::Result<()> {
+/// use cardinal_tess::{TessellateOptions, gpu::Tessellator};
+/// let tessellator = Tessellator::new(device)?;                          // once
+/// let mut prepared = tessellator.prepare(device, queue, batch, &TessellateOptions::DEFAULT)?;
+/// let output = tessellator.create_output(device, queue, &prepared)?;  // STORAGE | VERTEX
+/// // each frame: update positions (same topology: no new buffers), record, draw, submit once
+/// tessellator.update(device, queue, &mut prepared, batch, &TessellateOptions::DEFAULT)?;
+/// let mut encoder = device.create_command_encoder(&Default::default());
+/// tessellator.record(&mut encoder, &prepared, &output)?;
+/// // ... a render pass drawing with cardinal_tess::gpu::draw_line_strips(&mut pass, &prepared, &output)
+/// queue.submit([encoder.finish()]);
+/// # Ok(()) }
+/// ```
+#[derive(Debug)]
+pub struct Tessellator {
+    id: u64,
+    pipelines: TessellatePipelines,
+    max_chunk_bytes: u64,
+}
+
+/// Where the tessellated points go: the crate's own buffer or a range of the caller's.
+#[derive(Debug)]
+pub struct GpuOutput {
+    owner: u64,
+    prepared: u64,
+    generation: u64,
+    buffer: wgpu::Buffer,
+    offset: u64,
+    size: u64,
+    /// Per chunk: the output binding and where the chunk starts in it.
+    groups: Vec<wgpu::BindGroup>,
+    _params: wgpu::Buffer,
+}
+
+impl GpuOutput {
+    /// The buffer the points are written to.
+    pub fn buffer(&self) -> &wgpu::Buffer {
+        &self.buffer
+    }
+    /// Byte offset of the first point in the buffer.
+    pub fn offset(&self) -> u64 {
+        self.offset
+    }
+    /// Bytes the points take from the offset.
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+    /// The points as a vertex buffer slice (see [`vertex_buffer_layout`]); needs VERTEX usage.
+    pub fn vertex_slice(&self) -> Result<wgpu::BufferSlice<'_>> {
+        if !self.buffer.usage().contains(wgpu::BufferUsages::VERTEX) {
+            return Err(Error::OutputUsage("VERTEX"));
+        }
+        Ok(self.buffer.slice(self.offset..self.offset + self.size.max(4)))
+    }
+}
+
+impl Tessellator {
+    /// Compiles the pipelines on `device` (once; keep the tessellator).
+    pub fn new(device: &wgpu::Device) -> Result<Self> {
+        Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
+    }
+
+    /// Caps each chunk's bindings at `bytes` (below the device's binding limit). Applies to
+    /// batches prepared from now on.
+    pub fn with_max_chunk_bytes(mut self, bytes: u64) -> Self {
+        self.max_chunk_bytes = bytes.max(4);
+        self
+    }
+
+    /// Uploads `batch` into new buffers for recording.
+    pub fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+    ) -> Result<PreparedBatch> {
+        let mut prepared = PreparedBatch::empty(self.id, next_id());
+        self.update(device, queue, &mut prepared, batch, options)?;
+        Ok(prepared)
+    }
+
+    /// Uploads `batch` into `prepared`'s buffers, growing them only when they are too small.
+    /// With the same topology (curve sizes, ends, samples, dimension) only the points and
+    /// parameters are written, and outputs made for `prepared` stay valid.
+    pub fn update(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedBatch,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+    ) -> Result<()> {
+        if prepared.owner != self.id {
+            return Err(Error::ForeignTessellator);
+        }
+        let layout = Layout::new(batch, options)?;
+        scoped(device, || self.upload(device, queue, prepared, batch, options, &layout))
+    }
+
+    fn upload(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedBatch,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        layout: &Layout,
+    ) -> Result<()> {
+        let limits = device.limits();
+        let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
+        let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
+        let d = batch.dims().count();
+        let topology = Topology::of(batch, options.samples);
+        let topology_changed = topology != prepared.topology;
+
+        if topology_changed {
+            // Leave room to bind any chunk's output at an aligned-down offset.
+            let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+            let cap = (max_binding - storage_align).min(self.max_chunk_bytes);
+            let chunks = plan_chunks(&layout.segments, d, options.samples, cap);
+            let (mut points_end, mut segments_end) = (0u64, 0u64);
+            let prepared_chunks: Vec<PreparedChunk> = chunks
+                .into_iter()
+                .enumerate()
+                .map(|(i, chunk)| {
+                    let points_bytes = (chunk.points.len() * d * 4) as u64;
+                    let segments_bytes = (chunk.segments.len() * size_of::<SegmentRecord>()) as u64;
+                    let (_, groups) = chunk.dispatch(options);
+                    let p = PreparedChunk {
+                        groups,
+                        params_offset: i as u64 * uniform_align,
+                        points: points_end..points_end + points_bytes,
+                        segments: segments_end..segments_end + segments_bytes,
+                        inputs: None,
+                        chunk,
+                    };
+                    points_end = p.points.end.next_multiple_of(storage_align);
+                    segments_end = p.segments.end.next_multiple_of(storage_align);
+                    p
+                })
+                .collect();
+            if !out_ranges(&prepared.chunks).eq(out_ranges(&prepared_chunks)) {
+                prepared.generation += 1;
+            }
+            prepared.chunks = prepared_chunks;
+        }
+        let chunks = &mut prepared.chunks;
+        let created = &mut prepared.buffers_created;
+        let points_size = chunks.last().map_or(0, |c| c.points.end);
+        let segments_size = chunks.last().map_or(0, |c| c.segments.end);
+        let mut rebind = prepared.points.ensure(device, points_size, created)?;
+        rebind |= prepared.segments.ensure(device, segments_size, created)?;
+        rebind |= prepared.params.ensure(device, chunks.len() as u64 * uniform_align, created)?;
+        rebind |= prepared.counts.ensure(device, size_of::<DrawCounts>() as u64, created)?;
+        rebind |= prepared.draw_args.ensure(device, DRAW_ARGS_SIZE, created)?;
+
+        if topology_changed {
+            let indices = line_strip_indices(layout, batch.ends());
+            prepared.indices.ensure(device, (indices.len() * 4) as u64, created)?;
+            queue.write_buffer(prepared.indices.get(), 0, bytemuck::cast_slice(&indices));
+            prepared.index_count = indices.len() as u32;
+            let counts = DrawCounts {
+                index_count: indices.len() as u32,
+                vertex_count: layout.point_count() as u32,
+                _pad: [0; 2],
+            };
+            queue.write_buffer(prepared.counts.get(), 0, bytemuck::bytes_of(&counts));
+        }
+        // Records depend on topology only; a grown buffer lost them, so write them again then.
+        let windows: Vec<f32> = layout::windows(batch);
+        for c in chunks.iter() {
+            let (params, _) = c.chunk.dispatch(options);
+            queue.write_buffer(prepared.params.get(), c.params_offset, bytemuck::bytes_of(&params));
+            let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
+            queue.write_buffer(prepared.points.get(), c.points.start, bytemuck::cast_slice(points));
+            if topology_changed || rebind {
+                let records = &layout.segments[c.chunk.segments.clone()];
+                queue.write_buffer(prepared.segments.get(), c.segments.start, bytemuck::cast_slice(records));
+            }
+        }
+        if topology_changed || rebind {
+            for c in chunks.iter_mut() {
+                let entries = [
+                    (prepared.params.get(), c.params_offset, size_of::<crate::gpu_types::Params>() as u64),
+                    (prepared.points.get(), c.points.start, c.points.end - c.points.start),
+                    (prepared.segments.get(), c.segments.start, c.segments.end - c.segments.start),
+                ];
+                c.inputs =
+                    Some(bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries));
+            }
+            let entries = [
+                (prepared.counts.get(), 0, size_of::<DrawCounts>() as u64),
+                (prepared.draw_args.get(), 0, DRAW_ARGS_SIZE),
+            ];
+            prepared.draw_args_group =
+                Some(bind_group(device, "cardinal-tess draw args", &self.pipelines.draw_args_layout, &entries));
+        }
+        prepared.topology = topology;
+        prepared.dims = batch.dims();
+        prepared.options = *options;
+        prepared.point_count = layout.point_count();
+        Ok(())
+    }
+
+    /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points.
+    pub fn create_output(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+    ) -> Result<GpuOutput> {
+        use wgpu::BufferUsages as U;
+        let buffer = scoped(device, || {
+            Ok(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cardinal-tess output"),
+                size: prepared.output_bytes().max(16),
+                usage: U::STORAGE | U::VERTEX | U::COPY_SRC,
+                mapped_at_creation: false,
+            }))
+        })?;
+        self.output_in(device, queue, prepared, &buffer, 0)
+    }
+
+    /// An output in the caller's `buffer` from byte `offset` (a multiple of 4): checked for
+    /// STORAGE usage and capacity. Draw from it with VERTEX usage too.
+    pub fn output_in(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+        buffer: &wgpu::Buffer,
+        offset: u64,
+    ) -> Result<GpuOutput> {
+        if prepared.owner != self.id {
+            return Err(Error::ForeignTessellator);
+        }
+        if !buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
+            return Err(Error::OutputUsage("STORAGE"));
+        }
+        if offset % 4 != 0 {
+            return Err(Error::OutputMisaligned(offset));
+        }
+        let needed = prepared.output_bytes();
+        let available = buffer.size().saturating_sub(offset);
+        if needed > available {
+            return Err(Error::OutputTooSmall { needed, available });
+        }
+        let limits = device.limits();
+        let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
+        let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
+        let point_bytes = (prepared.dims.count() * 4) as u64;
+        scoped(device, || {
+            let params = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cardinal-tess output params"),
+                size: (prepared.chunks.len() as u64 * uniform_align).max(16),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let groups = prepared
+                .chunks
+                .iter()
+                .enumerate()
+                .map(|(i, c)| {
+                    // Bind from an aligned offset at or before the chunk and tell the shader the rest.
+                    let start = offset + c.chunk.out.start as u64 * point_bytes;
+                    let end = offset + c.chunk.out.end as u64 * point_bytes;
+                    let bind = start - start % storage_align;
+                    let shift = OutputParams { float_offset: ((start - bind) / 4) as u32, _pad: [0; 3] };
+                    let params_offset = i as u64 * uniform_align;
+                    queue.write_buffer(&params, params_offset, bytemuck::bytes_of(&shift));
+                    let entries =
+                        [(buffer, bind, end - bind), (&params, params_offset, size_of::<OutputParams>() as u64)];
+                    bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries)
+                })
+                .collect();
+            Ok(GpuOutput {
+                owner: self.id,
+                prepared: prepared.id,
+                generation: prepared.generation,
+                buffer: buffer.clone(),
+                offset,
+                size: needed,
+                groups,
+                _params: params,
+            })
+        })
+    }
+
+    /// Records the tessellation of `prepared` into `output`, and the indirect draw arguments,
+    /// as one compute pass in `encoder`. Only records: no submit, poll, queue write or allocation.
+    pub fn record(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        prepared: &PreparedBatch,
+        output: &GpuOutput,
+    ) -> Result<()> {
+        if prepared.owner != self.id || output.owner != self.id {
+            return Err(Error::ForeignTessellator);
+        }
+        if output.prepared != prepared.id {
+            return Err(Error::OutputMismatch("it was made for another prepared batch"));
+        }
+        if output.generation != prepared.generation {
+            return Err(Error::OutputMismatch("the batch's layout changed since; make the output again"));
+        }
+        let Some(draw_args_group) = &prepared.draw_args_group else {
+            return Err(Error::OutputMismatch("the batch was never prepared"));
+        };
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("cardinal-tess tessellate"),
+            timestamp_writes: None,
+        });
+        if !prepared.chunks.is_empty() {
+            pass.set_pipeline(self.pipelines.tessellate(prepared.dims));
+            for (chunk, output_group) in prepared.chunks.iter().zip(&output.groups) {
+                pass.set_bind_group(0, chunk.inputs.as_ref(), &[]);
+                pass.set_bind_group(1, output_group, &[]);
+                pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], 1);
+            }
+        }
+        pass.set_pipeline(self.pipelines.draw_args());
+        pass.set_bind_group(0, draw_args_group, &[]);
+        pass.dispatch_workgroups(1, 1, 1);
+        Ok(())
+    }
+}
+
+const ATTRIBUTES: [[wgpu::VertexAttribute; 1]; 3] = [
+    wgpu::vertex_attr_array![0 => Float32x2],
+    wgpu::vertex_attr_array![0 => Float32x3],
+    wgpu::vertex_attr_array![0 => Float32x4],
+];
+const XY_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x2];
+
+/// The vertex layout of an output: one `Float32x{dims}` position at location 0.
+pub fn vertex_buffer_layout(dims: Dims) -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: (dims.count() * 4) as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRIBUTES[dims.count() - 2],
+    }
+}
+
+/// The vertex layout that reads only (x, y) of each output point, as `Float32x2` at location 0.
+pub fn vertex_buffer_layout_xy(dims: Dims) -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout { attributes: &XY_ATTRIBUTES, ..vertex_buffer_layout(dims) }
+}
+
+/// Draws every curve of `output` as line strips in one indirect indexed draw. The pass's
+/// pipeline needs `PrimitiveTopology::LineStrip` with `strip_index_format: Some(Uint32)` and
+/// a vertex layout from [`vertex_buffer_layout`] at slot 0.
+pub fn draw_line_strips(pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
+    if output.prepared != prepared.id {
+        return Err(Error::OutputMismatch("it was made for another prepared batch"));
+    }
+    let (Some(indices), Some(args)) = (prepared.index_buffer(), prepared.indirect_buffer()) else {
+        return Err(Error::OutputMismatch("the batch was never prepared"));
+    };
+    pass.set_vertex_buffer(0, output.vertex_slice()?);
+    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+    pass.draw_indexed_indirect(args, DRAW_INDEXED_ARGS_OFFSET);
+    Ok(())
+}

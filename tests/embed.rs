@@ -1,0 +1,288 @@
+//! The middleware on lavapipe: prepare once, record into the caller's encoder, draw from the
+//! output; several batches in one encoder; bad use as typed errors.
+
+mod common;
+
+use cardinal_tess::gpu::preview::{LineRenderer, read_buffer, render_frame};
+use cardinal_tess::gpu::{GpuContext, GpuOutput, PreparedBatch, Tessellator};
+use cardinal_tess::gpu_types::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET};
+use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
+use common::{assert_control_points_exact, gpu, sample_batch};
+
+/// Copies `output`'s points (and the indirect args) out after one submit of `encoder`.
+fn read_points(device: &wgpu::Device, queue: &wgpu::Queue, output: &GpuOutput) -> Vec<f32> {
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("test readback"),
+        size: output.size().max(4),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(output.buffer(), output.offset(), &readback, 0, output.size());
+    queue.submit([encoder.finish()]);
+    bytemuck::cast_slice(&read_buffer(device, &readback).unwrap()[..output.size() as usize]).to_vec()
+}
+
+/// The positions of `batch` tessellated on the CPU in f32 (layout and reference checks).
+fn cpu_points(batch: &CurveBatch, options: &TessellateOptions) -> Tessellation {
+    cpu::tessellate(batch, options).unwrap()
+}
+
+/// Compares GPU positions with the f64 reference within the extent-scaled tolerance.
+fn assert_points_match(points: Vec<f32>, batch: &CurveBatch, options: &TessellateOptions) {
+    let layout_of = cpu_points(batch, options);
+    assert_eq!(points.len(), layout_of.positions().len());
+    let reference = cpu::reference(batch, options).unwrap();
+    let tolerance = common::RELATIVE_TOLERANCE * common::extent(batch);
+    let error = points.iter().zip(reference.positions()).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max);
+    assert!(error <= tolerance, "max error {error:e} over {tolerance:e}");
+    // Control points bit for bit: the f32 CPU path (itself checked exact) gives them.
+    let exact: Vec<u32> = layout_of.positions().iter().map(|v| v.to_bits()).collect();
+    for i in 0..layout_of.len() {
+        let u = layout_of.point_info(i).unwrap().u;
+        if u == 0.0 || u == 1.0 {
+            let d = batch.dims().count();
+            let got: Vec<u32> = points[i * d..(i + 1) * d].iter().map(|v| v.to_bits()).collect();
+            assert_eq!(got, exact[i * d..(i + 1) * d], "point {i} at u = {u} is its control point");
+        }
+    }
+    assert_control_points_exact(batch, &layout_of);
+}
+
+fn context() -> Option<(GpuContext, std::sync::MutexGuard<'static, cardinal_tess::gpu::GpuTessellator>)> {
+    let guard = gpu("embed")?;
+    Some((guard.context().clone(), guard))
+}
+
+#[test]
+fn several_prepared_batches_in_one_encoder_keep_their_own_parameters() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let a = (sample_batch(40, 2, 1), TessellateOptions::DEFAULT.with_tension(0.0).with_samples(5));
+    let b = (sample_batch(70, 2, 2), TessellateOptions::DEFAULT.with_tension(1.0).with_samples(13));
+    let c = (sample_batch(30, 3, 3), TessellateOptions::DEFAULT.with_tension(0.5).with_samples(8));
+    let prepared: Vec<PreparedBatch> =
+        [&a, &b, &c].iter().map(|(batch, o)| tessellator.prepare(device, queue, batch, o).unwrap()).collect();
+    let outputs: Vec<GpuOutput> =
+        prepared.iter().map(|p| tessellator.create_output(device, queue, p).unwrap()).collect();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    for (p, o) in prepared.iter().zip(&outputs) {
+        tessellator.record(&mut encoder, p, o).unwrap();
+    }
+    queue.submit([encoder.finish()]);
+    for ((batch, options), output) in [a, b, c].iter().zip(&outputs) {
+        assert_points_match(read_points(device, queue, output), batch, options);
+    }
+}
+
+#[test]
+fn output_in_the_callers_buffer_at_an_offset_across_chunks() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    // Small chunks: each binds the caller's buffer at an aligned-down offset and shifts.
+    let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(3000);
+    for dims in 2..=4 {
+        let batch = sample_batch(120, dims, 9 + dims as u64);
+        let options = TessellateOptions::DEFAULT.with_samples(7);
+        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+        assert!(prepared.chunk_count() > 3, "{} chunks", prepared.chunk_count());
+        let offset = 1028;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("caller's buffer"),
+            size: offset + prepared.output_bytes() + 64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let output = tessellator.output_in(device, queue, &prepared, &buffer, offset).unwrap();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        tessellator.record(&mut encoder, &prepared, &output).unwrap();
+        queue.submit([encoder.finish()]);
+        assert_points_match(read_points(device, queue, &output), &batch, &options);
+    }
+}
+
+#[test]
+fn draw_args_are_written_on_the_gpu() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let batch = sample_batch(20, 2, 4);
+    let options = TessellateOptions::DEFAULT.with_samples(6);
+    let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("args readback"),
+        size: DRAW_ARGS_BUFFER_SIZE.next_multiple_of(4),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, &prepared, &output).unwrap();
+    encoder.copy_buffer_to_buffer(prepared.indirect_buffer().unwrap(), 0, &readback, 0, DRAW_ARGS_BUFFER_SIZE);
+    queue.submit([encoder.finish()]);
+    let args: Vec<u32> = bytemuck::cast_slice(&read_buffer(device, &readback).unwrap()).to_vec();
+    let closed = batch.ends().iter().filter(|&&e| e == Ends::Closed).count() as u32;
+    let points = prepared.point_count() as u32;
+    let indexed = DRAW_INDEXED_ARGS_OFFSET as usize / 4;
+    assert_eq!(args[indexed..indexed + 5], [points + closed + batch.len() as u32, 1, 0, 0, 0]);
+    assert_eq!(prepared.index_count(), points + closed + batch.len() as u32);
+    let plain = DRAW_ARGS_OFFSET as usize / 4;
+    assert_eq!(args[plain..plain + 4], [points, 1, 0, 0]);
+}
+
+#[test]
+fn update_with_the_same_topology_reuses_buffers_and_outputs() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let batch = sample_batch(50, 2, 5);
+    let options = TessellateOptions::DEFAULT.with_samples(9);
+    let mut prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    let created = prepared.buffers_created();
+    // New positions and tension, same curves: nothing new on the GPU, the output stays valid.
+    let moved = CurveBatch::from_flat_per_curve(
+        batch.dims(),
+        batch.coords().iter().map(|v| v * 0.5 + 3.0).collect(),
+        batch.offsets().to_vec(),
+        batch.ends().to_vec(),
+    )
+    .unwrap();
+    let options = options.with_tension(0.8);
+    for _ in 0..3 {
+        tessellator.update(device, queue, &mut prepared, &moved, &options).unwrap();
+    }
+    assert_eq!(prepared.buffers_created(), created, "no GPU buffer created by same-topology updates");
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, &prepared, &output).unwrap();
+    queue.submit([encoder.finish()]);
+    assert_points_match(read_points(device, queue, &output), &moved, &options);
+}
+
+#[test]
+fn a_changed_topology_invalidates_old_outputs() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    let mut prepared = tessellator.prepare(device, queue, &sample_batch(10, 2, 6), &options).unwrap();
+    let old = tessellator.create_output(device, queue, &prepared).unwrap();
+    let bigger = sample_batch(400, 2, 7);
+    tessellator.update(device, queue, &mut prepared, &bigger, &options).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    assert!(matches!(tessellator.record(&mut encoder, &prepared, &old), Err(Error::OutputMismatch(_))));
+    let fresh = tessellator.create_output(device, queue, &prepared).unwrap();
+    tessellator.record(&mut encoder, &prepared, &fresh).unwrap();
+    queue.submit([encoder.finish()]);
+    assert_points_match(read_points(device, queue, &fresh), &bigger, &options);
+}
+
+#[test]
+fn bad_use_is_a_typed_error() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let (one, other) = (Tessellator::new(device).unwrap(), Tessellator::new(device).unwrap());
+    let batch = sample_batch(10, 2, 8);
+    let options = TessellateOptions::DEFAULT;
+    let mut prepared = one.prepare(device, queue, &batch, &options).unwrap();
+    let output = one.create_output(device, queue, &prepared).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    // Prepared on one tessellator, recorded or updated with another.
+    assert_eq!(other.record(&mut encoder, &prepared, &output), Err(Error::ForeignTessellator));
+    assert_eq!(other.update(device, queue, &mut prepared, &batch, &options), Err(Error::ForeignTessellator));
+    assert!(matches!(other.create_output(device, queue, &prepared), Err(Error::ForeignTessellator)));
+    // An output made for another batch.
+    let second = one.prepare(device, queue, &batch, &options).unwrap();
+    assert!(matches!(one.record(&mut encoder, &second, &output), Err(Error::OutputMismatch(_))));
+    let buffer = |size, usage| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("caller's"),
+            size,
+            usage,
+            mapped_at_creation: false,
+        })
+    };
+    use wgpu::BufferUsages as U;
+    // Too small, even by one point from the offset.
+    let needed = prepared.output_bytes();
+    let small = buffer(needed, U::STORAGE | U::VERTEX);
+    assert_eq!(
+        one.output_in(device, queue, &prepared, &small, 8).unwrap_err(),
+        Error::OutputTooSmall { needed, available: needed - 8 }
+    );
+    // Without STORAGE; without VERTEX it tessellates but cannot be drawn.
+    let no_storage = buffer(needed, U::VERTEX | U::COPY_DST);
+    assert_eq!(one.output_in(device, queue, &prepared, &no_storage, 0).unwrap_err(), Error::OutputUsage("STORAGE"));
+    let no_vertex = buffer(needed, U::STORAGE);
+    let compute_only = one.output_in(device, queue, &prepared, &no_vertex, 0).unwrap();
+    assert!(matches!(compute_only.vertex_slice(), Err(Error::OutputUsage("VERTEX"))));
+    assert_eq!(
+        one.output_in(device, queue, &prepared, &buffer(needed + 8, U::STORAGE), 2).unwrap_err(),
+        Error::OutputMisaligned(2)
+    );
+    // Invalid options and batches are caught before anything reaches the GPU.
+    assert!(matches!(one.prepare(device, queue, &batch, &options.with_tension(2.0)), Err(Error::InvalidTension(_))));
+    drop(encoder);
+}
+
+#[test]
+fn a_lost_device_is_a_typed_error_for_the_middleware() {
+    let Some((_context, guard)) = context() else { return };
+    drop(guard);
+    let context = GpuContext::new().unwrap();
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let batch = sample_batch(5, 2, 9);
+    let mut prepared = tessellator.prepare(device, queue, &batch, &TessellateOptions::DEFAULT).unwrap();
+    device.destroy();
+    let bigger = sample_batch(500, 2, 10);
+    let r = tessellator.update(device, queue, &mut prepared, &bigger, &TessellateOptions::DEFAULT);
+    assert!(matches!(r, Err(Error::DeviceLost(_))), "{r:?}");
+    assert!(matches!(Tessellator::new(device), Err(Error::DeviceLost(_))));
+}
+
+#[test]
+fn rendered_curve_lights_pixels_on_it_and_not_far_from_it() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    // The golden curve and a closed loop, in a 4 x 4 view on a 256 x 256 target.
+    let mut batch = CurveBatch::new(Dims::D2);
+    batch.push_curve(&common::GOLDEN_POINTS, Ends::Reflect).unwrap();
+    batch.push_curve(&[[0.5f32, 3.4], [1.5, 3.6], [1.0, 3.9]], Ends::Closed).unwrap();
+    let options = TessellateOptions::DEFAULT.with_samples(64);
+    let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    let renderer = LineRenderer::new(device, Dims::D2, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    renderer.set_view(queue, [-0.5, 0.0], [3.5, 4.0], [0.0, 0.0, 0.0, 1.0]);
+    let size = 256u32;
+    let image = render_frame(device, queue, &tessellator, &renderer, &prepared, &output, [size, size]).unwrap();
+    let to_pixel = |p: &[f32]| {
+        let x = (p[0] + 0.5) / 4.0 * size as f32;
+        let y = (1.0 - p[1] / 4.0) * size as f32;
+        (x, y)
+    };
+    let lit = |x: i64, y: i64| image.pixel(x as u32, y as u32).is_some_and(|p| p[0] < 128);
+    let reference = cpu::tessellate(&batch, &options.with_samples(256)).unwrap();
+    let samples: Vec<(f32, f32)> = reference.positions().chunks(2).map(to_pixel).collect();
+    // Every sample of the curve has a lit pixel within one pixel.
+    for &(x, y) in samples.iter().step_by(7) {
+        let near = (-1..=1).any(|dx| (-1..=1).any(|dy| lit(x as i64 + dx, y as i64 + dy)));
+        assert!(near, "no lit pixel near the curve at ({x}, {y})");
+    }
+    // No pixel farther than 4 pixels from every sample is lit.
+    let mut lit_count = 0;
+    for py in 0..size {
+        for px in 0..size {
+            if !lit(px as i64, py as i64) {
+                continue;
+            }
+            lit_count += 1;
+            let (cx, cy) = (px as f32 + 0.5, py as f32 + 0.5);
+            let nearest = samples.iter().map(|&(x, y)| (x - cx).hypot(y - cy)).fold(f32::INFINITY, f32::min);
+            assert!(nearest < 4.0, "pixel ({px}, {py}) is lit {nearest} pixels from the curve");
+        }
+    }
+    assert!(lit_count > 300, "the curves are drawn ({lit_count} pixels lit)");
+}
