@@ -60,6 +60,37 @@
 //! # Ok::<(), cardinal_tess::Error>(())
 //! ```
 
+//!
+//! ## Embedding in a wgpu renderer
+//!
+//! The caller owns the device, queue, encoder and passes. Create a [`gpu::Tessellator`] once,
+//! `prepare` a batch (uploads), make an output (the crate's buffer, or a range of yours with
+//! STORAGE and VERTEX usage), then each frame `update` (same topology: no new GPU buffers),
+//! `record` into your encoder (it only records) and draw straight from the output:
+//!
+//! ```no_run
+//! # fn frame(device: &wgpu::Device, queue: &wgpu::Queue, batch: &cardinal_tess::CurveBatch,
+//! #          pass_for: impl Fn(&mut wgpu::CommandEncoder) -> wgpu::RenderPass<'_>) -> cardinal_tess::Result<()> {
+//! use cardinal_tess::{TessellateOptions, gpu::{Tessellator, draw_line_strips}};
+//! let options = TessellateOptions::DEFAULT;
+//! let tessellator = Tessellator::new(device)?;
+//! let mut prepared = tessellator.prepare(device, queue, batch, &options)?;
+//! let output = tessellator.create_output(device, queue, &prepared)?;
+//! loop {
+//!     tessellator.update(device, queue, &mut prepared, batch, &options)?; // new positions
+//!     let mut encoder = device.create_command_encoder(&Default::default());
+//!     tessellator.record(&mut encoder, &prepared, &output)?;
+//!     {
+//!         let mut pass = pass_for(&mut encoder); // your pass, with a LineStrip pipeline using
+//!                                                // gpu::vertex_buffer_layout and strip_index_format Uint32
+//!         draw_line_strips(&mut pass, &prepared, &output)?; // one indirect draw, args written on the GPU
+//!     }
+//!     queue.submit([encoder.finish()]);
+//! #   break;
+//! }
+//! # Ok(()) }
+//! ```
+
 pub mod cpu;
 pub mod error;
 pub mod gpu;

@@ -1,21 +1,61 @@
 //! Shader validation and Rust/WGSL struct layout through naga, with no GPU.
 
-use cardinal_tess::gpu::SHADER_SOURCE;
-use cardinal_tess::gpu_types::{Params, SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
+use cardinal_tess::gpu::preview::PREVIEW_SOURCE;
+use cardinal_tess::gpu::{DRAW_ARGS_SOURCE, SHADER_SOURCE};
+use cardinal_tess::gpu_types::{
+    DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params,
+    SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE,
+};
 use wgpu::naga;
 
+fn parse(source: &str) -> naga::Module {
+    naga::front::wgsl::parse_str(source).unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)))
+}
+
 fn module() -> naga::Module {
-    naga::front::wgsl::parse_str(SHADER_SOURCE).unwrap_or_else(|e| panic!("{}", e.emit_to_string(SHADER_SOURCE)))
+    parse(SHADER_SOURCE)
+}
+
+/// Parses and validates `source`; returns its entry points' names.
+fn validate(source: &str) -> Vec<String> {
+    let module = parse(source);
+    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
+        .validate(&module)
+        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(source)));
+    module.entry_points.iter().map(|e| e.name.clone()).collect()
 }
 
 #[test]
 fn shader_parses_and_validates() {
+    assert_eq!(validate(SHADER_SOURCE), ["tessellate"], "one entry point per file");
     let module = module();
-    naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::all())
-        .validate(&module)
-        .unwrap_or_else(|e| panic!("{}", e.emit_to_string(SHADER_SOURCE)));
     let entry = module.entry_points.iter().find(|e| e.name == "tessellate").expect("tessellate entry point");
     assert_eq!(entry.workgroup_size, [WORKGROUP_SIZE, 1, 1], "workgroup size matches gpu_types");
+}
+
+#[test]
+fn draw_args_and_preview_shaders_validate() {
+    assert_eq!(validate(DRAW_ARGS_SOURCE), ["write_draw_args"]);
+    assert_eq!(validate(PREVIEW_SOURCE), ["vs_main", "fs_main"]);
+}
+
+#[test]
+fn output_params_and_draw_counts_match_rust() {
+    let (size, members) = wgsl_layout(&module(), "OutputParams");
+    assert_eq!(size as usize, size_of::<OutputParams>());
+    assert_eq!(members[0], ("float_offset".to_string(), std::mem::offset_of!(OutputParams, float_offset) as u32));
+    let (size, members) = wgsl_layout(&parse(DRAW_ARGS_SOURCE), "DrawCounts");
+    assert_eq!(size as usize, size_of::<DrawCounts>());
+    assert_eq!(members[0], ("index_count".to_string(), std::mem::offset_of!(DrawCounts, index_count) as u32));
+    assert_eq!(members[1], ("vertex_count".to_string(), std::mem::offset_of!(DrawCounts, vertex_count) as u32));
+}
+
+#[test]
+fn indirect_args_offsets_match_wgpu() {
+    // The shader writes 9 u32: DrawIndexedIndirectArgs (5) then DrawIndirectArgs (4).
+    assert_eq!(DRAW_INDEXED_ARGS_OFFSET, 0);
+    assert_eq!(DRAW_ARGS_OFFSET as usize, size_of::<wgpu::util::DrawIndexedIndirectArgs>());
+    assert_eq!(DRAW_ARGS_BUFFER_SIZE as usize, DRAW_ARGS_OFFSET as usize + size_of::<wgpu::util::DrawIndirectArgs>());
 }
 
 /// Size and member offsets of the WGSL struct `name`.

@@ -312,29 +312,34 @@ impl Tessellator {
     }
 
     /// Records the tessellation of `prepared` into `output`, and the indirect draw arguments,
-    /// as one compute pass in `encoder`. Only records: no submit, poll, queue write or allocation.
+    /// as one compute pass in `encoder`. Only records: no submit, poll or queue write, and no
+    /// allocation in this crate (wgpu's own pass recording allocates a few times per pass).
     pub fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         prepared: &PreparedBatch,
         output: &GpuOutput,
     ) -> Result<()> {
-        if prepared.owner != self.id || output.owner != self.id {
-            return Err(Error::ForeignTessellator);
-        }
-        if output.prepared != prepared.id {
-            return Err(Error::OutputMismatch("it was made for another prepared batch"));
-        }
-        if output.generation != prepared.generation {
-            return Err(Error::OutputMismatch("the batch's layout changed since; make the output again"));
-        }
-        let Some(draw_args_group) = &prepared.draw_args_group else {
-            return Err(Error::OutputMismatch("the batch was never prepared"));
-        };
+        self.check_record(prepared, output)?;
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("cardinal-tess tessellate"),
             timestamp_writes: None,
         });
+        self.record_in_pass(&mut pass, prepared, output)
+    }
+
+    /// As [`Tessellator::record`], into a compute pass the caller already has open (its pipeline
+    /// and bind groups are changed).
+    pub fn record_in_pass(
+        &self,
+        pass: &mut wgpu::ComputePass<'_>,
+        prepared: &PreparedBatch,
+        output: &GpuOutput,
+    ) -> Result<()> {
+        self.check_record(prepared, output)?;
+        let Some(draw_args_group) = &prepared.draw_args_group else {
+            return Err(Error::OutputMismatch("the batch was never prepared"));
+        };
         if !prepared.chunks.is_empty() {
             pass.set_pipeline(self.pipelines.tessellate(prepared.dims));
             for (chunk, output_group) in prepared.chunks.iter().zip(&output.groups) {
@@ -346,6 +351,20 @@ impl Tessellator {
         pass.set_pipeline(self.pipelines.draw_args());
         pass.set_bind_group(0, draw_args_group, &[]);
         pass.dispatch_workgroups(1, 1, 1);
+        Ok(())
+    }
+
+    /// The batch and output are this tessellator's, and the output was made for the batch as it is.
+    fn check_record(&self, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
+        if prepared.owner != self.id || output.owner != self.id {
+            return Err(Error::ForeignTessellator);
+        }
+        if output.prepared != prepared.id {
+            return Err(Error::OutputMismatch("it was made for another prepared batch"));
+        }
+        if output.generation != prepared.generation {
+            return Err(Error::OutputMismatch("the batch's layout changed since; make the output again"));
+        }
         Ok(())
     }
 }

@@ -1,0 +1,111 @@
+//! Cost per frame for embedders: `record` of a prepared batch (host time, heap allocations) and
+//! `update` when only point positions change (host time, GPU buffers created).
+//!
+//! Targets: `record` under 10 microseconds with zero heap allocations; `update` with unchanged
+//! topology creates no GPU buffer. Allocations are counted by a counting global allocator.
+//! `cargo bench --bench frame`
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+
+use cardinal_tess::gpu::{GpuContext, Tessellator};
+use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
+
+/// Counts every allocation (and reallocation) made through the global allocator.
+struct Counting;
+static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> u64 {
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    f();
+    ALLOCATIONS.load(Ordering::Relaxed) - before
+}
+
+/// 1000 curves of 10 points: 9 segments x 16 samples + 1 = 145 000 output points.
+fn batch(shift: f32) -> CurveBatch {
+    let mut batch = CurveBatch::new(Dims::D2);
+    for c in 0..1000 {
+        let points: Vec<[f32; 2]> = (0..10).map(|i| [i as f32 + shift, ((c + i) % 9) as f32 - shift]).collect();
+        batch.push_curve(&points, Ends::ALL[c % 4]).unwrap();
+    }
+    batch
+}
+
+fn frame(c: &mut Criterion) {
+    let context = match GpuContext::new() {
+        Ok(context) => context,
+        Err(e) => {
+            eprintln!("frame bench needs a GPU adapter (apt-get install mesa-vulkan-drivers): {e}");
+            return;
+        }
+    };
+    let (device, queue) = (context.device(), context.queue());
+    let options = TessellateOptions::DEFAULT;
+    let tessellator = Tessellator::new(device).unwrap();
+    let (first, moved) = (batch(0.0), batch(0.25));
+    let mut prepared = tessellator.prepare(device, queue, &first, &options).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+
+    let mut group = c.benchmark_group("frame");
+    group.bench_function("record", |b| {
+        b.iter_batched_ref(
+            || device.create_command_encoder(&Default::default()),
+            |encoder| tessellator.record(encoder, &prepared, &output).unwrap(),
+            BatchSize::SmallInput,
+        )
+    });
+    group.bench_function("update_same_topology", |b| {
+        b.iter(|| tessellator.update(device, queue, &mut prepared, &moved, &options).unwrap())
+    });
+    group.finish();
+    // Let the queued writes go through before counting.
+    queue.submit([]);
+    let _ = device.poll(wgpu::PollType::wait_indefinitely());
+
+    // Counted outside the timing loops, after warm-up, once each.
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, &prepared, &output).unwrap();
+    let record_allocations = allocations_during(|| tessellator.record(&mut encoder, &prepared, &output).unwrap());
+    // Into a pass that is already open: what the crate's own calls cost, beside wgpu's pass setup.
+    let in_pass_allocations = {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        tessellator.record_in_pass(&mut pass, &prepared, &output).unwrap();
+        allocations_during(|| tessellator.record_in_pass(&mut pass, &prepared, &output).unwrap())
+    };
+    let empty_pass_allocations = allocations_during(|| drop(encoder.begin_compute_pass(&Default::default())));
+    drop(encoder);
+    let buffers_before = prepared.buffers_created();
+    let update_allocations =
+        allocations_during(|| tessellator.update(device, queue, &mut prepared, &first, &options).unwrap());
+    println!(
+        "frame: {} points in {} chunk(s); record: {record_allocations} heap allocations \
+         (an empty wgpu compute pass alone: {empty_pass_allocations}; record_in_pass into an open pass: \
+         {in_pass_allocations}); update with the same topology: {update_allocations} heap allocations, \
+         {} new GPU buffers",
+        prepared.point_count(),
+        prepared.chunk_count(),
+        prepared.buffers_created() - buffers_before
+    );
+}
+
+criterion_group!(benches, frame);
+criterion_main!(benches);

@@ -1,0 +1,91 @@
+//! Embedding in a renderer's frame loop: create the tessellator once, prepare once, then each
+//! frame update the points (same topology: no new GPU buffers), record the tessellation and the
+//! draw into one encoder, and submit once. Headless here (a texture), a window works the same.
+//!
+//! `cargo run --release --example embed`
+
+use cardinal_tess::gpu::preview::LineRenderer;
+use cardinal_tess::gpu::{GpuContext, Tessellator};
+use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
+
+/// Waving strands: curve c's point i moves with time t.
+fn strands(t: f32) -> CurveBatch {
+    let curves = (0..64).map(|c| {
+        (0..8)
+            .map(|i| {
+                let x = -1.0 + i as f32 * 2.0 / 7.0;
+                [x, -0.9 + c as f32 * 0.028 + 0.08 * (3.0 * x + t + c as f32 * 0.2).sin()]
+            })
+            .collect::<Vec<[f32; 2]>>()
+    });
+    CurveBatch::from_curves(curves, Ends::Reflect).expect("valid strands")
+}
+
+fn main() -> Result<(), cardinal_tess::Error> {
+    // The renderer's own device and queue (here from the crate's helper; any wgpu device works).
+    let context = GpuContext::new()?;
+    let (device, queue) = (context.device(), context.queue());
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let target = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("frame"),
+        size: wgpu::Extent3d { width: 640, height: 480, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+
+    // Once.
+    let options = TessellateOptions::DEFAULT.with_samples(24);
+    let tessellator = Tessellator::new(device)?;
+    let mut prepared = tessellator.prepare(device, queue, &strands(0.0), &options)?;
+    let output = tessellator.create_output(device, queue, &prepared)?;
+    let lines = LineRenderer::new(device, Dims::D2, format)?;
+    lines.set_view(queue, [-1.0, -1.0], [1.0, 1.0], [0.1, 0.3, 0.8, 1.0]);
+    let buffers_after_setup = prepared.buffers_created();
+
+    let frames = 120;
+    let start = std::time::Instant::now();
+    for frame in 0..frames {
+        tessellator.update(device, queue, &mut prepared, &strands(frame as f32 / 30.0), &options)?;
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+        tessellator.record(&mut encoder, &prepared, &output)?;
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame pass"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: None,
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            lines.draw(&mut pass, &prepared, &output)?;
+        }
+        queue.submit([encoder.finish()]);
+    }
+    device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| cardinal_tess::Error::DeviceLost(e.to_string()))?;
+    let elapsed = start.elapsed();
+    println!(
+        "{frames} frames of {} curves / {} points on {}: {:.2} ms per frame (update + record + draw + submit)",
+        strands(0.0).len(),
+        prepared.point_count(),
+        context.adapter_info().name,
+        elapsed.as_secs_f64() * 1e3 / frames as f64
+    );
+    println!(
+        "GPU buffers created: {buffers_after_setup} at setup, {} after {frames} frames",
+        prepared.buffers_created()
+    );
+    Ok(())
+}
