@@ -1,12 +1,19 @@
 // Cardinal-spline math shared by the entry points. Mirrored function by function in src/cpu.rs.
 
+// The four control points a segment reads: P_{i-1}, P_i, P_{i+1}, P_{i+2}.
+struct Window {
+    p0: vec4<f32>,
+    p1: vec4<f32>,
+    p2: vec4<f32>,
+    p3: vec4<f32>,
+}
+
 // The parameter of sample j of S. Mirrors `sample_u` in src/output.rs.
 fn sample_u(j: u32, samples: u32) -> f32 {
     return f32(j) / f32(samples);
 }
 
 // The cardinal basis eta(u) for tension k: weights of P_{i-1}, P_i, P_{i+1}, P_{i+2}.
-// Mirrors `cardinal_basis` in src/cpu.rs.
 fn cardinal_basis(u: f32, k: f32) -> vec4<f32> {
     let u2 = u * u;
     let u3 = u2 * u;
@@ -18,19 +25,84 @@ fn cardinal_basis(u: f32, k: f32) -> vec4<f32> {
     );
 }
 
-// The point of a segment with window p0..p3 and basis weights w. Mirrors `evaluate_window`.
-fn evaluate_window(p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>, w: vec4<f32>) -> vec4<f32> {
-    return w.x * p0 + w.y * p1 + w.z * p2 + w.w * p3;
+// d eta / du.
+fn cardinal_basis_derivative(u: f32, k: f32) -> vec4<f32> {
+    let u2 = u * u;
+    return vec4<f32>(
+        -k + 4.0 * k * u - 3.0 * k * u2,
+        2.0 * (k - 3.0) * u + 3.0 * (2.0 - k) * u2,
+        k + 2.0 * (3.0 - 2.0 * k) * u + 3.0 * (k - 2.0) * u2,
+        -2.0 * k * u + 3.0 * k * u2,
+    );
 }
 
-// Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit),
-// the basis in between. Mirrors `sample_segment` in src/cpu.rs.
-fn sample_segment(p0: vec4<f32>, p1: vec4<f32>, p2: vec4<f32>, p3: vec4<f32>, j: u32, samples: u32, k: f32) -> vec4<f32> {
+// The cubic Hermite basis: weights of P_i, T_i, P_{i+1}, T_{i+1}.
+fn hermite_basis(u: f32) -> vec4<f32> {
+    let u2 = u * u;
+    let u3 = u2 * u;
+    return vec4<f32>(2.0 * u3 - 3.0 * u2 + 1.0, u3 - 2.0 * u2 + u, -2.0 * u3 + 3.0 * u2, u3 - u2);
+}
+
+// d hermite_basis / du.
+fn hermite_basis_derivative(u: f32) -> vec4<f32> {
+    let u2 = u * u;
+    return vec4<f32>(6.0 * u2 - 6.0 * u, 3.0 * u2 - 4.0 * u + 1.0, -6.0 * u2 + 6.0 * u, 3.0 * u2 - 2.0 * u);
+}
+
+// sum of w_j q_j. Mirrors `weighted` in src/cpu.rs.
+fn weighted(q0: vec4<f32>, q1: vec4<f32>, q2: vec4<f32>, q3: vec4<f32>, w: vec4<f32>) -> vec4<f32> {
+    return w.x * q0 + w.y * q1 + w.z * q2 + w.w * q3;
+}
+
+// A knot interval |b - a|^alpha (three.js: pow(distanceSquared, alpha / 2)).
+fn knot_interval(a: vec4<f32>, b: vec4<f32>, alpha: f32) -> f32 {
+    let d = b - a;
+    return pow(dot(d, d), 0.5 * alpha);
+}
+
+// The segment's tangents T_i, T_{i+1} for u in [0, 1] with non-uniform knots (alpha > 0),
+// as three.js's initNonuniformCatmullRom, times 2k. Mirrors `nonuniform_tangents` in src/cpu.rs.
+fn nonuniform_tangents(w: Window, k: f32, alpha: f32) -> array<vec4<f32>, 2> {
+    var dt0 = knot_interval(w.p0, w.p1, alpha);
+    var dt1 = knot_interval(w.p1, w.p2, alpha);
+    var dt2 = knot_interval(w.p2, w.p3, alpha);
+    // three.js's guard for repeated points.
+    if dt1 < 1e-4 {
+        dt1 = 1.0;
+    }
+    if dt0 < 1e-4 {
+        dt0 = dt1;
+    }
+    if dt2 < 1e-4 {
+        dt2 = dt1;
+    }
+    let t1 = (w.p1 - w.p0) / dt0 - (w.p2 - w.p0) / (dt0 + dt1) + (w.p2 - w.p1) / dt1;
+    let t2 = (w.p2 - w.p1) / dt1 - (w.p3 - w.p1) / (dt1 + dt2) + (w.p3 - w.p2) / dt2;
+    return array<vec4<f32>, 2>(t1 * (dt1 * 2.0 * k), t2 * (dt1 * 2.0 * k));
+}
+
+// Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit);
+// in between the cardinal basis over the window (alpha = 0) or the Hermite cubic with tangents
+// t (alpha > 0). Mirrors `sample_point` in src/cpu.rs.
+fn sample_point(w: Window, t: array<vec4<f32>, 2>, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
     if j == 0u {
-        return p1;
+        return w.p1;
     }
     if j == samples {
-        return p2;
+        return w.p2;
     }
-    return evaluate_window(p0, p1, p2, p3, cardinal_basis(sample_u(j, samples), k));
+    let u = sample_u(j, samples);
+    if alpha == 0.0 {
+        return weighted(w.p0, w.p1, w.p2, w.p3, cardinal_basis(u, k));
+    }
+    return weighted(w.p1, t[0], w.p2, t[1], hermite_basis(u));
+}
+
+// dF/du at sample j. Mirrors `sample_tangent` in src/cpu.rs.
+fn sample_tangent(w: Window, t: array<vec4<f32>, 2>, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
+    let u = sample_u(j, samples);
+    if alpha == 0.0 {
+        return weighted(w.p0, w.p1, w.p2, w.p3, cardinal_basis_derivative(u, k));
+    }
+    return weighted(w.p1, t[0], w.p2, t[1], hermite_basis_derivative(u));
 }

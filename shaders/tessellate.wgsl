@@ -9,16 +9,24 @@ struct Params {
     point_base: u32,
     out_base: u32,
     row_width: u32,
-    _pad: u32,
+    alpha: f32,
+    // FLAG_TANGENTS: also write dF/du.
+    flags: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
+
+const FLAG_TANGENTS: u32 = 1u;
 
 // Where this chunk's points go in the bound output (owned by the output, not the batch).
 struct OutputParams {
     // f32 index in the binding of output point `out_base`'s first coordinate.
     float_offset: u32,
+    // The same in the tangents binding.
+    tangent_float_offset: u32,
     _pad0: u32,
     _pad1: u32,
-    _pad2: u32,
 }
 
 struct SegmentRecord {
@@ -38,6 +46,7 @@ const SAMPLES_PER_INVOCATION: u32 = 8u;
 @group(0) @binding(2) var<storage, read> segments: array<SegmentRecord>;
 @group(1) @binding(0) var<storage, read_write> positions: array<f32>;
 @group(1) @binding(1) var<uniform> output: OutputParams;
+@group(1) @binding(2) var<storage, read_write> tangents: array<f32>;
 
 fn load_point(i: u32) -> vec4<f32> {
     let b = i * DIMS;
@@ -63,6 +72,18 @@ fn store_point(i: u32, p: vec4<f32>) {
     }
 }
 
+fn store_tangent(i: u32, t: vec4<f32>) {
+    let b = output.tangent_float_offset + i * DIMS;
+    tangents[b] = t.x;
+    tangents[b + 1u] = t.y;
+    if DIMS > 2u {
+        tangents[b + 2u] = t.z;
+    }
+    if DIMS > 3u {
+        tangents[b + 3u] = t.w;
+    }
+}
+
 // One invocation evaluates up to SAMPLES_PER_INVOCATION consecutive samples of one segment;
 // the last block of a segment also covers its end point (count = S + 1 on open curves).
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -75,10 +96,15 @@ fn tessellate(@builtin(global_invocation_id) gid: vec3<u32>) {
     let block = invocation % params.blocks_per_segment;
     let record = segments[segment];
     let first = record.first_point - params.point_base;
-    let p0 = load_point(first);
-    let p1 = load_point(first + 1u);
-    let p2 = load_point(first + 2u);
-    let p3 = load_point(first + 3u);
+    let w = Window(load_point(first), load_point(first + 1u), load_point(first + 2u), load_point(first + 3u));
+    let k = params.tension;
+    let alpha = params.alpha;
+    // The per-segment step: tangents for non-uniform knots (unused when alpha = 0).
+    var t = array<vec4<f32>, 2>(vec4<f32>(), vec4<f32>());
+    if alpha != 0.0 {
+        t = nonuniform_tangents(w, k, alpha);
+    }
+    let with_tangents = (params.flags & FLAG_TANGENTS) != 0u;
     let start = block * SAMPLES_PER_INVOCATION;
     var end = min(start + SAMPLES_PER_INVOCATION, params.samples);
     if block + 1u == params.blocks_per_segment {
@@ -86,6 +112,9 @@ fn tessellate(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let out = record.out_offset - params.out_base;
     for (var j = start; j < end; j++) {
-        store_point(out + j, sample_segment(p0, p1, p2, p3, j, params.samples, params.tension));
+        store_point(out + j, sample_point(w, t, j, params.samples, k, alpha));
+        if with_tangents {
+            store_tangent(out + j, sample_tangent(w, t, j, params.samples, k, alpha));
+        }
     }
 }

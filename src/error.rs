@@ -9,6 +9,9 @@ pub enum Error {
     /// The tension k is NaN, infinite or outside [0, 1].
     #[error("tension {0} is not a finite number in [0, 1]")]
     InvalidTension(f32),
+    /// The parameterization exponent alpha is NaN, infinite or outside [0, 1].
+    #[error("alpha {0} is not a finite number in [0, 1]")]
+    InvalidAlpha(f32),
     /// The samples per segment are outside 1..=65536.
     #[error("samples per segment {0} is outside 1..=65536")]
     InvalidSamples(u32),

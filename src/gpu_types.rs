@@ -35,9 +35,16 @@ pub struct Params {
     pub out_base: u32,
     /// Invocations per row of the 2D dispatch (workgroups in x times the workgroup size).
     pub row_width: u32,
-    /// Pads the uniform to 16 bytes.
-    pub _pad: u32,
+    /// The parameterization exponent alpha (0: the cardinal basis).
+    pub alpha: f32,
+    /// [`FLAG_TANGENTS`]: also write dF/du.
+    pub flags: u32,
+    /// Pads the uniform to a multiple of 16 bytes.
+    pub _pad: [u32; 3],
 }
+
+/// `Params::flags` bit: write tangents. Keep in sync with the shader.
+pub const FLAG_TANGENTS: u32 = 1;
 
 /// Where a chunk's points go in the bound output. Keep in sync with `OutputParams` in
 /// shaders/tessellate.wgsl.
@@ -46,8 +53,10 @@ pub struct Params {
 pub struct OutputParams {
     /// f32 index in the binding of output point `out_base`'s first coordinate.
     pub float_offset: u32,
+    /// The same in the tangents binding.
+    pub tangent_float_offset: u32,
     /// Pads the uniform to 16 bytes.
-    pub _pad: [u32; 3],
+    pub _pad: [u32; 2],
 }
 
 /// Counts the draw arguments are written from. Keep in sync with `DrawCounts` in

@@ -101,4 +101,4 @@ pub mod spline;
 
 pub use error::{Error, Result};
 pub use output::{PointInfo, Tessellation};
-pub use spline::{ControlPoint, CurveBatch, Dims, Ends, TessellateOptions};
+pub use spline::{ControlPoint, CurveBatch, Dims, Ends, Parameterization, TessellateOptions};

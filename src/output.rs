@@ -22,18 +22,20 @@ pub struct Tessellation<T = f32> {
     dims: Dims,
     samples: u32,
     positions: Vec<T>,
+    tangents: Option<Vec<T>>,
     curve_out: Vec<usize>,
     curve_segments: Vec<usize>,
 }
 
 impl<T> Tessellation<T> {
     /// Wraps positions computed for `layout` (`dims` per point, in layout order).
-    pub(crate) fn from_layout(dims: Dims, layout: Layout, positions: Vec<T>) -> Self {
+    pub(crate) fn from_layout(dims: Dims, layout: Layout, positions: Vec<T>, tangents: Option<Vec<T>>) -> Self {
         debug_assert_eq!(positions.len(), layout.point_count() * dims.count());
         Tessellation {
             dims,
             samples: layout.samples,
             positions,
+            tangents,
             curve_out: layout.curve_out,
             curve_segments: layout.curve_segments,
         }
@@ -62,6 +64,15 @@ impl<T> Tessellation<T> {
     /// All positions, `dims` per point.
     pub fn positions(&self) -> &[T] {
         &self.positions
+    }
+    /// dF/du at every point (`dims` per point), when tangents were asked for.
+    pub fn tangents(&self) -> Option<&[T]> {
+        self.tangents.as_deref()
+    }
+    /// dF/du at output point `i`, when tangents were asked for and `i` is in range.
+    pub fn tangent(&self, i: usize) -> Option<&[T]> {
+        let d = self.dims.count();
+        self.tangents.as_ref()?.get(i * d..(i + 1) * d)
     }
     /// Takes the positions out.
     pub fn into_positions(self) -> Vec<T> {

@@ -302,7 +302,7 @@ fn check_curve(curve: usize, coords: &[f32], dims: usize, ends: Ends) -> Result<
     Ok(())
 }
 
-/// How to tessellate: tension and samples per segment.
+/// How to tessellate: tension, parameterization, samples per segment, and whether to output tangents.
 #[non_exhaustive]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TessellateOptions {
@@ -310,15 +310,59 @@ pub struct TessellateOptions {
     ///
     /// Default value: 0.5.
     pub tension: f32,
+    /// The parameterization exponent alpha in [0, 1]: 0 is uniform (the cardinal basis), 0.5
+    /// centripetal, 1 chordal. For alpha > 0 each segment is the Hermite cubic with three.js's
+    /// non-uniform Catmull-Rom tangents (knot intervals |P_{j+1} - P_j|^alpha), times 2k.
+    ///
+    /// Default value: 0.0.
+    pub alpha: f32,
     /// Samples per segment S in 1..=65536: segment i emits u = j / S for j = 0..S.
     ///
     /// Default value: 16.
     pub samples: u32,
+    /// Whether to output dF/du (the derivative along the segment's own u) beside each point.
+    ///
+    /// Default value: false.
+    pub tangents: bool,
+}
+
+/// Named parameterizations: the values of [`TessellateOptions::alpha`] they stand for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Parameterization {
+    /// alpha = 0: the cardinal basis.
+    Uniform,
+    /// alpha = 0.5: no cusps or self-intersections within a segment.
+    Centripetal,
+    /// alpha = 1.
+    Chordal,
+}
+
+impl Parameterization {
+    /// The exponent alpha.
+    pub const fn alpha(self) -> f32 {
+        match self {
+            Parameterization::Uniform => 0.0,
+            Parameterization::Centripetal => 0.5,
+            Parameterization::Chordal => 1.0,
+        }
+    }
+}
+
+impl FromStr for Parameterization {
+    type Err = String;
+    fn from_str(s: &str) -> std::result::Result<Self, String> {
+        match s {
+            "uniform" => Ok(Parameterization::Uniform),
+            "centripetal" => Ok(Parameterization::Centripetal),
+            "chordal" => Ok(Parameterization::Chordal),
+            _ => Err(format!("unknown parameterization `{s}` (expected uniform, centripetal or chordal)")),
+        }
+    }
 }
 
 impl TessellateOptions {
-    /// Catmull-Rom (k = 0.5), 16 samples per segment.
-    pub const DEFAULT: Self = TessellateOptions { tension: 0.5, samples: 16 };
+    /// Catmull-Rom (k = 0.5), uniform, 16 samples per segment, no tangents.
+    pub const DEFAULT: Self = TessellateOptions { tension: 0.5, alpha: 0.0, samples: 16, tangents: false };
     /// The largest number of samples per segment.
     pub const MAX_SAMPLES: u32 = 65536;
 
@@ -327,16 +371,33 @@ impl TessellateOptions {
         self.tension = k;
         self
     }
+    /// These options with parameterization exponent `alpha`.
+    pub const fn with_alpha(mut self, alpha: f32) -> Self {
+        self.alpha = alpha;
+        self
+    }
+    /// These options with a named parameterization.
+    pub const fn with_parameterization(self, p: Parameterization) -> Self {
+        self.with_alpha(p.alpha())
+    }
     /// These options with `s` samples per segment.
     pub const fn with_samples(mut self, s: u32) -> Self {
         self.samples = s;
         self
     }
+    /// These options with tangent output on or off.
+    pub const fn with_tangents(mut self, tangents: bool) -> Self {
+        self.tangents = tangents;
+        self
+    }
 
-    /// Checks the tension and the sample count.
+    /// Checks the tension, alpha and the sample count.
     pub fn validate(&self) -> Result<()> {
         if !(self.tension.is_finite() && (0.0..=1.0).contains(&self.tension)) {
             return Err(Error::InvalidTension(self.tension));
+        }
+        if !(self.alpha.is_finite() && (0.0..=1.0).contains(&self.alpha)) {
+            return Err(Error::InvalidAlpha(self.alpha));
         }
         if !(1..=Self::MAX_SAMPLES).contains(&self.samples) {
             return Err(Error::InvalidSamples(self.samples));

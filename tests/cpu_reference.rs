@@ -2,7 +2,7 @@
 
 mod common;
 
-use cardinal_tess::cpu::{self, cardinal_basis, evaluate_window};
+use cardinal_tess::cpu::{self, cardinal_basis, weighted};
 use cardinal_tess::gpu::plan_chunks;
 use cardinal_tess::layout::{Layout, windows};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions};
@@ -30,7 +30,7 @@ fn tangents_are_k_times_the_chord_of_the_neighbours() {
     let p = [0.3f64, -1.7, 2.9, 0.4];
     let h = 1e-6;
     for k in TENSIONS.map(f64::from) {
-        let f = |u: f64| evaluate_window(p, cardinal_basis(u, k));
+        let f = |u: f64| weighted(p, cardinal_basis(u, k));
         let start = (f(h) - f(0.0)) / h;
         let end = (f(1.0) - f(1.0 - h)) / h;
         assert!((start - k * (p[2] - p[0])).abs() < 1e-4, "k={k}: {start}");
@@ -52,7 +52,7 @@ fn curves_are_c1_across_segments_in_every_end_mode() {
             for pair in segments.windows(2) {
                 let eval = |first: u32, u: f64, comp: usize| {
                     let p = std::array::from_fn(|r| w[(first as usize + r) * 3 + comp]);
-                    evaluate_window(p, cardinal_basis(u, k))
+                    weighted(p, cardinal_basis(u, k))
                 };
                 for comp in 0..3 {
                     let (a, b) = (pair[0].first_point, pair[1].first_point);

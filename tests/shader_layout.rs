@@ -44,6 +44,10 @@ fn output_params_and_draw_counts_match_rust() {
     let (size, members) = wgsl_layout(&module(), "OutputParams");
     assert_eq!(size as usize, size_of::<OutputParams>());
     assert_eq!(members[0], ("float_offset".to_string(), std::mem::offset_of!(OutputParams, float_offset) as u32));
+    assert_eq!(
+        members[1],
+        ("tangent_float_offset".to_string(), std::mem::offset_of!(OutputParams, tangent_float_offset) as u32)
+    );
     let (size, members) = wgsl_layout(&parse(DRAW_ARGS_SOURCE), "DrawCounts");
     assert_eq!(size as usize, size_of::<DrawCounts>());
     assert_eq!(members[0], ("index_count".to_string(), std::mem::offset_of!(DrawCounts, index_count) as u32));
@@ -80,8 +84,10 @@ fn params_layout_matches_rust() {
         ("point_base", std::mem::offset_of!(Params, point_base)),
         ("out_base", std::mem::offset_of!(Params, out_base)),
         ("row_width", std::mem::offset_of!(Params, row_width)),
-        ("_pad", std::mem::offset_of!(Params, _pad)),
+        ("alpha", std::mem::offset_of!(Params, alpha)),
+        ("flags", std::mem::offset_of!(Params, flags)),
     ];
+    let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
     let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
     assert_eq!(members, rust);
     assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");

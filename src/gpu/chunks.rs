@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use crate::gpu_types::{Params, SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu_types::{FLAG_TANGENTS, Params, SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE};
 use crate::spline::TessellateOptions;
 
 /// The most workgroups one dispatch covers: 65535 in x times 65535 in y.
@@ -32,7 +32,9 @@ impl Chunk {
             point_base: self.points.start as u32,
             out_base: self.out.start as u32,
             row_width: groups[0] * WORKGROUP_SIZE,
-            _pad: 0,
+            alpha: options.alpha,
+            flags: if options.tangents { FLAG_TANGENTS } else { 0 },
+            _pad: [0; 3],
         };
         (params, groups)
     }

@@ -32,6 +32,8 @@ struct ChunkBuffers {
     segments: wgpu::Buffer,
     output: wgpu::Buffer,
     readback: wgpu::Buffer,
+    /// Made only for batches that ask for tangents.
+    tangents: Option<TangentBuffers>,
     inputs: wgpu::BindGroup,
     /// The output bound whole, its points starting at f32 0.
     output_group: wgpu::BindGroup,
@@ -63,6 +65,7 @@ impl GpuTessellator {
         let layout = Layout::new(batch, options)?;
         let dims = batch.dims();
         let mut positions = vec![0.0f32; layout.point_count() * dims.count()];
+        let mut tangents = options.tangents.then(|| vec![0.0f32; positions.len()]);
         if !layout.segments.is_empty() {
             self.context.check()?;
             let windows: Vec<f32> = layout::windows(batch);
@@ -70,17 +73,18 @@ impl GpuTessellator {
             let device = self.context.device().clone();
             let result = scoped(&device, || {
                 for chunk in &chunks {
-                    self.run_chunk(chunk, dims, options, &windows, &layout.segments, &mut positions)?;
+                    let out = Outputs { positions: &mut positions, tangents: tangents.as_deref_mut() };
+                    self.run_chunk(chunk, dims, options, &windows, &layout.segments, out)?;
                 }
                 Ok(())
             });
             self.context.check()?;
             result?;
         }
-        Ok(Tessellation::from_layout(dims, layout, positions))
+        Ok(Tessellation::from_layout(dims, layout, positions, tangents))
     }
 
-    /// Uploads one chunk, dispatches it, and copies its points into `positions`.
+    /// Uploads one chunk, dispatches it, and copies its points (and tangents) into `out`.
     fn run_chunk(
         &mut self,
         chunk: &Chunk,
@@ -88,7 +92,7 @@ impl GpuTessellator {
         options: &TessellateOptions,
         windows: &[f32],
         records: &[SegmentRecord],
-        positions: &mut [f32],
+        out: Outputs<'_>,
     ) -> Result<()> {
         let d = dims.count();
         let out_bytes = (chunk.out.len() * d * 4) as u64;
@@ -97,7 +101,7 @@ impl GpuTessellator {
             .max((chunk.segments.len() * size_of::<SegmentRecord>()) as u64);
         let GpuTessellator { context, pipelines, max_chunk_bytes, buffers } = self;
         let (device, queue) = (context.device(), context.queue());
-        let buffers = ChunkBuffers::ensure(buffers, device, pipelines, needed, *max_chunk_bytes);
+        let buffers = ChunkBuffers::ensure(buffers, device, pipelines, needed, *max_chunk_bytes, options.tangents);
 
         let (params, [groups_x, groups_y]) = chunk.dispatch(options);
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
@@ -121,17 +125,43 @@ impl GpuTessellator {
             pass.dispatch_workgroups(groups_x, groups_y, 1);
         }
         encoder.copy_buffer_to_buffer(&buffers.output, 0, &buffers.readback, 0, out_bytes);
+        if let Some(tangents) = &buffers.tangents {
+            encoder.copy_buffer_to_buffer(&tangents.output, 0, &tangents.readback, 0, out_bytes);
+        }
         queue.submit([encoder.finish()]);
 
-        let slice = buffers.readback.slice(..out_bytes);
-        map_and_wait(device, &slice)?;
-        {
-            let view = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?;
-            positions[chunk.out.start * d..chunk.out.end * d].copy_from_slice(bytemuck::cast_slice(&view));
+        let range = chunk.out.start * d..chunk.out.end * d;
+        read_into(device, &buffers.readback, out_bytes, &mut out.positions[range.clone()])?;
+        if let (Some(tangents), Some(dst)) = (&buffers.tangents, out.tangents) {
+            read_into(device, &tangents.readback, out_bytes, &mut dst[range])?;
         }
-        buffers.readback.unmap();
         Ok(())
     }
+}
+
+/// Where a batch's results go on the host.
+struct Outputs<'a> {
+    positions: &'a mut [f32],
+    tangents: Option<&'a mut [f32]>,
+}
+
+/// Maps the first `bytes` of `readback`, copies them into `dst` and unmaps.
+fn read_into(device: &wgpu::Device, readback: &wgpu::Buffer, bytes: u64, dst: &mut [f32]) -> Result<()> {
+    let slice = readback.slice(..bytes);
+    map_and_wait(device, &slice)?;
+    {
+        let view = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?;
+        dst.copy_from_slice(bytemuck::cast_slice(&view));
+    }
+    readback.unmap();
+    Ok(())
+}
+
+/// The tangents' output and readback buffers, beside the positions'.
+#[derive(Debug)]
+struct TangentBuffers {
+    output: wgpu::Buffer,
+    readback: wgpu::Buffer,
 }
 
 /// A binding of all of `b`.
@@ -147,17 +177,18 @@ impl ChunkBuffers {
         pipelines: &TessellatePipelines,
         needed: u64,
         max: u64,
+        tangents: bool,
     ) -> &'a ChunkBuffers {
-        if slot.as_ref().is_some_and(|b| b.capacity < needed) {
+        if slot.as_ref().is_some_and(|b| b.capacity < needed || (tangents && b.tangents.is_none())) {
             *slot = None;
         }
         slot.get_or_insert_with(|| {
             let capacity = needed.next_power_of_two().min(max).max(needed);
-            ChunkBuffers::new(device, pipelines, capacity)
+            ChunkBuffers::new(device, pipelines, capacity, tangents)
         })
     }
 
-    fn new(device: &wgpu::Device, pipelines: &TessellatePipelines, capacity: u64) -> Self {
+    fn new(device: &wgpu::Device, pipelines: &TessellatePipelines, capacity: u64, tangents: bool) -> Self {
         let buffer = |label, size, usage| {
             device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false })
         };
@@ -169,10 +200,31 @@ impl ChunkBuffers {
         let readback = buffer("cardinal-tess readback", capacity, U::MAP_READ | U::COPY_DST);
         // Zero-filled by wgpu: float_offset 0, the chunk's points start the binding.
         let output_params = buffer("cardinal-tess output params", size_of::<OutputParams>() as u64, U::UNIFORM);
-        let (params_group, output_group) =
-            ([whole(&params), whole(&points), whole(&segments)], [whole(&output), whole(&output_params)]);
-        let inputs = bind_group(device, "cardinal-tess inputs", &pipelines.inputs_layout, &params_group);
-        let output_group = bind_group(device, "cardinal-tess output", &pipelines.output_layout, &output_group);
-        ChunkBuffers { capacity, params, points, segments, output, readback, inputs, output_group }
+        let tangents = tangents.then(|| TangentBuffers {
+            output: buffer("cardinal-tess tangents", capacity, U::STORAGE | U::COPY_SRC),
+            readback: buffer("cardinal-tess tangents readback", capacity, U::MAP_READ | U::COPY_DST),
+        });
+        // Without tangents the shader never writes its binding: a small placeholder serves.
+        let placeholder;
+        let tangent_binding = match &tangents {
+            Some(t) => whole(&t.output),
+            None => {
+                placeholder = buffer("cardinal-tess no tangents", 16, U::STORAGE);
+                whole(&placeholder)
+            }
+        };
+        let inputs = bind_group(
+            device,
+            "cardinal-tess inputs",
+            &pipelines.inputs_layout,
+            &[whole(&params), whole(&points), whole(&segments)],
+        );
+        let output_group = bind_group(
+            device,
+            "cardinal-tess output",
+            &pipelines.output_layout,
+            &[whole(&output), whole(&output_params), tangent_binding],
+        );
+        ChunkBuffers { capacity, params, points, segments, output, readback, tangents, inputs, output_group }
     }
 }

@@ -45,8 +45,10 @@ impl TessellatePipelines {
             };
             let inputs_layout =
                 layout("cardinal-tess inputs bind group layout", &[entry(0, UNIFORM), entry(1, READ), entry(2, READ)]);
-            let output_layout =
-                layout("cardinal-tess output bind group layout", &[entry(0, READ_WRITE), entry(1, UNIFORM)]);
+            let output_layout = layout(
+                "cardinal-tess output bind group layout",
+                &[entry(0, READ_WRITE), entry(1, UNIFORM), entry(2, READ_WRITE)],
+            );
             let draw_args_layout =
                 layout("cardinal-tess draw args bind group layout", &[entry(0, UNIFORM), entry(1, READ_WRITE)]);
 

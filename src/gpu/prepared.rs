@@ -17,13 +17,21 @@ pub const PRIMITIVE_RESTART: u32 = u32::MAX;
 pub(crate) struct Topology {
     pub dims: Option<Dims>,
     pub samples: u32,
+    /// Outputs hold a tangents buffer or not.
+    pub tangents: bool,
     pub offsets: Vec<usize>,
     pub ends: Vec<Ends>,
 }
 
 impl Topology {
-    pub fn of(batch: &CurveBatch, samples: u32) -> Self {
-        Topology { dims: Some(batch.dims()), samples, offsets: batch.offsets().to_vec(), ends: batch.ends().to_vec() }
+    pub fn of(batch: &CurveBatch, options: &TessellateOptions) -> Self {
+        Topology {
+            dims: Some(batch.dims()),
+            samples: options.samples,
+            tangents: options.tangents,
+            offsets: batch.offsets().to_vec(),
+            ends: batch.ends().to_vec(),
+        }
     }
 }
 

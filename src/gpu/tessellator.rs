@@ -51,6 +51,8 @@ pub struct GpuOutput {
     buffer: wgpu::Buffer,
     offset: u64,
     size: u64,
+    /// dF/du beside the points (same layout, offset 0), when the batch asks for tangents.
+    tangents: Option<wgpu::Buffer>,
     /// Per chunk: the output binding and where the chunk starts in it.
     groups: Vec<wgpu::BindGroup>,
     _params: wgpu::Buffer,
@@ -68,6 +70,11 @@ impl GpuOutput {
     /// Bytes the points take from the offset.
     pub fn size(&self) -> u64 {
         self.size
+    }
+    /// The tangents buffer (the crate's own, offset 0, `dims` f32 per point), when the batch was
+    /// prepared with tangents.
+    pub fn tangent_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.tangents.as_ref()
     }
     /// The points as a vertex buffer slice (see [`vertex_buffer_layout`]); needs VERTEX usage.
     pub fn vertex_slice(&self) -> Result<wgpu::BufferSlice<'_>> {
@@ -133,9 +140,11 @@ impl Tessellator {
     ) -> Result<()> {
         let limits = device.limits();
         let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
-        let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
+        // Each chunk's parameters at their own aligned offset.
+        let params_stride = (size_of::<crate::gpu_types::Params>() as u64)
+            .next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
         let d = batch.dims().count();
-        let topology = Topology::of(batch, options.samples);
+        let topology = Topology::of(batch, options);
         let topology_changed = topology != prepared.topology;
 
         if topology_changed {
@@ -153,7 +162,7 @@ impl Tessellator {
                     let (_, groups) = chunk.dispatch(options);
                     let p = PreparedChunk {
                         groups,
-                        params_offset: i as u64 * uniform_align,
+                        params_offset: i as u64 * params_stride,
                         points: points_end..points_end + points_bytes,
                         segments: segments_end..segments_end + segments_bytes,
                         inputs: None,
@@ -164,7 +173,9 @@ impl Tessellator {
                     p
                 })
                 .collect();
-            if !out_ranges(&prepared.chunks).eq(out_ranges(&prepared_chunks)) {
+            if !out_ranges(&prepared.chunks).eq(out_ranges(&prepared_chunks))
+                || prepared.topology.tangents != topology.tangents
+            {
                 prepared.generation += 1;
             }
             prepared.chunks = prepared_chunks;
@@ -175,7 +186,7 @@ impl Tessellator {
         let segments_size = chunks.last().map_or(0, |c| c.segments.end);
         let mut rebind = prepared.points.ensure(device, points_size, created)?;
         rebind |= prepared.segments.ensure(device, segments_size, created)?;
-        rebind |= prepared.params.ensure(device, chunks.len() as u64 * uniform_align, created)?;
+        rebind |= prepared.params.ensure(device, chunks.len() as u64 * params_stride, created)?;
         rebind |= prepared.counts.ensure(device, size_of::<DrawCounts>() as u64, created)?;
         rebind |= prepared.draw_args.ensure(device, DRAW_ARGS_SIZE, created)?;
 
@@ -272,12 +283,25 @@ impl Tessellator {
         }
         let limits = device.limits();
         let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
-        let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
+        let params_stride =
+            (size_of::<OutputParams>() as u64).next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
         let point_bytes = (prepared.dims.count() * 4) as u64;
         scoped(device, || {
+            use wgpu::BufferUsages as U;
+            let tangent_buffer = |size| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("cardinal-tess tangents"),
+                    size,
+                    usage: U::STORAGE | U::VERTEX | U::COPY_SRC,
+                    mapped_at_creation: false,
+                })
+            };
+            let tangents = prepared.topology.tangents.then(|| tangent_buffer(needed.max(16)));
+            // Without tangents the shader never writes its binding: a small placeholder serves.
+            let tangent_binding = tangents.clone().unwrap_or_else(|| tangent_buffer(16));
             let params = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output params"),
-                size: (prepared.chunks.len() as u64 * uniform_align).max(16),
+                size: (prepared.chunks.len() as u64 * params_stride).max(16),
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
@@ -290,11 +314,22 @@ impl Tessellator {
                     let start = offset + c.chunk.out.start as u64 * point_bytes;
                     let end = offset + c.chunk.out.end as u64 * point_bytes;
                     let bind = start - start % storage_align;
-                    let shift = OutputParams { float_offset: ((start - bind) / 4) as u32, _pad: [0; 3] };
-                    let params_offset = i as u64 * uniform_align;
+                    // The tangents buffer is the crate's, from 0: the same rule without the offset.
+                    let (t_start, t_end) = (start - offset, end - offset);
+                    let t_bind = if tangents.is_some() { t_start - t_start % storage_align } else { 0 };
+                    let t_size = if tangents.is_some() { t_end - t_bind } else { 16 };
+                    let shift = OutputParams {
+                        float_offset: ((start - bind) / 4) as u32,
+                        tangent_float_offset: ((t_start - t_bind) / 4) as u32 * u32::from(tangents.is_some()),
+                        _pad: [0; 2],
+                    };
+                    let params_offset = i as u64 * params_stride;
                     queue.write_buffer(&params, params_offset, bytemuck::bytes_of(&shift));
-                    let entries =
-                        [(buffer, bind, end - bind), (&params, params_offset, size_of::<OutputParams>() as u64)];
+                    let entries = [
+                        (buffer, bind, end - bind),
+                        (&params, params_offset, size_of::<OutputParams>() as u64),
+                        (&tangent_binding, t_bind, t_size),
+                    ];
                     bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries)
                 })
                 .collect();
@@ -305,6 +340,7 @@ impl Tessellator {
                 buffer: buffer.clone(),
                 offset,
                 size: needed,
+                tangents,
                 groups,
                 _params: params,
             })
