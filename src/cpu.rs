@@ -119,6 +119,16 @@ pub fn nonuniform_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alph
     [t1, t2]
 }
 
+/// The segment's own end tangents T_i, T_{i+1} (dF/du at u = 0 and 1): k (P_{i+1} - P_{i-1}) and
+/// k (P_{i+2} - P_i) for alpha = 0, else [`nonuniform_tangents`].
+pub fn segment_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha: T) -> [[T; D]; 2] {
+    if alpha == T::default() {
+        [std::array::from_fn(|c| k * (w[2][c] - w[0][c])), std::array::from_fn(|c| k * (w[3][c] - w[1][c]))]
+    } else {
+        nonuniform_tangents(w, k, alpha)
+    }
+}
+
 /// How a sample is evaluated; depends only on j, S, k and alpha, so it is computed once per j.
 #[derive(Clone, Copy)]
 enum SampleWeights<T> {

@@ -91,6 +91,7 @@
 //! # Ok(()) }
 //! ```
 
+pub mod bezier;
 pub mod cpu;
 pub mod error;
 pub mod gpu;

@@ -5,9 +5,9 @@ mod cli;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 
-use cardinal_tess::{Ends, TessellateOptions};
+use cardinal_tess::{Ends, Parameterization, TessellateOptions};
 use cli::backend::Backend;
 
 /// Tessellate Cardinal (Catmull-Rom) splines on the GPU, checked against a CPU reference.
@@ -16,6 +16,29 @@ use cli::backend::Backend;
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+}
+
+/// The shape of the curves: tension, ends and parameterization.
+#[derive(Args)]
+struct CurveArgs {
+    /// Tension k in [0, 1]: the tangent at P_i is k (P_{i+1} - P_{i-1}); 0.5 is Catmull-Rom.
+    #[arg(long, default_value_t = 0.5, value_parser = parse_unit::<true>)]
+    tension: f32,
+    /// End mode of every curve: reflect, clamp, phantom or closed.
+    #[arg(long, default_value = "reflect")]
+    ends: Ends,
+    /// Knot parameterization: uniform (alpha 0), centripetal (0.5) or chordal (1).
+    #[arg(long, default_value = "uniform", conflicts_with = "alpha")]
+    param: Parameterization,
+    /// Knot parameterization exponent alpha in [0, 1] (instead of --param).
+    #[arg(long, value_parser = parse_unit::<false>)]
+    alpha: Option<f32>,
+}
+
+impl CurveArgs {
+    fn options(&self) -> TessellateOptions {
+        TessellateOptions::DEFAULT.with_tension(self.tension).with_alpha(self.alpha.unwrap_or(self.param.alpha()))
+    }
 }
 
 #[derive(Subcommand)]
@@ -33,27 +56,40 @@ enum Command {
         /// Output CSV; `-` or nothing writes stdout.
         #[arg(short, long)]
         output: Option<PathBuf>,
-        /// Tension k in [0, 1]: the tangent at P_i is k (P_{i+1} - P_{i-1}); 0.5 is Catmull-Rom.
-        #[arg(long, default_value_t = 0.5, value_parser = parse_tension)]
-        tension: f32,
+        #[command(flatten)]
+        curve: CurveArgs,
         /// Samples per segment, 1..=65536.
         #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=65536))]
         samples: u32,
-        /// End mode of every curve: reflect, clamp, phantom or closed.
-        #[arg(long, default_value = "reflect")]
-        ends: Ends,
+        /// Also output dF/du (columns dx,dy[,dz[,dw]] after the position).
+        #[arg(long)]
+        tangents: bool,
         /// Where to run.
         #[arg(long, value_enum, default_value_t = Backend::Auto)]
         backend: Backend,
+    },
+    /// Convert every segment exactly to a cubic Bézier: CSV (`curve,segment,x0,y0,..,x3,y3`), or
+    /// an SVG path of `C` commands when OUTPUT ends in .svg (2D).
+    Bezier {
+        /// Input CSV; `-` or nothing reads stdin.
+        input: Option<PathBuf>,
+        /// Output CSV or .svg; `-` or nothing writes CSV to stdout.
+        #[arg(short, long)]
+        output: Option<PathBuf>,
+        #[command(flatten)]
+        curve: CurveArgs,
     },
     /// List the GPU adapters, the one chosen and its limits.
     Info,
 }
 
-fn parse_tension(text: &str) -> Result<f32, String> {
-    let k: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
-    TessellateOptions::DEFAULT.with_tension(k).validate().map_err(|e| e.to_string())?;
-    Ok(k)
+/// A number in [0, 1]; `TENSION` picks the message's name.
+fn parse_unit<const TENSION: bool>(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let options =
+        if TENSION { TessellateOptions::DEFAULT.with_tension(v) } else { TessellateOptions::DEFAULT.with_alpha(v) };
+    options.validate().map_err(|e| e.to_string())?;
+    Ok(v)
 }
 
 fn main() -> ExitCode {
@@ -65,10 +101,11 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
         Command::Demo { output } => cli::demo::run(&output),
-        Command::Tessellate { input, output, tension, samples, ends, backend } => {
-            let options = TessellateOptions::DEFAULT.with_tension(tension).with_samples(samples);
-            cli::tessellate::run(cli::tessellate::Args { input, output, options, ends, backend })
+        Command::Tessellate { input, output, curve, samples, tangents, backend } => {
+            let options = curve.options().with_samples(samples).with_tangents(tangents);
+            cli::tessellate::run(cli::tessellate::Args { input, output, options, ends: curve.ends, backend })
         }
+        Command::Bezier { input, output, curve } => cli::bezier::run(input, output, curve.ends, curve.options()),
         Command::Info => cli::info::run(),
     };
     match result {

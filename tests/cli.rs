@@ -241,7 +241,11 @@ fn demo_writes_the_svg_and_the_summary() {
     }
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.trim_end().ends_with("</svg>"));
-    assert_eq!(picture.matches("<polyline").count() + picture.matches("<polygon").count(), 2400);
+    assert_eq!(
+        picture.matches("<polyline").count() + picture.matches("<polygon").count(),
+        2400 + 3 * 2,
+        "the sample batch and two figures in three parameterizations"
+    );
 }
 
 #[test]

@@ -2,7 +2,8 @@
 //! `curve,segment,u,x,y[,z[,w]]` out, floats as the shortest text that reads back the same.
 
 use std::collections::HashSet;
-use std::io::Write;
+use std::io::{Read, Write};
+use std::path::Path;
 
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, Tessellation};
 
@@ -13,6 +14,21 @@ pub struct CsvBatch {
     pub ids: Vec<i64>,
     /// The line of each curve's first row.
     pub lines: Vec<usize>,
+}
+
+/// Reads CSV from `path`, or stdin for `None` or `-`. Every curve gets `ends`.
+pub fn read_input(path: Option<&Path>, ends: Ends) -> Result<CsvBatch, String> {
+    match path.filter(|p| p.as_os_str() != "-") {
+        Some(path) => {
+            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+            read(&text, &path.display().to_string(), ends)
+        }
+        None => {
+            let mut text = String::new();
+            std::io::stdin().read_to_string(&mut text).map_err(|e| format!("cannot read stdin: {e}"))?;
+            read(&text, "stdin", ends)
+        }
+    }
 }
 
 /// Parses CSV text; `source` names the input in messages. Every curve gets `ends`.
@@ -104,17 +120,24 @@ fn push(out: &mut CsvBatch, coords: &[f32], id: i64, line: usize, ends: Ends, so
     Ok(())
 }
 
-/// Writes the tessellation as CSV, naming curves by their input ids.
-pub fn write(t: &Tessellation, ids: &[i64], out: &mut impl Write) -> std::io::Result<()> {
-    let d = t.dims().count();
-    out.write_all(["curve,segment,u,x,y\n", "curve,segment,u,x,y,z\n", "curve,segment,u,x,y,z,w\n"][d - 2].as_bytes())?;
+/// Writes the tessellation as CSV, naming curves by their input ids; with tangents, their
+/// columns `dx,dy[,dz[,dw]]` follow the position.
+pub fn write(t: &Tessellation, ids: &[i64], out: &mut dyn Write) -> std::io::Result<()> {
+    let names = &["x", "y", "z", "w"][..t.dims().count()];
+    write!(out, "curve,segment,u,{}", names.join(","))?;
+    if t.tangents().is_some() {
+        let d: Vec<String> = names.iter().map(|n| format!("d{n}")).collect();
+        write!(out, ",{}", d.join(","))?;
+    }
+    writeln!(out)?;
     for (c, id) in ids.iter().enumerate() {
-        for (segment, u, p) in t.curve_points(c) {
+        let first = t.curve_offsets()[c];
+        for (i, (segment, u, p)) in t.curve_points(c).enumerate() {
             write!(out, "{id},{segment},{u}")?;
-            for v in p {
+            for v in p.iter().chain(t.tangent(first + i).into_iter().flatten()) {
                 write!(out, ",{v}")?;
             }
-            out.write_all(b"\n")?;
+            writeln!(out)?;
         }
     }
     Ok(())

@@ -4,9 +4,10 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu};
+use cardinal_tess::{CurveBatch, Dims, Ends, Parameterization, TessellateOptions, Tessellation, cpu};
 
 use crate::cli::backend::{Backend, Runner};
+use crate::cli::svg::{Annotations, Layer};
 use crate::cli::{output_file, svg};
 
 const CURVES_PER_MODE: usize = 600;
@@ -84,6 +85,30 @@ fn max_error(got: &Tessellation, reference: &Tessellation<f64>) -> f64 {
     got.positions().iter().zip(reference.positions()).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max)
 }
 
+/// Parameterizations compared in the last panel, with their colours.
+const PARAMS: [(Parameterization, &str, &str); 3] = [
+    (Parameterization::Uniform, "uniform", "#d62728"),
+    (Parameterization::Centripetal, "centripetal", "#2ca02c"),
+    (Parameterization::Chordal, "chordal", "#1f77b4"),
+];
+
+/// The classic comparison: control points spaced very unevenly, where the uniform curve makes a
+/// loop or cusp and the chordal one swings wide, and only the centripetal one does neither.
+fn parameterization_batch() -> CurveBatch {
+    let top = -2.0 * (PANEL + GAP);
+    let figures: [&[[f32; 2]]; 2] = [
+        &[[0.0, 0.0], [300.0, 640.0], [360.0, 660.0], [800.0, 100.0]],
+        &[[0.0, 60.0], [160.0, 640.0], [330.0, 560.0], [420.0, 690.0], [860.0, 120.0]],
+    ];
+    let mut batch = CurveBatch::new(Dims::D2);
+    for (f, points) in figures.iter().enumerate() {
+        let x = 60.0 + f as f32 * (PANEL + GAP);
+        let placed: Vec<[f32; 2]> = points.iter().map(|p| [x + p[0], top + 100.0 + p[1]]).collect();
+        batch.push_curve(&placed, Ends::Reflect).expect("valid figure");
+    }
+    batch
+}
+
 pub fn run(svg_path: &Path) -> Result<(), String> {
     let batch = sample_batch();
     let options = TessellateOptions::DEFAULT;
@@ -99,14 +124,11 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     );
     println!("  tension k = {}, {} samples per segment", options.tension, options.samples);
     println!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len());
-    let mut picture = &on_cpu;
-    let on_gpu;
-    match Runner::open(Backend::Gpu) {
+    let mut runner = match Runner::open(Backend::Gpu) {
         Ok(mut gpu) => {
             println!("  adapter: {}", gpu.describe());
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));
-            on_gpu = result.map_err(|e| e.to_string())?;
-            let error = max_error(&on_gpu, &reference);
+            let error = max_error(&result.map_err(|e| e.to_string())?, &reference);
             println!(
                 "  GPU time: {:.3} ms (upload, dispatch, readback; median of {runs} after a warm-up)",
                 ms(gpu_time)
@@ -116,27 +138,51 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
                 "  max error GPU vs f64 reference: {error:.3e} ({:.2e} of the extent {extent})",
                 error / f64::from(extent)
             );
-            picture = &on_gpu;
+            gpu
         }
         Err(e) => {
             println!("  adapter: none ({e}); ran on the CPU only");
             println!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time));
+            Runner::Cpu
         }
-    }
+    };
     println!("  max error CPU f32 vs f64 reference: {:.3e}", max_error(&on_cpu, &reference));
+    let picture = runner.run(&batch, &options).map_err(|e| e.to_string())?;
 
-    let labels: Vec<(String, f32, f32)> = Ends::ALL
-        .iter()
-        .enumerate()
-        .map(|(m, e)| {
-            (e.name().to_string(), (m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0)
-        })
-        .collect();
+    // The last panel: one set of control points, three parameterizations, on the same backend.
+    let figure = parameterization_batch();
+    let mut compared = Vec::new();
+    let mut worst = 0.0f64;
+    for (param, _, _) in PARAMS {
+        let options = TessellateOptions::DEFAULT.with_parameterization(param).with_samples(64);
+        let t = runner.run(&figure, &options).map_err(|e| e.to_string())?;
+        worst = worst.max(max_error(&t, &cpu::reference(&figure, &options).map_err(|e| e.to_string())?));
+        compared.push(t);
+    }
+    println!(
+        "  uniform, centripetal and chordal curves through the same points: max error {worst:.3e} vs the reference"
+    );
+
+    let mut notes = Annotations::default();
+    for (m, e) in Ends::ALL.iter().enumerate() {
+        let (x, y) = ((m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0);
+        notes.labels.push((e.name().to_string(), x, y));
+    }
+    let legend_y = -(PANEL + GAP) - GAP + 25.0;
+    for (i, (_, name, color)) in PARAMS.iter().enumerate() {
+        let text = format!(r#"<tspan fill="{color}">{name}</tspan>"#);
+        notes.labels.push((text, i as f32 * 560.0, legend_y));
+    }
+    notes.markers.extend(figure.coords().chunks(2).map(|p| ([p[0], p[1]], "black")));
     let style = |c: usize| {
         let ends = batch.ends()[c];
         (COLORS[ends as usize], ends == Ends::Closed)
     };
-    output_file::write_atomically(svg_path, |w| svg::write(picture, style, &labels, w))?;
+    let styles: Vec<Box<dyn Fn(usize) -> (&'static str, bool)>> =
+        PARAMS.iter().map(|&(_, _, color)| Box::new(move |_| (color, false)) as Box<dyn Fn(usize) -> _>).collect();
+    let mut layers = vec![Layer { curves: &picture, style: &style }];
+    layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style: style.as_ref() }));
+    output_file::write_atomically(svg_path, |w| svg::write(&layers, &notes, w))?;
     println!("  wrote {}", svg_path.display());
     Ok(())
 }

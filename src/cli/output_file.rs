@@ -26,6 +26,14 @@ pub fn write_atomically(
     })
 }
 
+/// Writes `path` atomically, or stdout for `None` or `-`, through `fill`.
+pub fn write_to(path: Option<&Path>, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
+    match path.filter(|p| p.as_os_str() != "-") {
+        Some(path) => write_atomically(path, |w| fill(w)),
+        None => write_stdout(|w| fill(w)),
+    }
+}
+
 /// Writes to stdout through `fill`.
 pub fn write_stdout(
     fill: impl FnOnce(&mut BufWriter<std::io::StdoutLock>) -> std::io::Result<()>,

@@ -1,6 +1,5 @@
 //! `cardinal-tess tessellate`: CSV in, CSV out.
 
-use std::io::Read;
 use std::path::PathBuf;
 
 use cardinal_tess::{Ends, TessellateOptions};
@@ -16,25 +15,8 @@ pub struct Args {
     pub backend: Backend,
 }
 
-/// `-` or nothing means the standard stream.
-fn named(path: &Option<PathBuf>) -> Option<&PathBuf> {
-    path.as_ref().filter(|p| p.as_os_str() != "-")
-}
-
 pub fn run(args: Args) -> Result<(), String> {
-    let (text, source) = match named(&args.input) {
-        Some(path) => {
-            let text = std::fs::read_to_string(path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
-            (text, path.display().to_string())
-        }
-        None => {
-            let mut text = String::new();
-            std::io::stdin().read_to_string(&mut text).map_err(|e| format!("cannot read stdin: {e}"))?;
-            (text, "stdin".to_string())
-        }
-    };
-    let input = csv::read(&text, &source, args.ends)?;
-    drop(text);
+    let input = csv::read_input(args.input.as_deref(), args.ends)?;
     let mut runner = Runner::open(args.backend)?;
     let tessellation = runner.run(&input.batch, &args.options).map_err(|e| e.to_string())?;
     eprintln!(
@@ -43,9 +25,5 @@ pub fn run(args: Args) -> Result<(), String> {
         tessellation.len(),
         runner.describe()
     );
-    let write = |w: &mut dyn std::io::Write| csv::write(&tessellation, &input.ids, &mut &mut *w);
-    match named(&args.output) {
-        Some(path) => output_file::write_atomically(path, |w| write(w)),
-        None => output_file::write_stdout(|w| write(w)),
-    }
+    output_file::write_to(args.output.as_deref(), |w| csv::write(&tessellation, &input.ids, w))
 }
