@@ -259,3 +259,75 @@ fn info_names_the_chosen_adapter() {
     let out = stdout(&o);
     assert!(out.contains("chosen: ") && out.contains("max_storage_buffer_binding_size"), "{out}");
 }
+
+#[test]
+fn tangents_add_derivative_columns() {
+    let o = run(&["tessellate", "--samples", "4", "--tangents", "--backend", "cpu"], GOLDEN_CSV);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "curve,segment,u,x,y,dx,dy");
+    // GOLDEN.md: reflect, k = 0.5, segment 0, u = 0.25: (0.25, 1.59375), dF/du (1, 2.625).
+    assert_eq!(lines[2], "0,0,0.25,0.25,1.59375,1,2.625");
+    let o = run(&["tessellate", "--tangents", "--backend", "cpu"], "curve,x,y,z\n0,0,0,0\n0,1,1,1\n");
+    assert!(stdout(&o).starts_with("curve,segment,u,x,y,z,dx,dy,dz\n"));
+}
+
+#[test]
+fn param_and_alpha_choose_the_parameterization() {
+    let input = "curve,x,y\n0,0,0\n0,3,6\n0,3.5,6.2\n0,8,1\n";
+    let rows = |args: &[&str]| {
+        let mut all = vec!["tessellate", "--backend", "cpu", "--samples", "4"];
+        all.extend_from_slice(args);
+        let o = run(&all, input);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        stdout(&o)
+    };
+    assert_eq!(rows(&["--param", "centripetal"]), rows(&["--alpha", "0.5"]));
+    assert_eq!(rows(&["--param", "chordal"]), rows(&["--alpha", "1"]));
+    assert_eq!(rows(&["--param", "uniform"]), rows(&[]));
+    assert_ne!(rows(&["--param", "centripetal"]), rows(&[]), "uneven points: the curves differ");
+    for bad in
+        [&["--alpha", "1.5"][..], &["--alpha", "x"], &["--param", "bogus"], &["--param", "chordal", "--alpha", "1"]]
+    {
+        let mut all = vec!["tessellate"];
+        all.extend_from_slice(bad);
+        assert_eq!(run(&all, input).status.code(), Some(2), "{bad:?}");
+    }
+}
+
+#[test]
+fn bezier_writes_csv_and_svg() {
+    let o = run(&["bezier"], GOLDEN_CSV);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "curve,segment,x0,y0,x1,y1,x2,y2,x3,y3");
+    assert_eq!(lines.len(), 1 + 3);
+    // d3's golden middle segment: B1 = (4/3, 3), B2 = (5/3, 1).
+    assert_eq!(lines[2], format!("0,1,1,3,{},3,{},1,2,1", 4.0f32 / 3.0, 5.0f32 / 3.0));
+    let o = run(&["bezier", "--ends", "closed"], "curve,x,y,z\n5,0,0,0\n5,1,0,1\n5,0,1,2\n");
+    assert!(stdout(&o).starts_with("curve,segment,x0,y0,z0,x1,y1,z1,x2,y2,z2,x3,y3,z3\n5,0,0,0,0,"));
+    assert_eq!(stdout(&o).lines().count(), 1 + 3, "a closed curve of 3 points has 3 segments");
+
+    let dir = scratch("bezier");
+    let svg = dir.join("curve.svg");
+    let o = run(&["bezier", "-o", svg.to_str().unwrap()], GOLDEN_CSV);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    let expected = format!(
+        "M0,1C{},{},{},3,1,3C{},3,{},1,2,1C",
+        1.0f32 / 3.0,
+        5.0f32 / 3.0,
+        2.0f32 / 3.0,
+        4.0f32 / 3.0,
+        5.0f32 / 3.0
+    );
+    assert!(picture.contains(&expected), "{picture}");
+    // 3D cannot be an SVG path: exit 1, nothing written.
+    let svg3 = dir.join("three.svg");
+    let o = run(&["bezier", "-o", svg3.to_str().unwrap()], "curve,x,y,z\n0,0,0,0\n0,1,1,1\n");
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("2D"), "{}", stderr(&o));
+    assert!(!svg3.exists());
+}

@@ -286,3 +286,45 @@ fn rendered_curve_lights_pixels_on_it_and_not_far_from_it() {
     }
     assert!(lit_count > 300, "the curves are drawn ({lit_count} pixels lit)");
 }
+
+#[test]
+fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(2000);
+    let batch = sample_batch(80, 3, 21);
+    let options = TessellateOptions::DEFAULT.with_alpha(0.5).with_samples(6).with_tangents(true);
+    let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    assert!(prepared.chunk_count() > 3);
+    let offset = 36;
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("caller's buffer"),
+        size: offset + prepared.output_bytes(),
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let output = tessellator.output_in(device, queue, &prepared, &buffer, offset).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, &prepared, &output).unwrap();
+    queue.submit([encoder.finish()]);
+    assert_points_match(read_points(device, queue, &output), &batch, &options);
+    let tangents = output.tangent_buffer().expect("a tangents buffer for a batch with tangents");
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("tangents readback"),
+        size: output.size(),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(tangents, 0, &readback, 0, output.size());
+    queue.submit([encoder.finish()]);
+    let got: Vec<f32> = bytemuck::cast_slice(&read_buffer(device, &readback).unwrap()).to_vec();
+    let reference = cpu::reference(&batch, &options).unwrap();
+    let expected = reference.tangents().unwrap();
+    let scale = expected.iter().fold(common::extent(&batch), |m, v| m.max(v.abs()));
+    let error = got.iter().zip(expected).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max);
+    assert!(error <= 1e-5 * scale, "tangent error {error} of {scale}");
+    // Without tangents, no tangents buffer.
+    let plain = tessellator.prepare(device, queue, &batch, &options.with_tangents(false)).unwrap();
+    assert!(tessellator.create_output(device, queue, &plain).unwrap().tangent_buffer().is_none());
+}

@@ -178,10 +178,10 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
         let ends = batch.ends()[c];
         (COLORS[ends as usize], ends == Ends::Closed)
     };
-    let styles: Vec<Box<dyn Fn(usize) -> (&'static str, bool)>> =
-        PARAMS.iter().map(|&(_, _, color)| Box::new(move |_| (color, false)) as Box<dyn Fn(usize) -> _>).collect();
+    // One closure expression, so the three share a type.
+    let styles: Vec<_> = PARAMS.iter().map(|&(_, _, color)| move |_: usize| (color, false)).collect();
     let mut layers = vec![Layer { curves: &picture, style: &style }];
-    layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style: style.as_ref() }));
+    layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style }));
     output_file::write_atomically(svg_path, |w| svg::write(&layers, &notes, w))?;
     println!("  wrote {}", svg_path.display());
     Ok(())
