@@ -241,17 +241,16 @@ proptest! {
         let o = options(alpha).with_tension(k).with_samples(7);
         let t = cpu::reference(&batch, &o).unwrap();
         let beziers = to_bezier(&batch, &o).unwrap();
-        let d = batch.dims().count();
         for i in 0..t.len() {
             let info = t.point_info(i).unwrap();
             let s = beziers.curve_segments()[info.curve] + info.segment;
             let b = beziers.segment(s).unwrap();
             let u = f64::from(info.u);
             let bernstein = [(1.0 - u).powi(3), 3.0 * u * (1.0 - u).powi(2), 3.0 * u * u * (1.0 - u), u.powi(3)];
-            for c in 0..d {
+            for (c, &tessellated) in t.point(i).unwrap().iter().enumerate() {
                 let on_bezier: f64 = (0..4).map(|j| bernstein[j] * f64::from(b[j][c])).sum();
                 let tolerance = 1e-5 * extent(&batch);
-                prop_assert!((on_bezier - t.point(i).unwrap()[c]).abs() <= tolerance, "point {i}");
+                prop_assert!((on_bezier - tessellated).abs() <= tolerance, "point {i}");
             }
         }
     }
