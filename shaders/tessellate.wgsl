@@ -39,7 +39,7 @@ struct SegmentRecord {
 override DIMS: u32 = 2u;
 // Keep in sync with WORKGROUP_SIZE and SAMPLES_PER_INVOCATION in src/gpu_types.rs.
 const WORKGROUP_SIZE: u32 = 64u;
-const SAMPLES_PER_INVOCATION: u32 = 8u;
+const SAMPLES_PER_INVOCATION: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> points: array<f32>;

@@ -129,87 +129,148 @@ pub fn segment_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha: 
     }
 }
 
-/// How a sample is evaluated; depends only on j, S, k and alpha, so it is computed once per j.
-#[derive(Clone, Copy)]
-enum SampleWeights<T> {
-    /// u = 0: P_i itself.
-    Start,
-    /// u = 1: P_{i+1} itself.
-    End,
-    /// The cardinal basis over the window (alpha = 0).
-    Cardinal([T; 4]),
-    /// The Hermite basis over P_i, T_i, P_{i+1}, T_{i+1} (alpha > 0).
-    Hermite([T; 4]),
+/// Basis weights of every sample j = 0..=S for positions and derivatives. They depend only on
+/// u, k and alpha (not on the segment), so they are computed once per batch. At j = 0 and j = S
+/// the position is the control point itself (bit for bit), set after the weighted sum.
+struct SampleTable<T> {
+    points: Vec<[T; 4]>,
+    derivatives: Vec<[T; 4]>,
+    uniform: bool,
 }
 
-/// Mirrors the branches of `sample_point` in shaders/cardinal.wgsl.
-fn point_weights<T: Real>(j: u32, samples: u32, k: T, uniform: bool) -> SampleWeights<T> {
-    let u = T::from(sample_u(j, samples));
-    match () {
-        _ if j == 0 => SampleWeights::Start,
-        _ if j == samples => SampleWeights::End,
-        _ if uniform => SampleWeights::Cardinal(cardinal_basis(u, k)),
-        _ => SampleWeights::Hermite(hermite_basis(u)),
+impl<T: Real> SampleTable<T> {
+    /// Mirrors the branches of `sample_point` and `sample_tangent` in shaders/cardinal.wgsl:
+    /// the cardinal basis over the window for alpha = 0, the Hermite basis otherwise.
+    fn new(options: &TessellateOptions) -> Self {
+        let (k, s) = (T::from(options.tension), options.samples);
+        let uniform = options.alpha == 0.0;
+        let u = |j| T::from(sample_u(j, s));
+        let (points, derivatives) = if uniform {
+            (
+                (0..=s).map(|j| cardinal_basis(u(j), k)).collect(),
+                (0..=s).map(|j| cardinal_basis_derivative(u(j), k)).collect(),
+            )
+        } else {
+            ((0..=s).map(|j| hermite_basis(u(j))).collect(), (0..=s).map(|j| hermite_basis_derivative(u(j))).collect())
+        };
+        SampleTable { points, derivatives, uniform }
     }
 }
 
-/// Mirrors `sample_tangent` in shaders/cardinal.wgsl.
-fn tangent_weights<T: Real>(j: u32, samples: u32, k: T, uniform: bool) -> SampleWeights<T> {
-    let u = T::from(sample_u(j, samples));
-    if uniform {
-        SampleWeights::Cardinal(cardinal_basis_derivative(u, k))
-    } else {
-        SampleWeights::Hermite(hermite_basis_derivative(u))
-    }
-}
-
-/// Component c of a sample of the segment with window `w` and tangents `t`.
+/// `out[j] = sum_r weights[j][r] q[r]` for each point of `out` (`D` components each).
 #[inline(always)]
-fn apply<T: Real, const D: usize>(weights: SampleWeights<T>, w: &Window<T, D>, t: &[[T; D]; 2], c: usize) -> T {
-    match weights {
-        SampleWeights::Start => w[1][c],
-        SampleWeights::End => w[2][c],
-        SampleWeights::Cardinal(e) => weighted([w[0][c], w[1][c], w[2][c], w[3][c]], e),
-        SampleWeights::Hermite(h) => weighted([w[1][c], t[0][c], w[2][c], t[1][c]], h),
+fn weighted_points<T: Real, const D: usize>(q: &Window<T, D>, weights: &[[T; 4]], out: &mut [T]) {
+    for (point, w) in out.chunks_exact_mut(D).zip(weights) {
+        for c in 0..D {
+            point[c] = w[0] * q[0][c] + w[1] * q[1][c] + w[2] * q[2][c] + w[3] * q[3][c];
+        }
     }
 }
 
-/// Evaluates every record into `out` (and `tangents_out`), `D` components per point. Mirrors
-/// the `tessellate` entry point.
+/// Evaluates `records` into `out` (and `tangents_out`), whose first point is output point
+/// `out_base`. Mirrors the `tessellate` entry point: the per-segment step (the window, and for
+/// alpha > 0 its tangents) then the per-point weighted sums.
 fn tessellate_records<T: Real, const D: usize>(
     windows: &[T],
     records: &[SegmentRecord],
     options: &TessellateOptions,
+    table: &SampleTable<T>,
+    out_base: usize,
     out: &mut [T],
     mut tangents_out: Option<&mut [T]>,
 ) {
-    let (k, alpha, s) = (T::from(options.tension), T::from(options.alpha), options.samples);
-    let uniform = options.alpha == 0.0;
-    let points: Vec<SampleWeights<T>> = (0..=s).map(|j| point_weights(j, s, k, uniform)).collect();
-    let derivatives: Vec<SampleWeights<T>> = (0..=s).map(|j| tangent_weights(j, s, k, uniform)).collect();
+    let (k, alpha, s) = (T::from(options.tension), T::from(options.alpha), options.samples as usize);
     for record in records {
         let first = record.first_point as usize * D;
         let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| windows[first + r * D + c]));
-        // The per-segment step: tangents for non-uniform knots.
-        let t = if uniform { [[T::default(); D]; 2] } else { nonuniform_tangents(&w, k, alpha) };
-        let range = record.out_offset as usize * D..(record.out_offset + record.count) as usize * D;
-        for (point, &weights) in out[range.clone()].chunks_exact_mut(D).zip(&points) {
-            for (c, v) in point.iter_mut().enumerate() {
-                *v = apply(weights, &w, &t, c);
-            }
+        // What the weights multiply: the window (cardinal basis) or P_i, T_i, P_{i+1}, T_{i+1}.
+        let q = if table.uniform {
+            w
+        } else {
+            let [t1, t2] = nonuniform_tangents(&w, k, alpha);
+            [w[1], t1, w[2], t2]
+        };
+        let count = record.count as usize;
+        let start = (record.out_offset as usize - out_base) * D;
+        let points = &mut out[start..start + count * D];
+        weighted_points(&q, &table.points[..count], points);
+        points[..D].copy_from_slice(&w[1]);
+        if count > s {
+            points[s * D..].copy_from_slice(&w[2]);
         }
         if let Some(tangents) = tangents_out.as_deref_mut() {
-            for (tangent, &weights) in tangents[range].chunks_exact_mut(D).zip(&derivatives) {
-                for (c, v) in tangent.iter_mut().enumerate() {
-                    *v = apply(weights, &w, &t, c);
-                }
-            }
+            weighted_points(&q, &table.derivatives[..count], &mut tangents[start..start + count * D]);
         }
     }
 }
 
+/// Segments per parallel task: enough work to amortize scheduling, small enough to balance.
+#[cfg(feature = "parallel")]
+const SEGMENTS_PER_TASK: usize = 2048;
+
+/// Evaluates all `records` into `out` (from output point 0), on one thread or all cores.
+fn evaluate<T: Real + Send + Sync, const D: usize>(
+    windows: &[T],
+    records: &[SegmentRecord],
+    options: &TessellateOptions,
+    out: &mut [T],
+    tangents: Option<&mut [T]>,
+    parallel: bool,
+) {
+    let table = SampleTable::new(options);
+    #[cfg(feature = "parallel")]
+    if parallel && records.len() > SEGMENTS_PER_TASK {
+        use rayon::prelude::*;
+        // Consecutive segments write consecutive output ranges: split the output to match.
+        let mut tasks = Vec::with_capacity(records.len().div_ceil(SEGMENTS_PER_TASK));
+        let (mut rest, mut rest_tangents) = (out, tangents);
+        for group in records.chunks(SEGMENTS_PER_TASK) {
+            let last = &group[group.len() - 1];
+            let points = (last.out_offset + last.count - group[0].out_offset) as usize * D;
+            let (head, tail) = std::mem::take(&mut rest).split_at_mut(points);
+            rest = tail;
+            let head_tangents = rest_tangents.take().map(|t| {
+                let (h, tail) = t.split_at_mut(points);
+                rest_tangents = Some(tail);
+                h
+            });
+            tasks.push((group, head, head_tangents));
+        }
+        tasks.into_par_iter().for_each(|(group, points, tangents)| {
+            tessellate_records::<T, D>(windows, group, options, &table, group[0].out_offset as usize, points, tangents)
+        });
+        return;
+    }
+    let _ = parallel;
+    tessellate_records::<T, D>(windows, records, options, &table, 0, out, tangents);
+}
+
+/// The CPU kernel: evaluates a prepared `layout` with its `windows` (see [`layout::windows`])
+/// into `positions` (and `tangents`), `dims` per point, on one thread or (with the `parallel`
+/// feature) all cores. Output buffers are the caller's, so repeated runs reuse them.
+pub fn evaluate_into(
+    layout: &Layout,
+    windows: &[f32],
+    dims: crate::spline::Dims,
+    options: &TessellateOptions,
+    positions: &mut [f32],
+    tangents: Option<&mut [f32]>,
+    parallel: bool,
+) {
+    let records = &layout.segments;
+    match dims.count() {
+        2 => evaluate::<f32, 2>(windows, records, options, positions, tangents, parallel),
+        3 => evaluate::<f32, 3>(windows, records, options, positions, tangents, parallel),
+        _ => evaluate::<f32, 4>(windows, records, options, positions, tangents, parallel),
+    }
+}
+
 /// Tessellates `batch` in `T` precision (windows built in `T` too).
-fn tessellate_in<T: Real>(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<T>> {
+fn tessellate_in<T: Real + Send + Sync>(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    parallel: bool,
+) -> Result<Tessellation<T>> {
     let layout = Layout::new(batch, options)?;
     let windows: Vec<T> = layout::windows(batch);
     let dims = batch.dims();
@@ -217,20 +278,27 @@ fn tessellate_in<T: Real>(batch: &CurveBatch, options: &TessellateOptions) -> Re
     let mut out = vec![T::default(); len];
     let mut tangents = options.tangents.then(|| vec![T::default(); len]);
     let t = tangents.as_deref_mut();
+    let records = &layout.segments;
     match dims.count() {
-        2 => tessellate_records::<T, 2>(&windows, &layout.segments, options, &mut out, t),
-        3 => tessellate_records::<T, 3>(&windows, &layout.segments, options, &mut out, t),
-        _ => tessellate_records::<T, 4>(&windows, &layout.segments, options, &mut out, t),
+        2 => evaluate::<T, 2>(&windows, records, options, &mut out, t, parallel),
+        3 => evaluate::<T, 3>(&windows, records, options, &mut out, t, parallel),
+        _ => evaluate::<T, 4>(&windows, records, options, &mut out, t, parallel),
     }
     Ok(Tessellation::from_layout(dims, layout, out, tangents))
 }
 
-/// Tessellates on the CPU in f32, with the GPU's output layout (the CPU side of GPU-vs-CPU).
+/// Tessellates on the CPU in f32 on one thread, with the GPU's output layout (the CPU side of
+/// GPU-vs-CPU).
 pub fn tessellate(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f32>> {
-    tessellate_in::<f32>(batch, options)
+    tessellate_in::<f32>(batch, options, false)
+}
+
+/// As [`tessellate`], on all cores (with the `parallel` feature; one thread without it).
+pub fn tessellate_parallel(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f32>> {
+    tessellate_in::<f32>(batch, options, true)
 }
 
 /// The reference: the same method in f64 (u itself is the contract's f32 `j / S`).
 pub fn reference(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f64>> {
-    tessellate_in::<f64>(batch, options)
+    tessellate_in::<f64>(batch, options, true)
 }

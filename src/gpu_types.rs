@@ -82,4 +82,4 @@ pub const DRAW_ARGS_BUFFER_SIZE: u64 = 36;
 /// Workgroup size of the tessellate entry point. Keep in sync with shaders/tessellate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Consecutive samples of one segment evaluated by one invocation. Keep in sync with the shader.
-pub const SAMPLES_PER_INVOCATION: u32 = 8;
+pub const SAMPLES_PER_INVOCATION: u32 = 16;

@@ -81,6 +81,18 @@ enum Command {
     },
     /// List the GPU adapters, the one chosen and its limits.
     Info,
+    /// Benchmark the GPU against the CPU and the memory-fill limit on this machine.
+    Bench {
+        /// Also write every figure as JSON.
+        #[arg(long)]
+        json: Option<PathBuf>,
+        /// Also draw throughput against size as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Largest case, in output points (the full matrix goes to 16 million).
+        #[arg(long, default_value_t = 16_000_000)]
+        max_points: usize,
+    },
 }
 
 /// A number in [0, 1]; `TENSION` picks the message's name.
@@ -107,6 +119,7 @@ fn main() -> ExitCode {
         }
         Command::Bezier { input, output, curve } => cli::bezier::run(input, output, curve.ends, curve.options()),
         Command::Info => cli::info::run(),
+        Command::Bench { json, svg, max_points } => cli::bench::run(cli::bench::Args { json, svg, max_points }),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -278,3 +278,17 @@ fn chunks_cover_all_segments_within_the_cap() {
     assert_eq!(next, layout.segments.len());
     assert_eq!(chunks.last().unwrap().out.end, layout.point_count());
 }
+
+#[test]
+fn all_cores_give_the_same_bits_as_one_thread() {
+    // More segments than one parallel task takes, every end mode, with tangents.
+    for dims in 2..=4 {
+        let batch = sample_batch(3000, dims, 50 + dims as u64);
+        for alpha in [0.0, 0.5] {
+            let options = TessellateOptions::DEFAULT.with_alpha(alpha).with_samples(5).with_tangents(true);
+            let (one, all) =
+                (cpu::tessellate(&batch, &options).unwrap(), cpu::tessellate_parallel(&batch, &options).unwrap());
+            assert_eq!(one, all, "dims {dims} alpha {alpha}");
+        }
+    }
+}

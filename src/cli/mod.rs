@@ -1,6 +1,7 @@
 //! The command-line tool's pieces (not part of the library).
 
 pub mod backend;
+pub mod bench;
 pub mod bezier;
 pub mod csv;
 pub mod demo;

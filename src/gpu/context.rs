@@ -81,6 +81,9 @@ impl GpuContext {
         let desc = wgpu::DeviceDescriptor {
             label: Some("cardinal-tess device"),
             required_limits: adapter.limits(),
+            // Timestamps for the benchmark; mappable storage to skip a staging copy on readback.
+            required_features: adapter.features()
+                & (wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::MAPPABLE_PRIMARY_BUFFERS),
             ..Default::default()
         };
         let (device, queue) =

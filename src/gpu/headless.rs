@@ -30,10 +30,9 @@ struct ChunkBuffers {
     params: wgpu::Buffer,
     points: wgpu::Buffer,
     segments: wgpu::Buffer,
-    output: wgpu::Buffer,
-    readback: wgpu::Buffer,
+    positions: ReadableOutput,
     /// Made only for batches that ask for tangents.
-    tangents: Option<TangentBuffers>,
+    tangents: Option<ReadableOutput>,
     inputs: wgpu::BindGroup,
     /// The output bound whole, its points starting at f32 0.
     output_group: wgpu::BindGroup,
@@ -101,7 +100,9 @@ impl GpuTessellator {
             .max((chunk.segments.len() * size_of::<SegmentRecord>()) as u64);
         let GpuTessellator { context, pipelines, max_chunk_bytes, buffers } = self;
         let (device, queue) = (context.device(), context.queue());
-        let buffers = ChunkBuffers::ensure(buffers, device, pipelines, needed, *max_chunk_bytes, options.tangents);
+        let direct = maps_outputs_directly(device, context.adapter_info());
+        let buffers =
+            ChunkBuffers::ensure(buffers, device, pipelines, needed, *max_chunk_bytes, options.tangents, direct);
 
         let (params, [groups_x, groups_y]) = chunk.dispatch(options);
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
@@ -124,16 +125,16 @@ impl GpuTessellator {
             pass.set_bind_group(1, &buffers.output_group, &[]);
             pass.dispatch_workgroups(groups_x, groups_y, 1);
         }
-        encoder.copy_buffer_to_buffer(&buffers.output, 0, &buffers.readback, 0, out_bytes);
+        buffers.positions.copy_out(&mut encoder, out_bytes);
         if let Some(tangents) = &buffers.tangents {
-            encoder.copy_buffer_to_buffer(&tangents.output, 0, &tangents.readback, 0, out_bytes);
+            tangents.copy_out(&mut encoder, out_bytes);
         }
         queue.submit([encoder.finish()]);
 
         let range = chunk.out.start * d..chunk.out.end * d;
-        read_into(device, &buffers.readback, out_bytes, &mut out.positions[range.clone()])?;
+        read_into(device, buffers.positions.readable(), out_bytes, &mut out.positions[range.clone()])?;
         if let (Some(tangents), Some(dst)) = (&buffers.tangents, out.tangents) {
-            read_into(device, &tangents.readback, out_bytes, &mut dst[range])?;
+            read_into(device, tangents.readable(), out_bytes, &mut dst[range])?;
         }
         Ok(())
     }
@@ -157,11 +158,50 @@ fn read_into(device: &wgpu::Device, readback: &wgpu::Buffer, bytes: u64, dst: &m
     Ok(())
 }
 
-/// The tangents' output and readback buffers, beside the positions'.
+/// An output the shader writes and the host reads: mapped directly where the device has
+/// MAPPABLE_PRIMARY_BUFFERS and shares memory with the host, else through a staging copy.
 #[derive(Debug)]
-struct TangentBuffers {
+struct ReadableOutput {
     output: wgpu::Buffer,
-    readback: wgpu::Buffer,
+    staging: Option<wgpu::Buffer>,
+}
+
+impl ReadableOutput {
+    fn new(device: &wgpu::Device, label: &'static str, capacity: u64, direct: bool) -> Self {
+        use wgpu::BufferUsages as U;
+        let buffer = |label, usage| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: capacity,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        if direct {
+            ReadableOutput { output: buffer(label, U::STORAGE | U::MAP_READ), staging: None }
+        } else {
+            let staging = buffer("cardinal-tess readback", U::MAP_READ | U::COPY_DST);
+            ReadableOutput { output: buffer(label, U::STORAGE | U::COPY_SRC), staging: Some(staging) }
+        }
+    }
+
+    /// Records the staging copy, if there is one.
+    fn copy_out(&self, encoder: &mut wgpu::CommandEncoder, bytes: u64) {
+        if let Some(staging) = &self.staging {
+            encoder.copy_buffer_to_buffer(&self.output, 0, staging, 0, bytes);
+        }
+    }
+
+    /// The buffer to map.
+    fn readable(&self) -> &wgpu::Buffer {
+        self.staging.as_ref().unwrap_or(&self.output)
+    }
+}
+
+/// Whether outputs can be mapped directly: the feature, on memory the host shares.
+fn maps_outputs_directly(device: &wgpu::Device, info: &wgpu::AdapterInfo) -> bool {
+    device.features().contains(wgpu::Features::MAPPABLE_PRIMARY_BUFFERS)
+        && matches!(info.device_type, wgpu::DeviceType::Cpu | wgpu::DeviceType::IntegratedGpu)
 }
 
 /// A binding of all of `b`.
@@ -178,17 +218,24 @@ impl ChunkBuffers {
         needed: u64,
         max: u64,
         tangents: bool,
+        direct: bool,
     ) -> &'a ChunkBuffers {
         if slot.as_ref().is_some_and(|b| b.capacity < needed || (tangents && b.tangents.is_none())) {
             *slot = None;
         }
         slot.get_or_insert_with(|| {
             let capacity = needed.next_power_of_two().min(max).max(needed);
-            ChunkBuffers::new(device, pipelines, capacity, tangents)
+            ChunkBuffers::new(device, pipelines, capacity, tangents, direct)
         })
     }
 
-    fn new(device: &wgpu::Device, pipelines: &TessellatePipelines, capacity: u64, tangents: bool) -> Self {
+    fn new(
+        device: &wgpu::Device,
+        pipelines: &TessellatePipelines,
+        capacity: u64,
+        tangents: bool,
+        direct: bool,
+    ) -> Self {
         let buffer = |label, size, usage| {
             device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false })
         };
@@ -196,14 +243,10 @@ impl ChunkBuffers {
         let params = buffer("cardinal-tess params", size_of::<Params>() as u64, U::UNIFORM | U::COPY_DST);
         let points = buffer("cardinal-tess points", capacity, U::STORAGE | U::COPY_DST);
         let segments = buffer("cardinal-tess segments", capacity, U::STORAGE | U::COPY_DST);
-        let output = buffer("cardinal-tess output", capacity, U::STORAGE | U::COPY_SRC);
-        let readback = buffer("cardinal-tess readback", capacity, U::MAP_READ | U::COPY_DST);
+        let positions = ReadableOutput::new(device, "cardinal-tess output", capacity, direct);
         // Zero-filled by wgpu: float_offset 0, the chunk's points start the binding.
         let output_params = buffer("cardinal-tess output params", size_of::<OutputParams>() as u64, U::UNIFORM);
-        let tangents = tangents.then(|| TangentBuffers {
-            output: buffer("cardinal-tess tangents", capacity, U::STORAGE | U::COPY_SRC),
-            readback: buffer("cardinal-tess tangents readback", capacity, U::MAP_READ | U::COPY_DST),
-        });
+        let tangents = tangents.then(|| ReadableOutput::new(device, "cardinal-tess tangents", capacity, direct));
         // Without tangents the shader never writes its binding: a small placeholder serves.
         let placeholder;
         let tangent_binding = match &tangents {
@@ -223,8 +266,8 @@ impl ChunkBuffers {
             device,
             "cardinal-tess output",
             &pipelines.output_layout,
-            &[whole(&output), whole(&output_params), tangent_binding],
+            &[whole(&positions.output), whole(&output_params), tangent_binding],
         );
-        ChunkBuffers { capacity, params, points, segments, output, readback, tangents, inputs, output_group }
+        ChunkBuffers { capacity, params, points, segments, positions, tangents, inputs, output_group }
     }
 }
