@@ -160,7 +160,20 @@ impl<T: Real> SampleTable<T> {
 /// `out[j] = sum_r weights[j][r] q[r]` for each point of `out` (`D` components each).
 #[inline(always)]
 fn weighted_points<T: Real, const D: usize>(q: &Window<T, D>, weights: &[[T; 4]], out: &mut [T]) {
-    for (point, w) in out.chunks_exact_mut(D).zip(weights) {
+    let mut first = 0;
+    if D == 2 {
+        // Two points per step, lanes (x_j, y_j, x_j+1, y_j+1): four-wide arithmetic for SIMD.
+        let q: [[T; 4]; 4] = std::array::from_fn(|r| [q[r][0], q[r][1 % D], q[r][0], q[r][1 % D]]);
+        for (pair, w) in out.chunks_exact_mut(4).zip(weights.chunks_exact(2)) {
+            let w: [[T; 4]; 4] = std::array::from_fn(|r| [w[0][r], w[0][r], w[1][r], w[1][r]]);
+            for l in 0..4 {
+                pair[l] = w[0][l] * q[0][l] + w[1][l] * q[1][l] + w[2][l] * q[2][l] + w[3][l] * q[3][l];
+            }
+        }
+        first = out.len() / 4 * 2;
+    }
+    // Every point for 3D and 4D; an odd last point for 2D.
+    for (point, w) in out[first * D..].chunks_exact_mut(D).zip(&weights[first..]) {
         for c in 0..D {
             point[c] = w[0] * q[0][c] + w[1] * q[1][c] + w[2] * q[2][c] + w[3] * q[3][c];
         }
