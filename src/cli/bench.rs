@@ -352,7 +352,7 @@ fn write_svg(adapter: &str, cases: &[Case], out: &mut dyn Write) -> std::io::Res
         let sx = |points: f64| x0 + (points.log10() - x_lo) / (x_hi - x_lo) * panel_w;
         let sy = |rate: f64| top + panel_h - (rate.log10() - y_lo) / (y_hi - y_lo) * panel_h;
         writeln!(out, r#"<rect x="{x0}" y="{top}" width="{panel_w}" height="{panel_h}" fill="none" stroke="gray"/>"#)?;
-        writeln!(out, r#"<text x="{}" y="{}">{dims}D</text>"#, x0 + 8.0, top + 18.0)?;
+        writeln!(out, r#"<text x="{x0}" y="{}" font-size="14">{dims}D</text>"#, top - 8.0)?;
         for e in (x_lo as i32)..=(x_hi as i32) {
             let x = sx(10f64.powi(e));
             writeln!(out, r#"<text x="{x}" y="{}" text-anchor="middle">1e{e}</text>"#, top + panel_h + 16.0)?;
