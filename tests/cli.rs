@@ -331,3 +331,36 @@ fn bezier_writes_csv_and_svg() {
     assert!(stderr(&o).contains("2D"), "{}", stderr(&o));
     assert!(!svg3.exists());
 }
+
+#[test]
+fn bench_writes_json_and_svg() {
+    let dir = scratch("bench");
+    let (json, svg) = (dir.join("bench.json"), dir.join("bench.svg"));
+    let o =
+        run(&["bench", "--max-points", "10000", "--json", json.to_str().unwrap(), "--svg", svg.to_str().unwrap()], "");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("adapter: ") && out.contains("fill all cores"), "{out}");
+    assert!(out.contains("2D: the GPU end to end") && out.contains("3D: "), "{out}");
+    let text = std::fs::read_to_string(&json).unwrap();
+    assert!(text.starts_with("{\"adapter\": ") && text.contains("\"cores\": "));
+    for key in [
+        "dims",
+        "points",
+        "bytes",
+        "gpu_kernel_s",
+        "gpu_end_to_end_s",
+        "cpu_1t_s",
+        "cpu_all_s",
+        "fill_1t_s",
+        "fill_all_s",
+    ] {
+        assert_eq!(text.matches(&format!("\"{key}\": ")).count(), 4, "{key} in each of 2 sizes x 2 dims: {text}");
+    }
+    if !gpu_skipped() {
+        assert!(!text.contains("null"), "GPU figures present: {text}");
+    }
+    let picture = std::fs::read_to_string(&svg).unwrap();
+    assert!(picture.starts_with("<svg") && picture.contains("fill all cores (limit)"));
+    assert!(picture.matches("<polyline").count() >= 8, "a line per path and panel");
+}
