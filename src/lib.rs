@@ -17,8 +17,11 @@
 //!   u = 0 equals its control point bit for bit, and so does an open curve's last point.
 //! * **Tangency**: the tangent at P_i is k (P_{i+1} - P_{i-1}).
 //! * **Continuity**: C1 across segments (equal tangents), C2 in general not.
-//! * **Parametrization**: uniform, each segment with its own u (never one global t, which loses
-//!   precision on long curves).
+//! * **Parametrization**: uniform by default (the basis above); centripetal, chordal or any
+//!   alpha in [0, 1] with [`TessellateOptions::with_alpha`] (three.js's non-uniform Catmull-Rom
+//!   tangents times 2k, each segment a Hermite cubic). Each segment has its own u, never one
+//!   global t (which loses precision on long curves); [`bezier::to_bezier`] gives each segment
+//!   exactly as a cubic Bézier, and `with_tangents(true)` outputs dF/du.
 //!
 //! ## The tension convention
 //!
