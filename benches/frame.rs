@@ -40,7 +40,7 @@ fn allocations_during(f: impl FnOnce()) -> u64 {
     ALLOCATIONS.load(Ordering::Relaxed) - before
 }
 
-/// 1000 curves of 10 points: 9 segments x 16 samples + 1 = 145 000 output points.
+/// 1000 curves of 10 points, every end mode: 140 750 output points at 16 samples.
 fn batch(shift: f32) -> CurveBatch {
     let mut batch = CurveBatch::new(Dims::D2);
     for c in 0..1000 {

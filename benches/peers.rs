@@ -38,7 +38,7 @@ fn peers(c: &mut Criterion) {
         b.iter(|| {
             let layout = Layout::new(&batch, &options).unwrap();
             let windows: Vec<f32> = layout::windows(&batch);
-            cpu::evaluate_into(&layout, &windows, batch.dims(), &options, &mut positions, None, false);
+            cpu::evaluate_into(&layout, &windows, batch.dims(), &options, &mut positions, None, false).unwrap();
         })
     });
 

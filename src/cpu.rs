@@ -5,11 +5,11 @@
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::gpu_types::SegmentRecord;
 use crate::layout::{self, Layout};
 use crate::output::{Tessellation, sample_u};
-use crate::spline::{CurveBatch, TessellateOptions};
+use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
 /// The float types the CPU paths run in: `f32` (fast path) and `f64` (reference).
 pub trait Real:
@@ -258,24 +258,50 @@ fn evaluate<T: Real + Send + Sync, const D: usize>(
     tessellate_records::<T, D>(windows, records, options, &table, 0, out, tangents);
 }
 
+/// [`evaluate`] for the batch's dimension.
+fn evaluate_dims<T: Real + Send + Sync>(
+    dims: Dims,
+    windows: &[T],
+    records: &[SegmentRecord],
+    options: &TessellateOptions,
+    out: &mut [T],
+    tangents: Option<&mut [T]>,
+    parallel: bool,
+) {
+    match dims {
+        Dims::D2 => evaluate::<T, 2>(windows, records, options, out, tangents, parallel),
+        Dims::D3 => evaluate::<T, 3>(windows, records, options, out, tangents, parallel),
+        Dims::D4 => evaluate::<T, 4>(windows, records, options, out, tangents, parallel),
+    }
+}
+
 /// The CPU kernel: evaluates a prepared `layout` with its `windows` (see [`layout::windows`])
 /// into `positions` (and `tangents`), `dims` per point, on one thread or (with the `parallel`
-/// feature) all cores. Output buffers are the caller's, so repeated runs reuse them.
+/// feature) all cores. Output buffers are the caller's, so repeated runs reuse them; lengths
+/// that do not fit the layout are an error.
 pub fn evaluate_into(
     layout: &Layout,
     windows: &[f32],
-    dims: crate::spline::Dims,
+    dims: Dims,
     options: &TessellateOptions,
     positions: &mut [f32],
     tangents: Option<&mut [f32]>,
     parallel: bool,
-) {
-    let records = &layout.segments;
-    match dims.count() {
-        2 => evaluate::<f32, 2>(windows, records, options, positions, tangents, parallel),
-        3 => evaluate::<f32, 3>(windows, records, options, positions, tangents, parallel),
-        _ => evaluate::<f32, 4>(windows, records, options, positions, tangents, parallel),
+) -> Result<()> {
+    options.validate()?;
+    let d = dims.count();
+    let fits = |what, expected: usize, found: usize| match expected == found {
+        true => Ok(()),
+        false => Err(Error::LengthMismatch { what, expected, found }),
+    };
+    fits("samples per segment", layout.samples() as usize, options.samples as usize)?;
+    fits("window coordinates", layout.window_points() * d, windows.len())?;
+    fits("position coordinates", layout.point_count() * d, positions.len())?;
+    if let Some(t) = &tangents {
+        fits("tangent coordinates", layout.point_count() * d, t.len())?;
     }
+    evaluate_dims(dims, windows, layout.segments(), options, positions, tangents, parallel);
+    Ok(())
 }
 
 /// Tessellates `batch` in `T` precision (windows built in `T` too).
@@ -286,18 +312,11 @@ fn tessellate_in<T: Real + Send + Sync>(
 ) -> Result<Tessellation<T>> {
     let layout = Layout::new(batch, options)?;
     let windows: Vec<T> = layout::windows(batch);
-    let dims = batch.dims();
-    let len = layout.point_count() * dims.count();
+    let len = layout.point_count() * batch.dims().count();
     let mut out = vec![T::default(); len];
     let mut tangents = options.tangents.then(|| vec![T::default(); len]);
-    let t = tangents.as_deref_mut();
-    let records = &layout.segments;
-    match dims.count() {
-        2 => evaluate::<T, 2>(&windows, records, options, &mut out, t, parallel),
-        3 => evaluate::<T, 3>(&windows, records, options, &mut out, t, parallel),
-        _ => evaluate::<T, 4>(&windows, records, options, &mut out, t, parallel),
-    }
-    Ok(Tessellation::from_layout(dims, layout, out, tangents))
+    evaluate_dims(batch.dims(), &windows, layout.segments(), options, &mut out, tangents.as_deref_mut(), parallel);
+    Ok(Tessellation::from_layout(batch.dims(), layout, out, tangents))
 }
 
 /// Tessellates on the CPU in f32 on one thread, with the GPU's output layout (the CPU side of

@@ -97,6 +97,16 @@ pub enum Error {
     /// The GPU device was lost.
     #[error("GPU device lost: {0}")]
     DeviceLost(String),
+    /// A buffer or option given beside a layout does not fit it.
+    #[error("{what}: expected {expected}, found {found}")]
+    LengthMismatch {
+        /// What does not fit.
+        what: &'static str,
+        /// What the layout needs.
+        expected: usize,
+        /// What was given.
+        found: usize,
+    },
     /// A prepared batch or output was made by another tessellator than the one given it.
     #[error("the prepared batch or output belongs to another Tessellator")]
     ForeignTessellator,

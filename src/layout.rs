@@ -5,67 +5,90 @@ use crate::error::{Error, Result};
 use crate::gpu_types::SegmentRecord;
 use crate::spline::{CurveBatch, Ends, TessellateOptions};
 
-/// Where each curve's and segment's points go, shared by the GPU and the CPU paths.
+/// Where each curve's and segment's points go, shared by the GPU and the CPU paths. Made only by
+/// [`Layout::new`], so its tables always agree with the batch they were made from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
-    /// Samples per segment.
-    pub samples: u32,
-    /// Curve `c` emits output points `curve_out[c]..curve_out[c + 1]`.
-    pub curve_out: Vec<usize>,
-    /// Curve `c` owns segments `curve_segments[c]..curve_segments[c + 1]`.
-    pub curve_segments: Vec<usize>,
-    /// One record per segment, curve after curve.
-    pub segments: Vec<SegmentRecord>,
+    pub(crate) samples: u32,
+    pub(crate) curve_out: Vec<usize>,
+    pub(crate) curve_segments: Vec<usize>,
+    pub(crate) segments: Vec<SegmentRecord>,
+    pub(crate) window_points: usize,
 }
 
 impl Layout {
     /// The layout of `batch` sampled as `options` say (options are validated here).
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         options.validate()?;
-        let s = options.samples as usize;
-        let curves = batch.len();
-        let mut curve_out = Vec::with_capacity(curves + 1);
-        let mut curve_segments = Vec::with_capacity(curves + 1);
-        let (mut out, mut segs, mut window_points) = (0usize, 0usize, 0usize);
+        let s = u64::from(options.samples);
+        // Counted in u64 and checked against the u32 indices the records hold.
+        let (mut out, mut segs, mut window_points) = (0u64, 0u64, 0u64);
+        for (c, &ends) in batch.ends().iter().enumerate() {
+            let n = batch.offsets()[c + 1] - batch.offsets()[c];
+            let k = ends.segments(n) as u64;
+            segs += k;
+            out += k * s + u64::from(ends.is_open());
+            window_points += window_len(ends, n) as u64;
+        }
+        let max = u64::from(u32::MAX);
+        let largest = out.max(window_points);
+        if largest > max {
+            return Err(Error::BatchTooLarge { points: largest, max });
+        }
+        let mut curve_out = Vec::with_capacity(batch.len() + 1);
+        let mut curve_segments = Vec::with_capacity(batch.len() + 1);
+        let mut segments = Vec::with_capacity(segs as usize);
+        let (mut first_out, mut window_start) = (0u32, 0u32);
         curve_out.push(0);
         curve_segments.push(0);
         for (c, &ends) in batch.ends().iter().enumerate() {
             let n = batch.offsets()[c + 1] - batch.offsets()[c];
-            let k = ends.segments(n);
-            segs += k;
-            out += k * s + usize::from(ends.is_open());
-            window_points += window_len(ends, n);
-            curve_out.push(out);
-            curve_segments.push(segs);
-        }
-        // Records hold u32 indices: keep every index of the batch addressable.
-        let max = u32::MAX as u64;
-        let largest = out.max(window_points) as u64;
-        if largest > max {
-            return Err(Error::BatchTooLarge { points: largest, max });
-        }
-        let mut segments = Vec::with_capacity(segs);
-        let mut window_start = 0u32;
-        for (c, &ends) in batch.ends().iter().enumerate() {
-            let n = batch.offsets()[c + 1] - batch.offsets()[c];
-            let k = ends.segments(n);
-            let first_out = curve_out[c];
+            let k = ends.segments(n) as u32;
             for i in 0..k {
                 let last_open = ends.is_open() && i + 1 == k;
                 segments.push(SegmentRecord {
-                    first_point: window_start + i as u32,
-                    out_offset: (first_out + i * s) as u32,
+                    first_point: window_start + i,
+                    out_offset: first_out + i * options.samples,
                     count: options.samples + u32::from(last_open),
                 });
             }
+            first_out += k * options.samples + u32::from(ends.is_open());
             window_start += window_len(ends, n) as u32;
+            curve_out.push(first_out as usize);
+            curve_segments.push(segments.len());
         }
-        Ok(Layout { samples: options.samples, curve_out, curve_segments, segments })
+        Ok(Layout {
+            samples: options.samples,
+            curve_out,
+            curve_segments,
+            segments,
+            window_points: window_points as usize,
+        })
     }
 
+    /// Samples per segment.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
     /// Total output points.
     pub fn point_count(&self) -> usize {
         *self.curve_out.last().unwrap_or(&0)
+    }
+    /// Curve `c` emits output points `curve_out()[c]..curve_out()[c + 1]`.
+    pub fn curve_out(&self) -> &[usize] {
+        &self.curve_out
+    }
+    /// Curve `c` owns segments `curve_segments()[c]..curve_segments()[c + 1]`.
+    pub fn curve_segments(&self) -> &[usize] {
+        &self.curve_segments
+    }
+    /// One record per segment, curve after curve: its window and output offsets and count.
+    pub fn segments(&self) -> &[SegmentRecord] {
+        &self.segments
+    }
+    /// Window points (see [`windows`]) the records read.
+    pub fn window_points(&self) -> usize {
+        self.window_points
     }
 }
 
@@ -83,7 +106,7 @@ pub const fn window_len(ends: Ends, n: usize) -> usize {
 ///
 /// Reflect: [2P0 - P1, P0..Pn-1, 2Pn-1 - Pn-2]; clamp: [P0, P0..Pn-1, Pn-1]; phantom: the points;
 /// closed: [Pn-1, P0..Pn-1, P0, P1]. Generic so the f64 reference builds its own in f64.
-pub fn push_window<T>(coords: &[f32], dims: usize, ends: Ends, out: &mut Vec<T>)
+pub(crate) fn push_window<T>(coords: &[f32], dims: usize, ends: Ends, out: &mut Vec<T>)
 where
     T: Copy + From<f32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
 {

@@ -46,7 +46,7 @@ enum Command {
     /// The main job: a bundled sample batch on the GPU, checked against the CPU, drawn as SVG.
     Demo {
         /// Where to write the picture.
-        #[arg(short, long, default_value = "demo.svg")]
+        #[arg(short, long, default_value = "demo.svg", value_parser = cli::output_file::parse_output_path)]
         output: PathBuf,
     },
     /// Tessellate curves from CSV (`curve,x,y[,z[,w]]`) into CSV (`curve,segment,u,x,y[,z[,w]]`).
@@ -54,7 +54,7 @@ enum Command {
         /// Input CSV; `-` or nothing reads stdin.
         input: Option<PathBuf>,
         /// Output CSV; `-` or nothing writes stdout.
-        #[arg(short, long)]
+        #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
         output: Option<PathBuf>,
         #[command(flatten)]
         curve: CurveArgs,
@@ -74,7 +74,7 @@ enum Command {
         /// Input CSV; `-` or nothing reads stdin.
         input: Option<PathBuf>,
         /// Output CSV or .svg; `-` or nothing writes CSV to stdout.
-        #[arg(short, long)]
+        #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
         output: Option<PathBuf>,
         #[command(flatten)]
         curve: CurveArgs,
@@ -84,10 +84,10 @@ enum Command {
     /// Benchmark the GPU against the CPU and the memory-fill limit on this machine.
     Bench {
         /// Also write every figure as JSON.
-        #[arg(long)]
+        #[arg(long, value_parser = cli::output_file::parse_output_path)]
         json: Option<PathBuf>,
         /// Also draw throughput against size as SVG.
-        #[arg(long)]
+        #[arg(long, value_parser = cli::output_file::parse_output_path)]
         svg: Option<PathBuf>,
         /// Largest case, in output points (the full matrix goes to 16 million).
         #[arg(long, default_value_t = 16_000_000)]

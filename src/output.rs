@@ -25,6 +25,8 @@ pub struct Tessellation<T = f32> {
     tangents: Option<Vec<T>>,
     curve_out: Vec<usize>,
     curve_segments: Vec<usize>,
+    /// The first output point of every segment (the layout's table, not `segment * S`).
+    segment_out: Vec<u32>,
 }
 
 impl<T> Tessellation<T> {
@@ -36,6 +38,7 @@ impl<T> Tessellation<T> {
             samples: layout.samples,
             positions,
             tangents,
+            segment_out: layout.segments.iter().map(|r| r.out_offset).collect(),
             curve_out: layout.curve_out,
             curve_segments: layout.curve_segments,
         }
@@ -116,13 +119,13 @@ impl<T> Tessellation<T> {
         })
     }
 
-    /// Segment and sample index j of the `local`-th point of curve `c` (both in range).
+    /// Segment and sample index j of the `local`-th point of curve `c` (both in range), from the
+    /// per-segment output offsets. An open curve's end point belongs to its last segment (j = S).
     fn segment_and_sample(&self, c: usize, local: usize) -> (usize, u32) {
-        let s = self.samples as usize;
-        let segments = self.curve_segments[c + 1] - self.curve_segments[c];
-        // The end point of an open curve belongs to the last segment, at j = S.
-        let segment = (local / s).min(segments - 1);
-        (segment, (local - segment * s) as u32)
+        let i = self.curve_out[c] + local;
+        let firsts = &self.segment_out[self.curve_segments[c]..self.curve_segments[c + 1]];
+        let segment = firsts.partition_point(|&o| o as usize <= i) - 1;
+        (segment, (i - firsts[segment] as usize) as u32)
     }
 }
 

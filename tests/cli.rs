@@ -364,3 +364,30 @@ fn bench_writes_json_and_svg() {
     assert!(picture.starts_with("<svg") && picture.contains("fill all cores (limit)"));
     assert!(picture.matches("<polyline").count() >= 8, "a line per path and panel");
 }
+
+#[test]
+fn an_empty_or_folder_output_path_is_exit_2() {
+    for path in ["", "/tmp/", "/tmp"] {
+        let o = run(&["tessellate", "-o", path, "--backend", "cpu"], GOLDEN_CSV);
+        assert_eq!(o.status.code(), Some(2), "-o {path:?}: {}", stderr(&o));
+    }
+}
+
+#[test]
+fn a_reader_that_stops_early_is_not_an_error() {
+    // Like `| head -1`: the pipe closes while much output is still to come.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
+        .args(["tessellate", "--samples", "65536", "--backend", "cpu"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(GOLDEN_CSV.as_bytes()).unwrap();
+    let mut first = [0u8; 16];
+    std::io::Read::read_exact(child.stdout.as_mut().unwrap(), &mut first).unwrap();
+    drop(child.stdout.take());
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert_eq!(&first, b"curve,segment,u,");
+}

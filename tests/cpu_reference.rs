@@ -48,7 +48,7 @@ fn curves_are_c1_across_segments_in_every_end_mode() {
     let h = 1e-7;
     for k in TENSIONS.map(f64::from) {
         for c in 0..batch.len() {
-            let segments = &layout.segments[layout.curve_segments[c]..layout.curve_segments[c + 1]];
+            let segments = &layout.segments()[layout.curve_segments()[c]..layout.curve_segments()[c + 1]];
             for pair in segments.windows(2) {
                 let eval = |first: u32, u: f64, comp: usize| {
                     let p = std::array::from_fn(|r| w[(first as usize + r) * 3 + comp]);
@@ -267,7 +267,7 @@ fn chunks_cover_all_segments_within_the_cap() {
     let batch = sample_batch(300, 3, 9);
     let layout = Layout::new(&batch, &TessellateOptions::DEFAULT.with_samples(5)).unwrap();
     let cap = 2000u64;
-    let chunks = plan_chunks(&layout.segments, 3, 5, cap);
+    let chunks = plan_chunks(layout.segments(), 3, 5, cap);
     assert!(chunks.len() > 10);
     let mut next = 0;
     for chunk in &chunks {
@@ -275,7 +275,7 @@ fn chunks_cover_all_segments_within_the_cap() {
         next = chunk.segments.end;
         assert!((chunk.out.len() * 12) as u64 <= cap && (chunk.points.len() * 12) as u64 <= cap);
     }
-    assert_eq!(next, layout.segments.len());
+    assert_eq!(next, layout.segments().len());
     assert_eq!(chunks.last().unwrap().out.end, layout.point_count());
 }
 

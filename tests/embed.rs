@@ -235,7 +235,24 @@ fn a_lost_device_is_a_typed_error_for_the_middleware() {
     let tessellator = Tessellator::new(device).unwrap();
     let batch = sample_batch(5, 2, 9);
     let mut prepared = tessellator.prepare(device, queue, &batch, &TessellateOptions::DEFAULT).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
     device.destroy();
+    // Same topology: only writes into existing buffers.
+    let moved = CurveBatch::from_flat_per_curve(
+        batch.dims(),
+        batch.coords().iter().map(|v| v + 1.0).collect(),
+        batch.offsets().to_vec(),
+        batch.ends().to_vec(),
+    )
+    .unwrap();
+    // WebGPU makes writes on a lost device no-ops without an error, and this hot path makes no
+    // GPU object that could reveal the loss: it must just not panic (the device's own
+    // lost callback, the embedder's, reports it).
+    let same = tessellator.update(device, queue, &mut prepared, &moved, &TessellateOptions::DEFAULT);
+    assert!(matches!(same, Ok(()) | Err(Error::DeviceLost(_))), "{same:?}");
+    let r = tessellator.create_output(device, queue, &prepared);
+    assert!(matches!(r, Err(Error::DeviceLost(_))), "{r:?}");
+    let _ = output;
     let bigger = sample_batch(500, 2, 10);
     let r = tessellator.update(device, queue, &mut prepared, &bigger, &TessellateOptions::DEFAULT);
     assert!(matches!(r, Err(Error::DeviceLost(_))), "{r:?}");
@@ -327,4 +344,49 @@ fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
     // Without tangents, no tangents buffer.
     let plain = tessellator.prepare(device, queue, &batch, &options.with_tangents(false)).unwrap();
     assert!(tessellator.create_output(device, queue, &plain).unwrap().tangent_buffer().is_none());
+}
+
+#[test]
+fn a_new_dimension_or_ends_invalidate_outputs_even_with_the_same_offsets() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let options = TessellateOptions::DEFAULT.with_samples(4);
+    let flat = CurveBatch::from_flat(Dims::D2, vec![0.0, 0.0, 1.0, 1.0, 2.0, 0.0], vec![0, 3], Ends::Reflect).unwrap();
+    let mut prepared = tessellator.prepare(device, queue, &flat, &options).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    let deep = CurveBatch::from_flat(Dims::D3, vec![0.0; 9], vec![0, 3], Ends::Reflect).unwrap();
+    tessellator.update(device, queue, &mut prepared, &deep, &options).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    assert!(matches!(tessellator.record(&mut encoder, &prepared, &output), Err(Error::OutputMismatch(_))));
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    tessellator.record(&mut encoder, &prepared, &output).unwrap();
+    let closed = CurveBatch::from_flat(Dims::D3, vec![1.0; 9], vec![0, 3], Ends::Closed).unwrap();
+    tessellator.update(device, queue, &mut prepared, &closed, &options).unwrap();
+    assert!(matches!(tessellator.record(&mut encoder, &prepared, &output), Err(Error::OutputMismatch(_))));
+}
+
+#[test]
+fn an_empty_batch_records_and_its_output_needs_a_points_room() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let prepared = tessellator.prepare(device, queue, &CurveBatch::new(Dims::D2), &TessellateOptions::DEFAULT).unwrap();
+    assert_eq!((prepared.point_count(), prepared.chunk_count()), (0, 0));
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    assert!(output.vertex_slice().is_ok());
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, &prepared, &output).unwrap();
+    queue.submit([encoder.finish()]);
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("caller's"),
+        size: 64,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX,
+        mapped_at_creation: false,
+    });
+    for offset in [64, 128] {
+        let r = tessellator.output_in(device, queue, &prepared, &buffer, offset);
+        assert!(matches!(r, Err(Error::OutputTooSmall { .. })), "offset {offset}: {r:?}");
+    }
+    assert!(tessellator.output_in(device, queue, &prepared, &buffer, 60).unwrap().vertex_slice().is_ok());
 }

@@ -141,7 +141,7 @@ impl KernelTimer {
         let wall = start.elapsed();
         let Some((_, _, read)) = &self.queries else { return Ok(wall) };
         let bytes = cardinal_tess::gpu::preview::read_buffer(device, read).map_err(|e| e.to_string())?;
-        let ticks: &[u64] = bytemuck::cast_slice(&bytes);
+        let ticks: [u64; 2] = bytemuck::pod_read_unaligned(&bytes[..16]);
         let nanos = ticks[1].saturating_sub(ticks[0]) as f64 * f64::from(queue.get_timestamp_period());
         Ok(Duration::from_secs_f64(nanos * 1e-9))
     }
@@ -161,6 +161,7 @@ fn run_case(
     let points = layout.point_count();
     let floats = points * dims.count();
     let mut out = vec![1.0f32; floats];
+    cpu::evaluate_into(&layout, &windows, dims, &options, &mut out, None, false).map_err(err)?;
     let mut cpu_kernel =
         |parallel| Ok(timed(|| cpu::evaluate_into(&layout, &windows, dims, &options, &mut out, None, parallel)));
     let (cpu_1t_s, cpu_all_s) = (median(|| cpu_kernel(false))?, median(|| cpu_kernel(true))?);

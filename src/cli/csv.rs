@@ -12,8 +12,6 @@ pub struct CsvBatch {
     pub batch: CurveBatch,
     /// The input's own id of each curve.
     pub ids: Vec<i64>,
-    /// The line of each curve's first row.
-    pub lines: Vec<usize>,
 }
 
 /// Reads CSV from `path`, or stdin for `None` or `-`. Every curve gets `ends`.
@@ -58,7 +56,7 @@ pub fn read(text: &str, source: &str, ends: Ends) -> Result<CsvBatch, String> {
         }
     };
     let d = dims.count();
-    let mut out = CsvBatch { batch: CurveBatch::new(dims), ids: Vec::new(), lines: Vec::new() };
+    let mut out = CsvBatch { batch: CurveBatch::new(dims), ids: Vec::new() };
     let mut seen = HashSet::new();
     let mut coords: Vec<f32> = Vec::new();
     let mut current: Option<(i64, usize)> = None;
@@ -116,7 +114,6 @@ fn push(out: &mut CsvBatch, coords: &[f32], id: i64, line: usize, ends: Ends, so
         other => format!("{source} line {line}, curve {id}: {other}"),
     })?;
     out.ids.push(id);
-    out.lines.push(line);
     Ok(())
 }
 

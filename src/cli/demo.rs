@@ -138,6 +138,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
                 "  max error GPU vs f64 reference: {error:.3e} ({:.2e} of the extent {extent})",
                 error / f64::from(extent)
             );
+            check_error("GPU", error, extent)?;
             gpu
         }
         Err(e) => {
@@ -159,6 +160,8 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
         worst = worst.max(max_error(&t, &cpu::reference(&figure, &options).map_err(|e| e.to_string())?));
         compared.push(t);
     }
+    let figure_extent = figure.coords().iter().fold(1.0f32, |m, v| m.max(v.abs()));
+    check_error("parameterization", worst, figure_extent)?;
     println!(
         "  uniform, centripetal and chordal curves through the same points: max error {worst:.3e} vs the reference"
     );
@@ -184,6 +187,18 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style }));
     output_file::write_atomically(svg_path, |w| svg::write(&layers, &notes, w))?;
     println!("  wrote {}", svg_path.display());
+    Ok(())
+}
+
+/// The check the demo makes: f32 results within 4e-6 of the extent of the f64 reference (the
+/// tolerance the tests use); beyond it the demo fails.
+fn check_error(what: &str, error: f64, extent: f32) -> Result<(), String> {
+    let tolerance = 4e-6 * f64::from(extent);
+    if error > tolerance {
+        return Err(format!(
+            "{what} results differ from the f64 reference by {error:e}, over the tolerance {tolerance:e}"
+        ));
+    }
     Ok(())
 }
 

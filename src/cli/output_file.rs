@@ -34,10 +34,22 @@ pub fn write_to(path: Option<&Path>, fill: impl FnOnce(&mut dyn Write) -> std::i
     }
 }
 
-/// Writes to stdout through `fill`.
+/// Writes to stdout through `fill`. A reader that stops early (`| head`) is not an error.
 pub fn write_stdout(
     fill: impl FnOnce(&mut BufWriter<std::io::StdoutLock>) -> std::io::Result<()>,
 ) -> Result<(), String> {
     let mut writer = BufWriter::new(std::io::stdout().lock());
-    fill(&mut writer).and_then(|_| writer.flush()).map_err(|e| format!("cannot write to stdout: {e}"))
+    match fill(&mut writer).and_then(|_| writer.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("cannot write to stdout: {e}")),
+        _ => Ok(()),
+    }
+}
+
+/// Parses an output path flag: not empty and not a folder (bad usage, exit 2).
+pub fn parse_output_path(text: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(text);
+    if text.is_empty() || text.ends_with('/') || (text != "-" && path.is_dir()) {
+        return Err(format!("`{text}` is not a file path"));
+    }
+    Ok(path)
 }

@@ -54,7 +54,7 @@ impl Chunk {
 pub fn plan_chunks(records: &[SegmentRecord], dims: usize, samples: u32, max_binding_bytes: u64) -> Vec<Chunk> {
     let point_bytes = (dims * 4) as u64;
     let record_bytes = size_of::<SegmentRecord>() as u64;
-    let blocks = samples.div_ceil(SAMPLES_PER_INVOCATION) as u64;
+    let blocks = samples.div_ceil(SAMPLES_PER_INVOCATION).max(1) as u64;
     let max_segments = MAX_WORKGROUPS * WORKGROUP_SIZE as u64 / blocks;
     let fits = |start: &SegmentRecord, end: &SegmentRecord, segments: u64| {
         let out = (end.out_offset + end.count - start.out_offset) as u64 * point_bytes;

@@ -27,20 +27,29 @@ fn error_chain(error: &dyn std::error::Error) -> String {
 /// Runs `work` inside validation, out-of-memory and internal error scopes on this thread and
 /// returns the first error that any of them, or `work` itself, reports; `DeviceLost` if the
 /// device turns out to be lost (work on a lost device silently does nothing).
-pub fn scoped<T>(device: &wgpu::Device, work: impl FnOnce() -> Result<T, Error>) -> Result<T, Error> {
+pub fn scoped<T>(device: &wgpu::Device, probe: Probe, work: impl FnOnce() -> Result<T, Error>) -> Result<T, Error> {
     let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
     let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
     let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let result = work();
     // Scopes pop innermost first.
     let caught = [validation.pop(), internal.pop(), oom.pop()].into_iter().find_map(pollster::block_on);
-    if is_lost(device) {
+    if (probe == Probe::Always || caught.is_some()) && is_lost(device) {
         return Err(Error::DeviceLost("the device was lost (or destroyed)".into()));
     }
     match caught {
         Some(e) => Err(from_wgpu(e)),
         None => result,
     }
+}
+
+/// When `scoped` checks for a lost device (the check makes a tiny buffer).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Probe {
+    /// After work that makes GPU objects (it would silently do nothing on a lost device).
+    Always,
+    /// Only to explain an error a scope caught: hot paths that only write existing buffers.
+    OnError,
 }
 
 /// Whether `device` is lost. WebGPU reports no errors for work on a lost device, but every

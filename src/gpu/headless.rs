@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::gpu::chunks::{Chunk, plan_chunks};
 use crate::gpu::context::GpuContext;
-use crate::gpu::errors::scoped;
+use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::{TessellatePipelines, bind_group};
 use crate::gpu::readback::map_and_wait;
 use crate::gpu_types::{OutputParams, Params, SegmentRecord};
@@ -70,7 +70,7 @@ impl GpuTessellator {
             let windows: Vec<f32> = layout::windows(batch);
             let chunks = plan_chunks(&layout.segments, dims.count(), options.samples, self.max_chunk_bytes);
             let device = self.context.device().clone();
-            let result = scoped(&device, || {
+            let result = scoped(&device, Probe::Always, || {
                 for chunk in &chunks {
                     let out = Outputs { positions: &mut positions, tangents: tangents.as_deref_mut() };
                     self.run_chunk(chunk, dims, options, &windows, &layout.segments, out)?;
@@ -126,7 +126,7 @@ impl GpuTessellator {
             pass.dispatch_workgroups(groups_x, groups_y, 1);
         }
         buffers.positions.copy_out(&mut encoder, out_bytes);
-        if let Some(tangents) = &buffers.tangents {
+        if let (Some(tangents), true) = (&buffers.tangents, options.tangents) {
             tangents.copy_out(&mut encoder, out_bytes);
         }
         queue.submit([encoder.finish()]);
@@ -247,15 +247,7 @@ impl ChunkBuffers {
         // Zero-filled by wgpu: float_offset 0, the chunk's points start the binding.
         let output_params = buffer("cardinal-tess output params", size_of::<OutputParams>() as u64, U::UNIFORM);
         let tangents = tangents.then(|| ReadableOutput::new(device, "cardinal-tess tangents", capacity, direct));
-        // Without tangents the shader never writes its binding: a small placeholder serves.
-        let placeholder;
-        let tangent_binding = match &tangents {
-            Some(t) => whole(&t.output),
-            None => {
-                placeholder = buffer("cardinal-tess no tangents", 16, U::STORAGE);
-                whole(&placeholder)
-            }
-        };
+        let tangent_binding = whole(tangents.as_ref().map_or(&pipelines.no_tangents, |t| &t.output));
         let inputs = bind_group(
             device,
             "cardinal-tess inputs",

@@ -1,7 +1,7 @@
 //! The compute pipelines and their bind group layouts, compiled once per device.
 
 use crate::error::Result;
-use crate::gpu::errors::scoped;
+use crate::gpu::errors::{Probe, scoped};
 use crate::spline::Dims;
 
 /// The WGSL of the `tessellate` entry point: shared helpers, then the entry point.
@@ -21,6 +21,8 @@ pub struct TessellatePipelines {
     pub draw_args_layout: wgpu::BindGroupLayout,
     by_dims: [wgpu::ComputePipeline; 3],
     draw_args: wgpu::ComputePipeline,
+    /// Bound as the tangents output when a batch asks for none (the shader never writes it).
+    pub no_tangents: wgpu::Buffer,
 }
 
 fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
@@ -39,7 +41,7 @@ const READ_WRITE: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { r
 impl TessellatePipelines {
     /// Compiles the shaders and pipelines on `device`; their errors come back as errors.
     pub fn new(device: &wgpu::Device) -> Result<Self> {
-        scoped(device, || {
+        scoped(device, Probe::Always, || {
             let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
                 device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
             };
@@ -90,7 +92,13 @@ impl TessellatePipelines {
                 compilation_options: Default::default(),
                 cache: None,
             });
-            Ok(TessellatePipelines { inputs_layout, output_layout, draw_args_layout, by_dims, draw_args })
+            let no_tangents = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cardinal-tess no tangents"),
+                size: 16,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            });
+            Ok(TessellatePipelines { inputs_layout, output_layout, draw_args_layout, by_dims, draw_args, no_tangents })
         })
     }
 

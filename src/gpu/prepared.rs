@@ -24,6 +24,15 @@ pub(crate) struct Topology {
 }
 
 impl Topology {
+    /// Whether `batch` with `options` has this topology (compared in place, no allocation).
+    pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
+        self.dims == Some(batch.dims())
+            && self.samples == options.samples
+            && self.tangents == options.tangents
+            && self.offsets == batch.offsets()
+            && self.ends == batch.ends()
+    }
+
     pub fn of(batch: &CurveBatch, options: &TessellateOptions) -> Self {
         Topology {
             dims: Some(batch.dims()),
@@ -135,11 +144,6 @@ impl PreparedBatch {
     pub fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
         self.draw_args.buffer()
     }
-}
-
-/// Out ranges of the chunks: what outputs made for the batch depend on.
-pub(crate) fn out_ranges(chunks: &[PreparedChunk]) -> impl Iterator<Item = &Range<usize>> {
-    chunks.iter().map(|c| &c.chunk.out)
 }
 
 /// The line-strip indices of a layout: each curve's points, its first again if closed, a restart.

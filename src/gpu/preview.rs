@@ -2,7 +2,7 @@
 //! the example of drawing straight from the output, and what the pixel tests look at.
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::scoped;
+use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::prepared::PreparedBatch;
 use crate::gpu::readback::map_and_wait;
 use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
@@ -30,7 +30,7 @@ pub struct LineRenderer {
 impl LineRenderer {
     /// A renderer for `dims`-component outputs into targets of `format`.
     pub fn new(device: &wgpu::Device, dims: Dims, format: wgpu::TextureFormat) -> Result<Self> {
-        scoped(device, || {
+        scoped(device, Probe::Always, || {
             let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("cardinal-tess preview shader"),
                 source: wgpu::ShaderSource::Wgsl(PREVIEW_SOURCE.into()),
@@ -124,7 +124,7 @@ impl Image {
         if x >= self.width || y >= self.height {
             return None;
         }
-        let i = ((y * self.width + x) * 4) as usize;
+        let i = (y as usize * self.width as usize + x as usize) * 4;
         self.rgba[i..i + 4].try_into().ok()
     }
 }
@@ -141,8 +141,12 @@ pub fn render_frame(
     size: [u32; 2],
 ) -> Result<Image> {
     let [width, height] = size;
+    let max = device.limits().max_texture_dimension_2d;
+    if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
+        return Err(Error::Gpu(format!("a {width} x {height} image is outside 1..={max} pixels a side")));
+    }
     let bytes_per_row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
-    let (target, readback) = scoped(device, || {
+    let (target, readback) = scoped(device, Probe::Always, || {
         let target = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("cardinal-tess preview target"),
             size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
@@ -161,7 +165,7 @@ pub fn render_frame(
         });
         Ok((target, readback))
     })?;
-    scoped(device, || {
+    scoped(device, Probe::Always, || {
         let view = target.create_view(&Default::default());
         let mut encoder = device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess preview encoder") });

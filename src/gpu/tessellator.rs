@@ -6,10 +6,10 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
 use crate::gpu::chunks::plan_chunks;
-use crate::gpu::errors::scoped;
+use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::{TessellatePipelines, bind_group};
-use crate::gpu::prepared::{DRAW_ARGS_SIZE, PreparedBatch, PreparedChunk, Topology, line_strip_indices, out_ranges};
-use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, SegmentRecord};
+use crate::gpu::prepared::{DRAW_ARGS_SIZE, PreparedBatch, PreparedChunk, Topology, line_strip_indices};
+use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord};
 use crate::layout::{self, Layout};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
@@ -81,7 +81,19 @@ impl GpuOutput {
         if !self.buffer.usage().contains(wgpu::BufferUsages::VERTEX) {
             return Err(Error::OutputUsage("VERTEX"));
         }
+        // Never empty: `output_in` keeps a point's room even for an empty batch.
         Ok(self.buffer.slice(self.offset..self.offset + self.size.max(4)))
+    }
+
+    /// `Ok` when this output was made for `prepared` as it is now (same batch, same topology).
+    fn check_fits(&self, prepared: &PreparedBatch) -> Result<()> {
+        if self.prepared != prepared.id {
+            return Err(Error::OutputMismatch("it was made for another prepared batch"));
+        }
+        if self.generation != prepared.generation || prepared.draw_args_group.is_none() {
+            return Err(Error::OutputMismatch("the batch's topology changed since; make the output again"));
+        }
+        Ok(())
     }
 }
 
@@ -91,8 +103,9 @@ impl Tessellator {
         Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
     }
 
-    /// Caps each chunk's bindings at `bytes` (below the device's binding limit). Applies to
-    /// batches prepared from now on.
+    /// Caps each chunk's inputs and output at about `bytes` (below the device's binding limit;
+    /// an output binding starts at an aligned offset, so it may exceed the cap by less than that
+    /// alignment). Applies to batches prepared from now on.
     pub fn with_max_chunk_bytes(mut self, bytes: u64) -> Self {
         self.max_chunk_bytes = bytes.max(4);
         self
@@ -112,8 +125,12 @@ impl Tessellator {
     }
 
     /// Uploads `batch` into `prepared`'s buffers, growing them only when they are too small.
-    /// With the same topology (curve sizes, ends, samples, dimension) only the points and
-    /// parameters are written, and outputs made for `prepared` stay valid.
+    /// With the same topology (curve sizes, ends, samples, dimension, tangents) only the points
+    /// and parameters are written: no layout is rebuilt, no GPU buffer is made, and outputs made
+    /// for `prepared` stay valid. A new topology invalidates them (make them again). On a lost
+    /// device this same-topology path does nothing and reports nothing (WebGPU raises no error
+    /// for it, and it makes no GPU object that would reveal the loss): the device's lost callback
+    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`].
     pub fn update(
         &self,
         device: &wgpu::Device,
@@ -125,11 +142,22 @@ impl Tessellator {
         if prepared.owner != self.id {
             return Err(Error::ForeignTessellator);
         }
+        options.validate()?;
+        if prepared.topology.matches(batch, options) {
+            return scoped(device, Probe::OnError, || write_points(queue, prepared, batch, options));
+        }
         let layout = Layout::new(batch, options)?;
-        scoped(device, || self.upload(device, queue, prepared, batch, options, &layout))
+        // Until the rebuild completes the batch matches no topology, records refuse it, and
+        // outputs made before no longer fit it.
+        prepared.topology = Topology::default();
+        prepared.draw_args_group = None;
+        prepared.generation += 1;
+        scoped(device, Probe::Always, || self.rebuild(device, queue, prepared, batch, options, &layout))
     }
 
-    fn upload(
+    /// Plans the chunks of a new topology, sizes the buffers, uploads records and indices,
+    /// binds, then writes the points.
+    fn rebuild(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -140,101 +168,65 @@ impl Tessellator {
     ) -> Result<()> {
         let limits = device.limits();
         let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
-        // Each chunk's parameters at their own aligned offset.
-        let params_stride = (size_of::<crate::gpu_types::Params>() as u64)
-            .next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
+        let params_stride = uniform_stride(&limits, size_of::<Params>());
         let d = batch.dims().count();
-        let topology = Topology::of(batch, options);
-        let topology_changed = topology != prepared.topology;
-
-        if topology_changed {
-            // Leave room to bind any chunk's output at an aligned-down offset.
-            let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
-            let cap = (max_binding - storage_align).min(self.max_chunk_bytes);
-            let chunks = plan_chunks(&layout.segments, d, options.samples, cap);
-            let (mut points_end, mut segments_end) = (0u64, 0u64);
-            let prepared_chunks: Vec<PreparedChunk> = chunks
-                .into_iter()
-                .enumerate()
-                .map(|(i, chunk)| {
-                    let points_bytes = (chunk.points.len() * d * 4) as u64;
-                    let segments_bytes = (chunk.segments.len() * size_of::<SegmentRecord>()) as u64;
-                    let (_, groups) = chunk.dispatch(options);
-                    let p = PreparedChunk {
-                        groups,
-                        params_offset: i as u64 * params_stride,
-                        points: points_end..points_end + points_bytes,
-                        segments: segments_end..segments_end + segments_bytes,
-                        inputs: None,
-                        chunk,
-                    };
-                    points_end = p.points.end.next_multiple_of(storage_align);
-                    segments_end = p.segments.end.next_multiple_of(storage_align);
-                    p
-                })
-                .collect();
-            if !out_ranges(&prepared.chunks).eq(out_ranges(&prepared_chunks))
-                || prepared.topology.tangents != topology.tangents
-            {
-                prepared.generation += 1;
-            }
-            prepared.chunks = prepared_chunks;
-        }
-        let chunks = &mut prepared.chunks;
+        // Leave room to bind any chunk's output at an aligned-down offset.
+        let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+        let cap = (max_binding - storage_align).min(self.max_chunk_bytes);
+        let (mut points_end, mut segments_end) = (0u64, 0u64);
+        prepared.chunks = plan_chunks(layout.segments(), d, options.samples, cap)
+            .into_iter()
+            .enumerate()
+            .map(|(i, chunk)| {
+                let points_bytes = (chunk.points.len() * d * 4) as u64;
+                let segments_bytes = (chunk.segments.len() * size_of::<SegmentRecord>()) as u64;
+                let (_, groups) = chunk.dispatch(options);
+                let c = PreparedChunk {
+                    groups,
+                    params_offset: i as u64 * params_stride,
+                    points: points_end..points_end + points_bytes,
+                    segments: segments_end..segments_end + segments_bytes,
+                    inputs: None,
+                    chunk,
+                };
+                points_end = c.points.end.next_multiple_of(storage_align);
+                segments_end = c.segments.end.next_multiple_of(storage_align);
+                c
+            })
+            .collect();
         let created = &mut prepared.buffers_created;
-        let points_size = chunks.last().map_or(0, |c| c.points.end);
-        let segments_size = chunks.last().map_or(0, |c| c.segments.end);
-        let mut rebind = prepared.points.ensure(device, points_size, created)?;
-        rebind |= prepared.segments.ensure(device, segments_size, created)?;
-        rebind |= prepared.params.ensure(device, chunks.len() as u64 * params_stride, created)?;
-        rebind |= prepared.counts.ensure(device, size_of::<DrawCounts>() as u64, created)?;
-        rebind |= prepared.draw_args.ensure(device, DRAW_ARGS_SIZE, created)?;
+        prepared.points.ensure(device, points_end, created)?;
+        prepared.segments.ensure(device, segments_end, created)?;
+        prepared.params.ensure(device, prepared.chunks.len() as u64 * params_stride, created)?;
+        prepared.counts.ensure(device, size_of::<DrawCounts>() as u64, created)?;
+        prepared.draw_args.ensure(device, DRAW_ARGS_SIZE, created)?;
+        let indices = line_strip_indices(layout, batch.ends());
+        prepared.indices.ensure(device, (indices.len() * 4) as u64, created)?;
 
-        if topology_changed {
-            let indices = line_strip_indices(layout, batch.ends());
-            prepared.indices.ensure(device, (indices.len() * 4) as u64, created)?;
-            queue.write_buffer(prepared.indices.get(), 0, bytemuck::cast_slice(&indices));
-            prepared.index_count = indices.len() as u32;
-            let counts = DrawCounts {
-                index_count: indices.len() as u32,
-                vertex_count: layout.point_count() as u32,
-                _pad: [0; 2],
-            };
-            queue.write_buffer(prepared.counts.get(), 0, bytemuck::bytes_of(&counts));
-        }
-        // Records depend on topology only; a grown buffer lost them, so write them again then.
-        let windows: Vec<f32> = layout::windows(batch);
-        for c in chunks.iter() {
-            let (params, _) = c.chunk.dispatch(options);
-            queue.write_buffer(prepared.params.get(), c.params_offset, bytemuck::bytes_of(&params));
-            let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
-            queue.write_buffer(prepared.points.get(), c.points.start, bytemuck::cast_slice(points));
-            if topology_changed || rebind {
-                let records = &layout.segments[c.chunk.segments.clone()];
-                queue.write_buffer(prepared.segments.get(), c.segments.start, bytemuck::cast_slice(records));
-            }
-        }
-        if topology_changed || rebind {
-            for c in chunks.iter_mut() {
-                let entries = [
-                    (prepared.params.get(), c.params_offset, size_of::<crate::gpu_types::Params>() as u64),
-                    (prepared.points.get(), c.points.start, c.points.end - c.points.start),
-                    (prepared.segments.get(), c.segments.start, c.segments.end - c.segments.start),
-                ];
-                c.inputs =
-                    Some(bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries));
-            }
+        queue.write_buffer(prepared.indices.get(), 0, bytemuck::cast_slice(&indices));
+        prepared.index_count = indices.len() as u32;
+        let counts =
+            DrawCounts { index_count: indices.len() as u32, vertex_count: layout.point_count() as u32, _pad: [0; 2] };
+        queue.write_buffer(prepared.counts.get(), 0, bytemuck::bytes_of(&counts));
+        for c in prepared.chunks.iter_mut() {
+            let records = &layout.segments()[c.chunk.segments.clone()];
+            queue.write_buffer(prepared.segments.get(), c.segments.start, bytemuck::cast_slice(records));
             let entries = [
-                (prepared.counts.get(), 0, size_of::<DrawCounts>() as u64),
-                (prepared.draw_args.get(), 0, DRAW_ARGS_SIZE),
+                (prepared.params.get(), c.params_offset, size_of::<Params>() as u64),
+                (prepared.points.get(), c.points.start, c.points.end - c.points.start),
+                (prepared.segments.get(), c.segments.start, c.segments.end - c.segments.start),
             ];
-            prepared.draw_args_group =
-                Some(bind_group(device, "cardinal-tess draw args", &self.pipelines.draw_args_layout, &entries));
+            c.inputs =
+                Some(bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries));
         }
-        prepared.topology = topology;
+        let entries =
+            [(prepared.counts.get(), 0, size_of::<DrawCounts>() as u64), (prepared.draw_args.get(), 0, DRAW_ARGS_SIZE)];
+        prepared.draw_args_group =
+            Some(bind_group(device, "cardinal-tess draw args", &self.pipelines.draw_args_layout, &entries));
         prepared.dims = batch.dims();
-        prepared.options = *options;
         prepared.point_count = layout.point_count();
+        write_points(queue, prepared, batch, options)?;
+        prepared.topology = Topology::of(batch, options);
         Ok(())
     }
 
@@ -246,7 +238,7 @@ impl Tessellator {
         prepared: &PreparedBatch,
     ) -> Result<GpuOutput> {
         use wgpu::BufferUsages as U;
-        let buffer = scoped(device, || {
+        let buffer = scoped(device, Probe::Always, || {
             Ok(device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output"),
                 size: prepared.output_bytes().max(16),
@@ -276,17 +268,20 @@ impl Tessellator {
         if offset % 4 != 0 {
             return Err(Error::OutputMisaligned(offset));
         }
+        if prepared.draw_args_group.is_none() {
+            return Err(Error::OutputMismatch("the batch was never prepared"));
+        }
         let needed = prepared.output_bytes();
         let available = buffer.size().saturating_sub(offset);
-        if needed > available {
-            return Err(Error::OutputTooSmall { needed, available });
+        // Even an empty output keeps a point's room, so it can still be bound as a vertex buffer.
+        if needed.max(4) > available {
+            return Err(Error::OutputTooSmall { needed: needed.max(4), available });
         }
         let limits = device.limits();
         let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
-        let params_stride =
-            (size_of::<OutputParams>() as u64).next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
+        let params_stride = uniform_stride(&limits, size_of::<OutputParams>());
         let point_bytes = (prepared.dims.count() * 4) as u64;
-        scoped(device, || {
+        scoped(device, Probe::Always, || {
             use wgpu::BufferUsages as U;
             let tangent_buffer = |size| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -297,8 +292,7 @@ impl Tessellator {
                 })
             };
             let tangents = prepared.topology.tangents.then(|| tangent_buffer(needed.max(16)));
-            // Without tangents the shader never writes its binding: a small placeholder serves.
-            let tangent_binding = tangents.clone().unwrap_or_else(|| tangent_buffer(16));
+            let tangent_binding = tangents.clone().unwrap_or_else(|| self.pipelines.no_tangents.clone());
             let params = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output params"),
                 size: (prepared.chunks.len() as u64 * params_stride).max(16),
@@ -395,14 +389,33 @@ impl Tessellator {
         if prepared.owner != self.id || output.owner != self.id {
             return Err(Error::ForeignTessellator);
         }
-        if output.prepared != prepared.id {
-            return Err(Error::OutputMismatch("it was made for another prepared batch"));
-        }
-        if output.generation != prepared.generation {
-            return Err(Error::OutputMismatch("the batch's layout changed since; make the output again"));
-        }
-        Ok(())
+        output.check_fits(prepared)
     }
+}
+
+/// Writes the window points and per-chunk parameters of `batch` into `prepared`'s buffers
+/// (its chunks already fit the batch's topology).
+fn write_points(
+    queue: &wgpu::Queue,
+    prepared: &mut PreparedBatch,
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+) -> Result<()> {
+    let d = batch.dims().count();
+    let windows: Vec<f32> = layout::windows(batch);
+    for c in &prepared.chunks {
+        let (params, _) = c.chunk.dispatch(options);
+        queue.write_buffer(prepared.params.get(), c.params_offset, bytemuck::bytes_of(&params));
+        let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
+        queue.write_buffer(prepared.points.get(), c.points.start, bytemuck::cast_slice(points));
+    }
+    prepared.options = *options;
+    Ok(())
+}
+
+/// Bytes between per-chunk uniforms of `size` bytes: the device's uniform offset alignment.
+fn uniform_stride(limits: &wgpu::Limits, size: usize) -> u64 {
+    (size as u64).next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment))
 }
 
 const ATTRIBUTES: [[wgpu::VertexAttribute; 1]; 3] = [
@@ -430,9 +443,7 @@ pub fn vertex_buffer_layout_xy(dims: Dims) -> wgpu::VertexBufferLayout<'static> 
 /// pipeline needs `PrimitiveTopology::LineStrip` with `strip_index_format: Some(Uint32)` and
 /// a vertex layout from [`vertex_buffer_layout`] at slot 0.
 pub fn draw_line_strips(pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
-    if output.prepared != prepared.id {
-        return Err(Error::OutputMismatch("it was made for another prepared batch"));
-    }
+    output.check_fits(prepared)?;
     let (Some(indices), Some(args)) = (prepared.index_buffer(), prepared.indirect_buffer()) else {
         return Err(Error::OutputMismatch("the batch was never prepared"));
     };
