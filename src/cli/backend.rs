@@ -10,7 +10,7 @@ pub enum Backend {
     Auto,
     /// A GPU adapter, or fail.
     Gpu,
-    /// The CPU path (f32, the same layout as the GPU's).
+    /// The CPU path (f32 on all cores, the same layout as the GPU's).
     Cpu,
 }
 
@@ -51,7 +51,7 @@ impl Runner {
     pub fn run(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Tessellation> {
         match self {
             Runner::Gpu(gpu) => gpu.tessellate(batch, options),
-            Runner::Cpu => cpu::tessellate(batch, options),
+            Runner::Cpu => cpu::tessellate_parallel(batch, options),
         }
     }
 }
