@@ -9,18 +9,23 @@ use cardinal_tess::gpu_types::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_IND
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 use common::{assert_control_points_exact, gpu, sample_batch};
 
-/// Copies `output`'s points (and the indirect args) out after one submit of `encoder`.
-fn read_points(device: &wgpu::Device, queue: &wgpu::Queue, output: &GpuOutput) -> Vec<f32> {
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("test readback"),
-        size: output.size().max(4),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
+/// A buffer for a test.
+fn buffer(device: &wgpu::Device, size: u64, usage: wgpu::BufferUsages) -> wgpu::Buffer {
+    device.create_buffer(&wgpu::BufferDescriptor { label: Some("test buffer"), size, usage, mapped_at_creation: false })
+}
+
+/// Copies `size` bytes of `source` from `offset` into a readback buffer and reads them.
+fn read_bytes(device: &wgpu::Device, queue: &wgpu::Queue, source: &wgpu::Buffer, offset: u64, size: u64) -> Vec<u8> {
+    let readback = buffer(device, size.max(4), wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST);
     let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(output.buffer(), output.offset(), &readback, 0, output.size());
+    encoder.copy_buffer_to_buffer(source, offset, &readback, 0, size);
     queue.submit([encoder.finish()]);
-    bytemuck::cast_slice(&read_buffer(device, &readback).unwrap()[..output.size() as usize]).to_vec()
+    read_buffer(device, &readback).unwrap()[..size as usize].to_vec()
+}
+
+/// Copies `output`'s points out.
+fn read_points(device: &wgpu::Device, queue: &wgpu::Queue, output: &GpuOutput) -> Vec<f32> {
+    bytemuck::pod_collect_to_vec(&read_bytes(device, queue, output.buffer(), output.offset(), output.size()))
 }
 
 /// The positions of `batch` tessellated on the CPU in f32 (layout and reference checks).
@@ -88,12 +93,11 @@ fn output_in_the_callers_buffer_at_an_offset_across_chunks() {
         let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
         assert!(prepared.chunk_count() > 3, "{} chunks", prepared.chunk_count());
         let offset = 1028;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("caller's buffer"),
-            size: offset + prepared.output_bytes() + 64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
+        let buffer = buffer(
+            device,
+            offset + prepared.output_bytes() + 64,
+            wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC,
+        );
         let output = tessellator.output_in(device, queue, &prepared, &buffer, offset).unwrap();
         let mut encoder = device.create_command_encoder(&Default::default());
         tessellator.record(&mut encoder, &prepared, &output).unwrap();
@@ -111,17 +115,16 @@ fn draw_args_are_written_on_the_gpu() {
     let options = TessellateOptions::DEFAULT.with_samples(6);
     let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
     let output = tessellator.create_output(device, queue, &prepared).unwrap();
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("args readback"),
-        size: DRAW_ARGS_BUFFER_SIZE.next_multiple_of(4),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
     let mut encoder = device.create_command_encoder(&Default::default());
     tessellator.record(&mut encoder, &prepared, &output).unwrap();
-    encoder.copy_buffer_to_buffer(prepared.indirect_buffer().unwrap(), 0, &readback, 0, DRAW_ARGS_BUFFER_SIZE);
     queue.submit([encoder.finish()]);
-    let args: Vec<u32> = bytemuck::cast_slice(&read_buffer(device, &readback).unwrap()).to_vec();
+    let args: Vec<u32> = bytemuck::pod_collect_to_vec(&read_bytes(
+        device,
+        queue,
+        prepared.indirect_buffer().unwrap(),
+        0,
+        DRAW_ARGS_BUFFER_SIZE,
+    ));
     let closed = batch.ends().iter().filter(|&&e| e == Ends::Closed).count() as u32;
     let points = prepared.point_count() as u32;
     let indexed = DRAW_INDEXED_ARGS_OFFSET as usize / 4;
@@ -314,28 +317,15 @@ fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
     let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
     assert!(prepared.chunk_count() > 3);
     let offset = 36;
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("caller's buffer"),
-        size: offset + prepared.output_bytes(),
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
-        mapped_at_creation: false,
-    });
+    let buffer =
+        buffer(device, offset + prepared.output_bytes(), wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC);
     let output = tessellator.output_in(device, queue, &prepared, &buffer, offset).unwrap();
     let mut encoder = device.create_command_encoder(&Default::default());
     tessellator.record(&mut encoder, &prepared, &output).unwrap();
     queue.submit([encoder.finish()]);
     assert_points_match(read_points(device, queue, &output), &batch, &options);
     let tangents = output.tangent_buffer().expect("a tangents buffer for a batch with tangents");
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("tangents readback"),
-        size: output.size(),
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(tangents, 0, &readback, 0, output.size());
-    queue.submit([encoder.finish()]);
-    let got: Vec<f32> = bytemuck::cast_slice(&read_buffer(device, &readback).unwrap()).to_vec();
+    let got: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(device, queue, tangents, 0, output.size()));
     let reference = cpu::reference(&batch, &options).unwrap();
     let expected = reference.tangents().unwrap();
     let scale = expected.iter().fold(common::extent(&batch), |m, v| m.max(v.abs()));
@@ -378,12 +368,7 @@ fn an_empty_batch_records_and_its_output_needs_a_points_room() {
     let mut encoder = device.create_command_encoder(&Default::default());
     tessellator.record(&mut encoder, &prepared, &output).unwrap();
     queue.submit([encoder.finish()]);
-    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("caller's"),
-        size: 64,
-        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX,
-        mapped_at_creation: false,
-    });
+    let buffer = buffer(device, 64, wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX);
     for offset in [64, 128] {
         let r = tessellator.output_in(device, queue, &prepared, &buffer, offset);
         assert!(matches!(r, Err(Error::OutputTooSmall { .. })), "offset {offset}: {r:?}");
