@@ -136,12 +136,22 @@ pub fn windows<T>(batch: &CurveBatch) -> Vec<T>
 where
     T: Copy + From<f32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
 {
+    let mut out = Vec::new();
+    windows_into(batch, &mut out);
+    out
+}
+
+/// As [`windows`], into `out` (cleared first), so a caller updating every frame reuses it.
+pub fn windows_into<T>(batch: &CurveBatch, out: &mut Vec<T>)
+where
+    T: Copy + From<f32> + std::ops::Sub<Output = T> + std::ops::Mul<Output = T>,
+{
     let d = batch.dims().count();
     let total: usize =
         (0..batch.len()).map(|c| window_len(batch.ends()[c], batch.offsets()[c + 1] - batch.offsets()[c])).sum();
-    let mut out = Vec::with_capacity(total * d);
+    out.clear();
+    out.reserve(total * d);
     for (coords, ends) in batch.curves() {
-        push_window(coords, d, ends, &mut out);
+        push_window(coords, d, ends, out);
     }
-    out
 }

@@ -78,6 +78,8 @@ pub struct PreparedBatch {
     pub(crate) draw_args: GrowBuffer,
     pub(crate) draw_args_group: Option<wgpu::BindGroup>,
     pub(crate) buffers_created: u64,
+    /// The last upload's window points, kept to reuse the allocation.
+    pub(crate) windows: Vec<f32>,
 }
 
 impl PreparedBatch {
@@ -101,6 +103,7 @@ impl PreparedBatch {
             draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
             draw_args_group: None,
             buffers_created: 0,
+            windows: Vec::new(),
         }
     }
 

@@ -402,13 +402,16 @@ fn write_points(
     options: &TessellateOptions,
 ) -> Result<()> {
     let d = batch.dims().count();
-    let windows: Vec<f32> = layout::windows(batch);
+    // Reused between updates: a same-topology update allocates nothing here.
+    let mut windows = std::mem::take(&mut prepared.windows);
+    layout::windows_into(batch, &mut windows);
     for c in &prepared.chunks {
         let (params, _) = c.chunk.dispatch(options);
         queue.write_buffer(prepared.params.get(), c.params_offset, bytemuck::bytes_of(&params));
         let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
         queue.write_buffer(prepared.points.get(), c.points.start, bytemuck::cast_slice(points));
     }
+    prepared.windows = windows;
     prepared.options = *options;
     Ok(())
 }
