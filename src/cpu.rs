@@ -195,7 +195,8 @@ fn tessellate_records<T: Real, const D: usize>(
     let (k, alpha, s) = (T::from(options.tension), T::from(options.alpha), options.samples as usize);
     for record in records {
         let first = record.first_point as usize * D;
-        let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| windows[first + r * D + c]));
+        let window = &windows[first..first + 4 * D];
+        let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| window[r * D + c]));
         // What the weights multiply: the window (cardinal basis) or P_i, T_i, P_{i+1}, T_{i+1}.
         let q = if table.uniform {
             w
