@@ -25,10 +25,52 @@ pub trait Real:
 {
     /// `self` to the power `e`.
     fn powf(self, e: Self) -> Self;
+
+    /// Two 2D points per step: `out[4m + l] = sum_r pairs[m][r][l] q[r][l]`, lanes
+    /// (x_j, y_j, x_j+1, y_j+1), left to right as `weighted`. f32 runs it four-wide in SIMD.
+    fn weighted_pairs(q: &[[Self; 4]; 4], pairs: &[[[Self; 4]; 4]], out: &mut [Self]) {
+        for (dst, w) in out.chunks_exact_mut(4).zip(pairs) {
+            for l in 0..4 {
+                dst[l] = w[0][l] * q[0][l] + w[1][l] * q[1][l] + w[2][l] * q[2][l] + w[3][l] * q[3][l];
+            }
+        }
+    }
+
+    /// 4D points: `out[4j + c] = sum_r weights[j][r] q[r][c]`, left to right as `weighted`.
+    /// f32 runs it four-wide in SIMD.
+    fn weighted_quads(q: &[[Self; 4]; 4], weights: &[[Self; 4]], out: &mut [Self]) {
+        for (dst, w) in out.chunks_exact_mut(4).zip(weights) {
+            for c in 0..4 {
+                dst[c] = w[0] * q[0][c] + w[1] * q[1][c] + w[2] * q[2][c] + w[3] * q[3][c];
+            }
+        }
+    }
 }
 impl Real for f32 {
     fn powf(self, e: Self) -> Self {
         f32::powf(self, e)
+    }
+
+    fn weighted_pairs(q: &[[f32; 4]; 4], pairs: &[[[f32; 4]; 4]], out: &mut [f32]) {
+        use glam::Vec4;
+        let q = q.map(Vec4::from_array);
+        for (dst, w) in out.chunks_exact_mut(4).zip(pairs) {
+            let w = w.map(Vec4::from_array);
+            let v = w[0] * q[0] + w[1] * q[1] + w[2] * q[2] + w[3] * q[3];
+            dst.copy_from_slice(&v.to_array());
+        }
+    }
+
+    fn weighted_quads(q: &[[f32; 4]; 4], weights: &[[f32; 4]], out: &mut [f32]) {
+        use glam::Vec4;
+        let q = q.map(Vec4::from_array);
+        for (dst, w) in out.chunks_exact_mut(4).zip(weights) {
+            let v = Vec4::splat(w[0]) * q[0]
+                + Vec4::splat(w[1]) * q[1]
+                + Vec4::splat(w[2]) * q[2]
+                + Vec4::splat(w[3]) * q[3];
+            dst.copy_from_slice(&v.to_array());
+        }
     }
 }
 impl Real for f64 {
@@ -133,9 +175,24 @@ pub fn segment_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha: 
 /// u, k and alpha (not on the segment), so they are computed once per batch. At j = 0 and j = S
 /// the position is the control point itself (bit for bit), set after the weighted sum.
 struct SampleTable<T> {
-    points: Vec<[T; 4]>,
-    derivatives: Vec<[T; 4]>,
+    points: Weights<T>,
+    derivatives: Weights<T>,
     uniform: bool,
+}
+
+/// The four weights of each sample, and the same per pair of samples in 2D lanes
+/// (w_j, w_j, w_j+1, w_j+1), so two 2D points are one four-wide weighted sum.
+struct Weights<T> {
+    per_sample: Vec<[T; 4]>,
+    pairs: Vec<[[T; 4]; 4]>,
+}
+
+impl<T: Real> Weights<T> {
+    fn new(per_sample: Vec<[T; 4]>) -> Self {
+        let pairs =
+            per_sample.chunks_exact(2).map(|w| std::array::from_fn(|r| [w[0][r], w[0][r], w[1][r], w[1][r]])).collect();
+        Weights { per_sample, pairs }
+    }
 }
 
 impl<T: Real> SampleTable<T> {
@@ -153,27 +210,27 @@ impl<T: Real> SampleTable<T> {
         } else {
             ((0..=s).map(|j| hermite_basis(u(j))).collect(), (0..=s).map(|j| hermite_basis_derivative(u(j))).collect())
         };
-        SampleTable { points, derivatives, uniform }
+        SampleTable { points: Weights::new(points), derivatives: Weights::new(derivatives), uniform }
     }
 }
 
-/// `out[j] = sum_r weights[j][r] q[r]` for each point of `out` (`D` components each).
+/// `out[j] = sum_r w_r(j) q[r]` for the first `out.len() / D` samples (`D` components each),
+/// in the same order of arithmetic as `weighted` per component.
 #[inline(always)]
-fn weighted_points<T: Real, const D: usize>(q: &Window<T, D>, weights: &[[T; 4]], out: &mut [T]) {
+fn weighted_points<T: Real, const D: usize>(q: &Window<T, D>, weights: &Weights<T>, out: &mut [T]) {
     let mut first = 0;
     if D == 2 {
-        // Two points per step, lanes (x_j, y_j, x_j+1, y_j+1): four-wide arithmetic for SIMD.
-        let q: [[T; 4]; 4] = std::array::from_fn(|r| [q[r][0], q[r][1 % D], q[r][0], q[r][1 % D]]);
-        for (pair, w) in out.chunks_exact_mut(4).zip(weights.chunks_exact(2)) {
-            let w: [[T; 4]; 4] = std::array::from_fn(|r| [w[0][r], w[0][r], w[1][r], w[1][r]]);
-            for l in 0..4 {
-                pair[l] = w[0][l] * q[0][l] + w[1][l] * q[1][l] + w[2][l] * q[2][l] + w[3][l] * q[3][l];
-            }
-        }
-        first = out.len() / 4 * 2;
+        let lanes: [[T; 4]; 4] = std::array::from_fn(|r| [q[r][0], q[r][1 % D], q[r][0], q[r][1 % D]]);
+        let pairs = out.len() / 4;
+        T::weighted_pairs(&lanes, &weights.pairs[..pairs], &mut out[..pairs * 4]);
+        first = pairs * 2;
+    } else if D == 4 {
+        let lanes: [[T; 4]; 4] = std::array::from_fn(|r| std::array::from_fn(|c| q[r][c % D]));
+        T::weighted_quads(&lanes, &weights.per_sample, out);
+        return;
     }
-    // Every point for 3D and 4D; an odd last point for 2D.
-    for (point, w) in out[first * D..].chunks_exact_mut(D).zip(&weights[first..]) {
+    // Every point for 3D; an odd last point for 2D.
+    for (point, w) in out[first * D..].chunks_exact_mut(D).zip(&weights.per_sample[first..]) {
         for c in 0..D {
             point[c] = w[0] * q[0][c] + w[1] * q[1][c] + w[2] * q[2][c] + w[3] * q[3][c];
         }
@@ -207,13 +264,13 @@ fn tessellate_records<T: Real, const D: usize>(
         let count = record.count as usize;
         let start = (record.out_offset as usize - out_base) * D;
         let points = &mut out[start..start + count * D];
-        weighted_points(&q, &table.points[..count], points);
+        weighted_points(&q, &table.points, points);
         points[..D].copy_from_slice(&w[1]);
         if count > s {
             points[s * D..].copy_from_slice(&w[2]);
         }
         if let Some(tangents) = tangents_out.as_deref_mut() {
-            weighted_points(&q, &table.derivatives[..count], &mut tangents[start..start + count * D]);
+            weighted_points(&q, &table.derivatives, &mut tangents[start..start + count * D]);
         }
     }
 }

@@ -292,3 +292,26 @@ fn all_cores_give_the_same_bits_as_one_thread() {
         }
     }
 }
+
+#[test]
+fn f32_simd_paths_give_the_bits_of_the_scalar_mirror() {
+    // The fast loops (four-wide for 2D and 4D) keep the shader's order of arithmetic:
+    // every interior point equals `weighted` of its window with `cardinal_basis`, bit for bit.
+    for dims in 2..=4 {
+        let batch = sample_batch(40, dims, 90 + dims as u64);
+        let options = TessellateOptions::DEFAULT.with_tension(0.35).with_samples(7);
+        let t = cpu::tessellate(&batch, &options).unwrap();
+        let layout = Layout::new(&batch, &options).unwrap();
+        let w: Vec<f32> = windows(&batch);
+        for record in layout.segments() {
+            for j in 1..options.samples {
+                let basis = cardinal_basis(j as f32 / options.samples as f32, options.tension);
+                let i = (record.out_offset + j) as usize;
+                for c in 0..dims {
+                    let p = std::array::from_fn(|r| w[(record.first_point as usize + r) * dims + c]);
+                    assert_eq!(t.point(i).unwrap()[c].to_bits(), weighted(p, basis).to_bits(), "dims {dims} point {i}");
+                }
+            }
+        }
+    }
+}
