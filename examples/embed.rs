@@ -4,7 +4,7 @@
 //!
 //! `cargo run --release --example embed`
 
-use cardinal_tess::gpu::preview::LineRenderer;
+use cardinal_tess::gpu::preview::{LineRenderer, begin_clear_pass};
 use cardinal_tess::gpu::{GpuContext, Tessellator};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
@@ -54,22 +54,8 @@ fn main() -> Result<(), cardinal_tess::Error> {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         tessellator.record(&mut encoder, &prepared, &output)?;
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("frame pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            // Any render pass of the renderer's; this one clears the frame to white.
+            let mut pass = begin_clear_pass(&mut encoder, &view);
             lines.draw(&mut pass, &prepared, &output)?;
         }
         queue.submit([encoder.finish()]);

@@ -107,6 +107,23 @@ impl LineRenderer {
     }
 }
 
+/// A render pass over `view` that starts by clearing it to white: the pass the preview draws in.
+pub fn begin_clear_pass<'e>(encoder: &'e mut wgpu::CommandEncoder, view: &wgpu::TextureView) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("cardinal-tess preview pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::WHITE), store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
+
 /// Pixels of a rendered image: RGBA8, rows top to bottom.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Image {
@@ -171,22 +188,7 @@ pub fn render_frame(
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess preview encoder") });
         tessellator.record(&mut encoder, prepared, output)?;
         {
-            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                label: Some("cardinal-tess preview pass"),
-                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &view,
-                    depth_slice: None,
-                    resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::WHITE),
-                        store: wgpu::StoreOp::Store,
-                    },
-                })],
-                depth_stencil_attachment: None,
-                timestamp_writes: None,
-                occlusion_query_set: None,
-                multiview_mask: None,
-            });
+            let mut pass = begin_clear_pass(&mut encoder, &view);
             renderer.draw(&mut pass, prepared, output)?;
         }
         encoder.copy_texture_to_buffer(
