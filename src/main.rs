@@ -9,6 +9,7 @@ use clap::{Args, Parser, Subcommand};
 
 use cardinal_tess::{Ends, Parameterization, TessellateOptions};
 use cli::backend::Backend;
+use cli::formats::{ChunkBudget, Format};
 
 /// Tessellate Cardinal (Catmull-Rom) splines on the GPU, checked against a CPU reference.
 #[derive(Parser)]
@@ -49,13 +50,31 @@ enum Command {
         #[arg(short, long, default_value = "demo.svg", value_parser = cli::output_file::parse_output_path)]
         output: PathBuf,
     },
-    /// Tessellate curves from CSV (`curve,x,y[,z[,w]]`) into CSV (`curve,segment,u,x,y[,z[,w]]`).
+    /// Tessellate curves from CSV, JSON or NPZ into CSV, JSON, NPZ or SVG, streaming any size.
+    ///
+    /// Formats follow the extension (stdin and stdout are CSV) unless --from / --to name one.
+    /// CSV: `curve,x,y[,z[,w]]` in, `curve,segment,u,x,y[,z[,w]]` out. JSON: an array of curves,
+    /// each an array of points or {"curve": id, "points": [[x, y], ..]}. NPZ: `points` (N, D) and
+    /// `offsets` (one per curve plus one) in; `points`, `offsets`, `curve`, `segment`, `u` out.
     Tessellate {
-        /// Input CSV; `-` or nothing reads stdin.
+        /// Input file; `-` or nothing reads stdin.
         input: Option<PathBuf>,
-        /// Output CSV; `-` or nothing writes stdout.
+        /// Output file; `-` or nothing writes stdout.
         #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
         output: Option<PathBuf>,
+        /// Input format (instead of the input's extension).
+        #[arg(long, value_enum)]
+        from: Option<Format>,
+        /// Output format (instead of the output's extension).
+        #[arg(long, value_enum)]
+        to: Option<Format>,
+        /// No progress bar and no summary on stderr: only errors.
+        #[arg(short, long)]
+        quiet: bool,
+        /// Output bytes per streamed chunk (tuning and tests; chunks hold whole curves).
+        #[arg(long, hide = true, default_value_t = ChunkBudget::DEFAULT_OUTPUT_BYTES,
+              value_parser = clap::value_parser!(u64).range(1..))]
+        chunk_bytes: u64,
         #[command(flatten)]
         curve: CurveArgs,
         /// Samples per segment, 1..=65536.
@@ -71,8 +90,11 @@ enum Command {
     /// Convert every segment exactly to a cubic Bézier: CSV (`curve,segment,x0,y0,..,x3,y3`), or
     /// an SVG path of `C` commands when OUTPUT ends in .svg (2D).
     Bezier {
-        /// Input CSV; `-` or nothing reads stdin.
+        /// Input CSV, JSON or NPZ; `-` or nothing reads stdin.
         input: Option<PathBuf>,
+        /// Input format (instead of the input's extension).
+        #[arg(long, value_enum)]
+        from: Option<Format>,
         /// Output CSV or .svg; `-` or nothing writes CSV to stdout.
         #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
         output: Option<PathBuf>,
@@ -113,11 +135,15 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
         Command::Demo { output } => cli::demo::run(&output),
-        Command::Tessellate { input, output, curve, samples, tangents, backend } => {
+        Command::Tessellate { input, output, from, to, quiet, chunk_bytes, curve, samples, tangents, backend } => {
             let options = curve.options().with_samples(samples).with_tangents(tangents);
-            cli::tessellate::run(cli::tessellate::Args { input, output, options, ends: curve.ends, backend })
+            let ends = curve.ends;
+            let args = cli::tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
+            cli::tessellate::run(args)
         }
-        Command::Bezier { input, output, curve } => cli::bezier::run(input, output, curve.ends, curve.options()),
+        Command::Bezier { input, from, output, curve } => {
+            cli::bezier::run(input, from, output, curve.ends, curve.options())
+        }
         Command::Info => cli::info::run(),
         Command::Bench { json, svg, max_points } => cli::bench::run(cli::bench::Args { json, svg, max_points }),
     };

@@ -21,15 +21,17 @@ pub enum Runner {
 }
 
 impl Runner {
-    /// Opens `backend`; `auto` falls back to the CPU and says why on stderr.
-    pub fn open(backend: Backend) -> Result<Runner, String> {
+    /// Opens `backend`; `auto` falls back to the CPU and says why on stderr (unless `quiet`).
+    pub fn open(backend: Backend, quiet: bool) -> Result<Runner, String> {
         if backend == Backend::Cpu {
             return Ok(Runner::Cpu);
         }
         match GpuContext::new().and_then(|c| GpuTessellator::new(&c)) {
             Ok(gpu) => Ok(Runner::Gpu(Box::new(gpu))),
             Err(e) if backend == Backend::Auto => {
-                eprintln!("cardinal-tess: {e}; using the CPU");
+                if !quiet {
+                    eprintln!("cardinal-tess: {e}; using the CPU");
+                }
                 Ok(Runner::Cpu)
             }
             Err(e) => Err(e.to_string()),

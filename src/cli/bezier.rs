@@ -6,15 +6,18 @@ use std::path::PathBuf;
 use cardinal_tess::bezier::{Beziers, to_bezier};
 use cardinal_tess::{Dims, Ends, TessellateOptions};
 
-use crate::cli::{csv, output_file};
+use crate::cli::formats::{self, Format, Source};
+use crate::cli::output_file;
 
 pub fn run(
     input: Option<PathBuf>,
+    from: Option<Format>,
     output: Option<PathBuf>,
     ends: Ends,
     options: TessellateOptions,
 ) -> Result<(), String> {
-    let input = csv::read_input(input.as_deref(), ends)?;
+    let source = Source::new(input.as_deref());
+    let input = formats::read_all(Format::choose(from, source.path.as_deref()), &source, ends)?;
     let beziers = to_bezier(&input.batch, &options).map_err(|e| e.to_string())?;
     let svg = output.as_deref().is_some_and(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")));
     if svg && beziers.dims() != Dims::D2 {

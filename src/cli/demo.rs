@@ -124,7 +124,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     );
     println!("  tension k = {}, {} samples per segment", options.tension, options.samples);
     println!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len());
-    let mut runner = match Runner::open(Backend::Gpu) {
+    let mut runner = match Runner::open(Backend::Gpu, false) {
         Ok(mut gpu) => {
             println!("  adapter: {}", gpu.describe());
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));

@@ -3,9 +3,11 @@
 pub mod backend;
 pub mod bench;
 pub mod bezier;
-pub mod csv;
 pub mod demo;
+pub mod formats;
 pub mod info;
 pub mod output_file;
+pub mod pipeline;
+pub mod progress;
 pub mod svg;
 pub mod tessellate;

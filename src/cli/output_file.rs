@@ -4,43 +4,71 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+/// Why writing an output failed: the writing itself, or the work that produced it (bad input,
+/// the GPU), already one sentence.
+pub enum Failed {
+    Write(std::io::Error),
+    Other(String),
+}
+
+impl From<std::io::Error> for Failed {
+    fn from(e: std::io::Error) -> Self {
+        Failed::Write(e)
+    }
+}
+
 /// Writes `path` through `fill`: into a temporary file in the same folder, renamed over `path`
 /// only when everything was written, so a failure leaves no partial file and clobbers nothing.
-pub fn write_atomically(
-    path: &Path,
-    fill: impl FnOnce(&mut BufWriter<File>) -> std::io::Result<()>,
-) -> Result<(), String> {
-    let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
-    let temp: PathBuf =
-        path.with_file_name(format!(".{}.cardinal-tess-{}.tmp", name.to_string_lossy(), std::process::id()));
-    let result = (|| {
-        let mut writer = BufWriter::new(File::create(&temp)?);
-        fill(&mut writer)?;
-        let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        std::fs::rename(&temp, path)
-    })();
-    result.map_err(|e| {
-        let _ = std::fs::remove_file(&temp);
-        format!("cannot write {}: {e}", path.display())
-    })
+pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
+    stream_to(Some(path), |w, _| fill(w).map_err(Failed::Write))
 }
 
 /// Writes `path` atomically, or stdout for `None` or `-`, through `fill`.
 pub fn write_to(path: Option<&Path>, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
-    match path.filter(|p| p.as_os_str() != "-") {
-        Some(path) => write_atomically(path, |w| fill(w)),
-        None => write_stdout(|w| fill(w)),
-    }
+    stream_to(path, |w, _| fill(w).map_err(Failed::Write))
+}
+
+/// Writes `path` atomically, or stdout for `None` or `-`, through `fill`, which also gets a
+/// folder for scratch files (beside the output, or the system's temporary folder for stdout).
+pub fn stream_to(
+    path: Option<&Path>,
+    fill: impl FnOnce(&mut dyn Write, &Path) -> Result<(), Failed>,
+) -> Result<(), String> {
+    let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
+        return write_stdout(fill);
+    };
+    let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
+    let temp: PathBuf =
+        path.with_file_name(format!(".{}.cardinal-tess-{}.tmp", name.to_string_lossy(), std::process::id()));
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let result = (|| {
+        let mut writer = BufWriter::with_capacity(1 << 16, File::create(&temp)?);
+        fill(&mut writer, &folder)?;
+        let file = writer.into_inner().map_err(|e| e.into_error())?;
+        file.sync_all()?;
+        std::fs::rename(&temp, path)?;
+        Ok(())
+    })();
+    result.map_err(|e| {
+        let _ = std::fs::remove_file(&temp);
+        match e {
+            Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
+            Failed::Other(message) => message,
+        }
+    })
 }
 
 /// Writes to stdout through `fill`. A reader that stops early (`| head`) is not an error.
-pub fn write_stdout(
-    fill: impl FnOnce(&mut BufWriter<std::io::StdoutLock>) -> std::io::Result<()>,
-) -> Result<(), String> {
-    let mut writer = BufWriter::new(std::io::stdout().lock());
-    match fill(&mut writer).and_then(|_| writer.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => Err(format!("cannot write to stdout: {e}")),
+fn write_stdout(fill: impl FnOnce(&mut dyn Write, &Path) -> Result<(), Failed>) -> Result<(), String> {
+    let mut writer = BufWriter::with_capacity(1 << 16, std::io::stdout().lock());
+    match fill(&mut writer, &std::env::temp_dir()).and_then(|()| writer.flush().map_err(Failed::Write)) {
+        Err(Failed::Write(e)) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(format!("cannot write to stdout: {e}"))
+        }
+        Err(Failed::Other(message)) => Err(message),
         _ => Ok(()),
     }
 }
@@ -52,4 +80,52 @@ pub fn parse_output_path(text: &str) -> Result<PathBuf, String> {
         return Err(format!("`{text}` is not a file path"));
     }
     Ok(path)
+}
+
+/// A scratch file that is removed when dropped: the parts of an output assembled at the end.
+pub struct TempFile {
+    path: PathBuf,
+    file: BufWriter<File>,
+}
+
+impl TempFile {
+    /// Creates an empty scratch file in `folder`; `label` goes into its name.
+    pub fn new(folder: &Path, label: &str) -> std::io::Result<TempFile> {
+        use std::sync::atomic::{AtomicU32, Ordering};
+        static NEXT: AtomicU32 = AtomicU32::new(0);
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let path = folder.join(format!(".cardinal-tess-{}-{n}-{label}.tmp", std::process::id()));
+        let file = std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path)?;
+        Ok(TempFile { path, file: BufWriter::with_capacity(1 << 16, file) })
+    }
+
+    /// Where new bytes go.
+    pub fn writer(&mut self) -> &mut BufWriter<File> {
+        &mut self.file
+    }
+
+    /// Bytes written so far.
+    pub fn len(&mut self) -> std::io::Result<u64> {
+        use std::io::Seek;
+        self.file.stream_position()
+    }
+
+    /// Copies everything written into `out`.
+    pub fn copy_to(&mut self, out: &mut dyn Write) -> std::io::Result<u64> {
+        use std::io::{Seek, SeekFrom};
+        self.file.flush()?;
+        let file = self.file.get_mut();
+        file.seek(SeekFrom::Start(0))?;
+        std::io::copy(&mut std::io::BufReader::with_capacity(1 << 16, &*file), out)
+    }
+
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+impl Drop for TempFile {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_file(&self.path);
+    }
 }

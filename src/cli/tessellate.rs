@@ -1,29 +1,49 @@
-//! `cardinal-tess tessellate`: CSV in, CSV out.
+//! `cardinal-tess tessellate`: curves in (CSV, JSON, NPZ), points out (CSV, JSON, NPZ, SVG),
+//! streamed in chunks of whole curves.
 
 use std::path::PathBuf;
 
 use cardinal_tess::{Ends, TessellateOptions};
 
 use crate::cli::backend::{Backend, Runner};
-use crate::cli::{csv, output_file};
+use crate::cli::formats::chunk::BytesRead;
+use crate::cli::formats::{self, ChunkBudget, Format, Source};
+use crate::cli::output_file::{self, Failed};
+use crate::cli::pipeline;
+use crate::cli::progress::Progress;
 
 pub struct Args {
     pub input: Option<PathBuf>,
     pub output: Option<PathBuf>,
+    pub from: Option<Format>,
+    pub to: Option<Format>,
     pub options: TessellateOptions,
     pub ends: Ends,
     pub backend: Backend,
+    pub quiet: bool,
+    /// Output bytes per chunk (ChunkBudget::DEFAULT_OUTPUT_BYTES unless a test asks for less).
+    pub chunk_bytes: u64,
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let input = csv::read_input(args.input.as_deref(), args.ends)?;
-    let mut runner = Runner::open(args.backend)?;
-    let tessellation = runner.run(&input.batch, &args.options).map_err(|e| e.to_string())?;
-    eprintln!(
-        "cardinal-tess: {} curves -> {} points on the {}",
-        input.batch.len(),
-        tessellation.len(),
-        runner.describe()
-    );
-    output_file::write_to(args.output.as_deref(), |w| csv::write(&tessellation, &input.ids, w))
+    let source = Source::new(args.input.as_deref());
+    let from = Format::choose(args.from, source.path.as_deref());
+    let to = Format::choose(args.to, args.output.as_deref().filter(|p| p.as_os_str() != "-"));
+    let budget =
+        ChunkBudget { output_bytes: args.chunk_bytes, samples: args.options.samples, tangents: args.options.tangents };
+    let read = BytesRead::default();
+    let reader = formats::open_reader(from, &source, args.ends, budget, &read)?;
+    let runner = Runner::open(args.backend, args.quiet)?;
+    let backend = runner.describe();
+    let mut progress = Progress::new(args.quiet, source.len());
+    let mut summary = None;
+    output_file::stream_to(args.output.as_deref(), |out, scratch| {
+        let writer = formats::open_writer(to, out, scratch, args.options.tangents)?;
+        summary = Some(pipeline::run(reader, runner, args.options, writer, &read, &mut progress)?);
+        Ok::<(), Failed>(())
+    })?;
+    if let (Some(s), false) = (summary, args.quiet) {
+        eprintln!("cardinal-tess: {} curves -> {} points on the {backend}", s.curves, s.points);
+    }
+    Ok(())
 }

@@ -1,0 +1,296 @@
+//! CSV exactly as DESIGN.md says: `curve,x,y[,z[,w]]` in, `curve,segment,u,x,y[,z[,w]]` out,
+//! floats as the shortest text that reads back to the same f32. Both sides stream.
+
+use std::collections::BTreeMap;
+use std::io::{self, BufRead, BufReader, Read, Write};
+use std::ops::Range;
+
+use cardinal_tess::{Dims, Ends, Error, Tessellation};
+
+use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, InputChunk};
+use crate::cli::formats::{ChunkReader, write_parallel};
+
+/// The longest line read: anything longer is not a point, and reading it whole could use any
+/// amount of memory.
+const MAX_LINE: usize = 1 << 20;
+
+/// Streams curves out of CSV text.
+pub struct Reader {
+    lines: Lines,
+    source: String,
+    ends: Ends,
+    budget: ChunkBudget,
+    state: Option<State>,
+}
+
+/// What is known once the header is read.
+struct State {
+    builder: ChunkBuilder,
+    /// The curve being read: its id and first line, and its coordinates so far.
+    current: Option<(i64, usize)>,
+    coords: Vec<f32>,
+    seen: IdRuns,
+    done: bool,
+}
+
+/// Lines of bounded length, numbered from 1.
+struct Lines {
+    input: BufReader<Box<dyn Read + Send>>,
+    source: String,
+    number: usize,
+    buf: Vec<u8>,
+}
+
+impl Lines {
+    /// The next line without its end, or `None` at the end of the input.
+    fn next_line(&mut self) -> Result<Option<(usize, &str)>, String> {
+        self.buf.clear();
+        let n = (&mut self.input)
+            .take(MAX_LINE as u64 + 1)
+            .read_until(b'\n', &mut self.buf)
+            .map_err(|e| format!("cannot read {}: {e}", self.source))?;
+        if n == 0 {
+            return Ok(None);
+        }
+        self.number += 1;
+        if self.buf.len() > MAX_LINE {
+            return Err(format!("{} line {}: the line is longer than {} bytes", self.source, self.number, MAX_LINE));
+        }
+        let text = std::str::from_utf8(&self.buf)
+            .map_err(|_| format!("{} line {}: the line is not UTF-8 text", self.source, self.number))?;
+        Ok(Some((self.number, text.trim_end_matches(['\n', '\r']))))
+    }
+}
+
+impl Reader {
+    pub fn new(input: Box<dyn Read + Send>, source: &str, ends: Ends, budget: ChunkBudget) -> Self {
+        let input = BufReader::with_capacity(1 << 16, input);
+        Reader {
+            lines: Lines { input, source: source.to_string(), number: 0, buf: Vec::new() },
+            source: source.to_string(),
+            ends,
+            budget,
+            state: None,
+        }
+    }
+
+    fn read_header(&mut self) -> Result<Dims, String> {
+        let source = &self.source;
+        let (n, header) = loop {
+            match self.lines.next_line()? {
+                None => {
+                    return Err(format!(
+                        "{source} is empty: expected a header `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`"
+                    ));
+                }
+                Some((_, l)) if l.trim().is_empty() => continue,
+                Some((n, l)) => break (n, l.trim_start_matches('\u{feff}')),
+            }
+        };
+        let columns: Vec<&str> = header.split(',').map(str::trim).collect();
+        match columns.as_slice() {
+            ["curve", "x", "y"] => Ok(Dims::D2),
+            ["curve", "x", "y", "z"] => Ok(Dims::D3),
+            ["curve", "x", "y", "z", "w"] => Ok(Dims::D4),
+            _ => Err(format!(
+                "{source} line {n}: the header must be `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`, not `{header}`"
+            )),
+        }
+    }
+}
+
+impl ChunkReader for Reader {
+    fn next_chunk(&mut self) -> Result<Option<InputChunk>, String> {
+        if self.state.is_none() {
+            let dims = self.read_header()?;
+            let builder = ChunkBuilder::new(dims, self.budget);
+            self.state =
+                Some(State { builder, current: None, coords: Vec::new(), seen: IdRuns::default(), done: false });
+        }
+        let mut row = [0.0f32; 4];
+        loop {
+            let Some((n, line)) = self.lines.next_line()? else { break };
+            if line.trim().is_empty() {
+                continue;
+            }
+            let source = &self.source;
+            let state = self.state.as_mut().expect("the header is read");
+            let d = state.builder.dims().count();
+            let id = parse_row(line, n, source, &mut row[..d])?;
+            if state.current.map(|(c, _)| c) != Some(id) {
+                let full = match state.current {
+                    Some((prev, first_line)) => {
+                        push(&mut state.builder, &state.coords, prev, first_line, self.ends, source)?;
+                        state.coords.clear();
+                        state.builder.take_if_full()
+                    }
+                    None => None,
+                };
+                if !state.seen.insert(id) {
+                    return Err(format!(
+                        "{source} line {n}: curve {id} appears again after other curves (the rows of a curve must be contiguous)"
+                    ));
+                }
+                state.current = Some((id, n));
+                state.coords.extend_from_slice(&row[..d]);
+                if full.is_some() {
+                    return Ok(full);
+                }
+            } else {
+                state.coords.extend_from_slice(&row[..d]);
+            }
+        }
+        let state = self.state.as_mut().expect("the header is read");
+        if !state.done {
+            state.done = true;
+            if let Some((prev, first_line)) = state.current.take() {
+                push(&mut state.builder, &state.coords, prev, first_line, self.ends, &self.source)?;
+            }
+        }
+        Ok(state.builder.take_last())
+    }
+}
+
+/// Parses one data row into `row`; returns its curve id.
+fn parse_row(line: &str, n: usize, source: &str, row: &mut [f32]) -> Result<i64, String> {
+    let d = row.len();
+    let mut fields = line.split(',').map(str::trim);
+    let id_text = fields.next().unwrap_or("");
+    let id: i64 = id_text.parse().map_err(|_| format!("{source} line {n}: curve id `{id_text}` is not an integer"))?;
+    for (c, value) in row.iter_mut().enumerate() {
+        let name = ["x", "y", "z", "w"][c];
+        let text = fields.next().ok_or_else(|| {
+            format!("{source} line {n}, curve {id}: missing column `{name}` (expected {} columns)", d + 1)
+        })?;
+        *value = text
+            .parse()
+            .map_err(|_| format!("{source} line {n}, curve {id}: `{name}` value `{text}` is not a number"))?;
+        if !value.is_finite() {
+            return Err(format!("{source} line {n}, curve {id}: `{name}` value `{text}` is not finite"));
+        }
+    }
+    if fields.next().is_some() {
+        return Err(format!("{source} line {n}, curve {id}: more than the header's {} columns", d + 1));
+    }
+    Ok(id)
+}
+
+/// Adds one curve, turning the library's error into a sentence with the file, line and id.
+fn push(
+    builder: &mut ChunkBuilder,
+    coords: &[f32],
+    id: i64,
+    line: usize,
+    ends: Ends,
+    source: &str,
+) -> Result<(), String> {
+    builder.push(coords, id, ends).map_err(|e| match e {
+        Error::CurveTooShort { points, ends, needed, .. } => format!(
+            "{source} line {line}: curve {id} has {points} point{} but ends `{ends}` need at least {needed}",
+            if points == 1 { "" } else { "s" }
+        ),
+        other => format!("{source} line {line}, curve {id}: {other}"),
+    })
+}
+
+/// The ids seen so far, as disjoint runs of consecutive ids (start -> end, inclusive): ids that
+/// count up cost one entry in all, so checking contiguity needs no memory per curve.
+#[derive(Default)]
+pub struct IdRuns(BTreeMap<i64, i64>);
+
+impl IdRuns {
+    /// Records `id`; false if it was seen before.
+    pub fn insert(&mut self, id: i64) -> bool {
+        let before = self.0.range(..=id).next_back().map(|(&s, &e)| (s, e));
+        if before.is_some_and(|(_, end)| end >= id) {
+            return false;
+        }
+        let after = id.checked_add(1).and_then(|next| self.0.get(&next).copied().map(|end| (next, end)));
+        match (before.filter(|&(_, end)| end.checked_add(1) == Some(id)), after) {
+            (Some((start, _)), Some((next, end))) => {
+                self.0.remove(&next);
+                self.0.insert(start, end);
+            }
+            (Some((start, _)), None) => {
+                self.0.insert(start, id);
+            }
+            (None, Some((next, end))) => {
+                self.0.remove(&next);
+                self.0.insert(id, end);
+            }
+            (None, None) => {
+                self.0.insert(id, id);
+            }
+        }
+        true
+    }
+
+    /// How many runs are stored.
+    pub fn runs(&self) -> usize {
+        self.0.len()
+    }
+}
+
+/// Streams the tessellation out as CSV, naming curves by their input ids; with tangents, their
+/// columns `dx,dy[,dz[,dw]]` follow the position.
+pub struct Writer<'a> {
+    out: &'a mut dyn Write,
+    tangents: bool,
+    header_written: bool,
+}
+
+impl<'a> Writer<'a> {
+    pub fn new(out: &'a mut dyn Write, tangents: bool) -> Self {
+        Writer { out, tangents, header_written: false }
+    }
+
+    fn header(&mut self, dims: Dims) -> io::Result<()> {
+        self.header_written = true;
+        let names = &["x", "y", "z", "w"][..dims.count()];
+        write!(self.out, "curve,segment,u,{}", names.join(","))?;
+        if self.tangents {
+            let d: Vec<String> = names.iter().map(|n| format!("d{n}")).collect();
+            write!(self.out, ",{}", d.join(","))?;
+        }
+        writeln!(self.out)
+    }
+}
+
+impl crate::cli::formats::ChunkWriter for Writer<'_> {
+    fn write_chunk(&mut self, input: &InputChunk, t: &Tessellation) -> io::Result<()> {
+        let ids = &input.ids;
+        if !self.header_written {
+            self.header(t.dims())?;
+        }
+        write_parallel(self.out, t.len(), |points, buf| write_rows(t, ids, points, buf))
+    }
+
+    fn finish(mut self: Box<Self>) -> io::Result<()> {
+        if !self.header_written {
+            self.header(Dims::D2)?;
+        }
+        Ok(())
+    }
+}
+
+/// The rows of output points `points`.
+fn write_rows(t: &Tessellation, ids: &[i64], points: Range<usize>, buf: &mut Vec<u8>) -> io::Result<()> {
+    for i in points {
+        let (info, p) = (t.point_info(i).expect("in range"), t.point(i).expect("in range"));
+        write!(buf, "{},{},{}", ids[info.curve], info.segment, info.u)?;
+        for v in p.iter().chain(t.tangent(i).into_iter().flatten()) {
+            write!(buf, ",{v}")?;
+        }
+        buf.push(b'\n');
+    }
+    Ok(())
+}
+
+/// Writes a whole tessellation (for tests and small jobs).
+#[cfg(test)]
+pub fn write(t: &Tessellation, ids: &[i64], out: &mut dyn Write) -> io::Result<()> {
+    let mut w = Box::new(Writer::new(out, t.tangents().is_some()));
+    let input = InputChunk { batch: cardinal_tess::CurveBatch::new(t.dims()), ids: ids.to_vec() };
+    crate::cli::formats::ChunkWriter::write_chunk(&mut *w, &input, t)?;
+    crate::cli::formats::ChunkWriter::finish(w)
+}

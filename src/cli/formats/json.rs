@@ -1,0 +1,311 @@
+//! JSON: an array of curves. A curve is an array of points, or an object
+//! `{"curve": id, "points": [...]}` (other keys are ignored, so tessellate's own JSON output reads
+//! back in); a point is an array of 2, 3 or 4 numbers, the same count throughout the file:
+//!
+//! ```json
+//! [[[0, 1], [1, 3], [2, 1]], {"curve": 7, "points": [[0, 0], [1, 1]]}]
+//! ```
+//!
+//! Output is the same array with, per curve, its id, points, and each point's segment and u
+//! (and tangents when asked): `[{"curve":7,"points":[[x,y],..],"segment":[0,..],"u":[0,..]}]`.
+//! Reading streams: a parser thread hands out chunks of whole curves as it goes.
+
+use std::fmt;
+use std::io::{self, BufReader, Read, Write};
+
+use cardinal_tess::{Dims, Ends, Error, Tessellation};
+use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
+
+use crate::cli::formats::ChunkWriter;
+use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, Emit, InputChunk, Threaded};
+
+/// Streams curves out of a JSON file, parsed on its own thread.
+pub fn reader(input: Box<dyn Read + Send>, source: &str, ends: Ends, budget: ChunkBudget) -> Threaded {
+    let source = source.to_string();
+    Threaded::spawn(move |emit| parse(input, &source, ends, budget, emit))
+}
+
+/// Parses the whole input, sending chunks as they fill and then the last one.
+fn parse(
+    input: Box<dyn Read + Send>,
+    source: &str,
+    ends: Ends,
+    budget: ChunkBudget,
+    emit: &Emit,
+) -> Result<(), String> {
+    let mut reader = BufReader::with_capacity(1 << 16, input);
+    let mut first = [0u8; 1];
+    loop {
+        match reader.read(&mut first) {
+            Ok(0) => return Err(format!("{source} is empty: expected a JSON array of curves")),
+            Ok(_) if first[0].is_ascii_whitespace() => continue,
+            Ok(_) => break,
+            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
+            Err(e) => return Err(format!("cannot read {source}: {e}")),
+        }
+    }
+    let mut context = Context { ends, budget, builder: None, coords: Vec::new(), curves: 0, emit, stopped: false };
+    let mut de = serde_json::Deserializer::from_reader((&first[..]).chain(reader));
+    let result = Curves(&mut context).deserialize(&mut de).and_then(|()| de.end());
+    match result {
+        Ok(()) => {
+            let last = context.builder.unwrap_or_else(|| ChunkBuilder::new(Dims::D2, budget)).take_last();
+            match last {
+                Some(chunk) => emit.send(chunk).map_err(|_| "the reader was closed".to_string()),
+                None => Ok(()),
+            }
+        }
+        // The consumer went away: nobody to tell.
+        Err(_) if context.stopped => Err("the reader was closed".to_string()),
+        Err(e) if e.is_io() => Err(format!("cannot read {source}: {e}")),
+        Err(e) => Err(format!("{source}: {e}")),
+    }
+}
+
+/// The parser's state, shared by the visitors.
+struct Context<'e> {
+    ends: Ends,
+    budget: ChunkBudget,
+    /// Made at the first point, which fixes the dimension.
+    builder: Option<ChunkBuilder>,
+    /// The coordinates of the curve being read.
+    coords: Vec<f32>,
+    /// Curves read so far: the next curve's index.
+    curves: usize,
+    emit: &'e Emit,
+    /// Set when the reader went away, to stop quietly.
+    stopped: bool,
+}
+
+impl Context<'_> {
+    /// Adds the curve in `coords`, and sends the chunk when it is full.
+    fn finish_curve<E: de::Error>(&mut self, id: Option<i64>) -> Result<(), E> {
+        let index = self.curves;
+        let id = id.unwrap_or(index as i64);
+        let points = self.coords.len();
+        let builder = match &mut self.builder {
+            Some(builder) => builder,
+            None if points == 0 => {
+                return Err(E::custom(format!("curve {id} (number {}) has no points", index + 1)));
+            }
+            None => unreachable!("the first point makes the builder"),
+        };
+        builder.push(&self.coords, id, self.ends).map_err(|e| match e {
+            Error::CurveTooShort { points, ends, needed, .. } => E::custom(format!(
+                "curve {id} (number {}) has {points} point{} but ends `{ends}` need at least {needed}",
+                index + 1,
+                if points == 1 { "" } else { "s" }
+            )),
+            other => E::custom(format!("curve {id} (number {}): {other}", index + 1)),
+        })?;
+        self.coords.clear();
+        self.curves += 1;
+        if let Some(chunk) = builder.take_if_full()
+            && self.emit.send(chunk).is_err()
+        {
+            self.stopped = true;
+            return Err(E::custom("the reader was closed"));
+        }
+        Ok(())
+    }
+
+    /// Checks a point's dimension against the file's.
+    fn check_point<E: de::Error>(&mut self, count: usize) -> Result<(), E> {
+        let curve = self.curves + 1;
+        match &self.builder {
+            Some(b) if b.dims().count() == count => Ok(()),
+            Some(b) => Err(E::custom(format!(
+                "curve number {curve} has a point of {count} coordinates, but the file's points have {} (mixed dimensions)",
+                b.dims().count()
+            ))),
+            None => {
+                let dims = Dims::from_count(count).map_err(|_| {
+                    E::custom(format!("curve number {curve}: a point has {count} coordinates; expected 2, 3 or 4"))
+                })?;
+                self.builder = Some(ChunkBuilder::new(dims, self.budget));
+                Ok(())
+            }
+        }
+    }
+}
+
+/// The top-level array of curves.
+struct Curves<'c, 'e>(&'c mut Context<'e>);
+
+impl<'de> DeserializeSeed<'de> for Curves<'_, '_> {
+    type Value = ();
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Curves<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an array of curves")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        while seq.next_element_seed(Curve(&mut *self.0))?.is_some() {}
+        Ok(())
+    }
+}
+
+/// One curve: an array of points, or an object with `points` and an optional integer `curve`.
+struct Curve<'c, 'e>(&'c mut Context<'e>);
+
+impl<'de> DeserializeSeed<'de> for Curve<'_, '_> {
+    type Value = ();
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Curve<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "curve number {}: an array of points or an object with `points`", self.0.curves + 1)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<(), A::Error> {
+        Points(&mut *self.0).visit_seq(seq)?;
+        self.0.finish_curve(None)
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let (mut id, mut has_points) = (None, false);
+        while let Some(key) = map.next_key::<String>()? {
+            match key.as_str() {
+                "curve" => id = Some(map.next_value::<i64>()?),
+                "points" if !has_points => {
+                    has_points = true;
+                    map.next_value_seed(Points(&mut *self.0))?;
+                }
+                "points" => return Err(de::Error::duplicate_field("points")),
+                _ => {
+                    map.next_value::<IgnoredAny>()?;
+                }
+            }
+        }
+        if !has_points {
+            return Err(de::Error::custom(format!("curve number {} has no `points`", self.0.curves + 1)));
+        }
+        self.0.finish_curve(id)
+    }
+}
+
+/// A curve's array of points, appended to the context's coordinates.
+struct Points<'c, 'e>(&'c mut Context<'e>);
+
+impl<'de> DeserializeSeed<'de> for Points<'_, '_> {
+    type Value = ();
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_seq(self)
+    }
+}
+
+impl<'de> Visitor<'de> for Points<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "curve number {}: an array of points", self.0.curves + 1)
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        while let Some(point) = seq.next_element::<Point>()? {
+            self.0.check_point(point.len)?;
+            self.0.coords.extend_from_slice(&point.coords[..point.len]);
+        }
+        Ok(())
+    }
+}
+
+/// One point: 2 to 4 finite numbers (more are reported by the dimension check).
+struct Point {
+    coords: [f32; 4],
+    len: usize,
+}
+
+impl<'de> de::Deserialize<'de> for Point {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
+        d.deserialize_seq(PointVisitor)
+    }
+}
+
+struct PointVisitor;
+
+impl<'de> Visitor<'de> for PointVisitor {
+    type Value = Point;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a point: an array of 2, 3 or 4 numbers")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Point, A::Error> {
+        let mut point = Point { coords: [0.0; 4], len: 0 };
+        while let Some(v) = seq.next_element::<f64>()? {
+            let value = v as f32;
+            if !value.is_finite() {
+                return Err(de::Error::custom(format!("the coordinate {v} is not a finite f32")));
+            }
+            if point.len == 4 {
+                return Err(de::Error::custom("a point has more than 4 coordinates"));
+            }
+            point.coords[point.len] = value;
+            point.len += 1;
+        }
+        Ok(point)
+    }
+}
+
+/// Streams the tessellation out as the JSON array described above.
+pub struct Writer<'a> {
+    out: &'a mut dyn Write,
+    curves: usize,
+}
+
+impl<'a> Writer<'a> {
+    pub fn new(out: &'a mut dyn Write) -> Self {
+        Writer { out, curves: 0 }
+    }
+}
+
+impl ChunkWriter for Writer<'_> {
+    fn write_chunk(&mut self, input: &InputChunk, t: &Tessellation) -> io::Result<()> {
+        let ids = &input.ids;
+        let d = t.dims().count();
+        for (c, id) in ids.iter().enumerate() {
+            let out = &mut *self.out;
+            out.write_all(if self.curves == 0 { b"[\n" } else { b",\n" })?;
+            self.curves += 1;
+            let range = t.curve_offsets()[c]..t.curve_offsets()[c + 1];
+            write!(out, "{{\"curve\":{id},\"points\":")?;
+            write_vectors(out, &t.positions()[range.start * d..range.end * d], d)?;
+            out.write_all(b",\"segment\":[")?;
+            for (k, (segment, _, _)) in t.curve_points(c).enumerate() {
+                write!(out, "{}{segment}", if k == 0 { "" } else { "," })?;
+            }
+            out.write_all(b"],\"u\":[")?;
+            for (k, (_, u, _)) in t.curve_points(c).enumerate() {
+                write!(out, "{}{u}", if k == 0 { "" } else { "," })?;
+            }
+            out.write_all(b"]")?;
+            if let Some(tangents) = t.tangents() {
+                out.write_all(b",\"tangents\":")?;
+                write_vectors(out, &tangents[range.start * d..range.end * d], d)?;
+            }
+            out.write_all(b"}")?;
+        }
+        Ok(())
+    }
+
+    fn finish(self: Box<Self>) -> io::Result<()> {
+        self.out.write_all(if self.curves == 0 { b"[]\n" } else { b"\n]\n" })
+    }
+}
+
+/// `[[a,b],[c,d],..]` of `d`-component vectors.
+fn write_vectors(out: &mut dyn Write, values: &[f32], d: usize) -> io::Result<()> {
+    out.write_all(b"[")?;
+    for (k, v) in values.chunks_exact(d).enumerate() {
+        out.write_all(if k == 0 { b"[" } else { b",[" })?;
+        for (j, x) in v.iter().enumerate() {
+            write!(out, "{}{x}", if j == 0 { "" } else { "," })?;
+        }
+        out.write_all(b"]")?;
+    }
+    out.write_all(b"]")
+}

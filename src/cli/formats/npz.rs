@@ -1,0 +1,257 @@
+//! NumPy `.npz` archives, as `numpy.load` reads them without custom code.
+//!
+//! Input: `points` (float32 or float64, shape (N, D), D in 2..=4) and `offsets` (any integer
+//! dtype, one per curve plus one, starting at 0 and ending at N); curve ids are their indices.
+//! Output: `points` (float32, (M, D)), `offsets` (int64, one per output curve plus one),
+//! `curve` (int64, the input curve of each point), `segment` (int32) and `u` (float32) per point,
+//! and `tangents` (float32, (M, D)) when asked. Both sides stream: the input's arrays are read
+//! side by side through two handles on the archive; the output's arrays are written to scratch
+//! files and stored (uncompressed, ZIP64 when large) into the archive at the end.
+
+use std::fs::File;
+use std::io::{self, BufReader, Seek, Write};
+use std::path::{Path, PathBuf};
+
+use cardinal_tess::{Dims, Ends, Error, Tessellation};
+use zip::ZipArchive;
+
+use crate::cli::formats::chunk::{BytesRead, ChunkBudget, ChunkBuilder, Counting, Emit, InputChunk, Threaded};
+use crate::cli::formats::npy::{self, DType, Kind, Values};
+use crate::cli::formats::{ChunkWriter, Source};
+use crate::cli::output_file::TempFile;
+
+/// Streams curves out of an `.npz`; stdin is first copied to a scratch file (zip needs to seek).
+pub fn reader(source: &Source, ends: Ends, budget: ChunkBudget, progress: &BytesRead) -> Result<Threaded, String> {
+    let name = source.name.clone();
+    let (path, scratch) = match &source.path {
+        Some(path) => (path.clone(), None),
+        None => {
+            let mut temp = TempFile::new(&std::env::temp_dir(), "stdin.npz")
+                .map_err(|e| format!("cannot store stdin to read it as .npz: {e}"))?;
+            let mut input = source.open(progress)?;
+            io::copy(&mut input, temp.writer())
+                .and_then(|_| temp.writer().flush())
+                .map_err(|e| format!("cannot store stdin to read it as .npz: {e}"))?;
+            (temp.path().to_path_buf(), Some(temp))
+        }
+    };
+    // Reading stdin already counted its bytes; a file is counted as its points are read.
+    let counter = if scratch.is_some() { BytesRead::default() } else { progress.clone() };
+    Ok(Threaded::spawn(move |emit| {
+        let _scratch = scratch;
+        read_archive(&path, &name, ends, budget, &counter, emit)
+    }))
+}
+
+/// The two arrays of an input archive, each with its own handle on the file.
+fn read_archive(
+    path: &Path,
+    name: &str,
+    ends: Ends,
+    budget: ChunkBudget,
+    progress: &BytesRead,
+    emit: &Emit,
+) -> Result<(), String> {
+    let open = |count: BytesRead| -> Result<ZipArchive<Counting<File>>, String> {
+        let file = File::open(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+        ZipArchive::new(Counting { inner: file, count }).map_err(|e| format!("{name} is not a NumPy .npz archive: {e}"))
+    };
+    // Progress counts the points' side only: it is nearly all of the file.
+    let (mut offsets_zip, mut points_zip) = (open(BytesRead::default())?, open(progress.clone())?);
+    let entry = |zip: &ZipArchive<Counting<File>>, array: &str| -> Result<String, String> {
+        let found = [format!("{array}.npy"), array.to_string()].into_iter().find(|n| zip.index_for_name(n).is_some());
+        found.ok_or_else(|| {
+            let names: Vec<&str> = zip.file_names().collect();
+            format!("{name} has no array `{array}` (it has: {})", names.join(", "))
+        })
+    };
+    let (offsets_name, points_name) = (entry(&offsets_zip, "offsets")?, entry(&points_zip, "points")?);
+    let offsets_file = offsets_zip.by_name(&offsets_name).map_err(|e| format!("{name}: array `offsets`: {e}"))?;
+    let points_file = points_zip.by_name(&points_name).map_err(|e| format!("{name}: array `points`: {e}"))?;
+    let mut offsets = BufReader::with_capacity(1 << 16, offsets_file);
+    let mut points = BufReader::with_capacity(1 << 16, points_file);
+    let offsets_header = npy::read_header(&mut offsets).map_err(|e| format!("{name}: array `offsets`: {e}"))?;
+    let points_header = npy::read_header(&mut points).map_err(|e| format!("{name}: array `points`: {e}"))?;
+
+    let curves = match (offsets_header.dtype.kind, offsets_header.shape.as_slice()) {
+        (Kind::Int | Kind::UInt, &[n]) if n >= 1 => n - 1,
+        (Kind::Float, _) => return Err(format!("{name}: `offsets` must be integers, not floats")),
+        (_, shape) => {
+            return Err(format!(
+                "{name}: `offsets` must be one-dimensional with one entry per curve plus one (at least [0]), not shape {shape:?}"
+            ));
+        }
+    };
+    let (rows, d) = match (points_header.dtype.kind, points_header.shape.as_slice()) {
+        (Kind::Float, &[rows, d]) if (2..=4).contains(&d) => (rows, d as usize),
+        (Kind::Float, shape) => {
+            return Err(format!("{name}: `points` must have shape (N, D) with D 2, 3 or 4, not {shape:?}"));
+        }
+        _ => return Err(format!("{name}: `points` must be float32 or float64")),
+    };
+    if points_header.fortran_order && rows > 1 {
+        return Err(format!("{name}: `points` is in Fortran order; save numpy.ascontiguousarray(points) instead"));
+    }
+    let dims = Dims::from_count(d).expect("2..=4");
+    let mut offsets = Values::new(offsets, offsets_header.dtype);
+    let mut points = Values::new(points, points_header.dtype);
+    let cut_short = |array: &str, e: io::Error| format!("{name}: array `{array}` is cut short or unreadable ({e})");
+
+    let first = offsets.next_integer().map_err(|e| cut_short("offsets", e))?;
+    if first != 0 {
+        return Err(format!("{name}: `offsets` must start at 0, not {first}"));
+    }
+    let mut builder = ChunkBuilder::new(dims, budget);
+    let mut coords = Vec::new();
+    let mut start = 0i128;
+    for c in 0..curves {
+        let end = offsets.next_integer().map_err(|e| cut_short("offsets", e))?;
+        if end < start {
+            return Err(format!(
+                "{name}: `offsets` must not decrease, but offsets[{}] = {end} follows {start} (curve {c})",
+                c + 1
+            ));
+        }
+        if end > rows as i128 {
+            return Err(format!("{name}: offsets[{}] = {end} is past the {rows} rows of `points` (curve {c})", c + 1));
+        }
+        coords.clear();
+        for k in 0..(end - start) as usize * d {
+            let v = points.next_f64().map_err(|e| cut_short("points", e))?;
+            let value = v as f32;
+            if !value.is_finite() {
+                let row = start as usize + k / d;
+                return Err(format!("{name}: points[{row}, {}] = {v} is not a finite f32 (curve {c})", k % d));
+            }
+            coords.push(value);
+        }
+        builder.push(&coords, c as i64, ends).map_err(|e| match e {
+            Error::CurveTooShort { points, ends, needed, .. } => format!(
+                "{name}: curve {c} (points {start}..{end}) has {points} point{} but ends `{ends}` need at least {needed}",
+                if points == 1 { "" } else { "s" }
+            ),
+            other => format!("{name}: curve {c}: {other}"),
+        })?;
+        if let Some(chunk) = builder.take_if_full() {
+            emit.send(chunk).map_err(|_| "the reader was closed".to_string())?;
+        }
+        start = end;
+    }
+    if start != rows as i128 {
+        return Err(format!("{name}: `offsets` ends at {start}, but `points` has {rows} rows"));
+    }
+    match builder.take_last() {
+        Some(chunk) => emit.send(chunk).map_err(|_| "the reader was closed".to_string()),
+        None => Ok(()),
+    }
+}
+
+/// One output array being written: its name, type, and data so far in a scratch file.
+struct Array {
+    name: &'static str,
+    dtype: DType,
+    /// Components per row: 0 for a one-dimensional array.
+    columns: usize,
+    data: TempFile,
+}
+
+impl Array {
+    fn new(scratch: &Path, name: &'static str, dtype: DType, columns: usize) -> io::Result<Array> {
+        Ok(Array { name, dtype, columns, data: TempFile::new(scratch, name)? })
+    }
+
+    fn shape(&mut self) -> io::Result<Vec<u64>> {
+        let elements = self.data.len()? / self.dtype.size as u64;
+        Ok(if self.columns == 0 { vec![elements] } else { vec![elements / self.columns as u64, self.columns as u64] })
+    }
+}
+
+/// Streams the tessellation into the arrays described above.
+pub struct Writer<'a> {
+    out: &'a mut dyn Write,
+    scratch: PathBuf,
+    tangents: bool,
+    /// Made at the first chunk, which fixes the dimension.
+    arrays: Option<Vec<Array>>,
+    /// Output points written so far: the next offset.
+    written: i64,
+}
+
+impl<'a> Writer<'a> {
+    pub fn new(out: &'a mut dyn Write, scratch: &Path, tangents: bool) -> io::Result<Self> {
+        Ok(Writer { out, scratch: scratch.to_path_buf(), tangents, arrays: None, written: 0 })
+    }
+
+    fn arrays(&mut self, dims: Dims) -> io::Result<&mut Vec<Array>> {
+        if self.arrays.is_none() {
+            let (s, d) = (&self.scratch, dims.count());
+            let mut arrays = vec![
+                Array::new(s, "points", DType::F32, d)?,
+                Array::new(s, "offsets", DType::I64, 0)?,
+                Array::new(s, "curve", DType::I64, 0)?,
+                Array::new(s, "segment", DType::I32, 0)?,
+                Array::new(s, "u", DType::F32, 0)?,
+            ];
+            if self.tangents {
+                arrays.push(Array::new(s, "tangents", DType::F32, d)?);
+            }
+            arrays[1].data.writer().write_all(&0i64.to_le_bytes())?;
+            self.arrays = Some(arrays);
+        }
+        Ok(self.arrays.as_mut().expect("just made"))
+    }
+}
+
+impl ChunkWriter for Writer<'_> {
+    fn write_chunk(&mut self, input: &InputChunk, t: &Tessellation) -> io::Result<()> {
+        let mut written = self.written;
+        let arrays = self.arrays(t.dims())?;
+        write_f32s(arrays[0].data.writer(), t.positions())?;
+        for (c, &id) in input.ids.iter().enumerate() {
+            for (segment, u, _) in t.curve_points(c) {
+                arrays[2].data.writer().write_all(&id.to_le_bytes())?;
+                arrays[3].data.writer().write_all(&(segment as i32).to_le_bytes())?;
+                arrays[4].data.writer().write_all(&u.to_le_bytes())?;
+            }
+            written += (t.curve_offsets()[c + 1] - t.curve_offsets()[c]) as i64;
+            arrays[1].data.writer().write_all(&written.to_le_bytes())?;
+        }
+        if let (Some(tangents), Some(array)) = (t.tangents(), arrays.get_mut(5)) {
+            write_f32s(array.data.writer(), tangents)?;
+        }
+        self.written = written;
+        Ok(())
+    }
+
+    fn finish(mut self: Box<Self>) -> io::Result<()> {
+        self.arrays(Dims::D2)?;
+        let mut zip = zip::ZipWriter::new_stream(&mut *self.out);
+        for array in self.arrays.as_mut().expect("made above") {
+            let header = npy::header_bytes(array.dtype, &array.shape()?);
+            let size = header.len() as u64 + array.data.len()?;
+            let options = zip::write::SimpleFileOptions::default()
+                .compression_method(zip::CompressionMethod::Stored)
+                .large_file(size >= u32::MAX as u64);
+            zip.start_file(format!("{}.npy", array.name), options).map_err(io::Error::other)?;
+            zip.write_all(&header)?;
+            array.data.copy_to(&mut zip)?;
+        }
+        zip.finish().map_err(io::Error::other)?;
+        Ok(())
+    }
+}
+
+/// Little-endian f32s, as the `<f4` arrays say.
+fn write_f32s(out: &mut dyn Write, values: &[f32]) -> io::Result<()> {
+    if cfg!(target_endian = "little") {
+        out.write_all(bytemuck::cast_slice(values))
+    } else {
+        values.iter().try_for_each(|v| out.write_all(&v.to_le_bytes()))
+    }
+}
+
+impl<R: Seek> Seek for Counting<R> {
+    fn seek(&mut self, pos: io::SeekFrom) -> io::Result<u64> {
+        self.inner.seek(pos)
+    }
+}

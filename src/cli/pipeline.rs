@@ -1,0 +1,73 @@
+//! The streaming job behind `tessellate`: a reader thread parses chunks of whole curves, a
+//! compute thread tessellates them on the chosen backend, and the calling thread writes them, in
+//! input order. Bounded channels keep at most a few chunks in memory and let parsing, the GPU and
+//! writing run at the same time.
+
+use std::sync::mpsc::sync_channel;
+
+use cardinal_tess::{TessellateOptions, Tessellation};
+
+use crate::cli::backend::Runner;
+use crate::cli::formats::chunk::BytesRead;
+use crate::cli::formats::{ChunkReader, ChunkWriter, InputChunk};
+use crate::cli::output_file::Failed;
+use crate::cli::progress::Progress;
+
+/// What a finished job did.
+pub struct Summary {
+    pub curves: u64,
+    pub points: u64,
+}
+
+/// Runs the job to the end, or to the first error (input, GPU or write), which is returned.
+pub fn run(
+    mut reader: Box<dyn ChunkReader>,
+    mut runner: Runner,
+    options: TessellateOptions,
+    mut writer: Box<dyn ChunkWriter + '_>,
+    read: &BytesRead,
+    progress: &mut Progress,
+) -> Result<Summary, Failed> {
+    // One chunk waits in each channel while its neighbours are parsed and written.
+    let (input_tx, input_rx) = sync_channel::<Result<InputChunk, String>>(1);
+    let (output_tx, output_rx) = sync_channel::<Result<(InputChunk, Tessellation), String>>(1);
+    // Threads are detached, not scoped: after an error nobody waits for a reader still blocked on
+    // its input (stdin that never ends); they stop at their next send.
+    std::thread::spawn(move || {
+        loop {
+            let next = reader.next_chunk();
+            let last = !matches!(next, Ok(Some(_)));
+            let sent = match next {
+                Ok(Some(chunk)) => input_tx.send(Ok(chunk)),
+                Ok(None) => break,
+                Err(e) => input_tx.send(Err(e)),
+            };
+            if sent.is_err() || last {
+                break;
+            }
+        }
+    });
+    std::thread::spawn(move || {
+        for input in input_rx {
+            let result = input.and_then(|chunk| {
+                let t = runner.run(&chunk.batch, &options).map_err(|e| e.to_string())?;
+                Ok((chunk, t))
+            });
+            let failed = result.is_err();
+            if output_tx.send(result).is_err() || failed {
+                break;
+            }
+        }
+    });
+    let mut summary = Summary { curves: 0, points: 0 };
+    for result in output_rx {
+        let (chunk, t) = result.map_err(Failed::Other)?;
+        writer.write_chunk(&chunk, &t)?;
+        summary.curves += chunk.ids.len() as u64;
+        summary.points += t.len() as u64;
+        progress.update(read.get(), summary.points);
+    }
+    writer.finish()?;
+    progress.finish();
+    Ok(summary)
+}
