@@ -26,7 +26,7 @@ pub struct GpuTessellator {
 /// Buffers sized for the largest chunk seen so far, with the bind group over them.
 #[derive(Debug)]
 struct ChunkBuffers {
-    capacity: u64,
+    capacity: Sizes,
     params: wgpu::Buffer,
     points: wgpu::Buffer,
     segments: wgpu::Buffer,
@@ -95,9 +95,11 @@ impl GpuTessellator {
     ) -> Result<()> {
         let d = dims.count();
         let out_bytes = (chunk.out.len() * d * 4) as u64;
-        let needed = out_bytes
-            .max((chunk.points.len() * d * 4) as u64)
-            .max((chunk.segments.len() * size_of::<SegmentRecord>()) as u64);
+        let needed = Sizes {
+            points: (chunk.points.len() * d * 4) as u64,
+            segments: (chunk.segments.len() * size_of::<SegmentRecord>()) as u64,
+            output: out_bytes,
+        };
         let GpuTessellator { context, pipelines, max_chunk_bytes, buffers } = self;
         let (device, queue) = (context.device(), context.queue());
         let direct = maps_outputs_directly(device, context.adapter_info());
@@ -209,30 +211,59 @@ fn whole(b: &wgpu::Buffer) -> (&wgpu::Buffer, u64, u64) {
     (b, 0, b.size())
 }
 
+/// Bytes of each buffer: sized apart, since the output is many times the inputs.
+#[derive(Clone, Copy, Debug)]
+struct Sizes {
+    points: u64,
+    segments: u64,
+    output: u64,
+}
+
+impl Sizes {
+    fn holds(&self, needed: &Sizes) -> bool {
+        self.points >= needed.points && self.segments >= needed.segments && self.output >= needed.output
+    }
+
+    /// Each size grown to hold `needed` with a quarter to spare (up to `max`), so that chunks of
+    /// about one size rarely remake buffers and memory stays close to what a chunk uses.
+    fn grown(old: Option<Sizes>, needed: Sizes, max: u64) -> Sizes {
+        let grow = |old: u64, needed: u64| {
+            if old >= needed { old } else { (needed + needed / 4).next_multiple_of(256).min(max).max(needed).max(4) }
+        };
+        let old = old.unwrap_or(Sizes { points: 0, segments: 0, output: 0 });
+        Sizes {
+            points: grow(old.points, needed.points),
+            segments: grow(old.segments, needed.segments),
+            output: grow(old.output, needed.output),
+        }
+    }
+}
+
 impl ChunkBuffers {
     /// The buffers in `slot`, remade (doubling, up to `max` bytes) when smaller than `needed`.
     fn ensure<'a>(
         slot: &'a mut Option<ChunkBuffers>,
         device: &wgpu::Device,
         pipelines: &TessellatePipelines,
-        needed: u64,
+        needed: Sizes,
         max: u64,
         tangents: bool,
         direct: bool,
     ) -> &'a ChunkBuffers {
-        if slot.as_ref().is_some_and(|b| b.capacity < needed || (tangents && b.tangents.is_none())) {
+        let old = slot.as_ref().map(|b| b.capacity);
+        if slot.as_ref().is_some_and(|b| !b.capacity.holds(&needed) || (tangents && b.tangents.is_none())) {
+            // Free the old buffers before making the new ones.
             *slot = None;
         }
         slot.get_or_insert_with(|| {
-            let capacity = needed.next_power_of_two().min(max).max(needed);
-            ChunkBuffers::new(device, pipelines, capacity, tangents, direct)
+            ChunkBuffers::new(device, pipelines, Sizes::grown(old, needed, max), tangents, direct)
         })
     }
 
     fn new(
         device: &wgpu::Device,
         pipelines: &TessellatePipelines,
-        capacity: u64,
+        capacity: Sizes,
         tangents: bool,
         direct: bool,
     ) -> Self {
@@ -241,12 +272,12 @@ impl ChunkBuffers {
         };
         use wgpu::BufferUsages as U;
         let params = buffer("cardinal-tess params", size_of::<Params>() as u64, U::UNIFORM | U::COPY_DST);
-        let points = buffer("cardinal-tess points", capacity, U::STORAGE | U::COPY_DST);
-        let segments = buffer("cardinal-tess segments", capacity, U::STORAGE | U::COPY_DST);
-        let positions = ReadableOutput::new(device, "cardinal-tess output", capacity, direct);
+        let points = buffer("cardinal-tess points", capacity.points, U::STORAGE | U::COPY_DST);
+        let segments = buffer("cardinal-tess segments", capacity.segments, U::STORAGE | U::COPY_DST);
+        let positions = ReadableOutput::new(device, "cardinal-tess output", capacity.output, direct);
         // Zero-filled by wgpu: float_offset 0, the chunk's points start the binding.
         let output_params = buffer("cardinal-tess output params", size_of::<OutputParams>() as u64, U::UNIFORM);
-        let tangents = tangents.then(|| ReadableOutput::new(device, "cardinal-tess tangents", capacity, direct));
+        let tangents = tangents.then(|| ReadableOutput::new(device, "cardinal-tess tangents", capacity.output, direct));
         let tangent_binding = whole(tangents.as_ref().map_or(&pipelines.no_tangents, |t| &t.output));
         let inputs = bind_group(
             device,

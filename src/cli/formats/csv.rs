@@ -285,12 +285,3 @@ fn write_rows(t: &Tessellation, ids: &[i64], points: Range<usize>, buf: &mut Vec
     }
     Ok(())
 }
-
-/// Writes a whole tessellation (for tests and small jobs).
-#[cfg(test)]
-pub fn write(t: &Tessellation, ids: &[i64], out: &mut dyn Write) -> io::Result<()> {
-    let mut w = Box::new(Writer::new(out, t.tangents().is_some()));
-    let input = InputChunk { batch: cardinal_tess::CurveBatch::new(t.dims()), ids: ids.to_vec() };
-    crate::cli::formats::ChunkWriter::write_chunk(&mut *w, &input, t)?;
-    crate::cli::formats::ChunkWriter::finish(w)
-}

@@ -297,8 +297,15 @@ impl ChunkWriter for Writer<'_> {
     }
 }
 
-/// `[[a,b],[c,d],..]` of `d`-component vectors.
+/// `[[a,b],[c,d],..]` of `d`-component vectors. JSON has no infinity: an input near the f32
+/// limit whose curve overflows is an error, not a file that no parser reads.
 fn write_vectors(out: &mut dyn Write, values: &[f32], d: usize) -> io::Result<()> {
+    if values.iter().any(|v| !v.is_finite()) {
+        return Err(io::Error::new(
+            io::ErrorKind::InvalidData,
+            "a tessellated value overflows f32 (control points near the f32 limit), and JSON cannot hold infinity",
+        ));
+    }
     out.write_all(b"[")?;
     for (k, v) in values.chunks_exact(d).enumerate() {
         out.write_all(if k == 0 { b"[" } else { b",[" })?;

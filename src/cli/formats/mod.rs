@@ -156,3 +156,6 @@ pub fn read_all(format: Format, source: &Source, ends: Ends) -> Result<InputChun
     let mut reader = open_reader(format, source, ends, ChunkBudget::UNLIMITED, &chunk::BytesRead::default())?;
     Ok(reader.next_chunk()?.expect("the first chunk is always handed out"))
 }
+
+#[cfg(test)]
+mod tests;

@@ -303,7 +303,10 @@ mod tests {
         let h = parse_header("{'descr': '>u2', 'fortran_order': True, 'shape': (5,)}").unwrap();
         assert_eq!(h.dtype, DType { kind: Kind::UInt, size: 2, big_endian: true });
         assert_eq!(h.shape, vec![5]);
-        assert_eq!(parse_header("{'descr': '|i1', 'fortran_order': False, 'shape': (), }").unwrap().shape, vec![]);
+        assert_eq!(
+            parse_header("{'descr': '|i1', 'fortran_order': False, 'shape': (), }").unwrap().shape,
+            Vec::<u64>::new()
+        );
         assert!(parse_header("{'descr': '<c8', 'fortran_order': False, 'shape': (1,)}").unwrap_err().contains("c8"));
         assert!(parse_header("{'descr': [('a', '<f4')], 'fortran_order': False, 'shape': (1,)}").is_err());
         assert!(parse_header("{'descr': '<f4', 'shape': (1,)}").is_err());

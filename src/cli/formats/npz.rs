@@ -225,7 +225,9 @@ impl ChunkWriter for Writer<'_> {
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
         self.arrays(Dims::D2)?;
-        let mut zip = zip::ZipWriter::new_stream(&mut *self.out);
+        // On an error the archive is left unfinished, not dropped: dropping would try to finish
+        // it and print its own error on stderr.
+        let mut zip = std::mem::ManuallyDrop::new(zip::ZipWriter::new_stream(&mut *self.out));
         for array in self.arrays.as_mut().expect("made above") {
             let header = npy::header_bytes(array.dtype, &array.shape()?);
             let size = header.len() as u64 + array.data.len()?;
@@ -234,9 +236,9 @@ impl ChunkWriter for Writer<'_> {
                 .large_file(size >= u32::MAX as u64);
             zip.start_file(format!("{}.npy", array.name), options).map_err(io::Error::other)?;
             zip.write_all(&header)?;
-            array.data.copy_to(&mut zip)?;
+            array.data.copy_to(&mut *zip)?;
         }
-        zip.finish().map_err(io::Error::other)?;
+        std::mem::ManuallyDrop::into_inner(zip).finish().map_err(io::Error::other)?;
         Ok(())
     }
 }

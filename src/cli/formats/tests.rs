@@ -1,0 +1,409 @@
+//! Round trips for every format, chunking, and a fuzz harness (proptest) over every parser: no
+//! panic, no hang, and an error or a valid batch for any bytes.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu};
+use proptest::prelude::*;
+
+use super::chunk::{BytesRead, ChunkBudget, InputChunk};
+use super::csv::IdRuns;
+use super::{ChunkReader, Format, Source, csv, json, npz, open_writer};
+
+/// A small budget: a chunk closes after nearly every curve.
+const TINY: ChunkBudget = ChunkBudget { output_bytes: 64, samples: 4, tangents: false };
+
+/// Every chunk of a reader, or its error.
+fn read_chunks(mut reader: Box<dyn ChunkReader>) -> Result<Vec<InputChunk>, String> {
+    let mut chunks = Vec::new();
+    while let Some(chunk) = reader.next_chunk()? {
+        chunks.push(chunk);
+    }
+    Ok(chunks)
+}
+
+/// The chunks' curves, concatenated: ids and each curve's coordinates.
+fn curves_of(chunks: &[InputChunk]) -> Vec<(i64, Vec<f32>)> {
+    chunks.iter().flat_map(|c| c.ids.iter().copied().zip(c.batch.curves().map(|(p, _)| p.to_vec()))).collect()
+}
+
+fn csv_reader(text: &[u8], budget: ChunkBudget) -> Box<dyn ChunkReader> {
+    Box::new(csv::Reader::new(Box::new(std::io::Cursor::new(text.to_vec())), "test.csv", Ends::Reflect, budget))
+}
+
+fn json_reader(text: &[u8], budget: ChunkBudget) -> Box<dyn ChunkReader> {
+    Box::new(json::reader(Box::new(std::io::Cursor::new(text.to_vec())), "test.json", Ends::Reflect, budget))
+}
+
+/// A fresh scratch folder (tests run in parallel: each call gets its own).
+fn scratch(name: &str) -> PathBuf {
+    static NEXT: std::sync::atomic::AtomicU32 = std::sync::atomic::AtomicU32::new(0);
+    let n = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("cardinal-tess-unit-{name}-{}-{n}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn npz_reader(bytes: &[u8], dir: &std::path::Path, budget: ChunkBudget) -> Result<Box<dyn ChunkReader>, String> {
+    let path = dir.join("test.npz");
+    std::fs::write(&path, bytes).unwrap();
+    Ok(Box::new(npz::reader(&Source::new(Some(&path)), Ends::Reflect, budget, &BytesRead::default())?))
+}
+
+/// Input CSV text for curves of `dims` components.
+fn input_csv(curves: &[(i64, Vec<f32>)], dims: usize) -> String {
+    let mut text = format!("curve,{}\n", ["x", "y", "z", "w"][..dims].join(","));
+    for (id, coords) in curves {
+        for p in coords.chunks(dims) {
+            let fields: Vec<String> = p.iter().map(f32::to_string).collect();
+            text += &format!("{id},{}\n", fields.join(","));
+        }
+    }
+    text
+}
+
+/// Input JSON text: curves as objects with ids.
+fn input_json(curves: &[(i64, Vec<f32>)], dims: usize) -> String {
+    let items: Vec<String> = curves
+        .iter()
+        .map(|(id, coords)| {
+            let points: Vec<String> = coords
+                .chunks(dims)
+                .map(|p| format!("[{}]", p.iter().map(f32::to_string).collect::<Vec<_>>().join(",")))
+                .collect();
+            format!("{{\"curve\":{id},\"points\":[{}]}}", points.join(","))
+        })
+        .collect();
+    format!("[{}]", items.join(",\n"))
+}
+
+/// Curves with ids counting up with gaps, 2-9 points each, any finite f32 coordinates.
+fn curves_strategy() -> impl Strategy<Value = (usize, Vec<(i64, Vec<f32>)>)> {
+    curves_within(f32::MAX)
+}
+
+/// Curves whose coordinates stay within `limit` (tessellating near f32::MAX overflows).
+fn curves_within(limit: f32) -> impl Strategy<Value = (usize, Vec<(i64, Vec<f32>)>)> {
+    (2usize..=4).prop_flat_map(move |dims| {
+        let value = prop_oneof![
+            -1e3f32..1e3,
+            any::<f32>().prop_filter("finite", move |v| v.abs() <= limit),
+            Just(0.0f32),
+            Just(-0.0f32),
+            Just(f32::MIN_POSITIVE),
+            Just(limit)
+        ];
+        let curve = (1i64..5, proptest::collection::vec(value, 2 * dims..10 * dims))
+            .prop_map(move |(gap, mut v)| (gap, v.drain(..v.len() / dims * dims).collect::<Vec<f32>>()));
+        proptest::collection::vec(curve, 0..6).prop_map(move |curves| {
+            let mut id = -3;
+            let curves = curves
+                .into_iter()
+                .map(|(gap, coords)| {
+                    id += gap;
+                    (id, coords)
+                })
+                .collect();
+            (dims, curves)
+        })
+    })
+}
+
+/// Tessellates `curves` on the CPU.
+fn tessellate(curves: &[(i64, Vec<f32>)], dims: usize, options: &TessellateOptions) -> (InputChunk, Tessellation) {
+    let mut batch = CurveBatch::new(Dims::from_count(dims).unwrap());
+    for (_, coords) in curves {
+        batch.push_curve_flat(coords, Ends::Reflect).unwrap();
+    }
+    let t = cpu::tessellate(&batch, options).unwrap();
+    (InputChunk { batch, ids: curves.iter().map(|c| c.0).collect() }, t)
+}
+
+/// The output of `format` for `t`, written in one chunk.
+fn write_output(format: Format, input: &InputChunk, t: &Tessellation, tangents: bool) -> Vec<u8> {
+    let dir = scratch(&format!("write-{format:?}"));
+    let mut out = Vec::new();
+    let mut writer = open_writer(format, &mut out, &dir, tangents).unwrap();
+    writer.write_chunk(input, t).unwrap();
+    writer.finish().unwrap();
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "scratch files are removed");
+    out
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+
+    #[test]
+    fn csv_and_json_inputs_read_back_exactly_in_any_chunking((dims, curves) in curves_strategy()) {
+        for budget in [TINY, ChunkBudget::UNLIMITED] {
+            let from_csv = curves_of(&read_chunks(csv_reader(input_csv(&curves, dims).as_bytes(), budget)).unwrap());
+            prop_assert_eq!(&from_csv, &curves);
+            let from_json = curves_of(&read_chunks(json_reader(input_json(&curves, dims).as_bytes(), budget)).unwrap());
+            prop_assert_eq!(&from_json, &curves);
+        }
+    }
+
+    #[test]
+    fn outputs_read_back_to_the_same_bits((dims, curves) in curves_within(1e30), samples in 1u32..6) {
+        let options = TessellateOptions::DEFAULT.with_samples(samples).with_tangents(true);
+        let (input, t) = tessellate(&curves, dims, &options);
+        let d = dims;
+        let expected: Vec<(i64, Vec<f32>)> = (0..t.curve_count())
+            .map(|c| (input.ids[c], t.positions()[t.curve_offsets()[c] * d..t.curve_offsets()[c + 1] * d].to_vec()))
+            .collect();
+
+        // CSV: every row's values parse back to the library's bits.
+        let text = String::from_utf8(write_output(Format::Csv, &input, &t, true)).unwrap();
+        let rows: Vec<Vec<&str>> = text.lines().skip(1).map(|l| l.split(',').collect()).collect();
+        prop_assert_eq!(rows.len(), t.len());
+        for (i, row) in rows.iter().enumerate() {
+            let info = t.point_info(i).unwrap();
+            prop_assert_eq!(row[0].parse::<i64>().unwrap(), input.ids[info.curve]);
+            prop_assert_eq!(row[1].parse::<usize>().unwrap(), info.segment);
+            prop_assert_eq!(row[2].parse::<f32>().unwrap().to_bits(), info.u.to_bits());
+            let values: Vec<u32> = row[3..].iter().map(|v| v.parse::<f32>().unwrap().to_bits()).collect();
+            let library: Vec<u32> = t.point(i).unwrap().iter().chain(t.tangent(i).unwrap()).map(|v| v.to_bits()).collect();
+            prop_assert_eq!(values, library);
+        }
+
+        // JSON: the output is itself an input whose curves are the tessellated points.
+        let json = write_output(Format::Json, &input, &t, true);
+        let back = curves_of(&read_chunks(json_reader(&json, ChunkBudget::UNLIMITED)).unwrap());
+        prop_assert_eq!(&back, &expected);
+
+        // NPZ: `points` and `offsets` read back as an input; the other arrays as written.
+        let dir = scratch("npz-round-trip");
+        let npz = write_output(Format::Npz, &input, &t, true);
+        let back = curves_of(&read_chunks(npz_reader(&npz, &dir, TINY).unwrap()).unwrap());
+        let positions: Vec<Vec<f32>> = back.into_iter().map(|c| c.1).collect();
+        prop_assert_eq!(positions, expected.iter().map(|c| c.1.clone()).collect::<Vec<_>>());
+        let arrays = npz_arrays(&npz);
+        let infos: Vec<_> = (0..t.len()).map(|i| t.point_info(i).unwrap()).collect();
+        prop_assert_eq!(&arrays["curve.npy"], &infos.iter().map(|p| input.ids[p.curve] as f64).collect::<Vec<_>>());
+        prop_assert_eq!(&arrays["segment.npy"], &infos.iter().map(|p| p.segment as f64).collect::<Vec<_>>());
+        prop_assert_eq!(&arrays["u.npy"], &infos.iter().map(|p| p.u as f64).collect::<Vec<_>>());
+        prop_assert_eq!(&arrays["tangents.npy"], &t.tangents().unwrap().iter().map(|&v| v as f64).collect::<Vec<_>>());
+
+        // SVG: one polyline per curve whose points are the positions, y flipped.
+        let svg = String::from_utf8(write_output(Format::Svg, &input, &t, false)).unwrap();
+        prop_assert!(svg.starts_with("<svg ") && svg.contains("viewBox=") && svg.trim_end().ends_with("</svg>"));
+        let lines: Vec<Vec<f32>> = svg
+            .lines()
+            .filter_map(|l| l.strip_prefix("<polyline points=\""))
+            .map(|l| {
+                l.trim_end_matches("\"/>")
+                    .split([' ', ','])
+                    .filter(|v| !v.is_empty())
+                    .enumerate()
+                    .map(|(k, v)| { let v: f32 = v.parse().unwrap(); if k % 2 == 1 { -v } else { v } })
+                    .collect()
+            })
+            .collect();
+        let xy: Vec<Vec<f32>> = expected.iter().map(|c| c.1.chunks(d).flat_map(|p| [p[0], p[1]]).collect()).collect();
+        prop_assert_eq!(lines, xy);
+    }
+
+}
+
+/// Cases per fuzz property: `CARDINAL_TESS_FUZZ_CASES=100000` runs a long campaign.
+fn fuzz_config() -> ProptestConfig {
+    let cases = std::env::var("CARDINAL_TESS_FUZZ_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(256);
+    ProptestConfig::with_cases(cases)
+}
+
+proptest! {
+    #![proptest_config(fuzz_config())]
+
+    #[test]
+    fn csv_parser_survives_any_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        let _ = read_chunks(csv_reader(&bytes, TINY));
+    }
+
+    #[test]
+    fn csv_parser_survives_mutated_files((dims, curves) in curves_strategy(), edits in edits()) {
+        let _ = read_chunks(csv_reader(&mutate(input_csv(&curves, dims).into_bytes(), &edits), TINY));
+    }
+
+    #[test]
+    fn json_parser_survives_any_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        let _ = read_chunks(json_reader(&bytes, TINY));
+    }
+
+    #[test]
+    fn json_parser_survives_mutated_files((dims, curves) in curves_strategy(), edits in edits()) {
+        let _ = read_chunks(json_reader(&mutate(input_json(&curves, dims).into_bytes(), &edits), TINY));
+    }
+
+    #[test]
+    fn npz_parser_survives_any_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        let dir = scratch("npz-bytes");
+        if let Ok(reader) = npz_reader(&bytes, &dir, TINY) {
+            let _ = read_chunks(reader);
+        }
+    }
+
+    #[test]
+    fn npz_parser_survives_mutated_files((dims, curves) in curves_strategy(), edits in edits()) {
+        // A valid input archive: the output of a tessellation with S = 1 has `points` and `offsets`.
+        let (input, t) = tessellate(&curves, dims, &TessellateOptions::DEFAULT.with_samples(1));
+        prop_assume!(t.positions().iter().all(|v| v.is_finite()));
+        let npz = mutate(write_output(Format::Npz, &input, &t, false), &edits);
+        let dir = scratch("npz-mutated");
+        if let Ok(reader) = npz_reader(&npz, &dir, TINY) {
+            let _ = read_chunks(reader);
+        }
+    }
+
+    #[test]
+    fn npy_header_parser_survives_any_text(text in "\\PC{0,120}") {
+        let _ = super::npy::parse_header(&text);
+    }
+}
+
+/// Byte edits: (position as a fraction of the length, new byte or a cut).
+fn edits() -> impl Strategy<Value = Vec<(f64, Option<u8>)>> {
+    proptest::collection::vec((0.0f64..1.0, proptest::option::of(any::<u8>())), 1..4)
+}
+
+/// Applies `edits`: overwrite a byte, or cut the file there.
+fn mutate(mut bytes: Vec<u8>, edits: &[(f64, Option<u8>)]) -> Vec<u8> {
+    for &(at, byte) in edits {
+        if bytes.is_empty() {
+            break;
+        }
+        let i = ((at * bytes.len() as f64) as usize).min(bytes.len() - 1);
+        match byte {
+            Some(b) => bytes[i] = b,
+            None => bytes.truncate(i),
+        }
+    }
+    bytes
+}
+
+/// Every array of an archive as f64 values, read with the zip crate and the .npy header parser.
+fn npz_arrays(bytes: &[u8]) -> std::collections::HashMap<String, Vec<f64>> {
+    let mut zip = zip::ZipArchive::new(std::io::Cursor::new(bytes.to_vec())).unwrap();
+    let names: Vec<String> = zip.file_names().map(str::to_string).collect();
+    names
+        .into_iter()
+        .map(|name| {
+            let mut file = zip.by_name(&name).unwrap();
+            let header = super::npy::read_header(&mut file).unwrap();
+            let count: u64 = header.shape.iter().product();
+            let mut values = super::npy::Values::new(file, header.dtype);
+            let data = (0..count).map(|_| values.next_f64().unwrap()).collect();
+            (name, data)
+        })
+        .collect()
+}
+
+#[test]
+fn chunks_hold_whole_curves_in_input_order() {
+    let curves: Vec<(i64, Vec<f32>)> =
+        (0..50).map(|c| (c, (0..2 * (2 + c as usize % 5)).map(|v| v as f32).collect())).collect();
+    let chunks = read_chunks(csv_reader(input_csv(&curves, 2).as_bytes(), TINY)).unwrap();
+    assert!(chunks.len() > 10, "a tiny budget gives many chunks, not {}", chunks.len());
+    assert_eq!(curves_of(&chunks), curves);
+    let one = read_chunks(csv_reader(input_csv(&curves, 2).as_bytes(), ChunkBudget::UNLIMITED)).unwrap();
+    assert_eq!(one.len(), 1);
+}
+
+#[test]
+fn an_input_without_curves_still_gives_its_dimension() {
+    let chunks = read_chunks(csv_reader(b"curve,x,y,z\n", TINY)).unwrap();
+    assert_eq!(chunks.len(), 1);
+    assert_eq!(chunks[0].batch.dims(), Dims::D3);
+    assert!(chunks[0].ids.is_empty());
+    assert_eq!(read_chunks(json_reader(b" [ ] ", TINY)).unwrap().len(), 1);
+}
+
+#[test]
+fn id_runs_remember_every_id_in_few_runs() {
+    let mut seen = IdRuns::default();
+    for id in 0..10_000 {
+        assert!(seen.insert(id));
+    }
+    assert_eq!(seen.runs(), 1, "ids counting up are one run");
+    assert!(!seen.insert(5_000));
+    assert!(seen.insert(20_000) && seen.insert(19_999) && seen.insert(10_000));
+    assert_eq!(seen.runs(), 2);
+    assert!(!seen.insert(19_999) && !seen.insert(0) && !seen.insert(10_000));
+    assert!(seen.insert(i64::MAX) && seen.insert(i64::MIN) && !seen.insert(i64::MAX));
+}
+
+#[test]
+fn json_errors_name_the_curve_and_the_line() {
+    let cases: [(&str, &[&str]); 8] = [
+        ("", &["test.json is empty"]),
+        ("[[[0,0],[1,1]],\n[[0,0]]]", &["curve 1 (number 2)", "1 point", "reflect", "line 2"]),
+        ("[[[0,0],[1,1]],\n[[0,0,0],[1,1,1]]]", &["curve number 2", "3 coordinates", "have 2", "mixed dimensions"]),
+        ("[[[0,0],[1,\"a\"]]]", &["line 1"]),
+        ("[[[0,0],[1,1e39]]]", &["not a finite f32"]),
+        ("[[[0],[1]]]", &["1 coordinates", "expected 2, 3 or 4"]),
+        ("[{\"curve\": 3}]", &["has no `points`"]),
+        ("[[[0,0],[1,1]]] x", &["trailing"]),
+    ];
+    for (text, parts) in cases {
+        let message = match read_chunks(json_reader(text.as_bytes(), TINY)) {
+            Ok(_) => panic!("{text:?} was accepted"),
+            Err(message) => message,
+        };
+        for part in parts {
+            assert!(message.contains(part), "{text:?}: {message:?} lacks {part:?}");
+        }
+    }
+}
+
+#[test]
+fn a_failing_writer_leaves_no_scratch_files() {
+    struct Full;
+    impl Write for Full {
+        fn write(&mut self, _: &[u8]) -> std::io::Result<usize> {
+            Err(std::io::Error::from(std::io::ErrorKind::StorageFull))
+        }
+        fn flush(&mut self) -> std::io::Result<()> {
+            Ok(())
+        }
+    }
+    let (input, t) = tessellate(&[(0, vec![0.0, 0.0, 1.0, 1.0, 2.0, 0.0])], 2, &TessellateOptions::DEFAULT);
+    for format in [Format::Npz, Format::Svg] {
+        let dir = scratch(&format!("full-{format:?}"));
+        let mut out = Full;
+        let mut writer = open_writer(format, &mut out, &dir, false).unwrap();
+        writer.write_chunk(&input, &t).unwrap();
+        assert!(writer.finish().is_err());
+        assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 0, "{format:?} scratch files are removed");
+    }
+}
+
+#[test]
+fn json_refuses_to_write_infinity() {
+    let (input, t) = tessellate(&[(0, vec![0.0, 0.0, f32::MAX, 0.0, -f32::MAX, 0.0])], 2, &TessellateOptions::DEFAULT);
+    assert!(t.positions().iter().any(|v| !v.is_finite()), "the case overflows");
+    let mut out = Vec::new();
+    let dir = scratch("json-inf");
+    let mut writer = open_writer(Format::Json, &mut out, &dir, false).unwrap();
+    let error = writer.write_chunk(&input, &t).unwrap_err();
+    assert!(error.to_string().contains("JSON cannot hold infinity"), "{error}");
+}
+
+#[test]
+fn inputs_that_would_take_unbounded_memory_are_refused() {
+    let mut long = b"curve,x,y\n0,1,".to_vec();
+    long.resize(3 << 20, b'7');
+    let error = read_chunks(csv_reader(&long, TINY)).err().unwrap();
+    assert!(error.contains("line 2") && error.contains("longer than"), "{error}");
+    let deep = "[".repeat(100_000);
+    let error = read_chunks(json_reader(deep.as_bytes(), TINY)).err().unwrap();
+    assert!(error.contains("line 1 column 4"), "{error}");
+    // A header that claims a huge array over a few bytes of data fails at the end of the data.
+    let (input, t) = tessellate(&[(0, vec![0.0, 0.0, 1.0, 1.0])], 2, &TessellateOptions::DEFAULT.with_samples(1));
+    let mut npz = write_output(Format::Npz, &input, &t, false);
+    let at = npz.windows(6).position(|w| w == b"(2, 2)").expect("points shape in the archive");
+    npz[at..at + 6].copy_from_slice(b"(9, 2)");
+    let dir = scratch("npz-huge");
+    let error = read_chunks(npz_reader(&npz, &dir, TINY).unwrap()).err().unwrap();
+    assert!(error.contains("`offsets` ends at 2, but `points` has 9 rows"), "{error}");
+}
