@@ -5,7 +5,7 @@ mod cli;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, CommandFactory, Parser, Subcommand};
 
 use cardinal_tess::{Ends, Parameterization, TessellateOptions};
 use cli::backend::Backend;
@@ -62,8 +62,8 @@ enum Command {
         /// Output file; `-` or nothing writes stdout.
         #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
         output: Option<PathBuf>,
-        /// Input format (instead of the input's extension).
-        #[arg(long, value_enum)]
+        /// Input format (instead of the input's extension): csv, json or npz.
+        #[arg(long, value_enum, value_parser = parse_input_format)]
         from: Option<Format>,
         /// Output format (instead of the output's extension).
         #[arg(long, value_enum)]
@@ -92,8 +92,8 @@ enum Command {
     Bezier {
         /// Input CSV, JSON or NPZ; `-` or nothing reads stdin.
         input: Option<PathBuf>,
-        /// Input format (instead of the input's extension).
-        #[arg(long, value_enum)]
+        /// Input format (instead of the input's extension): csv, json or npz.
+        #[arg(long, value_enum, value_parser = parse_input_format)]
         from: Option<Format>,
         /// Output CSV or .svg; `-` or nothing writes CSV to stdout.
         #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
@@ -126,6 +126,22 @@ fn parse_unit<const TENSION: bool>(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
+/// An input format: any but SVG, which is written only.
+fn parse_input_format(text: &str) -> Result<Format, String> {
+    match <Format as clap::ValueEnum>::from_str(text, true)? {
+        Format::Svg => Err("SVG is an output format only: read csv, json or npz".to_string()),
+        format => Ok(format),
+    }
+}
+
+/// Stops with a usage error (exit 2) when an input's extension names SVG and --from names nothing.
+fn check_input_format(input: &Option<PathBuf>, from: Option<Format>) {
+    if from.is_none() && Format::choose(None, input.as_deref()) == Format::Svg {
+        let message = "SVG is an output format only: read CSV, JSON or NPZ (or name one with --from)";
+        Cli::command().error(clap::error::ErrorKind::InvalidValue, message).exit();
+    }
+}
+
 fn main() -> ExitCode {
     // Mesa's device-select layer prints noise about XDG_RUNTIME_DIR and picks nothing we use.
     if std::env::var_os("NODEVICE_SELECT").is_none() {
@@ -136,12 +152,14 @@ fn main() -> ExitCode {
     let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
         Command::Demo { output } => cli::demo::run(&output),
         Command::Tessellate { input, output, from, to, quiet, chunk_bytes, curve, samples, tangents, backend } => {
+            check_input_format(&input, from);
             let options = curve.options().with_samples(samples).with_tangents(tangents);
             let ends = curve.ends;
             let args = cli::tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
             cli::tessellate::run(args)
         }
         Command::Bezier { input, from, output, curve } => {
+            check_input_format(&input, from);
             cli::bezier::run(input, from, output, curve.ends, curve.options())
         }
         Command::Info => cli::info::run(),

@@ -6,12 +6,17 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-/// Jobs shorter than this show no bar at all.
-const SHOW_AFTER: Duration = Duration::from_secs(1);
+/// Jobs shorter than this show no bar at all; `CARDINAL_TESS_PROGRESS_DELAY_MS` changes it
+/// (tests use 0).
+fn show_after() -> Duration {
+    let ms = std::env::var("CARDINAL_TESS_PROGRESS_DELAY_MS").ok().and_then(|v| v.parse().ok()).unwrap_or(1000);
+    Duration::from_millis(ms)
+}
 
 pub struct Progress {
     bar: Option<ProgressBar>,
     started: Instant,
+    show_after: Duration,
     shown: bool,
 }
 
@@ -33,13 +38,13 @@ impl Progress {
             bar.set_style(ProgressStyle::with_template(template).expect("valid template").progress_chars("=> "));
             bar
         });
-        Progress { bar, started: Instant::now(), shown: false }
+        Progress { bar, started: Instant::now(), show_after: show_after(), shown: false }
     }
 
     /// Reports `read` bytes of input consumed and `points` written.
     pub fn update(&mut self, read: u64, points: u64) {
         let Some(bar) = &self.bar else { return };
-        if !self.shown && self.started.elapsed() >= SHOW_AFTER {
+        if !self.shown && self.started.elapsed() >= self.show_after {
             self.shown = true;
             bar.set_draw_target(ProgressDrawTarget::stderr());
             bar.enable_steady_tick(Duration::from_millis(200));

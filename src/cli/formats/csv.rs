@@ -108,8 +108,7 @@ impl ChunkReader for Reader {
                 Some(State { builder, current: None, coords: Vec::new(), seen: IdRuns::default(), done: false });
         }
         let mut row = [0.0f32; 4];
-        loop {
-            let Some((n, line)) = self.lines.next_line()? else { break };
+        while let Some((n, line)) = self.lines.next_line()? {
             if line.trim().is_empty() {
                 continue;
             }
@@ -226,6 +225,7 @@ impl IdRuns {
     }
 
     /// How many runs are stored.
+    #[cfg(test)]
     pub fn runs(&self) -> usize {
         self.0.len()
     }

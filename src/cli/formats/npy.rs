@@ -67,7 +67,7 @@ impl DType {
     }
 
     /// One element's bytes as f64 (integers of up to 53 bits are exact).
-    fn to_f64(&self, bytes: &[u8]) -> f64 {
+    fn to_f64(self, bytes: &[u8]) -> f64 {
         let mut b = [0u8; 8];
         b[..self.size].copy_from_slice(bytes);
         if self.big_endian {
@@ -81,7 +81,7 @@ impl DType {
     }
 
     /// One integer element's bytes, sign-extended.
-    fn to_i128(&self, bytes: &[u8]) -> i128 {
+    fn to_i128(self, bytes: &[u8]) -> i128 {
         let mut b = [0u8; 8];
         b[..self.size].copy_from_slice(bytes);
         if self.big_endian {
