@@ -104,5 +104,5 @@ pub mod output;
 pub mod spline;
 
 pub use error::{Error, Result};
-pub use output::{PointInfo, Tessellation};
+pub use output::{PointInfo, Tessellation, sample_u};
 pub use spline::{ControlPoint, CurveBatch, Dims, Ends, Parameterization, TessellateOptions};

@@ -1,6 +1,6 @@
 //! Choosing where to tessellate: `--backend auto|gpu|cpu`.
 
-use cardinal_tess::gpu::{GpuContext, GpuTessellator};
+use cardinal_tess::gpu::{GpuContext, GpuTessellator, Pending};
 use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
 
 /// Where to run.
@@ -51,9 +51,36 @@ impl Runner {
 
     /// Tessellates `batch`.
     pub fn run(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Tessellation> {
+        let started = self.start(batch, options)?;
+        self.finish(started)
+    }
+
+    /// Starts `batch`: the GPU returns once the work is submitted, the CPU when it is done.
+    pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Started> {
         match self {
-            Runner::Gpu(gpu) => gpu.tessellate(batch, options),
-            Runner::Cpu => cpu::tessellate_parallel(batch, options),
+            Runner::Gpu(gpu) => gpu.start(batch, options).map(Started::Gpu),
+            Runner::Cpu => cpu::tessellate_parallel(batch, options).map(Started::Done),
         }
+    }
+
+    /// The points of a started batch.
+    pub fn finish(&mut self, started: Started) -> cardinal_tess::Result<Tessellation> {
+        match (self, started) {
+            (_, Started::Done(t)) => Ok(t),
+            (Runner::Gpu(gpu), Started::Gpu(pending)) => gpu.finish(pending),
+            (Runner::Cpu, Started::Gpu(_)) => unreachable!("the CPU runner starts nothing on a GPU"),
+        }
+    }
+}
+
+/// A batch begun by [`Runner::start`].
+pub enum Started {
+    Gpu(Pending),
+    Done(Tessellation),
+}
+
+impl Started {
+    pub fn is_done(&self) -> bool {
+        matches!(self, Started::Done(_))
     }
 }

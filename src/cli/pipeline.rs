@@ -1,13 +1,14 @@
 //! The streaming job behind `tessellate`: a reader thread parses chunks of whole curves, a
 //! compute thread tessellates them on the chosen backend, and the calling thread writes them, in
 //! input order. Bounded channels keep at most a few chunks in memory and let parsing, the GPU and
-//! writing run at the same time.
+//! writing run at the same time; on the GPU the next chunk is uploaded and dispatched before the
+//! previous one is read back.
 
 use std::sync::mpsc::sync_channel;
 
 use cardinal_tess::{TessellateOptions, Tessellation};
 
-use crate::cli::backend::Runner;
+use crate::cli::backend::{Runner, Started};
 use crate::cli::formats::chunk::BytesRead;
 use crate::cli::formats::{ChunkReader, ChunkWriter, InputChunk};
 use crate::cli::output_file::Failed;
@@ -48,15 +49,42 @@ pub fn run(
         }
     });
     std::thread::spawn(move || {
-        for input in input_rx {
-            let result = input.and_then(|chunk| {
-                let t = runner.run(&chunk.batch, &options).map_err(|e| e.to_string())?;
-                Ok((chunk, t))
-            });
+        // Sends one result; false when the job is over (an error, or the writer is gone).
+        let send = |result: Result<(InputChunk, Tessellation), String>| {
             let failed = result.is_err();
-            if output_tx.send(result).is_err() || failed {
-                break;
+            output_tx.send(result).is_ok() && !failed
+        };
+        let finish = |runner: &mut Runner, (chunk, started): (InputChunk, Started)| {
+            runner.finish(started).map(|t| (chunk, t)).map_err(|e| e.to_string())
+        };
+        // A chunk on the GPU is finished (waited for, read back) only after the next one is
+        // started, so that the GPU computes one while the host reads the other.
+        let mut on_gpu: Option<(InputChunk, Started)> = None;
+        for input in input_rx {
+            let started = input.and_then(|chunk| {
+                let started = runner.start(&chunk.batch, &options).map_err(|e| e.to_string())?;
+                Ok((chunk, started))
+            });
+            if let Some(previous) = on_gpu.take()
+                && !send(finish(&mut runner, previous))
+            {
+                return;
             }
+            match started {
+                Ok(done) if done.1.is_done() => {
+                    if !send(finish(&mut runner, done)) {
+                        return;
+                    }
+                }
+                Ok(pending) => on_gpu = Some(pending),
+                Err(e) => {
+                    send(Err(e));
+                    return;
+                }
+            }
+        }
+        if let Some(last) = on_gpu.take() {
+            send(finish(&mut runner, last));
         }
     });
     let mut summary = Summary { curves: 0, points: 0 };

@@ -15,12 +15,39 @@ use crate::spline::{CurveBatch, Dims, TessellateOptions};
 /// Runs batches on one device and returns their points in host memory.
 ///
 /// Work larger than one storage binding or one dispatch is split into chunks of whole segments.
+/// [`start`](Self::start) and [`finish`](Self::finish) split one batch's work in two, so that a
+/// stream of batches keeps the GPU busy: start the next batch (its upload and dispatch) before
+/// finishing the previous one (waiting for it and copying its points out).
 #[derive(Debug)]
 pub struct GpuTessellator {
     context: GpuContext,
     pipelines: TessellatePipelines,
     max_chunk_bytes: u64,
-    buffers: Option<ChunkBuffers>,
+    /// Buffer sets not in use, kept for the next chunks (at most [`POOL`]).
+    pool: Vec<ChunkBuffers>,
+}
+
+/// Buffer sets kept between calls: one being read back while the next is computed.
+const POOL: usize = 2;
+
+/// A batch whose last chunk is still on the GPU; [`GpuTessellator::finish`] reads it back.
+#[must_use = "a started batch gives its points only through GpuTessellator::finish"]
+#[derive(Debug)]
+pub struct Pending {
+    dims: Dims,
+    layout: Layout,
+    positions: Vec<f32>,
+    tangents: Option<Vec<f32>>,
+    in_flight: Option<InFlight>,
+}
+
+/// A chunk submitted to the queue: its buffers and where its points go.
+#[derive(Debug)]
+struct InFlight {
+    buffers: ChunkBuffers,
+    /// Output floats of the chunk in the batch's positions (and tangents).
+    range: std::ops::Range<usize>,
+    bytes: u64,
 }
 
 /// Buffers sized for the largest chunk seen so far, with the bind group over them.
@@ -45,7 +72,7 @@ impl GpuTessellator {
         let pipelines = TessellatePipelines::new(context.device())?;
         let limits = context.device().limits();
         let max_chunk_bytes = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
-        Ok(GpuTessellator { context: context.clone(), pipelines, max_chunk_bytes, buffers: None })
+        Ok(GpuTessellator { context: context.clone(), pipelines, max_chunk_bytes, pool: Vec::new() })
     }
 
     /// Caps each chunk's buffers at `bytes` (below the device's binding limit), to bound GPU memory.
@@ -61,10 +88,18 @@ impl GpuTessellator {
 
     /// Tessellates `batch` on the GPU; validation, out-of-memory and device loss come back as errors.
     pub fn tessellate(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation> {
+        let pending = self.start(batch, options)?;
+        self.finish(pending)
+    }
+
+    /// Uploads `batch` and submits its work, returning before its last chunk is done. Chunks
+    /// before the last are read back here, each while the next one runs.
+    pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Pending> {
         let layout = Layout::new(batch, options)?;
         let dims = batch.dims();
         let mut positions = vec![0.0f32; layout.point_count() * dims.count()];
         let mut tangents = options.tangents.then(|| vec![0.0f32; positions.len()]);
+        let mut in_flight = None;
         if !layout.segments.is_empty() {
             self.context.check()?;
             let windows: Vec<f32> = layout::windows(batch);
@@ -72,27 +107,40 @@ impl GpuTessellator {
             let device = self.context.device().clone();
             let result = scoped(&device, Probe::Always, || {
                 for chunk in &chunks {
-                    let out = Outputs { positions: &mut positions, tangents: tangents.as_deref_mut() };
-                    self.run_chunk(chunk, dims, options, &windows, &layout.segments, out)?;
+                    let next = self.submit_chunk(chunk, dims, options, &windows, &layout.segments);
+                    if let Some(done) = in_flight.replace(next) {
+                        self.read_back(done, &mut positions, tangents.as_deref_mut())?;
+                    }
                 }
                 Ok(())
             });
             self.context.check()?;
             result?;
         }
-        Ok(Tessellation::from_layout(dims, layout, positions, tangents))
+        Ok(Pending { dims, layout, positions, tangents, in_flight })
     }
 
-    /// Uploads one chunk, dispatches it, and copies its points (and tangents) into `out`.
-    fn run_chunk(
+    /// Waits for a started batch and reads its points back.
+    pub fn finish(&mut self, mut pending: Pending) -> Result<Tessellation> {
+        if let Some(done) = pending.in_flight.take() {
+            let device = self.context.device().clone();
+            let (positions, tangents) = (&mut pending.positions, pending.tangents.as_deref_mut());
+            let result = scoped(&device, Probe::Always, || self.read_back(done, positions, tangents));
+            self.context.check()?;
+            result?;
+        }
+        Ok(Tessellation::from_layout(pending.dims, pending.layout, pending.positions, pending.tangents))
+    }
+
+    /// Uploads one chunk into a free buffer set, dispatches it and submits, without waiting.
+    fn submit_chunk(
         &mut self,
         chunk: &Chunk,
         dims: Dims,
         options: &TessellateOptions,
         windows: &[f32],
         records: &[SegmentRecord],
-        out: Outputs<'_>,
-    ) -> Result<()> {
+    ) -> InFlight {
         let d = dims.count();
         let out_bytes = (chunk.out.len() * d * 4) as u64;
         let needed = Sizes {
@@ -100,11 +148,8 @@ impl GpuTessellator {
             segments: (chunk.segments.len() * size_of::<SegmentRecord>()) as u64,
             output: out_bytes,
         };
-        let GpuTessellator { context, pipelines, max_chunk_bytes, buffers } = self;
-        let (device, queue) = (context.device(), context.queue());
-        let direct = maps_outputs_directly(device, context.adapter_info());
-        let buffers =
-            ChunkBuffers::ensure(buffers, device, pipelines, needed, *max_chunk_bytes, options.tangents, direct);
+        let buffers = self.take_buffers(needed, options.tangents);
+        let (device, queue) = (self.context.device(), self.context.queue());
 
         let (params, [groups_x, groups_y]) = chunk.dispatch(options);
         queue.write_buffer(&buffers.params, 0, bytemuck::bytes_of(&params));
@@ -122,7 +167,7 @@ impl GpuTessellator {
                 label: Some("cardinal-tess tessellate pass"),
                 timestamp_writes: None,
             });
-            pass.set_pipeline(pipelines.tessellate(dims));
+            pass.set_pipeline(self.pipelines.tessellate(dims));
             pass.set_bind_group(0, &buffers.inputs, &[]);
             pass.set_bind_group(1, &buffers.output_group, &[]);
             pass.dispatch_workgroups(groups_x, groups_y, 1);
@@ -132,20 +177,36 @@ impl GpuTessellator {
             tangents.copy_out(&mut encoder, out_bytes);
         }
         queue.submit([encoder.finish()]);
+        InFlight { buffers, range: chunk.out.start * d..chunk.out.end * d, bytes: out_bytes }
+    }
 
-        let range = chunk.out.start * d..chunk.out.end * d;
-        read_into(device, buffers.positions.readable(), out_bytes, &mut out.positions[range.clone()])?;
-        if let (Some(tangents), Some(dst)) = (&buffers.tangents, out.tangents) {
-            read_into(device, tangents.readable(), out_bytes, &mut dst[range])?;
+    /// Waits for a submitted chunk, copies its points into the batch's, and keeps its buffers.
+    fn read_back(&mut self, done: InFlight, positions: &mut [f32], tangents: Option<&mut [f32]>) -> Result<()> {
+        let device = self.context.device();
+        let InFlight { buffers, range, bytes } = done;
+        read_into(device, buffers.positions.readable(), bytes, &mut positions[range.clone()])?;
+        if let (Some(readable), Some(dst)) = (&buffers.tangents, tangents) {
+            read_into(device, readable.readable(), bytes, &mut dst[range])?;
+        }
+        if self.pool.len() < POOL {
+            self.pool.push(buffers);
         }
         Ok(())
     }
-}
 
-/// Where a batch's results go on the host.
-struct Outputs<'a> {
-    positions: &'a mut [f32],
-    tangents: Option<&'a mut [f32]>,
+    /// A buffer set that holds `needed`: a kept one when one fits, else a new one grown from a
+    /// kept one (which is dropped first, to free its memory).
+    fn take_buffers(&mut self, needed: Sizes, tangents: bool) -> ChunkBuffers {
+        let fits = |b: &ChunkBuffers| b.capacity.holds(&needed) && (!tangents || b.tangents.is_some());
+        if let Some(i) = self.pool.iter().position(fits) {
+            return self.pool.swap_remove(i);
+        }
+        let old = self.pool.pop().map(|b| b.capacity);
+        let device = self.context.device();
+        let direct = maps_outputs_directly(device, self.context.adapter_info());
+        let sizes = Sizes::grown(old, needed, self.max_chunk_bytes);
+        ChunkBuffers::new(device, &self.pipelines, sizes, tangents, direct)
+    }
 }
 
 /// Maps the first `bytes` of `readback`, copies them into `dst` and unmaps.
@@ -240,26 +301,6 @@ impl Sizes {
 }
 
 impl ChunkBuffers {
-    /// The buffers in `slot`, remade (doubling, up to `max` bytes) when smaller than `needed`.
-    fn ensure<'a>(
-        slot: &'a mut Option<ChunkBuffers>,
-        device: &wgpu::Device,
-        pipelines: &TessellatePipelines,
-        needed: Sizes,
-        max: u64,
-        tangents: bool,
-        direct: bool,
-    ) -> &'a ChunkBuffers {
-        let old = slot.as_ref().map(|b| b.capacity);
-        if slot.as_ref().is_some_and(|b| !b.capacity.holds(&needed) || (tangents && b.tangents.is_none())) {
-            // Free the old buffers before making the new ones.
-            *slot = None;
-        }
-        slot.get_or_insert_with(|| {
-            ChunkBuffers::new(device, pipelines, Sizes::grown(old, needed, max), tangents, direct)
-        })
-    }
-
     fn new(
         device: &wgpu::Device,
         pipelines: &TessellatePipelines,

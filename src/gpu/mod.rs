@@ -15,7 +15,7 @@ mod tessellator;
 
 pub use chunks::{Chunk, plan_chunks};
 pub use context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
-pub use headless::GpuTessellator;
+pub use headless::{GpuTessellator, Pending};
 pub use pipeline::{DRAW_ARGS_SOURCE, SHADER_SOURCE, TessellatePipelines};
 pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
 pub use tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout, vertex_buffer_layout_xy};

@@ -24,9 +24,10 @@ pub struct ChunkBudget {
 }
 
 impl ChunkBudget {
-    /// About 32 MiB of output per chunk: big enough to keep a GPU busy, small enough that the few
-    /// chunks in flight stay far below the 512 MiB the tool aims for.
-    pub const DEFAULT_OUTPUT_BYTES: u64 = 32 << 20;
+    /// About 16 MiB of output per chunk: big enough to keep a GPU busy, small enough that the few
+    /// chunks in flight stay far below the 512 MiB the tool aims for. (Measured on lavapipe for a
+    /// 2.3 GB job: 16 MiB chunks peaked at 231 MB and ran as fast as 32 MiB chunks at 363 MB.)
+    pub const DEFAULT_OUTPUT_BYTES: u64 = 16 << 20;
 
     /// No limit: the whole input is one chunk.
     pub const UNLIMITED: ChunkBudget = ChunkBudget { output_bytes: u64::MAX, samples: 1, tangents: false };

@@ -5,9 +5,10 @@ use std::collections::BTreeMap;
 use std::io::{self, BufRead, BufReader, Read, Write};
 use std::ops::Range;
 
-use cardinal_tess::{Dims, Ends, Error, Tessellation};
+use cardinal_tess::{Dims, Ends, Error, Tessellation, sample_u};
 
 use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, InputChunk};
+use crate::cli::formats::text::Text;
 use crate::cli::formats::{ChunkReader, write_parallel};
 
 /// The longest line read: anything longer is not a point, and reading it whole could use any
@@ -275,11 +276,28 @@ impl crate::cli::formats::ChunkWriter for Writer<'_> {
 
 /// The rows of output points `points`.
 fn write_rows(t: &Tessellation, ids: &[i64], points: Range<usize>, buf: &mut Vec<u8>) -> io::Result<()> {
+    let mut text = Text::default();
+    // Only S + 1 values of u exist: their text is made once.
+    let samples = t.samples();
+    let u_text: Vec<Vec<u8>> = (0..=samples)
+        .map(|j| {
+            let mut out = Vec::new();
+            text.push_f32(&mut out, sample_u(j, samples));
+            out
+        })
+        .collect();
     for i in points {
         let (info, p) = (t.point_info(i).expect("in range"), t.point(i).expect("in range"));
-        write!(buf, "{},{},{}", ids[info.curve], info.segment, info.u)?;
-        for v in p.iter().chain(t.tangent(i).into_iter().flatten()) {
-            write!(buf, ",{v}")?;
+        text.push_int(buf, ids[info.curve]);
+        buf.push(b',');
+        text.push_int(buf, info.segment);
+        buf.push(b',');
+        // u = j / S exactly as every backend computes it, so j comes back by rounding.
+        let j = (info.u * samples as f32).round() as usize;
+        buf.extend_from_slice(&u_text[j]);
+        for &v in p.iter().chain(t.tangent(i).into_iter().flatten()) {
+            buf.push(b',');
+            text.push_f32(buf, v);
         }
         buf.push(b'\n');
     }

@@ -8,6 +8,7 @@ pub mod json;
 pub mod npy;
 pub mod npz;
 pub mod svg;
+pub mod text;
 
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
