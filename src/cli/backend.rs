@@ -58,7 +58,7 @@ impl Runner {
     /// Starts `batch`: the GPU returns once the work is submitted, the CPU when it is done.
     pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Started> {
         match self {
-            Runner::Gpu(gpu) => gpu.start(batch, options).map(Started::Gpu),
+            Runner::Gpu(gpu) => gpu.start(batch, options).map(|p| Started::Gpu(Box::new(p))),
             Runner::Cpu => cpu::tessellate_parallel(batch, options).map(Started::Done),
         }
     }
@@ -67,7 +67,7 @@ impl Runner {
     pub fn finish(&mut self, started: Started) -> cardinal_tess::Result<Tessellation> {
         match (self, started) {
             (_, Started::Done(t)) => Ok(t),
-            (Runner::Gpu(gpu), Started::Gpu(pending)) => gpu.finish(pending),
+            (Runner::Gpu(gpu), Started::Gpu(pending)) => gpu.finish(*pending),
             (Runner::Cpu, Started::Gpu(_)) => unreachable!("the CPU runner starts nothing on a GPU"),
         }
     }
@@ -75,7 +75,7 @@ impl Runner {
 
 /// A batch begun by [`Runner::start`].
 pub enum Started {
-    Gpu(Pending),
+    Gpu(Box<Pending>),
     Done(Tessellation),
 }
 
