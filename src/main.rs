@@ -149,6 +149,7 @@ fn main() -> ExitCode {
         unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
     let cli = Cli::parse();
+    cli::output_file::remove_unfinished_files_on_interrupt();
     let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
         Command::Demo { output } => cli::demo::run(&output),
         Command::Tessellate { input, output, from, to, quiet, chunk_bytes, curve, samples, tangents, backend } => {

@@ -449,3 +449,34 @@ fn a_terminal_gets_a_progress_bar_with_rate_and_eta_unless_quiet() {
     let quiet = in_a_terminal(&format!("{job} --quiet"));
     assert!(quiet.trim().is_empty(), "{quiet:?}");
 }
+
+#[test]
+fn an_interrupted_run_leaves_no_files_and_exits_130() {
+    let dir = scratch("interrupt");
+    let output = dir.join("out.npz");
+    std::fs::write(&output, "keep me\n").unwrap();
+    let mut child = binary()
+        .args(["tessellate", "-o", s(&output), "--to", "npz", "--backend", "cpu", "--chunk-bytes", "100"])
+        .stdin(Stdio::piped())
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Some curves, and stdin left open: the job waits for more, its files half-written.
+    let mut stdin = child.stdin.take().unwrap();
+    stdin.write_all(sample_csv().as_bytes()).unwrap();
+    stdin.flush().unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
+    while files_in(&dir).len() < 3 {
+        assert!(std::time::Instant::now() < deadline, "scratch files appear: {:?}", files_in(&dir));
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(killed.success());
+    let o = child.wait_with_output().unwrap();
+    drop(stdin);
+    assert_eq!(o.status.code(), Some(130), "{}", stderr(&o));
+    assert!(stderr(&o).contains("interrupted"), "{}", stderr(&o));
+    assert_eq!(files_in(&dir), ["out.npz"], "temporary and scratch files removed");
+    assert_eq!(std::fs::read_to_string(&output).unwrap(), "keep me\n", "output not clobbered");
+}

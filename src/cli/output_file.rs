@@ -3,6 +3,37 @@
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+/// Files to remove if the process is interrupted: temporary outputs and scratch files.
+static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+
+fn unfinished() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
+    UNFINISHED.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+}
+
+/// Remembers `path` as unfinished until [`finished`] is called for it.
+fn unfinished_push(path: &Path) {
+    unfinished().push(path.to_path_buf());
+}
+
+fn finished(path: &Path) {
+    unfinished().retain(|p| p != path);
+}
+
+/// On Ctrl-C or SIGTERM, removes every unfinished file and exits with status 130, so that an
+/// interrupted run leaves nothing half-written behind either.
+pub fn remove_unfinished_files_on_interrupt() {
+    let _ = ctrlc::set_handler(|| {
+        for path in unfinished().iter() {
+            let _ = std::fs::remove_file(path);
+        }
+        eprintln!("cardinal-tess: interrupted; no output was written");
+        // SAFETY: _exit ends the process at once. Skipping exit-time cleanup is the point: a GPU
+        // driver may be working on another thread, and its static destructors would race it.
+        unsafe { libc::_exit(130) };
+    });
+}
 
 /// Why writing an output failed: the writing itself, or the work that produced it (bad input,
 /// the GPU), already one sentence.
@@ -44,6 +75,7 @@ pub fn stream_to(
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
+    unfinished_push(&temp);
     let result = (|| {
         let mut writer = BufWriter::with_capacity(1 << 16, File::create(&temp)?);
         fill(&mut writer, &folder)?;
@@ -52,12 +84,13 @@ pub fn stream_to(
         std::fs::rename(&temp, path)?;
         Ok(())
     })();
-    result.map_err(|e| {
+    if result.is_err() {
         let _ = std::fs::remove_file(&temp);
-        match e {
-            Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
-            Failed::Other(message) => message,
-        }
+    }
+    finished(&temp);
+    result.map_err(|e| match e {
+        Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
+        Failed::Other(message) => message,
     })
 }
 
@@ -96,6 +129,7 @@ impl TempFile {
         let n = NEXT.fetch_add(1, Ordering::Relaxed);
         let path = folder.join(format!(".cardinal-tess-{}-{n}-{label}.tmp", std::process::id()));
         let file = std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path)?;
+        unfinished_push(&path);
         Ok(TempFile { path, file: BufWriter::with_capacity(1 << 16, file) })
     }
 
@@ -127,5 +161,6 @@ impl TempFile {
 impl Drop for TempFile {
     fn drop(&mut self) {
         let _ = std::fs::remove_file(&self.path);
+        finished(&self.path);
     }
 }

@@ -4,7 +4,10 @@
 //! writing run at the same time; on the GPU the next chunk is uploaded and dispatched before the
 //! previous one is read back.
 
-use std::sync::mpsc::sync_channel;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::mpsc::{RecvTimeoutError, sync_channel};
+use std::time::Duration;
 
 use cardinal_tess::{TessellateOptions, Tessellation};
 
@@ -32,8 +35,8 @@ pub fn run(
     // One chunk waits in each channel while its neighbours are parsed and written.
     let (input_tx, input_rx) = sync_channel::<Result<InputChunk, String>>(1);
     let (output_tx, output_rx) = sync_channel::<Result<(InputChunk, Tessellation), String>>(1);
-    // Threads are detached, not scoped: after an error nobody waits for a reader still blocked on
-    // its input (stdin that never ends); they stop at their next send.
+    // The reader is detached, not joined: after an error nobody waits for a reader still blocked
+    // on its input (stdin that never ends); it stops at its next send.
     std::thread::spawn(move || {
         loop {
             let next = reader.next_chunk();
@@ -48,7 +51,19 @@ pub fn run(
             }
         }
     });
-    std::thread::spawn(move || {
+    // The compute thread is always joined: it owns the GPU device, which must be gone before the
+    // process exits (the driver's exit-time cleanup and a live device on another thread crash).
+    let stop = Arc::new(AtomicBool::new(false));
+    let stopped = stop.clone();
+    let compute = std::thread::spawn(move || {
+        // The next input, or None when there is none or the writer has stopped the job.
+        let next_input = || loop {
+            match input_rx.recv_timeout(Duration::from_millis(50)) {
+                Ok(input) => return Some(input),
+                Err(RecvTimeoutError::Timeout) if !stopped.load(Ordering::Relaxed) => continue,
+                Err(_) => return None,
+            }
+        };
         // Sends one result; false when the job is over (an error, or the writer is gone).
         let send = |result: Result<(InputChunk, Tessellation), String>| {
             let failed = result.is_err();
@@ -60,7 +75,7 @@ pub fn run(
         // A chunk on the GPU is finished (waited for, read back) only after the next one is
         // started, so that the GPU computes one while the host reads the other.
         let mut on_gpu: Option<(InputChunk, Started)> = None;
-        for input in input_rx {
+        while let Some(input) = next_input() {
             let started = input.and_then(|chunk| {
                 let started = runner.start(&chunk.batch, &options).map_err(|e| e.to_string())?;
                 Ok((chunk, started))
@@ -88,14 +103,23 @@ pub fn run(
         }
     });
     let mut summary = Summary { curves: 0, points: 0 };
-    for result in output_rx {
-        let (chunk, t) = result.map_err(Failed::Other)?;
-        writer.write_chunk(&chunk, &t)?;
-        summary.curves += chunk.ids.len() as u64;
-        summary.points += t.len() as u64;
-        progress.update(read.get(), summary.points);
+    let written: Result<(), Failed> = (|| {
+        for result in &output_rx {
+            let (chunk, t) = result.map_err(Failed::Other)?;
+            writer.write_chunk(&chunk, &t)?;
+            summary.curves += chunk.ids.len() as u64;
+            summary.points += t.len() as u64;
+            progress.update(read.get(), summary.points);
+        }
+        writer.finish()?;
+        Ok(())
+    })();
+    stop.store(true, Ordering::Relaxed);
+    drop(output_rx);
+    if compute.join().is_err() {
+        return Err(Failed::Other("the tessellation thread stopped unexpectedly".to_string()));
     }
-    writer.finish()?;
+    written?;
     progress.finish();
     Ok(summary)
 }
