@@ -480,3 +480,16 @@ fn an_interrupted_run_leaves_no_files_and_exits_130() {
     assert_eq!(files_in(&dir), ["out.npz"], "temporary and scratch files removed");
     assert_eq!(std::fs::read_to_string(&output).unwrap(), "keep me\n", "output not clobbered");
 }
+
+#[test]
+fn bezier_reads_every_input_format() {
+    let dir = scratch("bezier");
+    let (csv, json) = (dir.join("in.csv"), dir.join("in.json"));
+    std::fs::write(&csv, sample_csv()).unwrap();
+    std::fs::write(&json, sample_json()).unwrap();
+    let from_csv = ok(&run(&["bezier", s(&csv)])).stdout.clone();
+    assert!(String::from_utf8_lossy(&from_csv).starts_with("curve,segment,x0,y0,z0,"));
+    assert_eq!(ok(&run(&["bezier", s(&json)])).stdout, from_csv);
+    let o = run_bytes(&["bezier", "--from", "json"], sample_json().as_bytes());
+    assert_eq!(ok(&o).stdout, from_csv);
+}

@@ -61,6 +61,30 @@ fn small_chunks_give_the_same_points_as_one_chunk() {
 }
 
 #[test]
+fn batches_started_before_the_previous_finishes_give_the_same_points() {
+    let Some(gpu) = gpu("batches_started_before_the_previous_finishes_give_the_same_points") else { return };
+    let options = TessellateOptions::DEFAULT.with_samples(9).with_tangents(true);
+    let batches: Vec<_> = (0..5).map(|i| sample_batch(40 + 30 * i, 2 + i % 3, 5 + i as u64)).collect();
+    // Small chunks: every batch spans several chunks, each read back while the next runs.
+    let mut streaming = GpuTessellator::new(gpu.context()).unwrap().with_max_chunk_bytes(4096);
+    let mut whole = GpuTessellator::new(gpu.context()).unwrap();
+    let mut started = std::collections::VecDeque::new();
+    let mut check = |k: usize, done: cardinal_tess::Tessellation| {
+        assert_eq!(done, whole.tessellate(&batches[k], &options).unwrap(), "batch {k}");
+        assert_matches_reference(&done, &batches[k], &options);
+    };
+    for (i, batch) in batches.iter().enumerate() {
+        started.push_back((i, streaming.start(batch, &options).unwrap()));
+        if started.len() == 2 {
+            let (k, pending) = started.pop_front().unwrap();
+            check(k, streaming.finish(pending).unwrap());
+        }
+    }
+    let (k, pending) = started.pop_front().unwrap();
+    check(k, streaming.finish(pending).unwrap());
+}
+
+#[test]
 fn output_beyond_one_binding_is_chunked_transparently() {
     let Some(mut gpu) = gpu("output_beyond_one_binding_is_chunked_transparently") else { return };
     // 4D: 1000 curves x 9 segments x 1024 samples = 9.2M points = 147 MB of output.
