@@ -493,3 +493,28 @@ fn bezier_reads_every_input_format() {
     let o = run_bytes(&["bezier", "--from", "json"], sample_json().as_bytes());
     assert_eq!(ok(&o).stdout, from_csv);
 }
+
+#[test]
+fn devices_are_written_in_place_never_replaced() {
+    use std::os::unix::fs::FileTypeExt;
+    for to in ["csv", "npz"] {
+        let o = run_bytes(
+            &["tessellate", "-o", "/dev/null", "--to", to, "--backend", "cpu", "-q"],
+            sample_csv().as_bytes(),
+        );
+        ok(&o);
+        let o = run_bytes(&["tessellate", "-o", "/dev/full", "--to", to, "--backend", "cpu"], sample_csv().as_bytes());
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("cannot write /dev/full") && stderr(&o).contains("No space left"),
+            "{}",
+            stderr(&o)
+        );
+    }
+    for device in ["/dev/null", "/dev/full"] {
+        assert!(std::fs::metadata(device).unwrap().file_type().is_char_device(), "{device} is still a device");
+    }
+    let leftovers: Vec<String> =
+        files_in(Path::new("/dev")).into_iter().filter(|n| n.contains("cardinal-tess")).collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}

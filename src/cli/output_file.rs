@@ -68,6 +68,11 @@ pub fn stream_to(
     let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
         return write_stdout(fill);
     };
+    // A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming a file
+    // over it would replace the device itself.
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return write_special(path, fill);
+    }
     let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
     let temp: PathBuf =
         path.with_file_name(format!(".{}.cardinal-tess-{}.tmp", name.to_string_lossy(), std::process::id()));
@@ -88,6 +93,20 @@ pub fn stream_to(
         let _ = std::fs::remove_file(&temp);
     }
     finished(&temp);
+    result.map_err(|e| match e {
+        Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
+        Failed::Other(message) => message,
+    })
+}
+
+/// Writes an existing device or pipe through `fill`, with scratch files in the temporary folder.
+fn write_special(path: &Path, fill: impl FnOnce(&mut dyn Write, &Path) -> Result<(), Failed>) -> Result<(), String> {
+    let result = (|| {
+        let mut writer = BufWriter::with_capacity(1 << 16, std::fs::OpenOptions::new().write(true).open(path)?);
+        fill(&mut writer, &std::env::temp_dir())?;
+        writer.flush()?;
+        Ok(())
+    })();
     result.map_err(|e| match e {
         Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
         Failed::Other(message) => message,
