@@ -286,20 +286,33 @@ fn write_rows(t: &Tessellation, ids: &[i64], points: Range<usize>, buf: &mut Vec
             out
         })
         .collect();
-    for i in points {
-        let (info, p) = (t.point_info(i).expect("in range"), t.point(i).expect("in range"));
-        text.push_int(buf, ids[info.curve]);
-        buf.push(b',');
-        text.push_int(buf, info.segment);
-        buf.push(b',');
-        // u = j / S exactly as every backend computes it, so j comes back by rounding.
-        let j = (info.u * samples as f32).round() as usize;
-        buf.extend_from_slice(&u_text[j]);
-        for &v in p.iter().chain(t.tangent(i).into_iter().flatten()) {
+    let (s, d, offsets) = (samples as usize, t.dims().count(), t.curve_offsets());
+    let mut id_text = Vec::new();
+    let mut c = offsets.partition_point(|&o| o <= points.start) - 1;
+    let mut start = points.start;
+    while start < points.end {
+        let (first, end) = (offsets[c], offsets[c + 1].min(points.end));
+        let last_segment = t.segment_count(c).expect("in range") - 1;
+        id_text.clear();
+        text.push_int(&mut id_text, ids[c]);
+        id_text.push(b',');
+        for i in start..end {
+            // Every segment has S samples; an open curve's end point is its last segment's u = 1.
+            let segment = ((i - first) / s).min(last_segment);
+            let j = i - first - segment * s;
+            buf.extend_from_slice(&id_text);
+            text.push_int(buf, segment);
             buf.push(b',');
-            text.push_f32(buf, v);
+            buf.extend_from_slice(&u_text[j]);
+            let tangent = t.tangents().map(|all| &all[i * d..(i + 1) * d]);
+            for &v in t.positions()[i * d..(i + 1) * d].iter().chain(tangent.into_iter().flatten()) {
+                buf.push(b',');
+                text.push_f32(buf, v);
+            }
+            buf.push(b'\n');
         }
-        buf.push(b'\n');
+        start = end;
+        c += 1;
     }
     Ok(())
 }

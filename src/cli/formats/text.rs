@@ -17,14 +17,26 @@ impl Text {
             return;
         }
         let text = self.floats.format_finite(v).as_bytes();
+        if !text.contains(&b'e') {
+            // Plain text is Rust's layout already, but for a whole number's ".0".
+            let body = text.strip_suffix(b".0").unwrap_or(text);
+            let p = match body.iter().position(|&b| b == b'.') {
+                Some(dot) => -((body.len() - dot - 1) as i32),
+                None => body.iter().rev().take_while(|&&d| d == b'0').count() as i32,
+            };
+            if may_be_halfway(v, p) {
+                out.extend_from_slice(v.to_string().as_bytes());
+            } else {
+                out.extend_from_slice(body);
+            }
+            return;
+        }
         let (negative, text) = match text.split_first() {
             Some((b'-', rest)) => (true, rest),
             _ => (false, text),
         };
-        let (mantissa, exponent) = match text.iter().position(|&b| b == b'e') {
-            Some(e) => (&text[..e], parse_exponent(&text[e + 1..])),
-            None => (text, 0),
-        };
+        let e = text.iter().position(|&b| b == b'e').expect("has an exponent");
+        let (mantissa, exponent) = (&text[..e], parse_exponent(&text[e + 1..]));
         let (int, frac) = match mantissa.iter().position(|&b| b == b'.') {
             Some(dot) => (&mantissa[..dot], &mantissa[dot + 1..]),
             None => (mantissa, &[][..]),
@@ -39,18 +51,14 @@ impl Text {
         point -= leading as i32;
         let digits = &digits[leading..n];
         let digits = &digits[..digits.len() - digits.iter().rev().take_while(|&&d| d == b'0').count()];
-        // When v lies exactly halfway between two shortest candidates, zmij and Rust may pick
-        // different ones (both read back as v): leave those rare ties to Rust itself.
-        if is_halfway(v, digits, point) {
+        if digits.is_empty() || may_be_halfway(v, point - digits.len() as i32) {
             out.extend_from_slice(v.to_string().as_bytes());
             return;
         }
         if negative {
             out.push(b'-');
         }
-        if digits.is_empty() {
-            out.push(b'0');
-        } else if point <= 0 {
+        if point <= 0 {
             out.extend_from_slice(b"0.");
             out.extend(std::iter::repeat_n(b'0', (-point) as usize));
             out.extend_from_slice(digits);
@@ -70,35 +78,21 @@ impl Text {
     }
 }
 
-/// Whether |v| = (K ± 1/2) 10^p exactly, where K is the integer of `digits` and the decimal
-/// point sits after `point` of them, checked in exact integer arithmetic:
-/// m 2^e = (2K ± 1) 10^p / 2, with v = m 2^e.
-fn is_halfway(v: f32, digits: &[u8], point: i32) -> bool {
-    if digits.is_empty() {
-        return false;
-    }
+/// Whether v could lie exactly halfway between two shortest texts whose last digit has the
+/// place value 10^p, where zmij and Rust may choose differently (both read back as v): those
+/// rare values are left to Rust's own formatter. Halfway means |v| = (2K ± 1) 10^p / 2. With
+/// v = m 2^e and m odd, v's exact decimal has -e fraction digits (the last a 5) when e < 0, and
+/// is a whole number with 2-adic valuation e when e >= 0; the halfway value has 1 - p fraction
+/// digits when p <= 0, and valuation p - 1 when p >= 1. So a tie needs -e = 1 - p or e = p - 1.
+fn may_be_halfway(v: f32, p: i32) -> bool {
     let bits = v.to_bits() & 0x7fff_ffff;
     let (exp, frac) = (bits >> 23, bits & 0x7f_ffff);
-    let (m, e) = if exp == 0 { (frac as u128, -149) } else { ((frac | 0x80_0000) as u128, exp as i32 - 150) };
-    let k = digits.iter().fold(0u128, |acc, &d| acc * 10 + (d - b'0') as u128);
-    let p = point - digits.len() as i32;
-    // m 2^(e+1) 5^max(-p,0) = (2K ± 1) 2^p' 5^max(p,0), with the common power of two cancelled.
-    let (mut twos_left, mut twos_right) = (e + 1, p);
-    let common = twos_left.min(twos_right);
-    twos_left -= common;
-    twos_right -= common;
-    let scaled = |base: u128, fives: i32, twos: i32| -> Option<u128> {
-        let mut x = base;
-        for _ in 0..fives.max(0) {
-            x = x.checked_mul(5)?;
-        }
-        if twos >= 128 || x.leading_zeros() < twos as u32 {
-            return None;
-        }
-        Some(x << twos)
-    };
-    let Some(left) = scaled(m, -p, twos_left) else { return false };
-    [2 * k + 1, 2 * k - 1].iter().any(|&odd| scaled(odd, p, twos_right) == Some(left))
+    let (m, e) = if exp == 0 { (frac, -149) } else { (frac | 0x80_0000, exp as i32 - 150) };
+    if m == 0 {
+        return false;
+    }
+    let e = e + m.trailing_zeros() as i32;
+    if e < 0 { -e == 1 - p } else { p == e + 1 }
 }
 
 fn parse_exponent(text: &[u8]) -> i32 {
