@@ -9,6 +9,7 @@ pub mod npy;
 pub mod npz;
 pub mod svg;
 pub mod text;
+pub mod zip_store;
 
 use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};

@@ -6,7 +6,8 @@
 //! `curve` (int64, the input curve of each point), `segment` (int32) and `u` (float32) per point,
 //! and `tangents` (float32, (M, D)) when asked. Both sides stream: the input's arrays are read
 //! side by side through two handles on the archive; the output's arrays are written to scratch
-//! files and stored (uncompressed, ZIP64 when large) into the archive at the end.
+//! files (with their CRC-32) and stored, uncompressed, into the archive at the end
+//! (`zip_store.rs`, ZIP64 where sizes or offsets pass 4 GiB).
 
 use std::fs::File;
 use std::io::{self, BufReader, Seek, Write};
@@ -17,6 +18,7 @@ use zip::ZipArchive;
 
 use crate::cli::formats::chunk::{BytesRead, ChunkBudget, ChunkBuilder, Counting, Emit, InputChunk, Threaded};
 use crate::cli::formats::npy::{self, DType, Kind, Values};
+use crate::cli::formats::zip_store::{StoredZip, ZIP64_ABOVE};
 use crate::cli::formats::{ChunkWriter, Source};
 use crate::cli::output_file::TempFile;
 
@@ -146,18 +148,34 @@ fn read_archive(
     }
 }
 
-/// One output array being written: its name, type, and data so far in a scratch file.
+/// One output array being written: its name, type, and data so far in a scratch file, with
+/// the data's CRC-32 (the archive needs it before the data).
 struct Array {
     name: &'static str,
     dtype: DType,
     /// Components per row: 0 for a one-dimensional array.
     columns: usize,
     data: TempFile,
+    crc: crc32fast::Hasher,
 }
 
 impl Array {
     fn new(scratch: &Path, name: &'static str, dtype: DType, columns: usize) -> io::Result<Array> {
-        Ok(Array { name, dtype, columns, data: TempFile::new(scratch, name)? })
+        Ok(Array { name, dtype, columns, data: TempFile::new(scratch, name)?, crc: crc32fast::Hasher::new() })
+    }
+
+    fn write(&mut self, bytes: &[u8]) -> io::Result<()> {
+        self.crc.update(bytes);
+        self.data.writer().write_all(bytes)
+    }
+
+    /// Little-endian f32s, as the `<f4` arrays say.
+    fn write_f32s(&mut self, values: &[f32]) -> io::Result<()> {
+        if cfg!(target_endian = "little") {
+            self.write(bytemuck::cast_slice(values))
+        } else {
+            values.iter().try_for_each(|v| self.write(&v.to_le_bytes()))
+        }
     }
 
     fn shape(&mut self) -> io::Result<Vec<u64>> {
@@ -175,11 +193,22 @@ pub struct Writer<'a> {
     arrays: Option<Vec<Array>>,
     /// Output points written so far: the next offset.
     written: i64,
+    /// Sizes and offsets from here on are ZIP64 (`CARDINAL_TESS_ZIP64_ABOVE` lowers it, for tests).
+    zip64_above: u64,
 }
 
 impl<'a> Writer<'a> {
     pub fn new(out: &'a mut dyn Write, scratch: &Path, tangents: bool) -> io::Result<Self> {
-        Ok(Writer { out, scratch: scratch.to_path_buf(), tangents, arrays: None, written: 0 })
+        let zip64_above = std::env::var("CARDINAL_TESS_ZIP64_ABOVE").ok().and_then(|v| v.parse().ok());
+        let zip64_above = zip64_above.unwrap_or(ZIP64_ABOVE);
+        Ok(Writer { out, scratch: scratch.to_path_buf(), tangents, arrays: None, written: 0, zip64_above })
+    }
+
+    /// Writes sizes and offsets from `bytes` on in ZIP64 form (tests use 0: everything).
+    #[cfg(test)]
+    pub fn with_zip64_above(mut self, bytes: u64) -> Self {
+        self.zip64_above = bytes;
+        self
     }
 
     fn arrays(&mut self, dims: Dims) -> io::Result<&mut Vec<Array>> {
@@ -195,7 +224,7 @@ impl<'a> Writer<'a> {
             if self.tangents {
                 arrays.push(Array::new(s, "tangents", DType::F32, d)?);
             }
-            arrays[1].data.writer().write_all(&0i64.to_le_bytes())?;
+            arrays[1].write(&0i64.to_le_bytes())?;
             self.arrays = Some(arrays);
         }
         Ok(self.arrays.as_mut().expect("just made"))
@@ -206,18 +235,22 @@ impl ChunkWriter for Writer<'_> {
     fn write_chunk(&mut self, input: &InputChunk, t: &Tessellation) -> io::Result<()> {
         let mut written = self.written;
         let arrays = self.arrays(t.dims())?;
-        write_f32s(arrays[0].data.writer(), t.positions())?;
+        arrays[0].write_f32s(t.positions())?;
+        let (mut curve, mut segment, mut u) = (Vec::new(), Vec::new(), Vec::new());
         for (c, &id) in input.ids.iter().enumerate() {
-            for (segment, u, _) in t.curve_points(c) {
-                arrays[2].data.writer().write_all(&id.to_le_bytes())?;
-                arrays[3].data.writer().write_all(&(segment as i32).to_le_bytes())?;
-                arrays[4].data.writer().write_all(&u.to_le_bytes())?;
+            for (s, v, _) in t.curve_points(c) {
+                curve.extend_from_slice(&id.to_le_bytes());
+                segment.extend_from_slice(&(s as i32).to_le_bytes());
+                u.extend_from_slice(&v.to_le_bytes());
             }
             written += (t.curve_offsets()[c + 1] - t.curve_offsets()[c]) as i64;
-            arrays[1].data.writer().write_all(&written.to_le_bytes())?;
+            arrays[1].write(&written.to_le_bytes())?;
         }
+        arrays[2].write(&curve)?;
+        arrays[3].write(&segment)?;
+        arrays[4].write(&u)?;
         if let (Some(tangents), Some(array)) = (t.tangents(), arrays.get_mut(5)) {
-            write_f32s(array.data.writer(), tangents)?;
+            array.write_f32s(tangents)?;
         }
         self.written = written;
         Ok(())
@@ -225,30 +258,19 @@ impl ChunkWriter for Writer<'_> {
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
         self.arrays(Dims::D2)?;
-        // On an error the archive is left unfinished, not dropped: dropping would try to finish
-        // it and print its own error on stderr.
-        let mut zip = std::mem::ManuallyDrop::new(zip::ZipWriter::new_stream(&mut *self.out));
+        let mut zip = StoredZip::new(&mut *self.out, self.zip64_above);
         for array in self.arrays.as_mut().expect("made above") {
             let header = npy::header_bytes(array.dtype, &array.shape()?);
             let size = header.len() as u64 + array.data.len()?;
-            let options = zip::write::SimpleFileOptions::default()
-                .compression_method(zip::CompressionMethod::Stored)
-                .large_file(size >= u32::MAX as u64);
-            zip.start_file(format!("{}.npy", array.name), options).map_err(io::Error::other)?;
-            zip.write_all(&header)?;
-            array.data.copy_to(&mut *zip)?;
+            let mut crc = crc32fast::Hasher::new();
+            crc.update(&header);
+            crc.combine(&array.crc);
+            zip.add(&format!("{}.npy", array.name), crc.finalize(), size, |out| {
+                out.write_all(&header)?;
+                Ok(header.len() as u64 + array.data.copy_to(out)?)
+            })?;
         }
-        std::mem::ManuallyDrop::into_inner(zip).finish().map_err(io::Error::other)?;
-        Ok(())
-    }
-}
-
-/// Little-endian f32s, as the `<f4` arrays say.
-fn write_f32s(out: &mut dyn Write, values: &[f32]) -> io::Result<()> {
-    if cfg!(target_endian = "little") {
-        out.write_all(bytemuck::cast_slice(values))
-    } else {
-        values.iter().try_for_each(|v| out.write_all(&v.to_le_bytes()))
+        zip.finish()
     }
 }
 

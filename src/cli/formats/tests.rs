@@ -407,3 +407,26 @@ fn inputs_that_would_take_unbounded_memory_are_refused() {
     let error = read_chunks(npz_reader(&npz, &dir, TINY).unwrap()).err().unwrap();
     assert!(error.contains("`offsets` ends at 2, but `points` has 9 rows"), "{error}");
 }
+
+#[test]
+fn zip64_records_read_back_as_the_same_archive() {
+    let curves: Vec<(i64, Vec<f32>)> =
+        (0..30).map(|c| (c, (0..2 * (3 + c as usize % 4)).map(|v| v as f32 * 0.5).collect())).collect();
+    let (input, t) = tessellate(&curves, 2, &TessellateOptions::DEFAULT.with_samples(5).with_tangents(true));
+    let write = |zip64_above: u64| {
+        let dir = scratch("zip64");
+        let mut out = Vec::new();
+        let mut writer: Box<dyn super::ChunkWriter> =
+            Box::new(npz::Writer::new(&mut out, &dir, true).unwrap().with_zip64_above(zip64_above));
+        writer.write_chunk(&input, &t).unwrap();
+        writer.finish().unwrap();
+        out
+    };
+    let (plain, zip64) = (write(u64::MAX), write(0));
+    assert!(zip64.windows(4).any(|w| w == 0x0606_4b50u32.to_le_bytes()), "a ZIP64 end record");
+    assert!(!plain.windows(4).any(|w| w == 0x0606_4b50u32.to_le_bytes()));
+    assert_eq!(npz_arrays(&plain), npz_arrays(&zip64), "the same arrays either way");
+    let dir = scratch("zip64-read");
+    let back = curves_of(&read_chunks(npz_reader(&zip64, &dir, TINY).unwrap()).unwrap());
+    assert_eq!(back.len(), 30);
+}
