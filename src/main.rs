@@ -169,6 +169,8 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
+            // One line: wgpu's validation errors, for one, span several.
+            let message = message.split_whitespace().collect::<Vec<_>>().join(" ");
             eprintln!("cardinal-tess: {message}");
             ExitCode::from(1)
         }

@@ -518,3 +518,28 @@ fn devices_are_written_in_place_never_replaced() {
         files_in(Path::new("/dev")).into_iter().filter(|n| n.contains("cardinal-tess")).collect();
     assert!(leftovers.is_empty(), "{leftovers:?}");
 }
+
+#[test]
+fn npz_from_stdin_leaves_no_copy_behind_even_on_error() {
+    let dir = scratch("stdin-npz");
+    let (csv, npz) = (dir.join("in.csv"), dir.join("in.npz"));
+    std::fs::write(&csv, sample_csv()).unwrap();
+    ok(&run(&["tessellate", s(&csv), "-o", s(&npz), "--samples", "1", "--backend", "cpu", "-q"]));
+    for output in ["/nonexistent/out.csv", "/dev/full", "-"] {
+        let mut child = binary()
+            .args(["tessellate", "--from", "npz", "--backend", "cpu", "-q", "-o", output])
+            .stdin(Stdio::piped())
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        let pid = child.id();
+        child.stdin.take().unwrap().write_all(&std::fs::read(&npz).unwrap()).unwrap();
+        child.wait().unwrap();
+        let left: Vec<String> = files_in(&std::env::temp_dir())
+            .into_iter()
+            .filter(|n| n.starts_with(&format!(".cardinal-tess-{pid}-")))
+            .collect();
+        assert!(left.is_empty(), "-o {output}: {left:?}");
+    }
+}

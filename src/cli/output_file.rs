@@ -28,7 +28,7 @@ pub fn remove_unfinished_files_on_interrupt() {
         for path in unfinished().iter() {
             let _ = std::fs::remove_file(path);
         }
-        eprintln!("cardinal-tess: interrupted; no output was written");
+        eprintln!("cardinal-tess: interrupted; unfinished files removed");
         // SAFETY: _exit ends the process at once. Skipping exit-time cleanup is the point: a GPU
         // driver may be working on another thread, and its static destructors would race it.
         unsafe { libc::_exit(130) };
@@ -74,25 +74,20 @@ pub fn stream_to(
         return write_special(path, fill);
     }
     let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
-    let temp: PathBuf =
-        path.with_file_name(format!(".{}.cardinal-tess-{}.tmp", name.to_string_lossy(), std::process::id()));
     let folder = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    unfinished_push(&temp);
     let result = (|| {
-        let mut writer = BufWriter::with_capacity(1 << 16, File::create(&temp)?);
+        let (temp, file) = TempFile::create_beside(path, &name.to_string_lossy())?;
+        let mut writer = BufWriter::with_capacity(1 << 16, file);
         fill(&mut writer, &folder)?;
         let file = writer.into_inner().map_err(|e| e.into_error())?;
         file.sync_all()?;
-        std::fs::rename(&temp, path)?;
+        std::fs::rename(&temp.path, path)?;
+        temp.keep();
         Ok(())
     })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temp);
-    }
-    finished(&temp);
     result.map_err(|e| match e {
         Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
         Failed::Other(message) => message,
@@ -132,6 +127,50 @@ pub fn parse_output_path(text: &str) -> Result<PathBuf, String> {
         return Err(format!("`{text}` is not a file path"));
     }
     Ok(path)
+}
+
+/// The temporary file an output is written to: removed when dropped (an error, a panic),
+/// unless kept once renamed into place.
+struct TempPath {
+    path: PathBuf,
+    kept: bool,
+}
+
+impl TempFile {
+    /// Creates `.NAME.cardinal-tess-PID[-N].tmp` beside `path`, never following or reusing an
+    /// existing file (a link planted there is not written through).
+    fn create_beside(path: &Path, name: &str) -> std::io::Result<(TempPath, File)> {
+        let pid = std::process::id();
+        for n in 0..100 {
+            let suffix = if n == 0 { String::new() } else { format!("-{n}") };
+            let temp = path.with_file_name(format!(".{name}.cardinal-tess-{pid}{suffix}.tmp"));
+            match std::fs::OpenOptions::new().write(true).create_new(true).open(&temp) {
+                Ok(file) => {
+                    unfinished_push(&temp);
+                    return Ok((TempPath { path: temp, kept: false }, file));
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+                Err(e) => return Err(e),
+            }
+        }
+        Err(std::io::Error::new(std::io::ErrorKind::AlreadyExists, "no free temporary file name beside it"))
+    }
+}
+
+impl TempPath {
+    /// The file is in place: nothing to remove.
+    fn keep(mut self) {
+        self.kept = true;
+    }
+}
+
+impl Drop for TempPath {
+    fn drop(&mut self) {
+        if !self.kept {
+            let _ = std::fs::remove_file(&self.path);
+        }
+        finished(&self.path);
+    }
 }
 
 /// A scratch file that is removed when dropped: the parts of an output assembled at the end.

@@ -32,21 +32,18 @@ pub fn run(
     read: &BytesRead,
     progress: &mut Progress,
 ) -> Result<Summary, Failed> {
-    // One chunk waits in each channel while its neighbours are parsed and written.
-    let (input_tx, input_rx) = sync_channel::<Result<InputChunk, String>>(1);
-    let (output_tx, output_rx) = sync_channel::<Result<(InputChunk, Tessellation), String>>(1);
+    // One chunk waits in each channel while its neighbours are parsed and written. Each side
+    // ends with an explicit `Ok(None)`: a channel that closes without it means a thread died,
+    // and is an error rather than a silently shorter output.
+    let (input_tx, input_rx) = sync_channel::<Result<Option<InputChunk>, String>>(1);
+    let (output_tx, output_rx) = sync_channel::<Result<Option<(InputChunk, Tessellation)>, String>>(1);
     // The reader is detached, not joined: after an error nobody waits for a reader still blocked
     // on its input (stdin that never ends); it stops at its next send.
     std::thread::spawn(move || {
         loop {
             let next = reader.next_chunk();
-            let last = !matches!(next, Ok(Some(_)));
-            let sent = match next {
-                Ok(Some(chunk)) => input_tx.send(Ok(chunk)),
-                Ok(None) => break,
-                Err(e) => input_tx.send(Err(e)),
-            };
-            if sent.is_err() || last {
+            let more = matches!(next, Ok(Some(_)));
+            if input_tx.send(next).is_err() || !more {
                 break;
             }
         }
@@ -56,56 +53,66 @@ pub fn run(
     let stop = Arc::new(AtomicBool::new(false));
     let stopped = stop.clone();
     let compute = std::thread::spawn(move || {
-        // The next input, or None when there is none or the writer has stopped the job.
+        // The next input; None when the writer has stopped the job.
         let next_input = || loop {
             match input_rx.recv_timeout(Duration::from_millis(50)) {
                 Ok(input) => return Some(input),
                 Err(RecvTimeoutError::Timeout) if !stopped.load(Ordering::Relaxed) => continue,
-                Err(_) => return None,
+                Err(RecvTimeoutError::Timeout) => return None,
+                Err(RecvTimeoutError::Disconnected) => {
+                    return Some(Err("the input's reader stopped unexpectedly".to_string()));
+                }
             }
         };
         // Sends one result; false when the job is over (an error, or the writer is gone).
-        let send = |result: Result<(InputChunk, Tessellation), String>| {
+        let send = |result: Result<Option<(InputChunk, Tessellation)>, String>| {
             let failed = result.is_err();
             output_tx.send(result).is_ok() && !failed
         };
         let finish = |runner: &mut Runner, (chunk, started): (InputChunk, Started)| {
-            runner.finish(started).map(|t| (chunk, t)).map_err(|e| e.to_string())
+            runner.finish(started).map(|t| Some((chunk, t))).map_err(|e| e.to_string())
         };
         // A chunk on the GPU is finished (waited for, read back) only after the next one is
         // started, so that the GPU computes one while the host reads the other.
         let mut on_gpu: Option<(InputChunk, Started)> = None;
         while let Some(input) = next_input() {
-            let started = input.and_then(|chunk| {
-                let started = runner.start(&chunk.batch, &options).map_err(|e| e.to_string())?;
-                Ok((chunk, started))
-            });
+            let started = match input {
+                Ok(Some(chunk)) => match runner.start(&chunk.batch, &options) {
+                    Ok(started) => Ok(Some((chunk, started))),
+                    Err(e) => Err(e.to_string()),
+                },
+                Ok(None) => Ok(None),
+                Err(e) => Err(e),
+            };
             if let Some(previous) = on_gpu.take()
                 && !send(finish(&mut runner, previous))
             {
                 return;
             }
             match started {
-                Ok(done) if done.1.is_done() => {
+                Ok(Some(done)) if done.1.is_done() => {
                     if !send(finish(&mut runner, done)) {
                         return;
                     }
                 }
-                Ok(pending) => on_gpu = Some(pending),
+                Ok(Some(pending)) => on_gpu = Some(pending),
+                Ok(None) => {
+                    send(Ok(None));
+                    return;
+                }
                 Err(e) => {
                     send(Err(e));
                     return;
                 }
             }
         }
-        if let Some(last) = on_gpu.take() {
-            send(finish(&mut runner, last));
-        }
     });
     let mut summary = Summary { curves: 0, points: 0 };
     let written: Result<(), Failed> = (|| {
-        for result in &output_rx {
-            let (chunk, t) = result.map_err(Failed::Other)?;
+        loop {
+            let message =
+                output_rx.recv().unwrap_or_else(|_| Err("the tessellation thread stopped unexpectedly".into()));
+            let Some((chunk, t)) = message.map_err(Failed::Other)? else { break };
             writer.write_chunk(&chunk, &t)?;
             summary.curves += chunk.ids.len() as u64;
             summary.points += t.len() as u64;

@@ -32,10 +32,26 @@ impl ChunkBudget {
     /// No limit: the whole input is one chunk.
     pub const UNLIMITED: ChunkBudget = ChunkBudget { output_bytes: u64::MAX, samples: 1, tangents: false };
 
+    /// The most output one curve may make: a curve is read, tessellated and held whole.
+    pub const MAX_CURVE_OUTPUT: u64 = 1 << 30;
+
+    /// Whether a curve of `points` control points would make more than [`Self::MAX_CURVE_OUTPUT`].
+    pub fn curve_too_long(&self, points: u64, dims: Dims) -> bool {
+        self.output_of(points.min(usize::MAX as u64) as usize, dims) > Self::MAX_CURVE_OUTPUT
+    }
+
+    /// The rest of the sentence for a curve that is too long.
+    pub fn too_long_sentence(&self, points: u64) -> String {
+        format!(
+            "has {points} points, which at {} samples per segment make over 1 GiB of output; one curve is held whole in memory, so split it into shorter curves",
+            self.samples
+        )
+    }
+
     /// Bytes of output (positions and tangents) that `points` control points produce at most.
     fn output_of(&self, points: usize, dims: Dims) -> u64 {
         let per_point = dims.count() as u64 * 4 * if self.tangents { 2 } else { 1 };
-        (points as u64 + 1) * self.samples as u64 * per_point
+        (points as u64).saturating_add(1).saturating_mul(self.samples as u64).saturating_mul(per_point)
     }
 }
 

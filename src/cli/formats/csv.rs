@@ -9,7 +9,7 @@ use cardinal_tess::{Dims, Ends, Error, Tessellation, sample_u};
 
 use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, InputChunk};
 use crate::cli::formats::text::Text;
-use crate::cli::formats::{ChunkReader, write_parallel};
+use crate::cli::formats::{ChunkReader, quote, write_parallel};
 
 /// The longest line read: anything longer is not a point, and reading it whole could use any
 /// amount of memory.
@@ -94,7 +94,8 @@ impl Reader {
             ["curve", "x", "y", "z"] => Ok(Dims::D3),
             ["curve", "x", "y", "z", "w"] => Ok(Dims::D4),
             _ => Err(format!(
-                "{source} line {n}: the header must be `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`, not `{header}`"
+                "{source} line {n}: the header must be `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`, not `{}`",
+                quote(header)
             )),
         }
     }
@@ -138,6 +139,11 @@ impl ChunkReader for Reader {
                 }
             } else {
                 state.coords.extend_from_slice(&row[..d]);
+                let points = (state.coords.len() / d) as u64;
+                if self.budget.curve_too_long(points, state.builder.dims()) {
+                    let first = state.current.map_or(n, |(_, line)| line);
+                    return Err(format!("{source} line {first}: curve {id} {}", self.budget.too_long_sentence(points)));
+                }
             }
         }
         let state = self.state.as_mut().expect("the header is read");
@@ -156,7 +162,8 @@ fn parse_row(line: &str, n: usize, source: &str, row: &mut [f32]) -> Result<i64,
     let d = row.len();
     let mut fields = line.split(',').map(str::trim);
     let id_text = fields.next().unwrap_or("");
-    let id: i64 = id_text.parse().map_err(|_| format!("{source} line {n}: curve id `{id_text}` is not an integer"))?;
+    let id: i64 =
+        id_text.parse().map_err(|_| format!("{source} line {n}: curve id `{}` is not an integer", quote(id_text)))?;
     for (c, value) in row.iter_mut().enumerate() {
         let name = ["x", "y", "z", "w"][c];
         let text = fields.next().ok_or_else(|| {
@@ -164,9 +171,9 @@ fn parse_row(line: &str, n: usize, source: &str, row: &mut [f32]) -> Result<i64,
         })?;
         *value = text
             .parse()
-            .map_err(|_| format!("{source} line {n}, curve {id}: `{name}` value `{text}` is not a number"))?;
+            .map_err(|_| format!("{source} line {n}, curve {id}: `{name}` value `{}` is not a number", quote(text)))?;
         if !value.is_finite() {
-            return Err(format!("{source} line {n}, curve {id}: `{name}` value `{text}` is not finite"));
+            return Err(format!("{source} line {n}, curve {id}: `{name}` value `{}` is not finite", quote(text)));
         }
     }
     if fields.next().is_some() {

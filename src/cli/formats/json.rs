@@ -45,7 +45,8 @@ fn parse(
         }
     }
     let mut context = Context { ends, budget, builder: None, coords: Vec::new(), curves: 0, emit, stopped: false };
-    let mut de = serde_json::Deserializer::from_reader((&first[..]).chain(reader));
+    let input = ShortStrings { inner: (&first[..]).chain(reader), in_string: false, escaped: false, run: 0 };
+    let mut de = serde_json::Deserializer::from_reader(input);
     let result = Curves(&mut context).deserialize(&mut de).and_then(|()| de.end());
     match result {
         Ok(()) => {
@@ -57,8 +58,47 @@ fn parse(
         }
         // The consumer went away: nobody to tell.
         Err(_) if context.stopped => Err("the reader was closed".to_string()),
+        Err(e) if e.is_io() && e.io_error_kind() == Some(io::ErrorKind::InvalidData) => Err(format!("{source}: {e}")),
         Err(e) if e.is_io() => Err(format!("cannot read {source}: {e}")),
         Err(e) => Err(format!("{source}: {e}")),
+    }
+}
+
+/// The longest string read: curves hold numbers and a few short keys, and serde_json would
+/// hold a string whole (and echo it in its message) before rejecting it.
+const MAX_STRING: usize = 1024;
+
+/// Passes JSON through, refusing any string longer than [`MAX_STRING`] bytes.
+struct ShortStrings<R> {
+    inner: R,
+    in_string: bool,
+    escaped: bool,
+    run: usize,
+}
+
+impl<R: Read> Read for ShortStrings<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        for &b in &buf[..n] {
+            if self.in_string {
+                self.run += 1;
+                match (self.escaped, b) {
+                    (true, _) => self.escaped = false,
+                    (false, b'\\') => self.escaped = true,
+                    (false, b'"') => self.in_string = false,
+                    _ => {}
+                }
+                if self.run > MAX_STRING {
+                    return Err(io::Error::new(
+                        io::ErrorKind::InvalidData,
+                        format!("a string is longer than {MAX_STRING} bytes (curves hold numbers and short keys)"),
+                    ));
+                }
+            } else if b == b'"' {
+                (self.in_string, self.run) = (true, 0);
+            }
+        }
+        Ok(n)
     }
 }
 
@@ -210,6 +250,11 @@ impl<'de> Visitor<'de> for Points<'_, '_> {
         while let Some(point) = seq.next_element::<Point>()? {
             self.0.check_point(point.len)?;
             self.0.coords.extend_from_slice(&point.coords[..point.len]);
+            let points = (self.0.coords.len() / point.len) as u64;
+            if self.0.budget.curve_too_long(points, Dims::from_count(point.len).expect("checked")) {
+                let sentence = self.0.budget.too_long_sentence(points);
+                return Err(de::Error::custom(format!("curve number {} {sentence}", self.0.curves + 1)));
+            }
         }
         Ok(())
     }

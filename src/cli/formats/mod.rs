@@ -161,3 +161,12 @@ pub fn read_all(format: Format, source: &Source, ends: Ends) -> Result<InputChun
 
 #[cfg(test)]
 mod tests;
+
+/// Text from the input, cut to 60 characters and escaped, for a one-line message.
+pub fn quote(text: &str) -> String {
+    let mut cut: String = text.chars().take(60).collect::<String>().escape_debug().collect();
+    if text.chars().nth(60).is_some() {
+        cut.push_str("...");
+    }
+    cut
+}

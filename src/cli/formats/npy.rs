@@ -137,7 +137,7 @@ pub fn read_header(r: &mut dyn Read) -> Result<Header, String> {
 
 /// Parses `{'descr': '<f4', 'fortran_order': False, 'shape': (3, 2), }`.
 pub fn parse_header(text: &str) -> Result<Header, String> {
-    let bad = |what: &str| format!("its header `{}` {what}", text.trim());
+    let bad = |what: &str| format!("its header `{}` {what}", crate::cli::formats::quote(text.trim()));
     let mut tokens = Tokens { rest: text };
     let (mut descr, mut fortran, mut shape) = (None, None, None);
     tokens.expect('{').ok_or_else(|| bad("is not a dictionary"))?;
@@ -151,12 +151,15 @@ pub fn parse_header(text: &str) -> Result<Header, String> {
             "descr" => {
                 let d = tokens.string().ok_or_else(|| bad("has a `descr` that is not a simple type"))?;
                 descr = Some(DType::parse(d).ok_or_else(|| {
-                    format!("its dtype `{d}` is not supported (floats f4, f8; integers i1-i8, u1-u8)")
+                    format!(
+                        "its dtype `{}` is not supported (floats f4, f8; integers i1-i8, u1-u8)",
+                        crate::cli::formats::quote(d)
+                    )
                 })?);
             }
             "fortran_order" => fortran = Some(tokens.boolean().ok_or_else(|| bad("has no True/False order"))?),
             "shape" => shape = Some(tokens.tuple().ok_or_else(|| bad("has a shape that is not a tuple"))?),
-            _ => return Err(bad(&format!("has an unknown key `{key}`"))),
+            _ => return Err(bad(&format!("has an unknown key `{}`", crate::cli::formats::quote(key)))),
         }
         if !tokens.eat(',') {
             tokens.expect('}').ok_or_else(|| bad("is not a dictionary"))?;

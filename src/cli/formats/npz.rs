@@ -19,7 +19,7 @@ use zip::ZipArchive;
 use crate::cli::formats::chunk::{BytesRead, ChunkBudget, ChunkBuilder, Counting, Emit, InputChunk, Threaded};
 use crate::cli::formats::npy::{self, DType, Kind, Values};
 use crate::cli::formats::zip_store::{StoredZip, ZIP64_ABOVE};
-use crate::cli::formats::{ChunkWriter, Source};
+use crate::cli::formats::{ChunkWriter, Source, quote};
 use crate::cli::output_file::TempFile;
 
 /// Streams curves out of an `.npz`; stdin is first copied to a scratch file (zip needs to seek).
@@ -37,39 +37,43 @@ pub fn reader(source: &Source, ends: Ends, budget: ChunkBudget, progress: &Bytes
             (temp.path().to_path_buf(), Some(temp))
         }
     };
+    // Two handles, one per array, opened now: the stdin copy is then removed at once (open
+    // handles keep its data), so no exit path can leave it behind.
+    let open = || File::open(&path).map_err(|e| format!("cannot read {name}: {e}"));
+    let files = (open()?, open()?);
+    drop(scratch);
     // Reading stdin already counted its bytes; a file is counted as its points are read.
-    let counter = if scratch.is_some() { BytesRead::default() } else { progress.clone() };
-    Ok(Threaded::spawn(move |emit| {
-        let _scratch = scratch;
-        read_archive(&path, &name, ends, budget, &counter, emit)
-    }))
+    let counter = if source.path.is_none() { BytesRead::default() } else { progress.clone() };
+    Ok(Threaded::spawn(move |emit| read_archive(files, &name, ends, budget, &counter, emit)))
 }
 
-/// The two arrays of an input archive, each with its own handle on the file.
+/// The two arrays of an input archive, each read through its own handle on the file.
 fn read_archive(
-    path: &Path,
+    (offsets_handle, points_handle): (File, File),
     name: &str,
     ends: Ends,
     budget: ChunkBudget,
     progress: &BytesRead,
     emit: &Emit,
 ) -> Result<(), String> {
-    let open = |count: BytesRead| -> Result<ZipArchive<Counting<File>>, String> {
-        let file = File::open(path).map_err(|e| format!("cannot read {name}: {e}"))?;
+    let open = |file: File, count: BytesRead| -> Result<ZipArchive<Counting<File>>, String> {
         ZipArchive::new(Counting { inner: file, count }).map_err(|e| format!("{name} is not a NumPy .npz archive: {e}"))
     };
     // Progress counts the points' side only: it is nearly all of the file.
-    let (mut offsets_zip, mut points_zip) = (open(BytesRead::default())?, open(progress.clone())?);
+    let (mut offsets_zip, mut points_zip) =
+        (open(offsets_handle, BytesRead::default())?, open(points_handle, progress.clone())?);
     let entry = |zip: &ZipArchive<Counting<File>>, array: &str| -> Result<String, String> {
         let found = [format!("{array}.npy"), array.to_string()].into_iter().find(|n| zip.index_for_name(n).is_some());
         found.ok_or_else(|| {
-            let names: Vec<&str> = zip.file_names().collect();
-            format!("{name} has no array `{array}` (it has: {})", names.join(", "))
+            let names: Vec<String> = zip.file_names().take(8).map(|n| quote(n)).collect();
+            let more = if zip.len() > 8 { ", ..." } else { "" };
+            format!("{name} has no array `{array}` (it has: {}{more})", names.join(", "))
         })
     };
     let (offsets_name, points_name) = (entry(&offsets_zip, "offsets")?, entry(&points_zip, "points")?);
     let offsets_file = offsets_zip.by_name(&offsets_name).map_err(|e| format!("{name}: array `offsets`: {e}"))?;
     let points_file = points_zip.by_name(&points_name).map_err(|e| format!("{name}: array `points`: {e}"))?;
+    let (offsets_size, points_size) = (offsets_file.size(), points_file.size());
     let mut offsets = BufReader::with_capacity(1 << 16, offsets_file);
     let mut points = BufReader::with_capacity(1 << 16, points_file);
     let offsets_header = npy::read_header(&mut offsets).map_err(|e| format!("{name}: array `offsets`: {e}"))?;
@@ -91,6 +95,19 @@ fn read_archive(
         }
         _ => return Err(format!("{name}: `points` must be float32 or float64")),
     };
+    // Shapes must fit the entries' real sizes: a header may claim anything.
+    let fits = |elements: Option<u64>, item: usize, size: u64| {
+        elements.and_then(|n| n.checked_mul(item as u64)).is_some_and(|b| b <= size)
+    };
+    if !fits(rows.checked_mul(d as u64), points_header.dtype.size, points_size) {
+        return Err(format!("{name}: `points` claims shape ({rows}, {d}) but holds only {points_size} bytes"));
+    }
+    if !fits(curves.checked_add(1), offsets_header.dtype.size, offsets_size) {
+        return Err(format!(
+            "{name}: `offsets` claims {} entries but holds only {offsets_size} bytes",
+            curves as u128 + 1
+        ));
+    }
     if points_header.fortran_order && rows > 1 {
         return Err(format!("{name}: `points` is in Fortran order; save numpy.ascontiguousarray(points) instead"));
     }
@@ -117,8 +134,12 @@ fn read_archive(
         if end > rows as i128 {
             return Err(format!("{name}: offsets[{}] = {end} is past the {rows} rows of `points` (curve {c})", c + 1));
         }
+        let count = (end - start) as u64;
+        if budget.curve_too_long(count, dims) {
+            return Err(format!("{name}: curve {c} {}", budget.too_long_sentence(count)));
+        }
         coords.clear();
-        for k in 0..(end - start) as usize * d {
+        for k in 0..count as usize * d {
             let v = points.next_f64().map_err(|e| cut_short("points", e))?;
             let value = v as f32;
             if !value.is_finite() {

@@ -430,3 +430,39 @@ fn zip64_records_read_back_as_the_same_archive() {
     let back = curves_of(&read_chunks(npz_reader(&zip64, &dir, TINY).unwrap()).unwrap());
     assert_eq!(back.len(), 30);
 }
+
+#[test]
+fn hostile_sizes_are_refused_before_memory_is_spent() {
+    // Strings: refused past 1 KiB, not buffered and echoed whole.
+    let long = format!("[[[\"{}\"]]]", "a".repeat(100_000));
+    let error = read_chunks(json_reader(long.as_bytes(), TINY)).err().unwrap();
+    assert!(error.contains("longer than 1024 bytes") && error.len() < 200, "{error}");
+    // One curve whose output passes 1 GiB: refused as its points arrive, in every reader.
+    let budget = ChunkBudget { output_bytes: 1 << 20, samples: 65536, tangents: false };
+    let rows: Vec<(i64, Vec<f32>)> = vec![(7, (0..2 * 2100).map(|v| v as f32).collect())];
+    let error = read_chunks(csv_reader(input_csv(&rows, 2).as_bytes(), budget)).err().unwrap();
+    assert!(error.contains("line 2: curve 7 has 2048 points") && error.contains("split it"), "{error}");
+    let error = read_chunks(json_reader(input_json(&rows, 2).as_bytes(), budget)).err().unwrap();
+    assert!(error.contains("curve number 1 has 2048 points"), "{error}");
+    let (input, t) = tessellate(&rows, 2, &TessellateOptions::DEFAULT.with_samples(1));
+    let dir = scratch("npz-long");
+    let error =
+        read_chunks(npz_reader(&write_output(Format::Npz, &input, &t, false), &dir, budget).unwrap()).err().unwrap();
+    assert!(error.contains("curve 0 has 2100 points"), "{error}");
+    // A shape far past the entry's bytes (and past u64 when multiplied out).
+    let mut npz = write_output(Format::Npz, &input, &t, false);
+    let at = npz.windows(9).position(|w| w == b"(2100, 2)").expect("points shape in the archive");
+    npz[at..at + 9].copy_from_slice(b"(9999, 2)");
+    let error = read_chunks(npz_reader(&npz, &dir, TINY).unwrap()).err().unwrap();
+    assert!(error.contains("claims shape (9999, 2) but holds only"), "{error}");
+}
+
+#[test]
+fn echoed_input_is_cut_to_one_short_line() {
+    let header = format!("curve,x,{}\r\n", "y".repeat(500));
+    let error = read_chunks(csv_reader(header.as_bytes(), TINY)).err().unwrap();
+    assert!(error.len() < 200 && error.contains("...") && !error.contains('\r'), "{error}");
+    let field = format!("curve,x,y\n0,1,{}\n", "9x".repeat(300));
+    let error = read_chunks(csv_reader(field.as_bytes(), TINY)).err().unwrap();
+    assert!(error.len() < 200 && error.contains("..."), "{error}");
+}
