@@ -65,7 +65,7 @@ fn read_archive(
     let entry = |zip: &ZipArchive<Counting<File>>, array: &str| -> Result<String, String> {
         let found = [format!("{array}.npy"), array.to_string()].into_iter().find(|n| zip.index_for_name(n).is_some());
         found.ok_or_else(|| {
-            let names: Vec<String> = zip.file_names().take(8).map(|n| quote(n)).collect();
+            let names: Vec<String> = zip.file_names().take(8).map(quote).collect();
             let more = if zip.len() > 8 { ", ..." } else { "" };
             format!("{name} has no array `{array}` (it has: {}{more})", names.join(", "))
         })
