@@ -1,17 +1,16 @@
 #![cfg(feature = "cli")]
 //! The real `cardinal-tess` binary: CSV contract, backends, exit codes, no partial or clobbered output.
 
+mod common;
+
 use std::io::Write;
-use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
+
+use common::{files_in, gpu_skipped, scratch};
 
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, cpu};
 
 const GOLDEN_CSV: &str = "curve,x,y\n0,0,1\n0,1,3\n0,2,1\n0,3,3\n";
-
-fn gpu_skipped() -> bool {
-    std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1")
-}
 
 /// Runs the binary with `args` and `stdin`.
 fn run(args: &[&str], stdin: &str) -> Output {
@@ -32,21 +31,6 @@ fn stdout(o: &Output) -> String {
 }
 fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).unwrap()
-}
-
-/// A fresh empty folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cardinal-tess-cli-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    names
 }
 
 #[test]

@@ -2,13 +2,13 @@
 //! The real binary on every format: round trips between formats, streaming in many chunks on
 //! both backends, bad input of every kind, a full disk, --quiet and the progress bar.
 
+mod common;
+
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-fn gpu_skipped() -> bool {
-    std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1")
-}
+use common::{files_in, gpu_skipped, scratch};
 
 fn binary() -> Command {
     Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
@@ -45,21 +45,6 @@ fn ok(o: &Output) -> &Output {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh empty folder for one test.
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("cardinal-tess-formats-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn files_in(dir: &Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    names
 }
 
 fn s(p: &Path) -> &str {

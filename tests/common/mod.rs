@@ -113,3 +113,24 @@ pub fn assert_control_points_exact(batch: &CurveBatch, t: &Tessellation<f32>) {
         }
     }
 }
+
+/// A fresh empty folder for one test (named after it; the process id keeps test binaries apart).
+pub fn scratch(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("cardinal-tess-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The names in `dir`, sorted.
+pub fn files_in(dir: &std::path::Path) -> Vec<String> {
+    let mut names: Vec<String> =
+        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    names.sort();
+    names
+}
+
+/// Whether CARDINAL_TESS_SKIP_GPU=1 asks to skip GPU tests (each skip says so).
+pub fn gpu_skipped() -> bool {
+    std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1")
+}

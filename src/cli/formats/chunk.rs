@@ -1,6 +1,6 @@
 //! Chunks of whole curves: how big they grow, how they are built, and how far the input is read.
 
-use std::io::{self, Read};
+use std::io::{self, Read, Seek};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
@@ -119,6 +119,13 @@ impl BytesRead {
 pub struct Counting<R> {
     pub inner: R,
     pub count: BytesRead,
+}
+
+/// Seeking passes through (zip archives seek); only reads count.
+impl<R: Seek> Seek for Counting<R> {
+    fn seek(&mut self, pos: io::SeekFrom) -> io::Result<u64> {
+        self.inner.seek(pos)
+    }
 }
 
 impl<R: Read> Read for Counting<R> {

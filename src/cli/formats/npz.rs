@@ -10,7 +10,7 @@
 //! (`zip_store.rs`, ZIP64 where sizes or offsets pass 4 GiB).
 
 use std::fs::File;
-use std::io::{self, BufReader, Seek, Write};
+use std::io::{self, BufReader, Write};
 use std::path::{Path, PathBuf};
 
 use cardinal_tess::{Dims, Ends, Error, Tessellation};
@@ -292,11 +292,5 @@ impl ChunkWriter for Writer<'_> {
             })?;
         }
         zip.finish()
-    }
-}
-
-impl<R: Seek> Seek for Counting<R> {
-    fn seek(&mut self, pos: io::SeekFrom) -> io::Result<u64> {
-        self.inner.seek(pos)
     }
 }
