@@ -6,7 +6,7 @@ mod common;
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
-use common::{files_in, gpu_skipped, scratch};
+use common::{files_in, gpu_skipped, run_binary, scratch};
 
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, cpu};
 
@@ -14,16 +14,7 @@ const GOLDEN_CSV: &str = "curve,x,y\n0,0,1\n0,1,3\n0,2,1\n0,3,3\n";
 
 /// Runs the binary with `args` and `stdin`.
 fn run(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("binary starts");
-    // A process that rejects its flags exits before reading: a broken pipe here is expected.
-    let _ = child.stdin.take().unwrap().write_all(stdin.as_bytes());
-    child.wait_with_output().unwrap()
+    run_binary(args, stdin.as_bytes())
 }
 
 fn stdout(o: &Output) -> String {

@@ -8,7 +8,7 @@ use std::io::Write;
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-use common::{files_in, gpu_skipped, scratch};
+use common::{files_in, gpu_skipped, run_binary, scratch};
 
 fn binary() -> Command {
     Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
@@ -16,22 +16,7 @@ fn binary() -> Command {
 
 /// Runs the binary with `args` and `stdin`.
 fn run_bytes(args: &[&str], stdin: &[u8]) -> Output {
-    let mut child = binary()
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("binary starts");
-    let mut pipe = child.stdin.take().unwrap();
-    let input = stdin.to_vec();
-    // Written from a thread: a large output must not block on a full stdin pipe.
-    let writer = std::thread::spawn(move || {
-        let _ = pipe.write_all(&input);
-    });
-    let output = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    output
+    run_binary(args, stdin)
 }
 
 fn run(args: &[&str]) -> Output {

@@ -134,3 +134,25 @@ pub fn files_in(dir: &std::path::Path) -> Vec<String> {
 pub fn gpu_skipped() -> bool {
     std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1")
 }
+
+/// Runs the `cardinal-tess` binary with `args`, feeding `stdin` from a thread (a large output
+/// must not block on a full stdin pipe; a process that exits early makes the write fail, fine).
+pub fn run_binary(args: &[&str], stdin: &[u8]) -> std::process::Output {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
+        .args(args)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary starts");
+    let mut pipe = child.stdin.take().unwrap();
+    let input = stdin.to_vec();
+    let writer = std::thread::spawn(move || {
+        let _ = pipe.write_all(&input);
+    });
+    let output = child.wait_with_output().unwrap();
+    writer.join().unwrap();
+    output
+}

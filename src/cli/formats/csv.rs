@@ -245,11 +245,13 @@ pub struct Writer<'a> {
     out: &'a mut dyn Write,
     tangents: bool,
     header_written: bool,
+    /// The text of every u = j / S, made once per job: only S + 1 values exist.
+    u_text: Vec<Vec<u8>>,
 }
 
 impl<'a> Writer<'a> {
     pub fn new(out: &'a mut dyn Write, tangents: bool) -> Self {
-        Writer { out, tangents, header_written: false }
+        Writer { out, tangents, header_written: false, u_text: Vec::new() }
     }
 
     fn header(&mut self, dims: Dims) -> io::Result<()> {
@@ -270,7 +272,19 @@ impl crate::cli::formats::ChunkWriter for Writer<'_> {
         if !self.header_written {
             self.header(t.dims())?;
         }
-        write_parallel(self.out, t.len(), |points, buf| write_rows(t, ids, points, buf))
+        let samples = t.samples();
+        if self.u_text.len() != samples as usize + 1 {
+            let mut text = Text::default();
+            self.u_text = (0..=samples)
+                .map(|j| {
+                    let mut out = Vec::new();
+                    text.push_f32(&mut out, sample_u(j, samples));
+                    out
+                })
+                .collect();
+        }
+        let u_text = &self.u_text;
+        write_parallel(self.out, t.len(), |points, buf| write_rows(t, ids, u_text, points, buf))
     }
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
@@ -282,18 +296,16 @@ impl crate::cli::formats::ChunkWriter for Writer<'_> {
 }
 
 /// The rows of output points `points`.
-fn write_rows(t: &Tessellation, ids: &[i64], points: Range<usize>, buf: &mut Vec<u8>) -> io::Result<()> {
+/// `u_text[j]` is the text of u = j / S.
+fn write_rows(
+    t: &Tessellation,
+    ids: &[i64],
+    u_text: &[Vec<u8>],
+    points: Range<usize>,
+    buf: &mut Vec<u8>,
+) -> io::Result<()> {
     let mut text = Text::default();
-    // Only S + 1 values of u exist: their text is made once.
-    let samples = t.samples();
-    let u_text: Vec<Vec<u8>> = (0..=samples)
-        .map(|j| {
-            let mut out = Vec::new();
-            text.push_f32(&mut out, sample_u(j, samples));
-            out
-        })
-        .collect();
-    let (s, d, offsets) = (samples as usize, t.dims().count(), t.curve_offsets());
+    let (s, d, offsets) = (t.samples() as usize, t.dims().count(), t.curve_offsets());
     let mut id_text = Vec::new();
     let mut c = offsets.partition_point(|&o| o <= points.start) - 1;
     let mut start = points.start;
