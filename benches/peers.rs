@@ -7,7 +7,6 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 
-use cardinal_tess::layout::{self, Layout};
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, cpu};
 
 const CURVES: usize = 1000;
@@ -36,9 +35,8 @@ fn peers(c: &mut Criterion) {
     let mut positions = vec![0.0f32; points as usize * 2];
     group.bench_function("cardinal_tess_cpu_1t", |b| {
         b.iter(|| {
-            let layout = Layout::new(&batch, &options).unwrap();
-            let windows: Vec<f32> = layout::windows(&batch);
-            cpu::evaluate_into(&layout, &windows, batch.dims(), &options, &mut positions, None, false).unwrap();
+            let prepared = cpu::Prepared::new(&batch, &options).unwrap();
+            prepared.evaluate_into(&mut positions, None, false).unwrap();
         })
     });
 

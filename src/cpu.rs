@@ -1,7 +1,10 @@
 //! The CPU paths: the f64 reference and the fast f32 path with the same output layout.
 //!
-//! Both mirror shaders/cardinal.wgsl and shaders/tessellate.wgsl function by function, with the
-//! same order of arithmetic, so the reference tests the shader's method and not just its result.
+//! The reference evaluates every point with [`sample_point`] and [`sample_tangent`], which mirror
+//! shaders/cardinal.wgsl function by function with the same order of arithmetic, so it tests the
+//! shader's method and not just its result. The fast f32 path ([`tessellate`],
+//! [`Prepared::evaluate_into`]) is a private SIMD optimisation of the same arithmetic, tested to
+//! give the scalar functions' bits.
 
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -171,9 +174,71 @@ pub fn segment_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha: 
     }
 }
 
-/// Basis weights of every sample j = 0..=S for positions and derivatives. They depend only on
-/// u, k and alpha (not on the segment), so they are computed once per batch. At j = 0 and j = S
-/// the position is the control point itself (bit for bit), set after the weighted sum.
+/// Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit); in
+/// between the cardinal basis over the window (alpha = 0) or the Hermite cubic with the
+/// segment's tangents `t` (alpha > 0). Mirrors `sample_point` in shaders/cardinal.wgsl.
+pub fn sample_point<T: Real, const D: usize>(
+    w: &Window<T, D>,
+    t: &[[T; D]; 2],
+    j: u32,
+    samples: u32,
+    k: T,
+    alpha: T,
+) -> [T; D] {
+    if j == 0 {
+        return w[1];
+    }
+    if j == samples {
+        return w[2];
+    }
+    let u = T::from(sample_u(j, samples));
+    if alpha == T::default() {
+        let b = cardinal_basis(u, k);
+        std::array::from_fn(|c| weighted([w[0][c], w[1][c], w[2][c], w[3][c]], b))
+    } else {
+        let b = hermite_basis(u);
+        std::array::from_fn(|c| weighted([w[1][c], t[0][c], w[2][c], t[1][c]], b))
+    }
+}
+
+/// dF/du at sample j. Mirrors `sample_tangent` in shaders/cardinal.wgsl.
+pub fn sample_tangent<T: Real, const D: usize>(
+    w: &Window<T, D>,
+    t: &[[T; D]; 2],
+    j: u32,
+    samples: u32,
+    k: T,
+    alpha: T,
+) -> [T; D] {
+    let u = T::from(sample_u(j, samples));
+    if alpha == T::default() {
+        let b = cardinal_basis_derivative(u, k);
+        std::array::from_fn(|c| weighted([w[0][c], w[1][c], w[2][c], w[3][c]], b))
+    } else {
+        let b = hermite_basis_derivative(u);
+        std::array::from_fn(|c| weighted([w[1][c], t[0][c], w[2][c], t[1][c]], b))
+    }
+}
+
+/// The per-segment step: the window of `record` and, for alpha > 0, its tangents (zero
+/// otherwise, unused). Mirrors `cursor_at` in shaders/tessellate.wgsl.
+fn segment_step<T: Real, const D: usize>(
+    windows: &[T],
+    record: &SegmentRecord,
+    k: T,
+    alpha: T,
+) -> (Window<T, D>, [[T; D]; 2]) {
+    let first = record.first_point as usize * D;
+    let window = &windows[first..first + 4 * D];
+    let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| window[r * D + c]));
+    let t = if alpha == T::default() { [[T::default(); D]; 2] } else { nonuniform_tangents(&w, k, alpha) };
+    (w, t)
+}
+
+/// Basis weights of every sample j = 0..=S for positions and derivatives, for the SIMD path.
+/// They depend only on u, k and alpha (not on the segment), so they are computed once per batch.
+/// At j = 0 and j = S the position is the control point itself (bit for bit), set after the
+/// weighted sum.
 struct SampleTable<T> {
     points: Weights<T>,
     derivatives: Weights<T>,
@@ -196,8 +261,8 @@ impl<T: Real> Weights<T> {
 }
 
 impl<T: Real> SampleTable<T> {
-    /// Mirrors the branches of `sample_point` and `sample_tangent` in shaders/cardinal.wgsl:
-    /// the cardinal basis over the window for alpha = 0, the Hermite basis otherwise.
+    /// The weights of the branches of [`sample_point`] and [`sample_tangent`]: the cardinal
+    /// basis for alpha = 0, the Hermite basis otherwise.
     fn new(options: &TessellateOptions) -> Self {
         let (k, s) = (T::from(options.tension), options.samples);
         let uniform = options.alpha == 0.0;
@@ -237,40 +302,101 @@ fn weighted_points<T: Real, const D: usize>(q: &Window<T, D>, weights: &Weights<
     }
 }
 
-/// Evaluates `records` into `out` (and `tangents_out`), whose first point is output point
-/// `out_base`. Mirrors the `tessellate` entry point: the per-segment step (the window, and for
-/// alpha > 0 its tangents) then the per-point weighted sums.
-fn tessellate_records<T: Real, const D: usize>(
-    windows: &[T],
-    records: &[SegmentRecord],
-    options: &TessellateOptions,
-    table: &SampleTable<T>,
-    out_base: usize,
-    out: &mut [T],
-    mut tangents_out: Option<&mut [T]>,
-) {
-    let (k, alpha, s) = (T::from(options.tension), T::from(options.alpha), options.samples as usize);
-    for record in records {
-        let first = record.first_point as usize * D;
-        let window = &windows[first..first + 4 * D];
-        let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| window[r * D + c]));
-        // What the weights multiply: the window (cardinal basis) or P_i, T_i, P_{i+1}, T_{i+1}.
-        let q = if table.uniform {
-            w
-        } else {
-            let [t1, t2] = nonuniform_tangents(&w, k, alpha);
-            [w[1], t1, w[2], t2]
-        };
-        let count = record.count as usize;
-        let start = (record.out_offset as usize - out_base) * D;
-        let points = &mut out[start..start + count * D];
-        weighted_points(&q, &table.points, points);
-        points[..D].copy_from_slice(&w[1]);
-        if count > s {
-            points[s * D..].copy_from_slice(&w[2]);
+/// How a job evaluates its points: the scalar mirror, or the SIMD path with its weights.
+enum Kernel<T> {
+    Scalar,
+    Simd(SampleTable<T>),
+}
+
+/// One evaluation: the window points and records it reads, the options, and how it runs.
+struct Job<'a, T> {
+    windows: &'a [T],
+    records: &'a [SegmentRecord],
+    options: &'a TessellateOptions,
+    kernel: Kernel<T>,
+    /// On all cores (read only with the `parallel` feature).
+    #[cfg_attr(not(feature = "parallel"), allow(dead_code))]
+    parallel: bool,
+}
+
+impl<T: Real + Send + Sync> Job<'_, T> {
+    /// Evaluates `records` (a run of the job's) into `out` (and `tangents_out`), whose first
+    /// point is output point `out_base`.
+    fn records_into<const D: usize>(
+        &self,
+        records: &[SegmentRecord],
+        out_base: usize,
+        out: &mut [T],
+        mut tangents_out: Option<&mut [T]>,
+    ) {
+        let (k, alpha, s) = (T::from(self.options.tension), T::from(self.options.alpha), self.options.samples);
+        for record in records {
+            let (w, t) = segment_step::<T, D>(self.windows, record, k, alpha);
+            let count = record.count as usize;
+            let start = (record.out_offset as usize - out_base) * D;
+            let points = &mut out[start..start + count * D];
+            match &self.kernel {
+                Kernel::Scalar => {
+                    for (j, point) in points.chunks_exact_mut(D).enumerate() {
+                        point.copy_from_slice(&sample_point(&w, &t, j as u32, s, k, alpha));
+                    }
+                    if let Some(tangents) = tangents_out.as_deref_mut() {
+                        let tangents = &mut tangents[start..start + count * D];
+                        for (j, tangent) in tangents.chunks_exact_mut(D).enumerate() {
+                            tangent.copy_from_slice(&sample_tangent(&w, &t, j as u32, s, k, alpha));
+                        }
+                    }
+                }
+                Kernel::Simd(table) => {
+                    // What the weights multiply: the window (cardinal basis) or P_i, T_i, P_{i+1}, T_{i+1}.
+                    let q = if table.uniform { w } else { [w[1], t[0], w[2], t[1]] };
+                    weighted_points(&q, &table.points, points);
+                    points[..D].copy_from_slice(&w[1]);
+                    if count > s as usize {
+                        points[s as usize * D..].copy_from_slice(&w[2]);
+                    }
+                    if let Some(tangents) = tangents_out.as_deref_mut() {
+                        weighted_points(&q, &table.derivatives, &mut tangents[start..start + count * D]);
+                    }
+                }
+            }
         }
-        if let Some(tangents) = tangents_out.as_deref_mut() {
-            weighted_points(&q, &table.derivatives, &mut tangents[start..start + count * D]);
+    }
+
+    /// Evaluates all the job's records into `out` (from output point 0), on one thread or all cores.
+    fn run<const D: usize>(&self, out: &mut [T], tangents: Option<&mut [T]>) {
+        #[cfg(feature = "parallel")]
+        if self.parallel && self.records.len() > SEGMENTS_PER_TASK {
+            use rayon::prelude::*;
+            // Consecutive segments write consecutive output ranges: split the output to match.
+            let mut tasks = Vec::with_capacity(self.records.len().div_ceil(SEGMENTS_PER_TASK));
+            let (mut rest, mut rest_tangents) = (out, tangents);
+            for group in self.records.chunks(SEGMENTS_PER_TASK) {
+                let last = &group[group.len() - 1];
+                let points = (last.out_offset + last.count - group[0].out_offset) as usize * D;
+                let (head, tail) = std::mem::take(&mut rest).split_at_mut(points);
+                rest = tail;
+                let head_tangents = rest_tangents.take().map(|t| {
+                    let (h, tail) = t.split_at_mut(points);
+                    rest_tangents = Some(tail);
+                    h
+                });
+                tasks.push((group, head, head_tangents));
+            }
+            tasks.into_par_iter().for_each(|(group, points, tangents)| {
+                self.records_into::<D>(group, group[0].out_offset as usize, points, tangents)
+            });
+            return;
+        }
+        self.records_into::<D>(self.records, 0, out, tangents);
+    }
+
+    /// [`Job::run`] for the batch's dimension.
+    fn run_dims(&self, dims: Dims, out: &mut [T], tangents: Option<&mut [T]>) {
+        match dims {
+            Dims::D2 => self.run::<2>(out, tangents),
+            Dims::D3 => self.run::<3>(out, tangents),
+            Dims::D4 => self.run::<4>(out, tangents),
         }
     }
 }
@@ -279,93 +405,63 @@ fn tessellate_records<T: Real, const D: usize>(
 #[cfg(feature = "parallel")]
 const SEGMENTS_PER_TASK: usize = 2048;
 
-/// Evaluates all `records` into `out` (from output point 0), on one thread or all cores.
-fn evaluate<T: Real + Send + Sync, const D: usize>(
-    windows: &[T],
-    records: &[SegmentRecord],
-    options: &TessellateOptions,
-    out: &mut [T],
-    tangents: Option<&mut [T]>,
-    parallel: bool,
-) {
-    let table = SampleTable::new(options);
-    #[cfg(feature = "parallel")]
-    if parallel && records.len() > SEGMENTS_PER_TASK {
-        use rayon::prelude::*;
-        // Consecutive segments write consecutive output ranges: split the output to match.
-        let mut tasks = Vec::with_capacity(records.len().div_ceil(SEGMENTS_PER_TASK));
-        let (mut rest, mut rest_tangents) = (out, tangents);
-        for group in records.chunks(SEGMENTS_PER_TASK) {
-            let last = &group[group.len() - 1];
-            let points = (last.out_offset + last.count - group[0].out_offset) as usize * D;
-            let (head, tail) = std::mem::take(&mut rest).split_at_mut(points);
-            rest = tail;
-            let head_tangents = rest_tangents.take().map(|t| {
-                let (h, tail) = t.split_at_mut(points);
-                rest_tangents = Some(tail);
-                h
-            });
-            tasks.push((group, head, head_tangents));
+/// A batch prepared for the CPU kernel: its layout and f32 windows, made once, so repeated
+/// evaluations (a benchmark, a frame loop) only compute.
+#[derive(Clone, Debug)]
+pub struct Prepared {
+    dims: Dims,
+    options: TessellateOptions,
+    layout: Layout,
+    windows: Vec<f32>,
+}
+
+impl Prepared {
+    /// Lays out `batch` under `options` (validated here) and builds its windows.
+    pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
+        let layout = Layout::new(batch, options)?;
+        Ok(Prepared { dims: batch.dims(), options: *options, layout, windows: layout::windows(batch) })
+    }
+
+    /// Components per point.
+    pub fn dims(&self) -> Dims {
+        self.dims
+    }
+    /// Output points an evaluation writes.
+    pub fn point_count(&self) -> usize {
+        self.layout.point_count()
+    }
+
+    /// Evaluates the batch into `positions` (and `tangents`, when the options ask for them),
+    /// `dims` f32 per point, on one thread or (with the `parallel` feature) all cores. The
+    /// buffers are the caller's, so repeated runs reuse them; lengths that do not fit are an error.
+    pub fn evaluate_into(&self, positions: &mut [f32], tangents: Option<&mut [f32]>, parallel: bool) -> Result<()> {
+        let len = self.point_count() * self.dims.count();
+        let fits = |what, found: usize| match len == found {
+            true => Ok(()),
+            false => Err(Error::LengthMismatch { what, expected: len, found }),
+        };
+        fits("position coordinates", positions.len())?;
+        if let Some(t) = &tangents {
+            fits("tangent coordinates", t.len())?;
         }
-        tasks.into_par_iter().for_each(|(group, points, tangents)| {
-            tessellate_records::<T, D>(windows, group, options, &table, group[0].out_offset as usize, points, tangents)
-        });
-        return;
-    }
-    let _ = parallel;
-    tessellate_records::<T, D>(windows, records, options, &table, 0, out, tangents);
-}
-
-/// [`evaluate`] for the batch's dimension.
-fn evaluate_dims<T: Real + Send + Sync>(
-    dims: Dims,
-    windows: &[T],
-    records: &[SegmentRecord],
-    options: &TessellateOptions,
-    out: &mut [T],
-    tangents: Option<&mut [T]>,
-    parallel: bool,
-) {
-    match dims {
-        Dims::D2 => evaluate::<T, 2>(windows, records, options, out, tangents, parallel),
-        Dims::D3 => evaluate::<T, 3>(windows, records, options, out, tangents, parallel),
-        Dims::D4 => evaluate::<T, 4>(windows, records, options, out, tangents, parallel),
+        let job = Job {
+            windows: &self.windows,
+            records: self.layout.segments(),
+            options: &self.options,
+            kernel: Kernel::Simd(SampleTable::new(&self.options)),
+            parallel,
+        };
+        job.run_dims(self.dims, positions, tangents);
+        Ok(())
     }
 }
 
-/// The CPU kernel: evaluates a prepared `layout` with its `windows` (see [`layout::windows`])
-/// into `positions` (and `tangents`), `dims` per point, on one thread or (with the `parallel`
-/// feature) all cores. Output buffers are the caller's, so repeated runs reuse them; lengths
-/// that do not fit the layout are an error.
-pub fn evaluate_into(
-    layout: &Layout,
-    windows: &[f32],
-    dims: Dims,
-    options: &TessellateOptions,
-    positions: &mut [f32],
-    tangents: Option<&mut [f32]>,
-    parallel: bool,
-) -> Result<()> {
-    options.validate()?;
-    let d = dims.count();
-    let fits = |what, expected: usize, found: usize| match expected == found {
-        true => Ok(()),
-        false => Err(Error::LengthMismatch { what, expected, found }),
-    };
-    fits("samples per segment", layout.samples() as usize, options.samples as usize)?;
-    fits("window coordinates", layout.window_points() * d, windows.len())?;
-    fits("position coordinates", layout.point_count() * d, positions.len())?;
-    if let Some(t) = &tangents {
-        fits("tangent coordinates", layout.point_count() * d, t.len())?;
-    }
-    evaluate_dims(dims, windows, layout.segments(), options, positions, tangents, parallel);
-    Ok(())
-}
-
-/// Tessellates `batch` in `T` precision (windows built in `T` too).
+/// Tessellates `batch` in `T` precision (windows built in `T` too), with the scalar mirror or
+/// the SIMD path.
 fn tessellate_in<T: Real + Send + Sync>(
     batch: &CurveBatch,
     options: &TessellateOptions,
+    simd: bool,
     parallel: bool,
 ) -> Result<Tessellation<T>> {
     let layout = Layout::new(batch, options)?;
@@ -373,22 +469,31 @@ fn tessellate_in<T: Real + Send + Sync>(
     let len = layout.point_count() * batch.dims().count();
     let mut out = vec![T::default(); len];
     let mut tangents = options.tangents.then(|| vec![T::default(); len]);
-    evaluate_dims(batch.dims(), &windows, layout.segments(), options, &mut out, tangents.as_deref_mut(), parallel);
+    let kernel = if simd { Kernel::Simd(SampleTable::new(options)) } else { Kernel::Scalar };
+    let job = Job { windows: &windows, records: layout.segments(), options, kernel, parallel };
+    job.run_dims(batch.dims(), &mut out, tangents.as_deref_mut());
     Ok(Tessellation::from_layout(batch.dims(), layout, out, tangents))
 }
 
 /// Tessellates on the CPU in f32 on one thread, with the GPU's output layout (the CPU side of
 /// GPU-vs-CPU).
 pub fn tessellate(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f32>> {
-    tessellate_in::<f32>(batch, options, false)
+    tessellate_in::<f32>(batch, options, true, false)
 }
 
 /// As [`tessellate`], on all cores (with the `parallel` feature; one thread without it).
 pub fn tessellate_parallel(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f32>> {
-    tessellate_in::<f32>(batch, options, true)
+    tessellate_in::<f32>(batch, options, true, true)
 }
 
-/// The reference: the same method in f64 (u itself is the contract's f32 `j / S`).
+/// The reference: [`sample_point`] and [`sample_tangent`] at every point, in f64 (u itself is
+/// the contract's f32 `j / S`).
 pub fn reference(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f64>> {
-    tessellate_in::<f64>(batch, options, true)
+    tessellate_in::<f64>(batch, options, false, true)
+}
+
+/// The scalar mirror in f32 (what the SIMD path must equal bit for bit); for tests.
+#[doc(hidden)]
+pub fn scalar_tessellate(batch: &CurveBatch, options: &TessellateOptions) -> Result<Tessellation<f32>> {
+    tessellate_in::<f32>(batch, options, false, true)
 }

@@ -1,5 +1,8 @@
 //! The crate's one error type.
 
+use std::fmt;
+use std::sync::Arc;
+
 use crate::spline::Ends;
 
 /// Everything that can go wrong in `cardinal_tess`; no public function panics on bad input.
@@ -88,12 +91,12 @@ pub enum Error {
     /// The adapter refused to create a device.
     #[error("could not create a GPU device: {0}")]
     RequestDevice(String),
-    /// wgpu reported a validation or internal error.
+    /// wgpu reported a validation or internal error (its source).
     #[error("GPU error: {0}")]
-    Gpu(String),
-    /// The GPU ran out of memory.
+    Gpu(#[source] WgpuError),
+    /// The GPU ran out of memory (wgpu's error is the source).
     #[error("GPU out of memory: {0}")]
-    OutOfMemory(String),
+    OutOfMemory(#[source] WgpuError),
     /// The GPU device was lost.
     #[error("GPU device lost: {0}")]
     DeviceLost(String),
@@ -135,9 +138,60 @@ pub enum Error {
         /// The device's max_buffer_size.
         max: u64,
     },
+    /// An image to render is empty or larger than the device's textures.
+    #[error("a {width} x {height} image is outside 1..={max} pixels a side")]
+    ImageSize {
+        /// Width asked for.
+        width: u32,
+        /// Height asked for.
+        height: u32,
+        /// The device's largest 2D texture side.
+        max: u32,
+    },
     /// Reading results back from the GPU failed.
     #[error("GPU readback failed: {0}")]
     Readback(String),
+}
+
+/// A [`wgpu::Error`], shared so that [`Error`] stays `Clone`. It displays the error with its
+/// sources joined (wgpu puts the useful part there) and gives the wgpu error as its source.
+#[derive(Clone, Debug)]
+pub struct WgpuError(Arc<wgpu::Error>);
+
+impl WgpuError {
+    /// Wraps `error`.
+    pub fn new(error: wgpu::Error) -> Self {
+        WgpuError(Arc::new(error))
+    }
+    /// The wgpu error.
+    pub fn wgpu(&self) -> &wgpu::Error {
+        &self.0
+    }
+}
+
+impl fmt::Display for WgpuError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.0)?;
+        let mut source = std::error::Error::source(&*self.0);
+        while let Some(s) = source {
+            write!(f, ": {s}")?;
+            source = s.source();
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for WgpuError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&*self.0)
+    }
+}
+
+/// The same error, not merely an equal one (wgpu errors have no equality).
+impl PartialEq for WgpuError {
+    fn eq(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.0, &other.0)
+    }
 }
 
 /// `Result` with this crate's [`Error`].

@@ -17,7 +17,7 @@ pub struct SegmentRecord {
     pub count: u32,
 }
 
-/// Per-dispatch parameters (a uniform). Keep in sync with `Params` in shaders/tessellate.wgsl.
+/// Per-chunk parameters (a uniform). Keep in sync with `Params` in shaders/tessellate.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
@@ -25,22 +25,26 @@ pub struct Params {
     pub tension: f32,
     /// Samples per segment S.
     pub samples: u32,
-    /// Segments in this dispatch.
-    pub segment_count: u32,
-    /// Invocations per segment: ceil(S / SAMPLES_PER_INVOCATION).
-    pub blocks_per_segment: u32,
-    /// Subtracted from `first_point`: the window point at index 0 of this chunk's points buffer.
-    pub point_base: u32,
-    /// Subtracted from `out_offset`: the output point at index 0 of this chunk's output buffer.
-    pub out_base: u32,
-    /// Invocations per row of the 2D dispatch (workgroups in x times the workgroup size).
-    pub row_width: u32,
     /// The parameterization exponent alpha (0: the cardinal basis).
     pub alpha: f32,
     /// [`FLAG_TANGENTS`]: also write dF/du.
     pub flags: u32,
+    /// Subtracted from `first_point`: the window point at index 0 of this chunk's points binding.
+    pub point_base: u32,
+    /// The batch's output point at index 0 of this chunk.
+    pub out_base: u32,
+    /// Output points in this chunk.
+    pub out_count: u32,
+    /// Tiles of [`TILE_POINTS`] points in this chunk.
+    pub tile_count: u32,
+    /// Invocations per row of the 2D dispatch (workgroups in x times the workgroup size).
+    pub row_width: u32,
+    /// u32 index in the chunk's tables binding where its tile table starts (after its records).
+    pub tile_table: u32,
+    /// Segment records in this chunk.
+    pub segment_count: u32,
     /// Pads the uniform to a multiple of 16 bytes.
-    pub _pad: [u32; 3],
+    pub _pad: u32,
 }
 
 /// `Params::flags` bit: write tangents. Keep in sync with the shader.
@@ -51,7 +55,7 @@ pub const FLAG_TANGENTS: u32 = 1;
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct OutputParams {
-    /// f32 index in the binding of output point `out_base`'s first coordinate.
+    /// f32 index in the binding of the chunk's first point's first coordinate.
     pub float_offset: u32,
     /// The same in the tangents binding.
     pub tangent_float_offset: u32,
@@ -81,5 +85,6 @@ pub const DRAW_ARGS_BUFFER_SIZE: u64 = 36;
 
 /// Workgroup size of the tessellate entry point. Keep in sync with shaders/tessellate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
-/// Consecutive samples of one segment evaluated by one invocation. Keep in sync with the shader.
-pub const SAMPLES_PER_INVOCATION: u32 = 16;
+/// Consecutive output points one invocation writes (a tile), as whole 16-byte vectors in every
+/// dimension. Keep in sync with the shader.
+pub const TILE_POINTS: u32 = 16;

@@ -94,15 +94,35 @@
 //! # Ok(()) }
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod bezier;
 pub mod cpu;
 pub mod error;
 pub mod gpu;
-pub mod gpu_types;
-pub mod layout;
+pub(crate) mod gpu_types;
+pub(crate) mod layout;
 pub mod output;
 pub mod spline;
 
-pub use error::{Error, Result};
+/// Internals for this crate's tests and benches (shader sources, the byte layouts shared with
+/// WGSL, chunk planning, the CPU's scalar mirror): not a stable API.
+#[doc(hidden)]
+pub mod internals {
+    pub use crate::cpu::scalar_tessellate;
+    pub use crate::gpu::chunks::{Chunk, dispatch_size, plan_chunks};
+    pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
+    pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
+    /// Structs shared byte for byte between Rust and WGSL.
+    pub mod gpu_types {
+        pub use crate::gpu_types::*;
+    }
+    /// Output layouts and control-point windows.
+    pub mod layout {
+        pub use crate::layout::*;
+    }
+}
+
+pub use error::{Error, Result, WgpuError};
 pub use output::{PointInfo, Tessellation, sample_u};
 pub use spline::{ControlPoint, CurveBatch, Dims, Ends, Parameterization, TessellateOptions};

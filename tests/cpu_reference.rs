@@ -3,8 +3,9 @@
 mod common;
 
 use cardinal_tess::cpu::{self, cardinal_basis, weighted};
-use cardinal_tess::gpu::plan_chunks;
-use cardinal_tess::layout::{Layout, windows};
+use cardinal_tess::internals::gpu_types::TILE_POINTS;
+use cardinal_tess::internals::layout::{Layout, windows};
+use cardinal_tess::internals::{plan_chunks, scalar_tessellate};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions};
 use common::{golden_batch, sample_batch};
 
@@ -263,20 +264,43 @@ fn glam_and_array_batches_agree() {
 }
 
 #[test]
-fn chunks_cover_all_segments_within_the_cap() {
-    let batch = sample_batch(300, 3, 9);
-    let layout = Layout::new(&batch, &TessellateOptions::DEFAULT.with_samples(5)).unwrap();
-    let cap = 2000u64;
-    let chunks = plan_chunks(layout.segments(), 3, 5, cap);
-    assert!(chunks.len() > 10);
-    let mut next = 0;
-    for chunk in &chunks {
-        assert_eq!(chunk.segments.start, next, "chunks are contiguous");
-        next = chunk.segments.end;
-        assert!((chunk.out.len() * 12) as u64 <= cap && (chunk.points.len() * 12) as u64 <= cap);
+fn chunks_cover_the_output_in_whole_tiles_within_the_cap() {
+    for (samples, cap) in [(5, 2000u64), (1, 700), (40, 3000), (3, 100)] {
+        let batch = sample_batch(300, 3, 9);
+        let layout = Layout::new(&batch, &TessellateOptions::DEFAULT.with_samples(samples)).unwrap();
+        let chunks = plan_chunks(layout.segments(), 3, cap);
+        assert!(chunks.len() > 5, "S = {samples}: {} chunks", chunks.len());
+        let mut next = 0;
+        for chunk in &chunks {
+            assert_eq!(chunk.out.start, next, "chunks are contiguous in the output");
+            assert_eq!(chunk.out.start % TILE_POINTS as usize, 0, "chunks start on a tile");
+            next = chunk.out.end;
+            let one_tile = chunk.out.len() <= TILE_POINTS as usize;
+            let within = |bytes: usize| bytes as u64 <= cap || one_tile;
+            assert!(within(chunk.out.len() * 12) && within(chunk.points.len() * 12) && within(chunk.table_words() * 4));
+            // The chunk's segments are exactly those its output points belong to.
+            let own = &layout.segments()[chunk.segments.clone()];
+            let first = &own[0];
+            let last = &own[own.len() - 1];
+            assert!(
+                first.out_offset as usize <= chunk.out.start
+                    && chunk.out.start < (first.out_offset + first.count) as usize
+            );
+            assert!(
+                (last.out_offset as usize) < chunk.out.end && chunk.out.end <= (last.out_offset + last.count) as usize
+            );
+            // Each tile's table entry is the segment holding its first point.
+            let mut tables = Vec::new();
+            chunk.write_tables(layout.segments(), &mut tables);
+            assert_eq!(tables.len(), chunk.table_words());
+            for (t, &entry) in tables[own.len() * 3..].iter().enumerate() {
+                let p = (chunk.out.start + t * TILE_POINTS as usize) as u32;
+                let r = &own[entry as usize];
+                assert!(r.out_offset <= p && p < r.out_offset + r.count, "tile {t} of chunk {chunk:?}");
+            }
+        }
+        assert_eq!(next, layout.point_count());
     }
-    assert_eq!(next, layout.segments().len());
-    assert_eq!(chunks.last().unwrap().out.end, layout.point_count());
 }
 
 #[test]
@@ -295,23 +319,54 @@ fn all_cores_give_the_same_bits_as_one_thread() {
 
 #[test]
 fn f32_simd_paths_give_the_bits_of_the_scalar_mirror() {
-    // The fast loops (four-wide for 2D and 4D) keep the shader's order of arithmetic:
-    // every interior point equals `weighted` of its window with `cardinal_basis`, bit for bit.
+    // The fast loops (four-wide for 2D and 4D) are a private optimisation of the scalar mirror
+    // (`cpu::sample_point` / `sample_tangent` at every point): the same bits, positions and
+    // tangents, for every dimension, end mode, tension and parameterization.
     for dims in 2..=4 {
         let batch = sample_batch(40, dims, 90 + dims as u64);
-        let options = TessellateOptions::DEFAULT.with_tension(0.35).with_samples(7);
-        let t = cpu::tessellate(&batch, &options).unwrap();
-        let layout = Layout::new(&batch, &options).unwrap();
-        let w: Vec<f32> = windows(&batch);
-        for record in layout.segments() {
-            for j in 1..options.samples {
-                let basis = cardinal_basis(j as f32 / options.samples as f32, options.tension);
-                let i = (record.out_offset + j) as usize;
-                for c in 0..dims {
-                    let p = std::array::from_fn(|r| w[(record.first_point as usize + r) * dims + c]);
-                    assert_eq!(t.point(i).unwrap()[c].to_bits(), weighted(p, basis).to_bits(), "dims {dims} point {i}");
-                }
+        for (k, alpha, samples) in [(0.35, 0.0, 7), (0.5, 0.5, 16), (0.0, 1.0, 3), (1.0, 0.0, 1)] {
+            let options =
+                TessellateOptions::DEFAULT.with_tension(k).with_alpha(alpha).with_samples(samples).with_tangents(true);
+            let (fast, scalar) =
+                (cpu::tessellate(&batch, &options).unwrap(), scalar_tessellate(&batch, &options).unwrap());
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(fast.positions()), bits(scalar.positions()), "dims {dims} k {k} alpha {alpha} S {samples}");
+            assert_eq!(bits(fast.tangents().unwrap()), bits(scalar.tangents().unwrap()), "tangents, dims {dims}");
+        }
+    }
+}
+
+#[test]
+fn the_scalar_mirror_is_the_cardinal_basis_over_the_window() {
+    // sample_point's uniform branch is `weighted` of its window with `cardinal_basis`, bit for bit.
+    let batch = sample_batch(20, 2, 7);
+    let options = TessellateOptions::DEFAULT.with_tension(0.35).with_samples(7);
+    let t = scalar_tessellate(&batch, &options).unwrap();
+    let layout = Layout::new(&batch, &options).unwrap();
+    let w: Vec<f32> = windows(&batch);
+    for record in layout.segments() {
+        for j in 1..options.samples {
+            let basis = cardinal_basis(j as f32 / options.samples as f32, options.tension);
+            let i = (record.out_offset + j) as usize;
+            for c in 0..2 {
+                let p = std::array::from_fn(|r| w[(record.first_point as usize + r) * 2 + c]);
+                assert_eq!(t.point(i).unwrap()[c].to_bits(), weighted(p, basis).to_bits(), "point {i}");
             }
         }
     }
+}
+
+#[test]
+fn prepared_cpu_batches_evaluate_into_the_callers_buffers() {
+    let batch = sample_batch(50, 3, 4);
+    let options = TessellateOptions::DEFAULT.with_samples(9).with_tangents(true);
+    let prepared = cpu::Prepared::new(&batch, &options).unwrap();
+    let whole = cpu::tessellate(&batch, &options).unwrap();
+    let mut positions = vec![0.0; prepared.point_count() * 3];
+    let mut tangents = vec![0.0; positions.len()];
+    prepared.evaluate_into(&mut positions, Some(&mut tangents), true).unwrap();
+    assert_eq!(positions, whole.positions());
+    assert_eq!(tangents, whole.tangents().unwrap());
+    let short = prepared.evaluate_into(&mut positions[1..], None, false);
+    assert!(matches!(short, Err(Error::LengthMismatch { .. })), "{short:?}");
 }

@@ -4,8 +4,8 @@
 mod common;
 
 use cardinal_tess::gpu::preview::{LineRenderer, read_buffer, render_frame};
+use cardinal_tess::gpu::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET};
 use cardinal_tess::gpu::{GpuContext, GpuOutput, PreparedBatch, Tessellator};
-use cardinal_tess::gpu_types::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 use common::{assert_control_points_exact, gpu, sample_batch};
 
@@ -374,4 +374,39 @@ fn an_empty_batch_records_and_its_output_needs_a_points_room() {
         assert!(matches!(r, Err(Error::OutputTooSmall { .. })), "offset {offset}: {r:?}");
     }
     assert!(tessellator.output_in(device, queue, &prepared, &buffer, 60).unwrap().vertex_slice().is_ok());
+}
+
+#[test]
+fn outputs_at_any_offset_write_their_points_and_nothing_else() {
+    // The kernel stores 16-byte vectors: at offsets that are not multiples of 16 its first and
+    // last vectors are written component by component, and a buffer ending inside the last
+    // vector falls back to f32 stores. Every other byte of the caller's buffer stays as it was.
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    for (dims, max_chunk_bytes) in [(2, u64::MAX), (3, 1000), (4, 2000), (2, 700)] {
+        let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(max_chunk_bytes);
+        let batch = sample_batch(23, dims, 40 + dims as u64);
+        let options = TessellateOptions::DEFAULT.with_samples(7);
+        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+        let bytes = prepared.output_bytes();
+        for offset in [0u64, 4, 8, 12, 36] {
+            for room in [0u64, 4, 12, 16] {
+                let size = offset + bytes + room;
+                use wgpu::BufferUsages as U;
+                let target = buffer(device, size, U::STORAGE | U::COPY_SRC | U::COPY_DST);
+                queue.write_buffer(&target, 0, &vec![0xA5; size as usize]);
+                let output = tessellator.output_in(device, queue, &prepared, &target, offset).unwrap();
+                let mut encoder = device.create_command_encoder(&Default::default());
+                tessellator.record(&mut encoder, &prepared, &output).unwrap();
+                queue.submit([encoder.finish()]);
+                let all = read_bytes(device, queue, &target, 0, size);
+                let (before, rest) = all.split_at(offset as usize);
+                let (points, after) = rest.split_at(bytes as usize);
+                let untouched = |b: &[u8]| b.iter().all(|&v| v == 0xA5);
+                assert!(untouched(before) && untouched(after), "dims {dims} offset {offset} room {room}");
+                assert_points_match(bytemuck::pod_collect_to_vec(points), &batch, &options);
+            }
+        }
+        assert!(max_chunk_bytes == u64::MAX || prepared.chunk_count() > 2, "several chunks");
+    }
 }

@@ -1,11 +1,11 @@
 //! Shader validation and Rust/WGSL struct layout through naga, with no GPU.
 
 use cardinal_tess::gpu::preview::PREVIEW_SOURCE;
-use cardinal_tess::gpu::{DRAW_ARGS_SOURCE, SHADER_SOURCE};
-use cardinal_tess::gpu_types::{
-    DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params,
-    SAMPLES_PER_INVOCATION, SegmentRecord, WORKGROUP_SIZE,
+use cardinal_tess::internals::gpu_types::{
+    DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord,
+    TILE_POINTS, WORKGROUP_SIZE,
 };
+use cardinal_tess::internals::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE};
 use wgpu::naga;
 
 fn parse(source: &str) -> naga::Module {
@@ -28,6 +28,7 @@ fn validate(source: &str) -> Vec<String> {
 #[test]
 fn shader_parses_and_validates() {
     assert_eq!(validate(SHADER_SOURCE), ["tessellate"], "one entry point per file");
+    assert_eq!(validate(SCALAR_STORES_SHADER_SOURCE), ["tessellate"], "the f32-store variant");
     let module = module();
     let entry = module.entry_points.iter().find(|e| e.name == "tessellate").expect("tessellate entry point");
     assert_eq!(entry.workgroup_size, [WORKGROUP_SIZE, 1, 1], "workgroup size matches gpu_types");
@@ -37,6 +38,7 @@ fn shader_parses_and_validates() {
 fn draw_args_and_preview_shaders_validate() {
     assert_eq!(validate(DRAW_ARGS_SOURCE), ["write_draw_args"]);
     assert_eq!(validate(PREVIEW_SOURCE), ["vs_main", "fs_main"]);
+    assert_eq!(validate(STORE_LIMIT_SOURCE), ["store_limit"]);
 }
 
 #[test]
@@ -79,13 +81,15 @@ fn params_layout_matches_rust() {
     let rust = [
         ("tension", std::mem::offset_of!(Params, tension)),
         ("samples", std::mem::offset_of!(Params, samples)),
-        ("segment_count", std::mem::offset_of!(Params, segment_count)),
-        ("blocks_per_segment", std::mem::offset_of!(Params, blocks_per_segment)),
-        ("point_base", std::mem::offset_of!(Params, point_base)),
-        ("out_base", std::mem::offset_of!(Params, out_base)),
-        ("row_width", std::mem::offset_of!(Params, row_width)),
         ("alpha", std::mem::offset_of!(Params, alpha)),
         ("flags", std::mem::offset_of!(Params, flags)),
+        ("point_base", std::mem::offset_of!(Params, point_base)),
+        ("out_base", std::mem::offset_of!(Params, out_base)),
+        ("out_count", std::mem::offset_of!(Params, out_count)),
+        ("tile_count", std::mem::offset_of!(Params, tile_count)),
+        ("row_width", std::mem::offset_of!(Params, row_width)),
+        ("tile_table", std::mem::offset_of!(Params, tile_table)),
+        ("segment_count", std::mem::offset_of!(Params, segment_count)),
     ];
     let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
     let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
@@ -94,16 +98,13 @@ fn params_layout_matches_rust() {
 }
 
 #[test]
-fn segment_record_layout_matches_rust() {
-    let (size, members) = wgsl_layout(&module(), "SegmentRecord");
-    assert_eq!(size as usize, size_of::<SegmentRecord>());
-    let rust = [
-        ("first_point", std::mem::offset_of!(SegmentRecord, first_point)),
-        ("out_offset", std::mem::offset_of!(SegmentRecord, out_offset)),
-        ("count", std::mem::offset_of!(SegmentRecord, count)),
-    ];
-    let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
-    assert_eq!(members, rust);
+fn segment_records_are_three_u32_words_as_the_shader_reads_them() {
+    // The shader reads a record as tables[3 r], tables[3 r + 1], tables[3 r + 2].
+    assert_eq!(size_of::<SegmentRecord>(), 12);
+    assert_eq!(std::mem::offset_of!(SegmentRecord, first_point), 0);
+    assert_eq!(std::mem::offset_of!(SegmentRecord, out_offset), 4);
+    assert_eq!(std::mem::offset_of!(SegmentRecord, count), 8);
+    assert!(SHADER_SOURCE.contains("let r = record * 3u;"));
 }
 
 #[test]
@@ -117,5 +118,5 @@ fn shader_constants_match_rust() {
         }
     };
     assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
-    assert_eq!(value("SAMPLES_PER_INVOCATION"), SAMPLES_PER_INVOCATION);
+    assert_eq!(value("TILE_POINTS"), TILE_POINTS);
 }

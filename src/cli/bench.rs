@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use cardinal_tess::gpu::{GpuContext, GpuTessellator, Tessellator};
-use cardinal_tess::layout::{self, Layout};
+use cardinal_tess::internals::StoreLimit;
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 
 use crate::cli::output_file;
@@ -33,6 +33,8 @@ struct Case {
     points: usize,
     bytes: usize,
     gpu_kernel_s: Option<f64>,
+    /// The store-limit kernel: the same bytes in the same layout, no arithmetic (its best shape).
+    gpu_store_limit_s: Option<f64>,
     gpu_end_to_end_s: Option<f64>,
     cpu_1t_s: f64,
     cpu_all_s: f64,
@@ -110,12 +112,11 @@ impl KernelTimer {
         KernelTimer { queries }
     }
 
+    /// GPU time of the compute pass that `record` fills.
     fn measure(
         &self,
         context: &GpuContext,
-        tessellator: &Tessellator,
-        prepared: &cardinal_tess::gpu::PreparedBatch,
-        output: &cardinal_tess::gpu::GpuOutput,
+        record: impl FnOnce(&mut wgpu::ComputePass<'_>) -> Result<(), String>,
     ) -> Result<Duration, String> {
         let (device, queue) = (context.device(), context.queue());
         let mut encoder = device.create_command_encoder(&Default::default());
@@ -129,7 +130,7 @@ impl KernelTimer {
                 label: Some("cardinal-tess bench kernel"),
                 timestamp_writes,
             });
-            tessellator.record_in_pass(&mut pass, prepared, output).map_err(|e| e.to_string())?;
+            record(&mut pass)?;
         }
         if let Some((set, resolve, read)) = &self.queries {
             encoder.resolve_query_set(set, 0..2, resolve, 0);
@@ -147,32 +148,72 @@ impl KernelTimer {
     }
 }
 
-fn run_case(
-    dims: Dims,
-    target: usize,
-    gpu: Option<&mut (GpuContext, GpuTessellator, Tessellator)>,
-) -> Result<Case, String> {
+/// Shapes of the store-limit kernel tried in every case (invocations per workgroup, vectors per
+/// invocation as a multiple of the tessellate kernel's tile); the fastest is reported.
+const STORE_LIMIT_SHAPES: [(u32, u32); 4] = [(64, 1), (256, 1), (64, 4), (256, 4)];
+
+/// The GPU side of the benchmark: the headless path, the engine, and the store-limit kernels.
+struct Gpu {
+    context: GpuContext,
+    headless: GpuTessellator,
+    tessellator: Tessellator,
+    /// Per dimension (2D, 3D), the store-limit pipelines of [`STORE_LIMIT_SHAPES`].
+    store_limits: Vec<[StoreLimit; 4]>,
+}
+
+impl Gpu {
+    fn new() -> cardinal_tess::Result<Self> {
+        let context = GpuContext::new()?;
+        let headless = GpuTessellator::new(&context)?;
+        let tessellator = Tessellator::new(context.device())?;
+        let mut store_limits = Vec::new();
+        for dims in [2u32, 3] {
+            // A tile is 16 points: 4 * dims vectors.
+            let shape = |(workgroup, tiles): (u32, u32)| StoreLimit::new(context.device(), workgroup, tiles * 4 * dims);
+            store_limits.push([
+                shape(STORE_LIMIT_SHAPES[0])?,
+                shape(STORE_LIMIT_SHAPES[1])?,
+                shape(STORE_LIMIT_SHAPES[2])?,
+                shape(STORE_LIMIT_SHAPES[3])?,
+            ]);
+        }
+        Ok(Gpu { context, headless, tessellator, store_limits })
+    }
+}
+
+fn run_case(dims: Dims, target: usize, gpu: Option<&mut Gpu>) -> Result<Case, String> {
     let batch = batch(dims, target);
     let options = TessellateOptions::DEFAULT.with_samples(SAMPLES);
     let err = |e: cardinal_tess::Error| e.to_string();
     // The CPU path's kernel, like the GPU's: layout and windows prepared once, output reused.
-    let layout = Layout::new(&batch, &options).map_err(err)?;
-    let windows: Vec<f32> = layout::windows(&batch);
-    let points = layout.point_count();
+    let cpu_prepared = cpu::Prepared::new(&batch, &options).map_err(err)?;
+    let points = cpu_prepared.point_count();
     let floats = points * dims.count();
     let mut out = vec![1.0f32; floats];
-    cpu::evaluate_into(&layout, &windows, dims, &options, &mut out, None, false).map_err(err)?;
-    let mut cpu_kernel =
-        |parallel| Ok(timed(|| cpu::evaluate_into(&layout, &windows, dims, &options, &mut out, None, parallel)));
+    cpu_prepared.evaluate_into(&mut out, None, false).map_err(err)?;
+    let mut cpu_kernel = |parallel| Ok(timed(|| cpu_prepared.evaluate_into(&mut out, None, parallel)));
     let (cpu_1t_s, cpu_all_s) = (median(|| cpu_kernel(false))?, median(|| cpu_kernel(true))?);
     let (fill_1t_s, fill_all_s) = (median(|| Ok(fill(&mut out, false)))?, median(|| Ok(fill(&mut out, true)))?);
-    let (mut gpu_kernel_s, mut gpu_end_to_end_s) = (None, None);
-    if let Some((context, headless, tessellator)) = gpu {
+    let (mut gpu_kernel_s, mut gpu_store_limit_s, mut gpu_end_to_end_s) = (None, None, None);
+    if let Some(Gpu { context, headless, tessellator, store_limits }) = gpu {
         let (device, queue) = (context.device(), context.queue());
         let prepared = tessellator.prepare(device, queue, &batch, &options).map_err(err)?;
         let output = tessellator.create_output(device, queue, &prepared).map_err(err)?;
         let timer = KernelTimer::new(device);
-        gpu_kernel_s = Some(median(|| timer.measure(context, tessellator, &prepared, &output))?);
+        let kernel =
+            |pass: &mut wgpu::ComputePass<'_>| tessellator.record_in_pass(pass, &prepared, &output).map_err(err);
+        gpu_kernel_s = Some(median(|| timer.measure(context, kernel))?);
+        // Into the same buffer the kernel writes, so both see the same memory.
+        let mut fastest = f64::INFINITY;
+        for limit in &store_limits[dims.count() - 2] {
+            let run = limit.bind(device, queue, output.buffer(), output.size());
+            let record = |pass: &mut wgpu::ComputePass<'_>| {
+                limit.record(pass, &run);
+                Ok(())
+            };
+            fastest = fastest.min(median(|| timer.measure(context, record))?);
+        }
+        gpu_store_limit_s = Some(fastest);
         gpu_end_to_end_s = Some(median(|| {
             let start = Instant::now();
             headless.tessellate(&batch, &options).map_err(err)?;
@@ -184,6 +225,7 @@ fn run_case(
         points,
         bytes: floats * 4,
         gpu_kernel_s,
+        gpu_store_limit_s,
         gpu_end_to_end_s,
         cpu_1t_s,
         cpu_all_s,
@@ -202,23 +244,19 @@ fn rate(points: usize, bytes: usize, seconds: Option<f64>) -> String {
 
 pub fn run(args: Args) -> Result<(), String> {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let mut gpu = match GpuContext::new().and_then(|c| {
-        let headless = GpuTessellator::new(&c)?;
-        let tessellator = Tessellator::new(c.device())?;
-        Ok((c, headless, tessellator))
-    }) {
+    let mut gpu = match Gpu::new() {
         Ok(gpu) => Some(gpu),
         Err(e) => {
             eprintln!("cardinal-tess: {e}; benchmarking the CPU only");
             None
         }
     };
-    let adapter = gpu.as_ref().map_or("none".to_string(), |(c, _, _)| {
-        let info = c.adapter_info();
+    let adapter = gpu.as_ref().map_or("none".to_string(), |g| {
+        let info = g.context.adapter_info();
         format!("{} ({:?}, {:?})", info.name, info.backend, info.device_type)
     });
     let kernel_timing = match &gpu {
-        Some((c, _, _)) if c.device().features().contains(wgpu::Features::TIMESTAMP_QUERY) => "pass timestamps",
+        Some(g) if g.context.device().features().contains(wgpu::Features::TIMESTAMP_QUERY) => "pass timestamps",
         Some(_) => "submit to done",
         None => "-",
     };
@@ -227,13 +265,15 @@ pub fn run(args: Args) -> Result<(), String> {
         "medians of {MIN_RUNS} to {MAX_RUNS} runs after a warm-up; M points/s (GB/s written); GPU kernel by {kernel_timing}"
     );
     println!(
-        "kernels (GPU, CPU) write a reused output from prepared inputs; GPU end to end uploads, dispatches and reads back"
+        "kernels (GPU, CPU) write a reused output from prepared inputs; GPU store limit writes the same bytes in the \
+         same 16-byte vectors with no arithmetic (fastest shape); GPU end to end uploads, dispatches and reads back"
     );
     println!(
-        "{:>4} {:>10} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15}",
+        "{:>4} {:>10} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15}",
         "dims",
         "points",
         "GPU kernel",
+        "GPU store limit",
         "GPU end to end",
         "CPU 1 thread",
         "CPU all cores",
@@ -245,10 +285,11 @@ pub fn run(args: Args) -> Result<(), String> {
         for &target in SIZES.iter().filter(|&&s| s <= args.max_points) {
             let c = run_case(dims, target, gpu.as_mut())?;
             println!(
-                "{:>4} {:>10} {} {} {} {} {} {}",
+                "{:>4} {:>10} {} {} {} {} {} {} {}",
                 format!("{}D", c.dims),
                 c.points,
                 rate(c.points, c.bytes, c.gpu_kernel_s),
+                rate(c.points, c.bytes, c.gpu_store_limit_s),
                 rate(c.points, c.bytes, c.gpu_end_to_end_s),
                 rate(c.points, c.bytes, Some(c.cpu_1t_s)),
                 rate(c.points, c.bytes, Some(c.cpu_all_s)),
@@ -302,12 +343,13 @@ fn write_json(adapter: &str, cores: usize, cases: &[Case], out: &mut dyn Write) 
         let comma = if i + 1 < cases.len() { "," } else { "" };
         writeln!(
             out,
-            "  {{\"dims\": {}, \"points\": {}, \"bytes\": {}, \"gpu_kernel_s\": {}, \"gpu_end_to_end_s\": {}, \
+            "  {{\"dims\": {}, \"points\": {}, \"bytes\": {}, \"gpu_kernel_s\": {}, \"gpu_store_limit_s\": {}, \"gpu_end_to_end_s\": {}, \
              \"cpu_1t_s\": {}, \"cpu_all_s\": {}, \"fill_1t_s\": {}, \"fill_all_s\": {}}}{comma}",
             c.dims,
             c.points,
             c.bytes,
             json_number(c.gpu_kernel_s),
+            json_number(c.gpu_store_limit_s),
             json_number(c.gpu_end_to_end_s),
             json_number(Some(c.cpu_1t_s)),
             json_number(Some(c.cpu_all_s)),
@@ -322,8 +364,9 @@ fn write_json(adapter: &str, cores: usize, cases: &[Case], out: &mut dyn Write) 
 /// the all-core fill limit dashed.
 fn write_svg(adapter: &str, cases: &[Case], out: &mut dyn Write) -> std::io::Result<()> {
     type Path = (&'static str, &'static str, &'static str, fn(&Case) -> Option<f64>);
-    let paths: [Path; 6] = [
+    let paths: [Path; 7] = [
         ("GPU kernel", "#d62728", "", |c| c.gpu_kernel_s),
+        ("GPU store limit", "#9467bd", "4,2", |c| c.gpu_store_limit_s),
         ("GPU end to end", "#ff9896", "", |c| c.gpu_end_to_end_s),
         ("CPU 1 thread", "#1f77b4", "", |c| Some(c.cpu_1t_s)),
         ("CPU all cores", "#2ca02c", "", |c| Some(c.cpu_all_s)),

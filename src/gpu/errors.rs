@@ -1,27 +1,16 @@
 //! Turning wgpu's errors into this crate's, through error scopes instead of the panic handler.
 
-use crate::error::Error;
+use crate::error::{Error, WgpuError};
 
-/// Converts a wgpu error caught by a scope or the uncaptured handler.
+/// Converts a wgpu error caught by a scope or the uncaptured handler, keeping it as the source.
+/// Device loss is not told from the error (wgpu reports work on a lost device as a plain
+/// validation error): [`scoped`] probes the device when it catches one, and the context's
+/// device-lost callback records it.
 pub fn from_wgpu(error: wgpu::Error) -> Error {
     match error {
-        wgpu::Error::OutOfMemory { .. } => Error::OutOfMemory(error.to_string()),
-        // wgpu reports work on a lost device as a validation error whose cause says so.
-        other if error_chain(&other).contains("device is lost") => Error::DeviceLost(error_chain(&other)),
-        other => Error::Gpu(other.to_string()),
+        wgpu::Error::OutOfMemory { .. } => Error::OutOfMemory(WgpuError::new(error)),
+        other => Error::Gpu(WgpuError::new(other)),
     }
-}
-
-/// The error and all its sources, joined: wgpu puts the useful part in the sources.
-fn error_chain(error: &dyn std::error::Error) -> String {
-    let mut text = error.to_string();
-    let mut source = error.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
 }
 
 /// Runs `work` inside validation, out-of-memory and internal error scopes on this thread and

@@ -1,21 +1,23 @@
-//! The GPU path: adapter and device choice, the compute pipelines and chunking; the
-//! [`Tessellator`] middleware that records into the caller's encoder; and the headless
-//! [`GpuTessellator`] that runs a whole batch and reads it back.
+//! The GPU path: adapter and device choice; the [`Tessellator`] engine, which records into the
+//! caller's encoder (the embedding API); and the headless [`GpuTessellator`], a client of it
+//! that runs a whole batch and reads it back.
 
-mod chunks;
+pub(crate) mod chunks;
 mod context;
-mod errors;
+pub(crate) mod errors;
 mod grow_buffer;
 mod headless;
-mod pipeline;
+mod output;
+pub(crate) mod pipeline;
 mod prepared;
 pub mod preview;
 mod readback;
+pub(crate) mod store_limit;
 mod tessellator;
 
-pub use chunks::{Chunk, plan_chunks};
+pub use crate::gpu_types::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET};
 pub use context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
 pub use headless::{GpuTessellator, Pending};
-pub use pipeline::{DRAW_ARGS_SOURCE, SHADER_SOURCE, TessellatePipelines};
+pub use output::GpuOutput;
 pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
-pub use tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout, vertex_buffer_layout_xy};
+pub use tessellator::{Tessellator, draw_line_strips, vertex_buffer_layout, vertex_buffer_layout_xy};

@@ -4,22 +4,47 @@ use crate::error::Result;
 use crate::gpu::errors::{Probe, scoped};
 use crate::spline::Dims;
 
-/// The WGSL of the `tessellate` entry point: shared helpers, then the entry point.
-pub const SHADER_SOURCE: &str =
-    concat!(include_str!("../../shaders/cardinal.wgsl"), "\n", include_str!("../../shaders/tessellate.wgsl"));
+/// The WGSL of the `tessellate` entry point with 16-byte stores: shared helpers, the stores,
+/// then the entry point.
+pub const SHADER_SOURCE: &str = concat!(
+    include_str!("../../shaders/cardinal.wgsl"),
+    "\n",
+    include_str!("../../shaders/stores_vec4.wgsl"),
+    "\n",
+    include_str!("../../shaders/tessellate.wgsl")
+);
+/// The same with f32 stores, for outputs whose buffer ends inside their last 16-byte vector.
+pub const SCALAR_STORES_SHADER_SOURCE: &str = concat!(
+    include_str!("../../shaders/cardinal.wgsl"),
+    "\n",
+    include_str!("../../shaders/stores_f32.wgsl"),
+    "\n",
+    include_str!("../../shaders/tessellate.wgsl")
+);
+
+/// How a chunk's kernel stores its output: 16-byte vectors (the fast path) or f32s.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stores {
+    /// Whole 16-byte vectors: the output binding covers every vector the points touch.
+    Vectors,
+    /// One f32 at a time: the buffer ends inside the last vector.
+    Scalars,
+}
 /// The WGSL of the `write_draw_args` entry point.
 pub const DRAW_ARGS_SOURCE: &str = include_str!("../../shaders/draw_args.wgsl");
 
-/// Bind group layouts and pipelines: `tessellate` per dimension and `write_draw_args`.
+/// Bind group layouts and pipelines: `tessellate` per dimension and store width, and
+/// `write_draw_args`.
 #[derive(Debug)]
 pub struct TessellatePipelines {
-    /// Group 0 of `tessellate`: params, window points, segment records.
+    /// Group 0 of `tessellate`: params, window points, the chunk's records and tile table.
     pub inputs_layout: wgpu::BindGroupLayout,
-    /// Group 1 of `tessellate`: the output positions and where the chunk goes in them.
+    /// Group 1 of `tessellate`: the output positions, where the chunk goes in them, the tangents.
     pub output_layout: wgpu::BindGroupLayout,
     /// Group 0 of `write_draw_args`: counts and the indirect buffer.
     pub draw_args_layout: wgpu::BindGroupLayout,
-    by_dims: [wgpu::ComputePipeline; 3],
+    /// Per [`Stores`] (vectors, scalars), per dimension (2, 3, 4).
+    by_dims: [[wgpu::ComputePipeline; 3]; 2],
     draw_args: wgpu::ComputePipeline,
     /// Bound as the tangents output when a batch asks for none (the shader never writes it).
     pub no_tangents: wgpu::Buffer,
@@ -67,14 +92,15 @@ impl TessellatePipelines {
                     immediate_size: 0,
                 })
             };
-            let tessellate_module = module("cardinal-tess tessellate shader", SHADER_SOURCE);
+            let vector_module = module("cardinal-tess tessellate shader", SHADER_SOURCE);
+            let scalar_module = module("cardinal-tess tessellate shader, f32 stores", SCALAR_STORES_SHADER_SOURCE);
             let tessellate_layout =
                 pipeline_layout("cardinal-tess tessellate layout", &[Some(&inputs_layout), Some(&output_layout)]);
-            let pipeline = |dims: Dims| {
+            let pipeline = |module: &wgpu::ShaderModule, dims: Dims| {
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(&format!("cardinal-tess tessellate {}D", dims.count())),
                     layout: Some(&tessellate_layout),
-                    module: &tessellate_module,
+                    module,
                     entry_point: Some("tessellate"),
                     compilation_options: wgpu::PipelineCompilationOptions {
                         constants: &[("DIMS", dims.count() as f64)],
@@ -83,7 +109,8 @@ impl TessellatePipelines {
                     cache: None,
                 })
             };
-            let by_dims = [pipeline(Dims::D2), pipeline(Dims::D3), pipeline(Dims::D4)];
+            let by_dims = [&vector_module, &scalar_module]
+                .map(|module| [Dims::D2, Dims::D3, Dims::D4].map(|dims| pipeline(module, dims)));
             let draw_args = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some("cardinal-tess write_draw_args"),
                 layout: Some(&pipeline_layout("cardinal-tess draw args layout", &[Some(&draw_args_layout)])),
@@ -102,9 +129,9 @@ impl TessellatePipelines {
         })
     }
 
-    /// The `tessellate` pipeline for `dims`-component points.
-    pub fn tessellate(&self, dims: Dims) -> &wgpu::ComputePipeline {
-        &self.by_dims[dims.count() - 2]
+    /// The `tessellate` pipeline for `dims`-component points stored as `stores` says.
+    pub fn tessellate(&self, dims: Dims, stores: Stores) -> &wgpu::ComputePipeline {
+        &self.by_dims[usize::from(stores == Stores::Scalars)][dims.count() - 2]
     }
 
     /// The `write_draw_args` pipeline.

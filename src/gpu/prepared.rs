@@ -1,5 +1,5 @@
-//! A batch uploaded for recording: window points, segment records and per-chunk parameters in
-//! buffers it keeps, plus the line-strip index buffer and the indirect draw arguments.
+//! A batch uploaded for recording: window points, per-chunk tables and parameters in buffers it
+//! keeps, plus (for drawing) the line-strip index buffer and the indirect draw arguments.
 
 use std::ops::Range;
 
@@ -13,9 +13,9 @@ use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 pub const PRIMITIVE_RESTART: u32 = u32::MAX;
 
 /// What decides segment records, chunks and indices; positions and tension do not.
-#[derive(Clone, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Topology {
-    pub dims: Option<Dims>,
+    pub dims: Dims,
     pub samples: u32,
     /// Outputs hold a tangents buffer or not.
     pub tangents: bool,
@@ -26,7 +26,7 @@ pub(crate) struct Topology {
 impl Topology {
     /// Whether `batch` with `options` has this topology (compared in place, no allocation).
     pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
-        self.dims == Some(batch.dims())
+        self.dims == batch.dims()
             && self.samples == options.samples
             && self.tangents == options.tangents
             && self.offsets == batch.offsets()
@@ -35,7 +35,7 @@ impl Topology {
 
     pub fn of(batch: &CurveBatch, options: &TessellateOptions) -> Self {
         Topology {
-            dims: Some(batch.dims()),
+            dims: batch.dims(),
             samples: options.samples,
             tangents: options.tangents,
             offsets: batch.offsets().to_vec(),
@@ -48,11 +48,46 @@ impl Topology {
 #[derive(Debug)]
 pub(crate) struct PreparedChunk {
     pub chunk: Chunk,
-    pub groups: [u32; 2],
     pub params_offset: u64,
     pub points: Range<u64>,
-    pub segments: Range<u64>,
-    pub inputs: Option<wgpu::BindGroup>,
+    pub inputs: wgpu::BindGroup,
+}
+
+/// What a batch can be recorded with once its rebuild completed.
+#[derive(Debug)]
+pub(crate) struct Ready {
+    pub topology: Topology,
+    pub point_count: usize,
+    pub chunks: Vec<PreparedChunk>,
+    /// The line strips and indirect arguments; `None` for batches prepared only to be read back.
+    pub draw: Option<DrawState>,
+}
+
+/// The index count and the bind group that writes the indirect draw arguments.
+#[derive(Debug)]
+pub(crate) struct DrawState {
+    pub index_count: u32,
+    pub args_group: wgpu::BindGroup,
+}
+
+/// Whether a batch can be recorded: a topology change or a failed rebuild leaves it `Unprepared`
+/// (records refuse it, outputs made before no longer fit it) until an update succeeds.
+#[derive(Debug)]
+pub(crate) enum State {
+    Unprepared,
+    Ready(Ready),
+}
+
+/// The buffers a prepared batch keeps between updates (they grow and never shrink).
+#[derive(Debug)]
+pub(crate) struct BatchBuffers {
+    pub points: GrowBuffer,
+    /// Per chunk: its segment records, then its tile table.
+    pub tables: GrowBuffer,
+    pub params: GrowBuffer,
+    pub indices: GrowBuffer,
+    pub counts: GrowBuffer,
+    pub draw_args: GrowBuffer,
 }
 
 /// A batch prepared by a [`Tessellator`](crate::gpu::Tessellator): record it as often as you like;
@@ -64,22 +99,13 @@ pub struct PreparedBatch {
     pub(crate) id: u64,
     /// Bumped whenever the chunk layout changes, which invalidates outputs made before.
     pub(crate) generation: u64,
-    pub(crate) topology: Topology,
-    pub(crate) dims: Dims,
+    pub(crate) state: State,
     pub(crate) options: TessellateOptions,
-    pub(crate) point_count: usize,
-    pub(crate) index_count: u32,
-    pub(crate) chunks: Vec<PreparedChunk>,
-    pub(crate) points: GrowBuffer,
-    pub(crate) segments: GrowBuffer,
-    pub(crate) params: GrowBuffer,
-    pub(crate) indices: GrowBuffer,
-    pub(crate) counts: GrowBuffer,
-    pub(crate) draw_args: GrowBuffer,
-    pub(crate) draw_args_group: Option<wgpu::BindGroup>,
+    pub(crate) buffers: BatchBuffers,
     pub(crate) buffers_created: u64,
-    /// The last upload's window points, kept to reuse the allocation.
+    /// The last upload's window points and tables, kept to reuse the allocations.
     pub(crate) windows: Vec<f32>,
+    pub(crate) tables: Vec<u32>,
 }
 
 impl PreparedBatch {
@@ -89,43 +115,49 @@ impl PreparedBatch {
             owner,
             id,
             generation: 0,
-            topology: Topology::default(),
-            dims: Dims::D2,
+            state: State::Unprepared,
             options: TessellateOptions::DEFAULT,
-            point_count: 0,
-            index_count: 0,
-            chunks: Vec::new(),
-            points: GrowBuffer::new("cardinal-tess prepared points", U::STORAGE | U::COPY_DST),
-            segments: GrowBuffer::new("cardinal-tess prepared segments", U::STORAGE | U::COPY_DST),
-            params: GrowBuffer::new("cardinal-tess prepared params", U::UNIFORM | U::COPY_DST),
-            indices: GrowBuffer::new("cardinal-tess line-strip indices", U::INDEX | U::COPY_DST),
-            counts: GrowBuffer::new("cardinal-tess draw counts", U::UNIFORM | U::COPY_DST),
-            draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
-            draw_args_group: None,
+            buffers: BatchBuffers {
+                points: GrowBuffer::new("cardinal-tess prepared points", U::STORAGE | U::COPY_DST),
+                tables: GrowBuffer::new("cardinal-tess prepared tables", U::STORAGE | U::COPY_DST),
+                params: GrowBuffer::new("cardinal-tess prepared params", U::UNIFORM | U::COPY_DST),
+                indices: GrowBuffer::new("cardinal-tess line-strip indices", U::INDEX | U::COPY_DST),
+                counts: GrowBuffer::new("cardinal-tess draw counts", U::UNIFORM | U::COPY_DST),
+                draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
+            },
             buffers_created: 0,
             windows: Vec::new(),
+            tables: Vec::new(),
         }
     }
 
-    /// Components per point.
+    /// The batch as last prepared, if its last update succeeded.
+    pub(crate) fn ready(&self) -> Option<&Ready> {
+        match &self.state {
+            State::Ready(ready) => Some(ready),
+            State::Unprepared => None,
+        }
+    }
+
+    /// Components per point (2 while a failed update leaves the batch unprepared).
     pub fn dims(&self) -> Dims {
-        self.dims
+        self.ready().map_or(Dims::D2, |r| r.topology.dims)
     }
     /// The options it was prepared with.
     pub fn options(&self) -> TessellateOptions {
         self.options
     }
-    /// Output points a record writes.
+    /// Output points a record writes (0 while unprepared).
     pub fn point_count(&self) -> usize {
-        self.point_count
+        self.ready().map_or(0, |r| r.point_count)
     }
     /// Bytes of output a record writes.
     pub fn output_bytes(&self) -> u64 {
-        (self.point_count * self.dims.count() * 4) as u64
+        (self.point_count() * self.dims().count() * 4) as u64
     }
     /// Chunks a record dispatches (more than one beyond a storage binding's size).
     pub fn chunk_count(&self) -> usize {
-        self.chunks.len()
+        self.ready().map_or(0, |r| r.chunks.len())
     }
     /// GPU buffers created for this batch so far (unchanged by updates that fit its buffers).
     pub fn buffers_created(&self) -> u64 {
@@ -135,17 +167,17 @@ impl PreparedBatch {
     /// Line-strip indices into the output (`wgpu::IndexFormat::Uint32`, primitive restart
     /// [`PRIMITIVE_RESTART`] between curves, closed curves closed by repeating their first point).
     pub fn index_buffer(&self) -> Option<&wgpu::Buffer> {
-        self.indices.buffer()
+        self.buffers.indices.buffer()
     }
     /// Indices in the index buffer.
     pub fn index_count(&self) -> u32 {
-        self.index_count
+        self.ready().and_then(|r| r.draw.as_ref()).map_or(0, |d| d.index_count)
     }
     /// Indirect draw arguments, written on the GPU by each record: a
-    /// `wgpu::util::DrawIndexedIndirectArgs` at [`DRAW_INDEXED_ARGS_OFFSET`](crate::gpu_types::DRAW_INDEXED_ARGS_OFFSET)
-    /// and a `wgpu::util::DrawIndirectArgs` at [`DRAW_ARGS_OFFSET`](crate::gpu_types::DRAW_ARGS_OFFSET).
+    /// `wgpu::util::DrawIndexedIndirectArgs` at [`DRAW_INDEXED_ARGS_OFFSET`](crate::gpu::DRAW_INDEXED_ARGS_OFFSET)
+    /// and a `wgpu::util::DrawIndirectArgs` at [`DRAW_ARGS_OFFSET`](crate::gpu::DRAW_ARGS_OFFSET).
     pub fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
-        self.draw_args.buffer()
+        self.buffers.draw_args.buffer()
     }
 }
 

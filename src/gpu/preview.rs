@@ -160,7 +160,7 @@ pub fn render_frame(
     let [width, height] = size;
     let max = device.limits().max_texture_dimension_2d;
     if !(1..=max).contains(&width) || !(1..=max).contains(&height) {
-        return Err(Error::Gpu(format!("a {width} x {height} image is outside 1..={max} pixels a side")));
+        return Err(Error::ImageSize { width, height, max });
     }
     let bytes_per_row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
     let (target, readback) = scoped(device, Probe::Always, || {

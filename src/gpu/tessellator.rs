@@ -1,15 +1,20 @@
-//! The middleware: create once from a device, `prepare`/`update` batches (uploads), and
-//! `record` their tessellation into the caller's encoder. It never submits, polls or writes
-//! through the queue while recording, and stores no Device or Queue.
+//! The middleware, and the one GPU engine: create once from a device, `prepare`/`update` batches
+//! (uploads), make outputs, and `record` their tessellation into the caller's encoder. It never
+//! submits, polls or writes through the queue while recording, and stores no Device or Queue.
+//! The headless [`GpuTessellator`](crate::gpu::GpuTessellator) is a client of it.
 
+use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
 use crate::gpu::chunks::plan_chunks;
 use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{TessellatePipelines, bind_group};
-use crate::gpu::prepared::{DRAW_ARGS_SIZE, PreparedBatch, PreparedChunk, Topology, line_strip_indices};
-use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord};
+pub(crate) use crate::gpu::output::GpuOutput;
+use crate::gpu::output::{bytes_needed, chunk_bindings};
+use crate::gpu::pipeline::{Stores, TessellatePipelines, bind_group};
+use crate::gpu::prepared::line_strip_indices;
+use crate::gpu::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
+use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params};
 use crate::layout::{self, Layout};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
@@ -42,59 +47,22 @@ pub struct Tessellator {
     max_chunk_bytes: u64,
 }
 
-/// Where the tessellated points go: the crate's own buffer or a range of the caller's.
-#[derive(Debug)]
-pub struct GpuOutput {
-    owner: u64,
-    prepared: u64,
-    generation: u64,
-    buffer: wgpu::Buffer,
-    offset: u64,
-    size: u64,
-    /// dF/du beside the points (same layout, offset 0), when the batch asks for tangents.
-    tangents: Option<wgpu::Buffer>,
-    /// Per chunk: the output binding and where the chunk starts in it.
-    groups: Vec<wgpu::BindGroup>,
-    _params: wgpu::Buffer,
+/// One upload: the batch, its options and its layout (made once by the caller).
+pub(crate) struct Upload<'a> {
+    pub batch: &'a CurveBatch,
+    pub options: &'a TessellateOptions,
+    pub layout: &'a Layout,
+    /// Whether the batch will be drawn (line-strip indices and indirect arguments), or only
+    /// read back.
+    pub drawable: bool,
 }
 
-impl GpuOutput {
-    /// The buffer the points are written to.
-    pub fn buffer(&self) -> &wgpu::Buffer {
-        &self.buffer
-    }
-    /// Byte offset of the first point in the buffer.
-    pub fn offset(&self) -> u64 {
-        self.offset
-    }
-    /// Bytes the points take from the offset.
-    pub fn size(&self) -> u64 {
-        self.size
-    }
-    /// The tangents buffer (the crate's own, offset 0, `dims` f32 per point), when the batch was
-    /// prepared with tangents.
-    pub fn tangent_buffer(&self) -> Option<&wgpu::Buffer> {
-        self.tangents.as_ref()
-    }
-    /// The points as a vertex buffer slice (see [`vertex_buffer_layout`]); needs VERTEX usage.
-    pub fn vertex_slice(&self) -> Result<wgpu::BufferSlice<'_>> {
-        if !self.buffer.usage().contains(wgpu::BufferUsages::VERTEX) {
-            return Err(Error::OutputUsage("VERTEX"));
-        }
-        // Never empty: `output_in` keeps a point's room even for an empty batch.
-        Ok(self.buffer.slice(self.offset..self.offset + self.size.max(4)))
-    }
-
-    /// `Ok` when this output was made for `prepared` as it is now (same batch, same topology).
-    fn check_fits(&self, prepared: &PreparedBatch) -> Result<()> {
-        if self.prepared != prepared.id {
-            return Err(Error::OutputMismatch("it was made for another prepared batch"));
-        }
-        if self.generation != prepared.generation || prepared.draw_args_group.is_none() {
-            return Err(Error::OutputMismatch("the batch's topology changed since; make the output again"));
-        }
-        Ok(())
-    }
+/// Where an output's chunks write: a storage buffer from a byte offset, and the tangents.
+pub(crate) struct Target<'a> {
+    pub buffer: &'a wgpu::Buffer,
+    pub offset: u64,
+    /// The tangents buffer (written from byte 0) when the batch asks for tangents.
+    pub tangents: Option<&'a wgpu::Buffer>,
 }
 
 impl Tessellator {
@@ -103,12 +71,18 @@ impl Tessellator {
         Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
     }
 
-    /// Caps each chunk's inputs and output at about `bytes` (below the device's binding limit;
-    /// an output binding starts at an aligned offset, so it may exceed the cap by less than that
-    /// alignment). Applies to batches prepared from now on.
+    /// Caps each chunk's bindings (its output, window points and tables) at about `bytes`,
+    /// below the device's binding limit, for batches prepared from now on. A chunk always takes
+    /// at least one tile of 16 points, and its output binding starts at an aligned offset and
+    /// ends on a whole 16-byte vector, so it may exceed the cap by less than that.
     pub fn with_max_chunk_bytes(mut self, bytes: u64) -> Self {
         self.max_chunk_bytes = bytes.max(4);
         self
+    }
+
+    /// A batch with no topology yet, owned by this tessellator.
+    pub(crate) fn empty_batch(&self) -> PreparedBatch {
+        PreparedBatch::empty(self.id, next_id())
     }
 
     /// Uploads `batch` into new buffers for recording.
@@ -119,7 +93,7 @@ impl Tessellator {
         batch: &CurveBatch,
         options: &TessellateOptions,
     ) -> Result<PreparedBatch> {
-        let mut prepared = PreparedBatch::empty(self.id, next_id());
+        let mut prepared = self.empty_batch();
         self.update(device, queue, &mut prepared, batch, options)?;
         Ok(prepared)
     }
@@ -143,91 +117,125 @@ impl Tessellator {
             return Err(Error::ForeignTessellator);
         }
         options.validate()?;
-        if prepared.topology.matches(batch, options) {
+        if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch, options));
         }
         let layout = Layout::new(batch, options)?;
-        // Until the rebuild completes the batch matches no topology, records refuse it, and
-        // outputs made before no longer fit it.
-        prepared.topology = Topology::default();
-        prepared.draw_args_group = None;
-        prepared.generation += 1;
-        scoped(device, Probe::Always, || self.rebuild(device, queue, prepared, batch, options, &layout))
+        self.upload(device, queue, prepared, &Upload { batch, options, layout: &layout, drawable: true })
     }
 
-    /// Plans the chunks of a new topology, sizes the buffers, uploads records and indices,
-    /// binds, then writes the points.
+    /// Uploads a batch whose layout the caller made: only its points when the topology is the
+    /// same (and the batch as drawable as before), else a rebuild.
+    pub(crate) fn upload(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedBatch,
+        upload: &Upload,
+    ) -> Result<()> {
+        let same = prepared.ready().is_some_and(|r| {
+            r.topology.matches(upload.batch, upload.options) && (r.draw.is_some() || !upload.drawable)
+        });
+        if same {
+            return scoped(device, Probe::OnError, || write_points(queue, prepared, upload.batch, upload.options));
+        }
+        // Until the rebuild completes the batch records nothing and fits no output made before.
+        prepared.state = State::Unprepared;
+        prepared.generation += 1;
+        let ready = scoped(device, Probe::Always, || self.rebuild(device, queue, prepared, upload))?;
+        prepared.state = State::Ready(ready);
+        Ok(())
+    }
+
+    /// Plans the chunks of a new topology, sizes the buffers, uploads tables (and for drawing,
+    /// indices), binds, then writes the points.
     fn rebuild(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         prepared: &mut PreparedBatch,
-        batch: &CurveBatch,
-        options: &TessellateOptions,
-        layout: &Layout,
-    ) -> Result<()> {
+        upload: &Upload,
+    ) -> Result<Ready> {
+        let Upload { batch, options, layout, drawable } = *upload;
         let limits = device.limits();
         let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
         let params_stride = uniform_stride(&limits, size_of::<Params>());
         let d = batch.dims().count();
-        // Leave room to bind any chunk's output at an aligned-down offset.
+        // Leave room to bind any chunk's output at an aligned-down offset, in whole vectors.
         let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
-        let cap = (max_binding - storage_align).min(self.max_chunk_bytes);
-        let (mut points_end, mut segments_end) = (0u64, 0u64);
-        prepared.chunks = plan_chunks(layout.segments(), d, options.samples, cap)
+        let cap = (max_binding - storage_align - 16).min(self.max_chunk_bytes);
+        let plan = plan_chunks(layout.segments(), d, cap);
+        let mut tables = std::mem::take(&mut prepared.tables);
+        tables.clear();
+        let (mut points_end, mut tables_words) = (0u64, Vec::with_capacity(plan.len()));
+        let mut placed = Vec::with_capacity(plan.len());
+        for chunk in plan {
+            // Each chunk's tables start at an aligned binding offset.
+            let start = (tables.len() * 4).next_multiple_of(storage_align as usize) / 4;
+            tables.resize(start, 0);
+            chunk.write_tables(layout.segments(), &mut tables);
+            tables_words.push(start..tables.len());
+            let points = points_end..points_end + (chunk.points.len() * d * 4) as u64;
+            points_end = points.end.next_multiple_of(storage_align);
+            placed.push((chunk, points));
+        }
+        let b = &mut prepared.buffers;
+        let created = &mut prepared.buffers_created;
+        b.points.ensure(device, points_end, created)?;
+        b.tables.ensure(device, (tables.len() * 4) as u64, created)?;
+        b.params.ensure(device, placed.len() as u64 * params_stride, created)?;
+        queue.write_buffer(b.tables.get(), 0, bytemuck::cast_slice(&tables));
+        prepared.tables = tables;
+
+        let chunks = placed
             .into_iter()
+            .zip(tables_words)
             .enumerate()
-            .map(|(i, chunk)| {
-                let points_bytes = (chunk.points.len() * d * 4) as u64;
-                let segments_bytes = (chunk.segments.len() * size_of::<SegmentRecord>()) as u64;
-                let (_, groups) = chunk.dispatch(options);
-                let c = PreparedChunk {
-                    groups,
-                    params_offset: i as u64 * params_stride,
-                    points: points_end..points_end + points_bytes,
-                    segments: segments_end..segments_end + segments_bytes,
-                    inputs: None,
-                    chunk,
-                };
-                points_end = c.points.end.next_multiple_of(storage_align);
-                segments_end = c.segments.end.next_multiple_of(storage_align);
-                c
+            .map(|(i, ((chunk, points), words))| {
+                let params_offset = i as u64 * params_stride;
+                let entries = [
+                    (b.params.get(), params_offset, size_of::<Params>() as u64),
+                    (b.points.get(), points.start, points.end - points.start),
+                    (b.tables.get(), words.start as u64 * 4, words.len() as u64 * 4),
+                ];
+                let inputs =
+                    bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries);
+                PreparedChunk { chunk, params_offset, points, inputs }
             })
             .collect();
-        let created = &mut prepared.buffers_created;
-        prepared.points.ensure(device, points_end, created)?;
-        prepared.segments.ensure(device, segments_end, created)?;
-        prepared.params.ensure(device, prepared.chunks.len() as u64 * params_stride, created)?;
-        prepared.counts.ensure(device, size_of::<DrawCounts>() as u64, created)?;
-        prepared.draw_args.ensure(device, DRAW_ARGS_SIZE, created)?;
-        let indices = line_strip_indices(layout, batch.ends());
-        prepared.indices.ensure(device, (indices.len() * 4) as u64, created)?;
+        let draw = drawable.then(|| self.prepare_draw(device, queue, &mut prepared.buffers, created, layout, batch));
+        let ready = Ready {
+            topology: Topology::of(batch, options),
+            point_count: layout.point_count(),
+            chunks,
+            draw: draw.transpose()?,
+        };
+        write_chunk_points(queue, &prepared.buffers, &ready.chunks, &mut prepared.windows, batch, options);
+        prepared.options = *options;
+        Ok(ready)
+    }
 
-        queue.write_buffer(prepared.indices.get(), 0, bytemuck::cast_slice(&indices));
-        prepared.index_count = indices.len() as u32;
+    /// Uploads the line-strip indices and binds the pass that writes the indirect arguments.
+    fn prepare_draw(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        b: &mut crate::gpu::prepared::BatchBuffers,
+        created: &mut u64,
+        layout: &Layout,
+        batch: &CurveBatch,
+    ) -> Result<DrawState> {
+        let indices = line_strip_indices(layout, batch.ends());
+        b.indices.ensure(device, (indices.len() * 4) as u64, created)?;
+        b.counts.ensure(device, size_of::<DrawCounts>() as u64, created)?;
+        b.draw_args.ensure(device, DRAW_ARGS_SIZE, created)?;
+        queue.write_buffer(b.indices.get(), 0, bytemuck::cast_slice(&indices));
         let counts =
             DrawCounts { index_count: indices.len() as u32, vertex_count: layout.point_count() as u32, _pad: [0; 2] };
-        queue.write_buffer(prepared.counts.get(), 0, bytemuck::bytes_of(&counts));
-        for c in prepared.chunks.iter_mut() {
-            let records = &layout.segments()[c.chunk.segments.clone()];
-            queue.write_buffer(prepared.segments.get(), c.segments.start, bytemuck::cast_slice(records));
-            let entries = [
-                (prepared.params.get(), c.params_offset, size_of::<Params>() as u64),
-                (prepared.points.get(), c.points.start, c.points.end - c.points.start),
-                (prepared.segments.get(), c.segments.start, c.segments.end - c.segments.start),
-            ];
-            c.inputs =
-                Some(bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries));
-        }
-        let entries =
-            [(prepared.counts.get(), 0, size_of::<DrawCounts>() as u64), (prepared.draw_args.get(), 0, DRAW_ARGS_SIZE)];
-        prepared.draw_args_group =
-            Some(bind_group(device, "cardinal-tess draw args", &self.pipelines.draw_args_layout, &entries));
-        prepared.dims = batch.dims();
-        prepared.point_count = layout.point_count();
-        write_points(queue, prepared, batch, options)?;
-        prepared.topology = Topology::of(batch, options);
-        Ok(())
+        queue.write_buffer(b.counts.get(), 0, bytemuck::bytes_of(&counts));
+        let entries = [(b.counts.get(), 0, size_of::<DrawCounts>() as u64), (b.draw_args.get(), 0, DRAW_ARGS_SIZE)];
+        let args_group = bind_group(device, "cardinal-tess draw args", &self.pipelines.draw_args_layout, &entries);
+        Ok(DrawState { index_count: indices.len() as u32, args_group })
     }
 
     /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points.
@@ -241,7 +249,7 @@ impl Tessellator {
         let buffer = scoped(device, Probe::Always, || {
             Ok(device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output"),
-                size: prepared.output_bytes().max(16),
+                size: prepared.output_bytes().next_multiple_of(16).max(16),
                 usage: U::STORAGE | U::VERTEX | U::COPY_SRC,
                 mapped_at_creation: false,
             }))
@@ -249,8 +257,11 @@ impl Tessellator {
         self.output_in(device, queue, prepared, &buffer, 0)
     }
 
-    /// An output in the caller's `buffer` from byte `offset` (a multiple of 4): checked for
-    /// STORAGE usage and capacity. Draw from it with VERTEX usage too.
+    /// An output in the caller's `buffer` from byte `offset` (a multiple of 4), checked for
+    /// STORAGE usage and capacity. Draw from it with VERTEX usage too. The kernel writes whole
+    /// 16-byte vectors (of the points' own bytes only): where the buffer ends inside the last
+    /// vector the points touch, that last chunk falls back to slower f32 stores, so leave up to
+    /// 12 bytes of room past the points for full speed.
     pub fn output_in(
         &self,
         device: &wgpu::Device,
@@ -262,82 +273,108 @@ impl Tessellator {
         if prepared.owner != self.id {
             return Err(Error::ForeignTessellator);
         }
+        let Some(ready) = prepared.ready() else {
+            return Err(Error::OutputMismatch("the batch was never prepared"));
+        };
+        let tangents = ready.topology.tangents;
+        let chunks = 0..ready.chunks.len();
+        scoped(device, Probe::Always, || {
+            let tangent_buffer = tangents.then(|| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("cardinal-tess tangents"),
+                    size: prepared.output_bytes().next_multiple_of(16).max(16),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                })
+            });
+            let target = Target { buffer, offset, tangents: tangent_buffer.as_ref() };
+            self.bind_output(device, queue, prepared, chunks, &target)
+        })
+    }
+
+    /// An output holding `chunks` of `prepared`, the first of them at the target's offset.
+    pub(crate) fn bind_output(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+        chunks: Range<usize>,
+        target: &Target,
+    ) -> Result<GpuOutput> {
+        let Some(ready) = prepared.ready() else {
+            return Err(Error::OutputMismatch("the batch was never prepared"));
+        };
+        let &Target { buffer, offset, tangents } = target;
         if !buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
             return Err(Error::OutputUsage("STORAGE"));
         }
         if offset % 4 != 0 {
             return Err(Error::OutputMisaligned(offset));
         }
-        if prepared.draw_args_group.is_none() {
-            return Err(Error::OutputMismatch("the batch was never prepared"));
-        }
-        let needed = prepared.output_bytes();
-        let available = buffer.size().saturating_sub(offset);
-        // Even an empty output keeps a point's room, so it can still be bound as a vertex buffer.
-        if needed.max(4) > available {
-            return Err(Error::OutputTooSmall { needed: needed.max(4), available });
-        }
         let limits = device.limits();
         let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
+        let bindings = chunk_bindings(prepared, chunks.clone(), offset, storage_align);
+        let needed = bytes_needed(&bindings, offset);
+        let available = buffer.size().saturating_sub(offset);
+        if needed > available {
+            return Err(Error::OutputTooSmall { needed, available });
+        }
+        let tangent_bindings = chunk_bindings(prepared, chunks.clone(), 0, storage_align);
+        if let Some(t) = tangents
+            && bytes_needed(&tangent_bindings, 0) > t.size()
+        {
+            return Err(Error::OutputTooSmall { needed: bytes_needed(&tangent_bindings, 0), available: t.size() });
+        }
+        let points: usize = ready.chunks[chunks.clone()].iter().map(|c| c.chunk.out.len()).sum();
+        let size = (points * ready.topology.dims.count() * 4) as u64;
         let params_stride = uniform_stride(&limits, size_of::<OutputParams>());
-        let point_bytes = (prepared.dims.count() * 4) as u64;
-        scoped(device, Probe::Always, || {
-            use wgpu::BufferUsages as U;
-            let tangent_buffer = |size| {
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("cardinal-tess tangents"),
-                    size,
-                    usage: U::STORAGE | U::VERTEX | U::COPY_SRC,
-                    mapped_at_creation: false,
-                })
-            };
-            let tangents = prepared.topology.tangents.then(|| tangent_buffer(needed.max(16)));
-            let tangent_binding = tangents.clone().unwrap_or_else(|| self.pipelines.no_tangents.clone());
-            let params = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("cardinal-tess output params"),
-                size: (prepared.chunks.len() as u64 * params_stride).max(16),
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let groups = prepared
-                .chunks
-                .iter()
-                .enumerate()
-                .map(|(i, c)| {
-                    // Bind from an aligned offset at or before the chunk and tell the shader the rest.
-                    let start = offset + c.chunk.out.start as u64 * point_bytes;
-                    let end = offset + c.chunk.out.end as u64 * point_bytes;
-                    let bind = start - start % storage_align;
-                    // The tangents buffer is the crate's, from 0: the same rule without the offset.
-                    let (t_start, t_end) = (start - offset, end - offset);
-                    let t_bind = if tangents.is_some() { t_start - t_start % storage_align } else { 0 };
-                    let t_size = if tangents.is_some() { t_end - t_bind } else { 16 };
-                    let shift = OutputParams {
-                        float_offset: ((start - bind) / 4) as u32,
-                        tangent_float_offset: ((t_start - t_bind) / 4) as u32 * u32::from(tangents.is_some()),
-                        _pad: [0; 2],
-                    };
-                    let params_offset = i as u64 * params_stride;
-                    queue.write_buffer(&params, params_offset, bytemuck::bytes_of(&shift));
-                    let entries = [
-                        (buffer, bind, end - bind),
-                        (&params, params_offset, size_of::<OutputParams>() as u64),
-                        (&tangent_binding, t_bind, t_size),
-                    ];
-                    bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries)
-                })
-                .collect();
-            Ok(GpuOutput {
-                owner: self.id,
-                prepared: prepared.id,
-                generation: prepared.generation,
-                buffer: buffer.clone(),
-                offset,
-                size: needed,
-                tangents,
-                groups,
-                _params: params,
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cardinal-tess output params"),
+            size: (bindings.len() as u64 * params_stride).max(16),
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let groups = bindings
+            .iter()
+            .zip(&tangent_bindings)
+            .enumerate()
+            .map(|(i, (b, t))| {
+                // 16-byte stores where both bindings can cover whole vectors, else f32 stores.
+                let vectors = b.vector_size(buffer.size());
+                let tangent_vectors = tangents.map(|buffer| t.vector_size(buffer.size()));
+                let (stores, size, tangent_size) = match (vectors, tangent_vectors) {
+                    (Some(size), None) => (Stores::Vectors, size, 16),
+                    (Some(size), Some(Some(tangent_size))) => (Stores::Vectors, size, tangent_size),
+                    _ => (Stores::Scalars, b.end - b.bind, t.end - t.bind),
+                };
+                let shift = OutputParams {
+                    float_offset: b.float_offset,
+                    tangent_float_offset: if tangents.is_some() { t.float_offset } else { 0 },
+                    _pad: [0; 2],
+                };
+                let params_offset = i as u64 * params_stride;
+                queue.write_buffer(&params, params_offset, bytemuck::bytes_of(&shift));
+                // Without tangents the shader never writes them: bind the placeholder whole.
+                let tangent_entry = match tangents {
+                    Some(buffer) => (buffer, t.bind, tangent_size),
+                    None => (&self.pipelines.no_tangents, 0, 16),
+                };
+                let entries =
+                    [(buffer, b.bind, size), (&params, params_offset, size_of::<OutputParams>() as u64), tangent_entry];
+                (bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries), stores)
             })
+            .collect();
+        Ok(GpuOutput {
+            owner: self.id,
+            prepared: prepared.id,
+            generation: prepared.generation,
+            buffer: buffer.clone(),
+            offset,
+            size,
+            tangents: tangents.cloned(),
+            chunks,
+            groups,
+            _params: params,
         })
     }
 
@@ -350,12 +387,13 @@ impl Tessellator {
         prepared: &PreparedBatch,
         output: &GpuOutput,
     ) -> Result<()> {
-        self.check_record(prepared, output)?;
+        let ready = self.check_record(prepared, output)?;
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("cardinal-tess tessellate"),
             timestamp_writes: None,
         });
-        self.record_in_pass(&mut pass, prepared, output)
+        self.record_ready(&mut pass, ready, output);
+        Ok(())
     }
 
     /// As [`Tessellator::record`], into a compute pass the caller already has open (its pipeline
@@ -366,30 +404,37 @@ impl Tessellator {
         prepared: &PreparedBatch,
         output: &GpuOutput,
     ) -> Result<()> {
-        self.check_record(prepared, output)?;
-        let Some(draw_args_group) = &prepared.draw_args_group else {
-            return Err(Error::OutputMismatch("the batch was never prepared"));
-        };
-        if !prepared.chunks.is_empty() {
-            pass.set_pipeline(self.pipelines.tessellate(prepared.dims));
-            for (chunk, output_group) in prepared.chunks.iter().zip(&output.groups) {
-                pass.set_bind_group(0, chunk.inputs.as_ref(), &[]);
-                pass.set_bind_group(1, output_group, &[]);
-                pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], 1);
-            }
-        }
-        pass.set_pipeline(self.pipelines.draw_args());
-        pass.set_bind_group(0, draw_args_group, &[]);
-        pass.dispatch_workgroups(1, 1, 1);
+        let ready = self.check_record(prepared, output)?;
+        self.record_ready(pass, ready, output);
         Ok(())
     }
 
+    /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
+    fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
+        let mut pipeline = None;
+        for (chunk, (output_group, stores)) in ready.chunks[output.chunks.clone()].iter().zip(&output.groups) {
+            if pipeline != Some(*stores) {
+                pass.set_pipeline(self.pipelines.tessellate(ready.topology.dims, *stores));
+                pipeline = Some(*stores);
+            }
+            pass.set_bind_group(0, &chunk.inputs, &[]);
+            pass.set_bind_group(1, output_group, &[]);
+            pass.dispatch_workgroups(chunk.chunk.groups[0], chunk.chunk.groups[1], 1);
+        }
+        if let Some(draw) = &ready.draw {
+            pass.set_pipeline(self.pipelines.draw_args());
+            pass.set_bind_group(0, &draw.args_group, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+    }
+
     /// The batch and output are this tessellator's, and the output was made for the batch as it is.
-    fn check_record(&self, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
+    fn check_record<'p>(&self, prepared: &'p PreparedBatch, output: &GpuOutput) -> Result<&'p Ready> {
         if prepared.owner != self.id || output.owner != self.id {
             return Err(Error::ForeignTessellator);
         }
-        output.check_fits(prepared)
+        output.check_fits(prepared)?;
+        prepared.ready().ok_or(Error::OutputMismatch("the batch was never prepared"))
     }
 }
 
@@ -401,19 +446,30 @@ fn write_points(
     batch: &CurveBatch,
     options: &TessellateOptions,
 ) -> Result<()> {
-    let d = batch.dims().count();
-    // Reused between updates: a same-topology update allocates nothing here.
-    let mut windows = std::mem::take(&mut prepared.windows);
-    layout::windows_into(batch, &mut windows);
-    for c in &prepared.chunks {
-        let (params, _) = c.chunk.dispatch(options);
-        queue.write_buffer(prepared.params.get(), c.params_offset, bytemuck::bytes_of(&params));
-        let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
-        queue.write_buffer(prepared.points.get(), c.points.start, bytemuck::cast_slice(points));
+    if let State::Ready(ready) = &prepared.state {
+        write_chunk_points(queue, &prepared.buffers, &ready.chunks, &mut prepared.windows, batch, options);
     }
-    prepared.windows = windows;
     prepared.options = *options;
     Ok(())
+}
+
+/// Per chunk: its parameters and window points, through `windows` (reused: a same-topology
+/// update allocates nothing here).
+fn write_chunk_points(
+    queue: &wgpu::Queue,
+    buffers: &crate::gpu::prepared::BatchBuffers,
+    chunks: &[PreparedChunk],
+    windows: &mut Vec<f32>,
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+) {
+    let d = batch.dims().count();
+    layout::windows_into(batch, windows);
+    for c in chunks {
+        queue.write_buffer(buffers.params.get(), c.params_offset, bytemuck::bytes_of(&c.chunk.params(options)));
+        let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
+        queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(points));
+    }
 }
 
 /// Bytes between per-chunk uniforms of `size` bytes: the device's uniform offset alignment.

@@ -1,0 +1,112 @@
+//! Where a prepared batch's points go: the crate's buffer or a range of the caller's, bound
+//! chunk by chunk for the kernel's 16-byte stores.
+
+use std::ops::Range;
+
+use crate::error::{Error, Result};
+use crate::gpu::pipeline::Stores;
+use crate::gpu::prepared::PreparedBatch;
+
+/// Where the tessellated points go: the crate's own buffer or a range of the caller's.
+#[derive(Debug)]
+pub struct GpuOutput {
+    pub(crate) owner: u64,
+    pub(crate) prepared: u64,
+    pub(crate) generation: u64,
+    pub(crate) buffer: wgpu::Buffer,
+    pub(crate) offset: u64,
+    pub(crate) size: u64,
+    /// dF/du beside the points (same layout, from offset 0), when the batch asks for tangents.
+    pub(crate) tangents: Option<wgpu::Buffer>,
+    /// The prepared chunks this output holds: all of them, except for the headless
+    /// tessellator's one-chunk readback outputs.
+    pub(crate) chunks: Range<usize>,
+    /// Per chunk held: the output binding (where the chunk starts in it) and how it is stored.
+    pub(crate) groups: Vec<(wgpu::BindGroup, Stores)>,
+    pub(crate) _params: wgpu::Buffer,
+}
+
+impl GpuOutput {
+    /// The buffer the points are written to.
+    pub fn buffer(&self) -> &wgpu::Buffer {
+        &self.buffer
+    }
+    /// Byte offset of the first point in the buffer.
+    pub fn offset(&self) -> u64 {
+        self.offset
+    }
+    /// Bytes the points take from the offset.
+    pub fn size(&self) -> u64 {
+        self.size
+    }
+    /// The tangents buffer (the crate's own, offset 0, `dims` f32 per point), when the batch was
+    /// prepared with tangents.
+    pub fn tangent_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.tangents.as_ref()
+    }
+    /// The points as a vertex buffer slice (see [`vertex_buffer_layout`](crate::gpu::vertex_buffer_layout));
+    /// needs VERTEX usage.
+    pub fn vertex_slice(&self) -> Result<wgpu::BufferSlice<'_>> {
+        if !self.buffer.usage().contains(wgpu::BufferUsages::VERTEX) {
+            return Err(Error::OutputUsage("VERTEX"));
+        }
+        // Never empty: `output_in` keeps a point's room even for an empty batch.
+        Ok(self.buffer.slice(self.offset..self.offset + self.size.max(4)))
+    }
+
+    /// `Ok` when this output was made for `prepared` as it is now (same batch, same topology).
+    pub(crate) fn check_fits(&self, prepared: &PreparedBatch) -> Result<()> {
+        if self.prepared != prepared.id {
+            return Err(Error::OutputMismatch("it was made for another prepared batch"));
+        }
+        if self.generation != prepared.generation || prepared.ready().is_none() {
+            return Err(Error::OutputMismatch("the batch's topology changed since; make the output again"));
+        }
+        Ok(())
+    }
+}
+
+/// Where one chunk's output binding goes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct ChunkBinding {
+    /// The binding's start: aligned down from the chunk's first point.
+    pub bind: u64,
+    /// The end of the chunk's points.
+    pub end: u64,
+    /// f32 index of the chunk's first point in the binding.
+    pub float_offset: u32,
+}
+
+impl ChunkBinding {
+    /// The binding's size in whole 16-byte vectors, if a buffer of `buffer_size` bytes holds it.
+    pub fn vector_size(&self, buffer_size: u64) -> Option<u64> {
+        let size = (self.end - self.bind).next_multiple_of(16);
+        (self.bind + size <= buffer_size).then_some(size)
+    }
+}
+
+/// Where the output bindings of `chunks` go when the first of them starts at byte `offset`.
+pub(crate) fn chunk_bindings(
+    prepared: &PreparedBatch,
+    chunks: Range<usize>,
+    offset: u64,
+    storage_align: u64,
+) -> Vec<ChunkBinding> {
+    let Some(ready) = prepared.ready() else { return Vec::new() };
+    let point_bytes = (ready.topology.dims.count() * 4) as u64;
+    let first_out = ready.chunks.get(chunks.start).map_or(0, |c| c.chunk.out.start);
+    ready.chunks[chunks]
+        .iter()
+        .map(|c| {
+            let start = offset + (c.chunk.out.start - first_out) as u64 * point_bytes;
+            let end = offset + (c.chunk.out.end - first_out) as u64 * point_bytes;
+            let bind = start - start % storage_align;
+            ChunkBinding { bind, end, float_offset: ((start - bind) / 4) as u32 }
+        })
+        .collect()
+}
+
+/// Bytes an output of `chunks` needs from `offset`: its points, at least one point's room.
+pub(crate) fn bytes_needed(bindings: &[ChunkBinding], offset: u64) -> u64 {
+    bindings.last().map_or(0, |b| b.end - offset).max(4)
+}

@@ -1,0 +1,102 @@
+//! The benchmark's store-limit kernel: the tessellate kernel's output bytes in its layout
+//! (contiguous 16-byte vectors), written with no arithmetic, in a shape of the caller's choice.
+
+use crate::error::Result;
+use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::pipeline::bind_group;
+
+/// The WGSL of the `store_limit` entry point.
+pub const STORE_LIMIT_SOURCE: &str = include_str!("../../shaders/store_limit.wgsl");
+
+/// The pipeline for one shape: invocations per workgroup and vectors per invocation.
+#[derive(Debug)]
+pub struct StoreLimit {
+    pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
+    workgroup_size: u32,
+    vectors_per_invocation: u32,
+}
+
+/// A store-limit dispatch bound to an output buffer.
+#[derive(Debug)]
+pub struct StoreLimitRun {
+    group: wgpu::BindGroup,
+    groups: [u32; 2],
+    _params: wgpu::Buffer,
+}
+
+impl StoreLimit {
+    /// Compiles the kernel with `workgroup_size` invocations per workgroup, each writing
+    /// `vectors_per_invocation` consecutive vectors.
+    pub fn new(device: &wgpu::Device, workgroup_size: u32, vectors_per_invocation: u32) -> Result<Self> {
+        scoped(device, Probe::Always, || {
+            let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
+                count: None,
+            };
+            let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("cardinal-tess store limit layout"),
+                entries: &[
+                    entry(0, wgpu::BufferBindingType::Uniform),
+                    entry(1, wgpu::BufferBindingType::Storage { read_only: false }),
+                ],
+            });
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("cardinal-tess store limit shader"),
+                source: wgpu::ShaderSource::Wgsl(STORE_LIMIT_SOURCE.into()),
+            });
+            let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("cardinal-tess store limit"),
+                layout: Some(&device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("cardinal-tess store limit pipeline layout"),
+                    bind_group_layouts: &[Some(&layout)],
+                    immediate_size: 0,
+                })),
+                module: &module,
+                entry_point: Some("store_limit"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &[
+                        ("WORKGROUP_SIZE", f64::from(workgroup_size)),
+                        ("VECTORS_PER_INVOCATION", f64::from(vectors_per_invocation)),
+                    ],
+                    ..Default::default()
+                },
+                cache: None,
+            });
+            Ok(StoreLimit { pipeline, layout, workgroup_size, vectors_per_invocation })
+        })
+    }
+
+    /// A dispatch writing the first `bytes` (rounded up to whole vectors) of `buffer`.
+    pub fn bind(&self, device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: u64) -> StoreLimitRun {
+        let vectors = bytes.div_ceil(16);
+        let invocations = vectors.div_ceil(u64::from(self.vectors_per_invocation));
+        let workgroups = invocations.div_ceil(u64::from(self.workgroup_size)).max(1);
+        let x = workgroups.min(65535);
+        let groups = [x as u32, workgroups.div_ceil(x) as u32];
+        let params = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cardinal-tess store limit params"),
+            size: 16,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let words = [vectors as u32, groups[0] * self.workgroup_size, 0, 0];
+        queue.write_buffer(&params, 0, bytemuck::cast_slice(&words));
+        let group = bind_group(
+            device,
+            "cardinal-tess store limit",
+            &self.layout,
+            &[(&params, 0, 16), (buffer, 0, vectors * 16)],
+        );
+        StoreLimitRun { group, groups, _params: params }
+    }
+
+    /// Records `run` into `pass`.
+    pub fn record(&self, pass: &mut wgpu::ComputePass<'_>, run: &StoreLimitRun) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &run.group, &[]);
+        pass.dispatch_workgroups(run.groups[0], run.groups[1], 1);
+    }
+}
