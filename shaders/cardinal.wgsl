@@ -81,28 +81,41 @@ fn nonuniform_tangents(w: Window, k: f32, alpha: f32) -> array<vec4<f32>, 2> {
     return array<vec4<f32>, 2>(t1 * (dt1 * 2.0 * k), t2 * (dt1 * 2.0 * k));
 }
 
+// What a segment's basis weights multiply: its window for the cardinal basis (alpha = 0), else
+// P_i, T_i, P_{i+1}, T_{i+1} for the Hermite basis. A per-segment choice, made once per segment.
+fn basis_inputs(w: Window, t: array<vec4<f32>, 2>, alpha: f32) -> Window {
+    if alpha == 0.0 {
+        return w;
+    }
+    return Window(w.p1, t[0], w.p2, t[1]);
+}
+
+// Sample j of a segment from its basis inputs q and end points p1, p2: the control points
+// themselves at u = 0 and u = 1 (bit for bit), in between the weighted sum of the cardinal basis
+// (alpha = 0) or the Hermite basis. Branch-free, so that invocations evaluating the same j
+// share the basis whatever their segment.
+fn sample_point_from(q: Window, p1: vec4<f32>, p2: vec4<f32>, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
+    let u = sample_u(j, samples);
+    let basis = select(hermite_basis(u), cardinal_basis(u, k), alpha == 0.0);
+    let v = weighted(q.p0, q.p1, q.p2, q.p3, basis);
+    return select(select(v, p2, j == samples), p1, j == 0u);
+}
+
+// dF/du at sample j from the segment's basis inputs q.
+fn sample_tangent_from(q: Window, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
+    let u = sample_u(j, samples);
+    let basis = select(hermite_basis_derivative(u), cardinal_basis_derivative(u, k), alpha == 0.0);
+    return weighted(q.p0, q.p1, q.p2, q.p3, basis);
+}
+
 // Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit);
 // in between the cardinal basis over the window (alpha = 0) or the Hermite cubic with tangents
 // t (alpha > 0). Mirrors `sample_point` in src/cpu.rs.
 fn sample_point(w: Window, t: array<vec4<f32>, 2>, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
-    if j == 0u {
-        return w.p1;
-    }
-    if j == samples {
-        return w.p2;
-    }
-    let u = sample_u(j, samples);
-    if alpha == 0.0 {
-        return weighted(w.p0, w.p1, w.p2, w.p3, cardinal_basis(u, k));
-    }
-    return weighted(w.p1, t[0], w.p2, t[1], hermite_basis(u));
+    return sample_point_from(basis_inputs(w, t, alpha), w.p1, w.p2, j, samples, k, alpha);
 }
 
 // dF/du at sample j. Mirrors `sample_tangent` in src/cpu.rs.
 fn sample_tangent(w: Window, t: array<vec4<f32>, 2>, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
-    let u = sample_u(j, samples);
-    if alpha == 0.0 {
-        return weighted(w.p0, w.p1, w.p2, w.p3, cardinal_basis_derivative(u, k));
-    }
-    return weighted(w.p1, t[0], w.p2, t[1], hermite_basis_derivative(u));
+    return sample_tangent_from(basis_inputs(w, t, alpha), j, samples, k, alpha);
 }

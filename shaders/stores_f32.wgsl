@@ -4,19 +4,18 @@
 @group(1) @binding(0) var<storage, read_write> positions: array<f32>;
 @group(1) @binding(2) var<storage, read_write> tangents: array<f32>;
 
-// Stores the 4 floats from chunk float f, none at or past `limit`, one by one.
-fn store(f: u32, v: vec4<f32>, limit: u32, tangent: bool) {
-    var g = output.float_offset + f;
-    if tangent {
-        g = output.tangent_float_offset + f;
-    }
+// Binding floats 4 v .. 4 v + 3.
+fn store_vector(v: u32, value: vec4<f32>, tangent: bool) {
     for (var i = 0u; i < 4u; i++) {
-        if f + i < limit {
-            if tangent {
-                tangents[g + i] = v[i];
-            } else {
-                positions[g + i] = v[i];
-            }
-        }
+        store_float(4u * v + i, value[i], tangent);
+    }
+}
+
+// Binding float f.
+fn store_float(f: u32, value: f32, tangent: bool) {
+    if tangent {
+        tangents[f] = value;
+    } else {
+        positions[f] = value;
     }
 }

@@ -31,20 +31,16 @@ pub struct Params {
     pub flags: u32,
     /// Subtracted from `first_point`: the window point at index 0 of this chunk's points binding.
     pub point_base: u32,
-    /// The batch's output point at index 0 of this chunk.
+    /// Subtracted from `out_offset`: the output point at the start of this chunk.
     pub out_base: u32,
-    /// Output points in this chunk.
-    pub out_count: u32,
-    /// Tiles of [`TILE_POINTS`] points in this chunk.
-    pub tile_count: u32,
-    /// Invocations per row of the 2D dispatch (workgroups in x times the workgroup size).
-    pub row_width: u32,
-    /// u32 index in the chunk's tables binding where its tile table starts (after its records).
-    pub tile_table: u32,
     /// Segment records in this chunk.
     pub segment_count: u32,
+    /// Workgroups of the dispatch in x (segments run over x, then z).
+    pub groups_x: u32,
+    /// The block of samples of workgroup y = 0.
+    pub block_base: u32,
     /// Pads the uniform to a multiple of 16 bytes.
-    pub _pad: u32,
+    pub _pad: [u32; 3],
 }
 
 /// `Params::flags` bit: write tangents. Keep in sync with the shader.
@@ -85,6 +81,6 @@ pub const DRAW_ARGS_BUFFER_SIZE: u64 = 36;
 
 /// Workgroup size of the tessellate entry point. Keep in sync with shaders/tessellate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
-/// Consecutive output points one invocation writes (a tile), as whole 16-byte vectors in every
-/// dimension. Keep in sync with the shader.
-pub const TILE_POINTS: u32 = 16;
+/// Consecutive samples of one segment that one invocation evaluates (a block; the workgroup's y
+/// picks it, so the whole workgroup shares its samples). Keep in sync with the shader.
+pub const BLOCK_POINTS: u32 = 16;

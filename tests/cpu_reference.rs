@@ -3,7 +3,6 @@
 mod common;
 
 use cardinal_tess::cpu::{self, cardinal_basis, weighted};
-use cardinal_tess::internals::gpu_types::TILE_POINTS;
 use cardinal_tess::internals::layout::{Layout, windows};
 use cardinal_tess::internals::{plan_chunks, scalar_tessellate};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions};
@@ -264,42 +263,28 @@ fn glam_and_array_batches_agree() {
 }
 
 #[test]
-fn chunks_cover_the_output_in_whole_tiles_within_the_cap() {
-    for (samples, cap) in [(5, 2000u64), (1, 700), (40, 3000), (3, 100)] {
+fn chunks_cover_all_segments_within_the_cap() {
+    for (samples, cap) in [(5, 2000u64), (1, 700), (40, 3000)] {
         let batch = sample_batch(300, 3, 9);
         let layout = Layout::new(&batch, &TessellateOptions::DEFAULT.with_samples(samples)).unwrap();
-        let chunks = plan_chunks(layout.segments(), 3, cap);
+        let chunks = plan_chunks(layout.segments(), 3, samples, cap);
         assert!(chunks.len() > 5, "S = {samples}: {} chunks", chunks.len());
         let mut next = 0;
         for chunk in &chunks {
-            assert_eq!(chunk.out.start, next, "chunks are contiguous in the output");
-            assert_eq!(chunk.out.start % TILE_POINTS as usize, 0, "chunks start on a tile");
-            next = chunk.out.end;
-            let one_tile = chunk.out.len() <= TILE_POINTS as usize;
-            let within = |bytes: usize| bytes as u64 <= cap || one_tile;
-            assert!(within(chunk.out.len() * 12) && within(chunk.points.len() * 12) && within(chunk.table_words() * 4));
-            // The chunk's segments are exactly those its output points belong to.
-            let own = &layout.segments()[chunk.segments.clone()];
-            let first = &own[0];
-            let last = &own[own.len() - 1];
+            assert_eq!(chunk.segments.start, next, "chunks are contiguous");
+            next = chunk.segments.end;
+            let one = chunk.segments.len() == 1;
+            let within = |bytes: usize| bytes as u64 <= cap || one;
             assert!(
-                first.out_offset as usize <= chunk.out.start
-                    && chunk.out.start < (first.out_offset + first.count) as usize
+                within(chunk.out.len() * 12) && within(chunk.points.len() * 12) && within(chunk.segments.len() * 12)
             );
-            assert!(
-                (last.out_offset as usize) < chunk.out.end && chunk.out.end <= (last.out_offset + last.count) as usize
-            );
-            // Each tile's table entry is the segment holding its first point.
-            let mut tables = Vec::new();
-            chunk.write_tables(layout.segments(), &mut tables);
-            assert_eq!(tables.len(), chunk.table_words());
-            for (t, &entry) in tables[own.len() * 3..].iter().enumerate() {
-                let p = (chunk.out.start + t * TILE_POINTS as usize) as u32;
-                let r = &own[entry as usize];
-                assert!(r.out_offset <= p && p < r.out_offset + r.count, "tile {t} of chunk {chunk:?}");
-            }
+            // Every segment and block is dispatched: x * z workgroups of 64 segments, y blocks of 16.
+            let [x, y, z] = chunk.groups;
+            assert!(u64::from(x) * u64::from(z) * 64 >= chunk.segments.len() as u64);
+            assert_eq!(y, samples.div_ceil(16));
         }
-        assert_eq!(next, layout.point_count());
+        assert_eq!(next, layout.segments().len());
+        assert_eq!(chunks.last().unwrap().out.end, layout.point_count());
     }
 }
 

@@ -2,8 +2,8 @@
 
 use cardinal_tess::gpu::preview::PREVIEW_SOURCE;
 use cardinal_tess::internals::gpu_types::{
-    DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord,
-    TILE_POINTS, WORKGROUP_SIZE,
+    BLOCK_POINTS, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params,
+    SegmentRecord, WORKGROUP_SIZE,
 };
 use cardinal_tess::internals::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE};
 use wgpu::naga;
@@ -85,11 +85,9 @@ fn params_layout_matches_rust() {
         ("flags", std::mem::offset_of!(Params, flags)),
         ("point_base", std::mem::offset_of!(Params, point_base)),
         ("out_base", std::mem::offset_of!(Params, out_base)),
-        ("out_count", std::mem::offset_of!(Params, out_count)),
-        ("tile_count", std::mem::offset_of!(Params, tile_count)),
-        ("row_width", std::mem::offset_of!(Params, row_width)),
-        ("tile_table", std::mem::offset_of!(Params, tile_table)),
         ("segment_count", std::mem::offset_of!(Params, segment_count)),
+        ("groups_x", std::mem::offset_of!(Params, groups_x)),
+        ("block_base", std::mem::offset_of!(Params, block_base)),
     ];
     let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
     let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
@@ -99,7 +97,7 @@ fn params_layout_matches_rust() {
 
 #[test]
 fn segment_records_are_three_u32_words_as_the_shader_reads_them() {
-    // The shader reads a record as tables[3 r], tables[3 r + 1], tables[3 r + 2].
+    // The shader reads a record as records[3 r], records[3 r + 1], records[3 r + 2].
     assert_eq!(size_of::<SegmentRecord>(), 12);
     assert_eq!(std::mem::offset_of!(SegmentRecord, first_point), 0);
     assert_eq!(std::mem::offset_of!(SegmentRecord, out_offset), 4);
@@ -118,5 +116,5 @@ fn shader_constants_match_rust() {
         }
     };
     assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
-    assert_eq!(value("TILE_POINTS"), TILE_POINTS);
+    assert_eq!(value("BLOCK_POINTS"), BLOCK_POINTS);
 }

@@ -1,43 +1,49 @@
-//! Splitting a batch's output into chunks that each fit one storage binding and one dispatch,
-//! and the tables each chunk's kernel reads: its segment records and its tile table.
+//! Splitting a batch's segments into chunks that each fit one storage binding and one dispatch.
 
 use std::ops::Range;
 
-use crate::gpu_types::{FLAG_TANGENTS, Params, SegmentRecord, TILE_POINTS, WORKGROUP_SIZE};
+use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SegmentRecord, WORKGROUP_SIZE};
 use crate::spline::TessellateOptions;
 
-/// The most workgroups one dispatch covers: 65535 in x times 65535 in y.
-const MAX_WORKGROUPS: u64 = 65535 * 65535;
-/// u32 words of one segment record in a tables binding.
-const RECORD_WORDS: usize = size_of::<SegmentRecord>() / 4;
+/// The most workgroups of a dispatch in x (and in z).
+const MAX_GROUPS: u64 = 65535;
 
-/// A run of output points (starting on a tile boundary) with the segments and window points it
-/// needs; its output, window points and tables each fit one binding.
+/// A run of whole segments whose window points, records and output each fit one binding.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Chunk {
-    /// Segment records the chunk reads; a segment cut by a chunk boundary is in both chunks.
+    /// Segment records of the chunk.
     pub segments: Range<usize>,
     /// Window points the chunk reads.
     pub points: Range<usize>,
     /// Output points the chunk writes.
     pub out: Range<usize>,
-    /// Workgroups in x and y of its dispatch.
-    pub groups: [u32; 2],
+    /// Workgroups of its dispatch: segments in x and z, blocks of samples in y.
+    pub groups: [u32; 3],
+}
+
+/// How a chunk's samples are dispatched: whole blocks with whole-vector stores where the output
+/// allows, then (when S is not a multiple of the block) the last blocks point by point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Blocks {
+    /// Blocks of BLOCK_POINTS samples per segment for the whole-block kernel (0 where the output
+    /// does not allow it or S < BLOCK_POINTS).
+    pub whole: u32,
+    /// Blocks after those for the point-by-point kernel.
+    pub rest: u32,
+}
+
+impl Blocks {
+    /// The split for `samples` per segment, when the output allows whole-vector blocks.
+    pub fn of(samples: u32, whole_allowed: bool) -> Blocks {
+        let all = samples.div_ceil(BLOCK_POINTS).max(1);
+        let whole = if whole_allowed { samples / BLOCK_POINTS } else { 0 };
+        Blocks { whole, rest: all - whole }
+    }
 }
 
 impl Chunk {
-    /// Tiles (invocations) of the chunk.
-    pub fn tiles(&self) -> usize {
-        self.out.len().div_ceil(TILE_POINTS as usize)
-    }
-
-    /// u32 words of the chunk's tables binding: its records, then its tile table.
-    pub fn table_words(&self) -> usize {
-        self.segments.len() * RECORD_WORDS + self.tiles()
-    }
-
-    /// The chunk's uniform parameters under `options`.
-    pub fn params(&self, options: &TessellateOptions) -> Params {
+    /// The chunk's uniform parameters under `options`, for a dispatch from block `block_base` on.
+    pub fn params(&self, options: &TessellateOptions, block_base: u32) -> Params {
         Params {
             tension: options.tension,
             samples: options.samples,
@@ -45,85 +51,56 @@ impl Chunk {
             flags: if options.tangents { FLAG_TANGENTS } else { 0 },
             point_base: self.points.start as u32,
             out_base: self.out.start as u32,
-            out_count: self.out.len() as u32,
-            tile_count: self.tiles() as u32,
-            row_width: self.groups[0] * WORKGROUP_SIZE,
-            tile_table: (self.segments.len() * RECORD_WORDS) as u32,
             segment_count: self.segments.len() as u32,
-            _pad: 0,
+            groups_x: self.groups[0],
+            block_base,
+            _pad: [0; 3],
         }
     }
 
-    /// Appends the chunk's tables to `out`: its records, then for each tile the index (among
-    /// the chunk's records) of the segment holding the tile's first point.
-    pub fn write_tables(&self, records: &[SegmentRecord], out: &mut Vec<u32>) {
-        let own = &records[self.segments.clone()];
-        out.extend(own.iter().flat_map(|r| [r.first_point, r.out_offset, r.count]));
-        let mut segment = 0;
-        for tile in 0..self.tiles() {
-            let first = (self.out.start + tile * TILE_POINTS as usize) as u32;
-            while own[segment].out_offset + own[segment].count <= first {
-                segment += 1;
-            }
-            out.push(segment as u32);
+    fn of(records: &[SegmentRecord], segments: Range<usize>, samples: u32) -> Chunk {
+        let (first, last) = (&records[segments.start], &records[segments.end - 1]);
+        Chunk {
+            points: first.first_point as usize..last.first_point as usize + 4,
+            out: first.out_offset as usize..(last.out_offset + last.count) as usize,
+            groups: dispatch_size(segments.len() as u64, samples),
+            segments,
         }
     }
 }
 
-/// The index of the segment holding output point `p`.
-fn segment_of(records: &[SegmentRecord], p: usize) -> usize {
-    records.partition_point(|r| (r.out_offset + r.count) as usize <= p)
-}
-
-/// The chunk of output points `out` (within the batch's total).
-fn chunk_of(records: &[SegmentRecord], out: Range<usize>) -> Chunk {
-    let segments = segment_of(records, out.start)..segment_of(records, out.end - 1) + 1;
-    let (first, last) = (&records[segments.start], &records[segments.end - 1]);
-    let tiles = out.len().div_ceil(TILE_POINTS as usize) as u64;
-    Chunk {
-        points: first.first_point as usize..last.first_point as usize + 4,
-        groups: dispatch_size(tiles),
-        segments,
-        out,
-    }
-}
-
-/// Splits the output of `records` into chunks whose output (`dims` floats a point), window
-/// points and tables each take at most `max_binding_bytes`; each chunk but the last holds a
-/// whole number of tiles, and every chunk takes at least one tile.
-pub fn plan_chunks(records: &[SegmentRecord], dims: usize, max_binding_bytes: u64) -> Vec<Chunk> {
-    let Some(last) = records.last() else { return Vec::new() };
-    let total = (last.out_offset + last.count) as usize;
-    let tile = TILE_POINTS as usize;
+/// Greedy split of `records` into chunks whose window points, records and output points each
+/// take at most `max_binding_bytes` (a chunk always takes at least one segment).
+pub fn plan_chunks(records: &[SegmentRecord], dims: usize, samples: u32, max_binding_bytes: u64) -> Vec<Chunk> {
     let point_bytes = (dims * 4) as u64;
-    let fits = |c: &Chunk| {
-        c.out.len() as u64 * point_bytes <= max_binding_bytes
-            && c.points.len() as u64 * point_bytes <= max_binding_bytes
-            && c.table_words() as u64 * 4 <= max_binding_bytes
-            && c.tiles() as u64 <= MAX_WORKGROUPS * u64::from(WORKGROUP_SIZE)
+    let record_bytes = size_of::<SegmentRecord>() as u64;
+    let max_segments = MAX_GROUPS * MAX_GROUPS * u64::from(WORKGROUP_SIZE);
+    let fits = |start: &SegmentRecord, end: &SegmentRecord, segments: u64| {
+        let out = (end.out_offset + end.count - start.out_offset) as u64 * point_bytes;
+        let points = (end.first_point + 4 - start.first_point) as u64 * point_bytes;
+        out <= max_binding_bytes
+            && points <= max_binding_bytes
+            && segments * record_bytes <= max_binding_bytes
+            && segments <= max_segments
     };
-    // Tiles the output binding alone allows.
-    let most_tiles = (max_binding_bytes / (point_bytes * tile as u64)).max(1) as usize;
     let mut chunks = Vec::new();
     let mut start = 0;
-    while start < total {
-        let end_after = |tiles: usize| (start + tiles * tile).min(total);
-        let mut tiles = most_tiles.min((total - start).div_ceil(tile));
-        let mut chunk = chunk_of(records, start..end_after(tiles));
-        // Short segments make the records and windows outgrow the output: halve until they fit.
-        while tiles > 1 && !fits(&chunk) {
-            tiles /= 2;
-            chunk = chunk_of(records, start..end_after(tiles));
+    for (i, record) in records.iter().enumerate() {
+        if i > start && !fits(&records[start], record, (i - start + 1) as u64) {
+            chunks.push(Chunk::of(records, start..i, samples));
+            start = i;
         }
-        start = chunk.out.end;
-        chunks.push(chunk);
+    }
+    if start < records.len() {
+        chunks.push(Chunk::of(records, start..records.len(), samples));
     }
     chunks
 }
 
-/// Workgroups in x and y for `tiles` invocations (x at most 65535; the shader bounds-checks the rest).
-pub fn dispatch_size(tiles: u64) -> [u32; 2] {
-    let groups = tiles.div_ceil(WORKGROUP_SIZE as u64).max(1);
-    let x = groups.min(65535);
-    [x as u32, groups.div_ceil(x) as u32]
+/// Workgroups for `segments` segments of `samples` samples: x and z over the segments (x at
+/// most 65535; the shader bounds-checks the rest), y over the blocks of BLOCK_POINTS samples.
+pub fn dispatch_size(segments: u64, samples: u32) -> [u32; 3] {
+    let groups = segments.div_ceil(u64::from(WORKGROUP_SIZE)).max(1);
+    let x = groups.min(MAX_GROUPS);
+    [x as u32, samples.div_ceil(BLOCK_POINTS).max(1), groups.div_ceil(x) as u32]
 }

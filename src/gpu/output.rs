@@ -4,6 +4,7 @@
 use std::ops::Range;
 
 use crate::error::{Error, Result};
+use crate::gpu::chunks::Blocks;
 use crate::gpu::pipeline::Stores;
 use crate::gpu::prepared::PreparedBatch;
 
@@ -21,8 +22,9 @@ pub struct GpuOutput {
     /// The prepared chunks this output holds: all of them, except for the headless
     /// tessellator's one-chunk readback outputs.
     pub(crate) chunks: Range<usize>,
-    /// Per chunk held: the output binding (where the chunk starts in it) and how it is stored.
-    pub(crate) groups: Vec<(wgpu::BindGroup, Stores)>,
+    /// Per chunk held: the output binding (where the chunk starts in it), how it is stored, and
+    /// which blocks run whole.
+    pub(crate) groups: Vec<(wgpu::BindGroup, Stores, Blocks)>,
     pub(crate) _params: wgpu::Buffer,
 }
 

@@ -37,14 +37,15 @@ pub const DRAW_ARGS_SOURCE: &str = include_str!("../../shaders/draw_args.wgsl");
 /// `write_draw_args`.
 #[derive(Debug)]
 pub struct TessellatePipelines {
-    /// Group 0 of `tessellate`: params, window points, the chunk's records and tile table.
+    /// Group 0 of `tessellate`: params, window points, the chunk's segment records.
     pub inputs_layout: wgpu::BindGroupLayout,
     /// Group 1 of `tessellate`: the output positions, where the chunk goes in them, the tangents.
     pub output_layout: wgpu::BindGroupLayout,
     /// Group 0 of `write_draw_args`: counts and the indirect buffer.
     pub draw_args_layout: wgpu::BindGroupLayout,
-    /// Per [`Stores`] (vectors, scalars), per dimension (2, 3, 4).
-    by_dims: [[wgpu::ComputePipeline; 3]; 2],
+    /// Per [`Stores`] (vectors, scalars), per kernel (whole blocks, point by point), per
+    /// dimension (2, 3, 4).
+    by_dims: [[[wgpu::ComputePipeline; 3]; 2]; 2],
     draw_args: wgpu::ComputePipeline,
     /// Bound as the tangents output when a batch asks for none (the shader never writes it).
     pub no_tangents: wgpu::Buffer,
@@ -96,21 +97,22 @@ impl TessellatePipelines {
             let scalar_module = module("cardinal-tess tessellate shader, f32 stores", SCALAR_STORES_SHADER_SOURCE);
             let tessellate_layout =
                 pipeline_layout("cardinal-tess tessellate layout", &[Some(&inputs_layout), Some(&output_layout)]);
-            let pipeline = |module: &wgpu::ShaderModule, dims: Dims| {
+            let pipeline = |module: &wgpu::ShaderModule, whole: bool, dims: Dims| {
                 device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(&format!("cardinal-tess tessellate {}D", dims.count())),
                     layout: Some(&tessellate_layout),
                     module,
                     entry_point: Some("tessellate"),
                     compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &[("DIMS", dims.count() as f64)],
+                        constants: &[("DIMS", dims.count() as f64), ("WHOLE_BLOCKS", f64::from(u8::from(whole)))],
                         ..Default::default()
                     },
                     cache: None,
                 })
             };
-            let by_dims = [&vector_module, &scalar_module]
-                .map(|module| [Dims::D2, Dims::D3, Dims::D4].map(|dims| pipeline(module, dims)));
+            let by_dims = [&vector_module, &scalar_module].map(|module| {
+                [true, false].map(|whole| [Dims::D2, Dims::D3, Dims::D4].map(|dims| pipeline(module, whole, dims)))
+            });
             let draw_args = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some("cardinal-tess write_draw_args"),
                 layout: Some(&pipeline_layout("cardinal-tess draw args layout", &[Some(&draw_args_layout)])),
@@ -129,9 +131,10 @@ impl TessellatePipelines {
         })
     }
 
-    /// The `tessellate` pipeline for `dims`-component points stored as `stores` says.
-    pub fn tessellate(&self, dims: Dims, stores: Stores) -> &wgpu::ComputePipeline {
-        &self.by_dims[usize::from(stores == Stores::Scalars)][dims.count() - 2]
+    /// The `tessellate` pipeline for `dims`-component points stored as `stores` says, for whole
+    /// blocks or point by point.
+    pub fn tessellate(&self, dims: Dims, stores: Stores, whole: bool) -> &wgpu::ComputePipeline {
+        &self.by_dims[usize::from(stores == Stores::Scalars)][usize::from(!whole)][dims.count() - 2]
     }
 
     /// The `write_draw_args` pipeline.

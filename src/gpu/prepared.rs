@@ -1,4 +1,4 @@
-//! A batch uploaded for recording: window points, per-chunk tables and parameters in buffers it
+//! A batch uploaded for recording: window points, segment records and parameters in buffers it
 //! keeps, plus (for drawing) the line-strip index buffer and the indirect draw arguments.
 
 use std::ops::Range;
@@ -48,9 +48,12 @@ impl Topology {
 #[derive(Debug)]
 pub(crate) struct PreparedChunk {
     pub chunk: Chunk,
+    /// Its two parameter slots: from block 0, and from the first block after the whole ones.
     pub params_offset: u64,
+    pub params_stride: u64,
     pub points: Range<u64>,
-    pub inputs: wgpu::BindGroup,
+    /// Its inputs with either parameter slot.
+    pub inputs: [wgpu::BindGroup; 2],
 }
 
 /// What a batch can be recorded with once its rebuild completed.
@@ -82,8 +85,8 @@ pub(crate) enum State {
 #[derive(Debug)]
 pub(crate) struct BatchBuffers {
     pub points: GrowBuffer,
-    /// Per chunk: its segment records, then its tile table.
-    pub tables: GrowBuffer,
+    /// Per chunk: its segment records.
+    pub records: GrowBuffer,
     pub params: GrowBuffer,
     pub indices: GrowBuffer,
     pub counts: GrowBuffer,
@@ -103,9 +106,8 @@ pub struct PreparedBatch {
     pub(crate) options: TessellateOptions,
     pub(crate) buffers: BatchBuffers,
     pub(crate) buffers_created: u64,
-    /// The last upload's window points and tables, kept to reuse the allocations.
+    /// The last upload's window points, kept to reuse the allocation.
     pub(crate) windows: Vec<f32>,
-    pub(crate) tables: Vec<u32>,
 }
 
 impl PreparedBatch {
@@ -119,7 +121,7 @@ impl PreparedBatch {
             options: TessellateOptions::DEFAULT,
             buffers: BatchBuffers {
                 points: GrowBuffer::new("cardinal-tess prepared points", U::STORAGE | U::COPY_DST),
-                tables: GrowBuffer::new("cardinal-tess prepared tables", U::STORAGE | U::COPY_DST),
+                records: GrowBuffer::new("cardinal-tess prepared records", U::STORAGE | U::COPY_DST),
                 params: GrowBuffer::new("cardinal-tess prepared params", U::UNIFORM | U::COPY_DST),
                 indices: GrowBuffer::new("cardinal-tess line-strip indices", U::INDEX | U::COPY_DST),
                 counts: GrowBuffer::new("cardinal-tess draw counts", U::UNIFORM | U::COPY_DST),
@@ -127,7 +129,6 @@ impl PreparedBatch {
             },
             buffers_created: 0,
             windows: Vec::new(),
-            tables: Vec::new(),
         }
     }
 

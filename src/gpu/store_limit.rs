@@ -17,11 +17,11 @@ pub struct StoreLimit {
     vectors_per_invocation: u32,
 }
 
-/// A store-limit dispatch bound to an output buffer.
+/// A store-limit run bound to an output buffer: one dispatch per binding-sized piece, as the
+/// tessellate kernel splits a large output into chunks.
 #[derive(Debug)]
 pub struct StoreLimitRun {
-    group: wgpu::BindGroup,
-    groups: [u32; 2],
+    pieces: Vec<(wgpu::BindGroup, [u32; 2])>,
     _params: wgpu::Buffer,
 }
 
@@ -69,34 +69,44 @@ impl StoreLimit {
         })
     }
 
-    /// A dispatch writing the first `bytes` (rounded up to whole vectors) of `buffer`.
+    /// The dispatches writing the first `bytes` (rounded up to whole vectors) of `buffer`.
     pub fn bind(&self, device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: u64) -> StoreLimitRun {
-        let vectors = bytes.div_ceil(16);
-        let invocations = vectors.div_ceil(u64::from(self.vectors_per_invocation));
-        let workgroups = invocations.div_ceil(u64::from(self.workgroup_size)).max(1);
-        let x = workgroups.min(65535);
-        let groups = [x as u32, workgroups.div_ceil(x) as u32];
+        let limits = device.limits();
+        let align = u64::from(limits.min_storage_buffer_offset_alignment).max(16);
+        let max_piece = (limits.max_storage_buffer_binding_size / align * align).max(align);
+        let total = bytes.div_ceil(16) * 16;
+        let stride = 256u64.max(u64::from(limits.min_uniform_buffer_offset_alignment));
+        let count = total.div_ceil(max_piece).max(1);
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cardinal-tess store limit params"),
-            size: 16,
+            size: count * stride,
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
-        let words = [vectors as u32, groups[0] * self.workgroup_size, 0, 0];
-        queue.write_buffer(&params, 0, bytemuck::cast_slice(&words));
-        let group = bind_group(
-            device,
-            "cardinal-tess store limit",
-            &self.layout,
-            &[(&params, 0, 16), (buffer, 0, vectors * 16)],
-        );
-        StoreLimitRun { group, groups, _params: params }
+        let pieces = (0..count)
+            .map(|i| {
+                let start = i * max_piece;
+                let size = max_piece.min(total - start).max(16);
+                let vectors = size / 16;
+                let invocations = vectors.div_ceil(u64::from(self.vectors_per_invocation));
+                let workgroups = invocations.div_ceil(u64::from(self.workgroup_size)).max(1);
+                let x = workgroups.min(65535);
+                let groups = [x as u32, workgroups.div_ceil(x) as u32];
+                let words = [vectors as u32, groups[0] * self.workgroup_size, 0, 0];
+                queue.write_buffer(&params, i * stride, bytemuck::cast_slice(&words));
+                let entries = [(&params, i * stride, 16), (buffer, start, size)];
+                (bind_group(device, "cardinal-tess store limit", &self.layout, &entries), groups)
+            })
+            .collect();
+        StoreLimitRun { pieces, _params: params }
     }
 
     /// Records `run` into `pass`.
     pub fn record(&self, pass: &mut wgpu::ComputePass<'_>, run: &StoreLimitRun) {
         pass.set_pipeline(&self.pipeline);
-        pass.set_bind_group(0, &run.group, &[]);
-        pass.dispatch_workgroups(run.groups[0], run.groups[1], 1);
+        for (group, [x, y]) in &run.pieces {
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(*x, *y, 1);
+        }
     }
 }

@@ -7,14 +7,14 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
-use crate::gpu::chunks::plan_chunks;
+use crate::gpu::chunks::{Blocks, plan_chunks};
 use crate::gpu::errors::{Probe, scoped};
 pub(crate) use crate::gpu::output::GpuOutput;
 use crate::gpu::output::{bytes_needed, chunk_bindings};
 use crate::gpu::pipeline::{Stores, TessellatePipelines, bind_group};
 use crate::gpu::prepared::line_strip_indices;
 use crate::gpu::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
-use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params};
+use crate::gpu_types::{BLOCK_POINTS, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord};
 use crate::layout::{self, Layout};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
@@ -71,10 +71,10 @@ impl Tessellator {
         Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
     }
 
-    /// Caps each chunk's bindings (its output, window points and tables) at about `bytes`,
+    /// Caps each chunk's bindings (its output, window points and records) at about `bytes`,
     /// below the device's binding limit, for batches prepared from now on. A chunk always takes
-    /// at least one tile of 16 points, and its output binding starts at an aligned offset and
-    /// ends on a whole 16-byte vector, so it may exceed the cap by less than that.
+    /// at least one segment, and its output binding starts at an aligned offset and ends on a
+    /// whole 16-byte vector, so it may exceed the cap by less than that.
     pub fn with_max_chunk_bytes(mut self, bytes: u64) -> Self {
         self.max_chunk_bytes = bytes.max(4);
         self
@@ -147,7 +147,7 @@ impl Tessellator {
         Ok(())
     }
 
-    /// Plans the chunks of a new topology, sizes the buffers, uploads tables (and for drawing,
+    /// Plans the chunks of a new topology, sizes the buffers, uploads records (and for drawing,
     /// indices), binds, then writes the points.
     fn rebuild(
         &self,
@@ -164,43 +164,41 @@ impl Tessellator {
         // Leave room to bind any chunk's output at an aligned-down offset, in whole vectors.
         let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
         let cap = (max_binding - storage_align - 16).min(self.max_chunk_bytes);
-        let plan = plan_chunks(layout.segments(), d, cap);
-        let mut tables = std::mem::take(&mut prepared.tables);
-        tables.clear();
-        let (mut points_end, mut tables_words) = (0u64, Vec::with_capacity(plan.len()));
-        let mut placed = Vec::with_capacity(plan.len());
-        for chunk in plan {
-            // Each chunk's tables start at an aligned binding offset.
-            let start = (tables.len() * 4).next_multiple_of(storage_align as usize) / 4;
-            tables.resize(start, 0);
-            chunk.write_tables(layout.segments(), &mut tables);
-            tables_words.push(start..tables.len());
-            let points = points_end..points_end + (chunk.points.len() * d * 4) as u64;
-            points_end = points.end.next_multiple_of(storage_align);
-            placed.push((chunk, points));
-        }
+        let plan = plan_chunks(layout.segments(), d, options.samples, cap);
+        let (mut points_end, mut records_end) = (0u64, 0u64);
+        let placed: Vec<_> = plan
+            .into_iter()
+            .map(|chunk| {
+                // Each chunk's inputs start at an aligned binding offset.
+                let points = points_end..points_end + (chunk.points.len() * d * 4) as u64;
+                let records = records_end..records_end + (chunk.segments.len() * size_of::<SegmentRecord>()) as u64;
+                points_end = points.end.next_multiple_of(storage_align);
+                records_end = records.end.next_multiple_of(storage_align);
+                (chunk, points, records)
+            })
+            .collect();
         let b = &mut prepared.buffers;
         let created = &mut prepared.buffers_created;
         b.points.ensure(device, points_end, created)?;
-        b.tables.ensure(device, (tables.len() * 4) as u64, created)?;
-        b.params.ensure(device, placed.len() as u64 * params_stride, created)?;
-        queue.write_buffer(b.tables.get(), 0, bytemuck::cast_slice(&tables));
-        prepared.tables = tables;
-
+        b.records.ensure(device, records_end, created)?;
+        // Two parameter slots per chunk: from block 0, and from the first block after the whole ones.
+        b.params.ensure(device, 2 * placed.len() as u64 * params_stride, created)?;
         let chunks = placed
             .into_iter()
-            .zip(tables_words)
             .enumerate()
-            .map(|(i, ((chunk, points), words))| {
-                let params_offset = i as u64 * params_stride;
-                let entries = [
-                    (b.params.get(), params_offset, size_of::<Params>() as u64),
-                    (b.points.get(), points.start, points.end - points.start),
-                    (b.tables.get(), words.start as u64 * 4, words.len() as u64 * 4),
-                ];
-                let inputs =
-                    bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries);
-                PreparedChunk { chunk, params_offset, points, inputs }
+            .map(|(i, (chunk, points, records))| {
+                let own = &layout.segments()[chunk.segments.clone()];
+                queue.write_buffer(b.records.get(), records.start, bytemuck::cast_slice(own));
+                let params_offset = 2 * i as u64 * params_stride;
+                let inputs = [params_offset, params_offset + params_stride].map(|offset| {
+                    let entries = [
+                        (b.params.get(), offset, size_of::<Params>() as u64),
+                        (b.points.get(), points.start, points.end - points.start),
+                        (b.records.get(), records.start, records.end - records.start),
+                    ];
+                    bind_group(device, "cardinal-tess prepared inputs", &self.pipelines.inputs_layout, &entries)
+                });
+                PreparedChunk { chunk, params_offset, params_stride, points, inputs }
             })
             .collect();
         let draw = drawable.then(|| self.prepare_draw(device, queue, &mut prepared.buffers, created, layout, batch));
@@ -361,7 +359,15 @@ impl Tessellator {
                 };
                 let entries =
                     [(buffer, b.bind, size), (&params, params_offset, size_of::<OutputParams>() as u64), tangent_entry];
-                (bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries), stores)
+                // Whole-vector blocks need 2D (4D) points to start on 2 (4) floats.
+                let starts_on = |float_offset: u32| match ready.topology.dims {
+                    Dims::D2 => float_offset % 2 == 0,
+                    Dims::D3 => true,
+                    Dims::D4 => float_offset % 4 == 0,
+                };
+                let whole = starts_on(b.float_offset) && (tangents.is_none() || starts_on(t.float_offset));
+                let blocks = Blocks::of(ready.topology.samples, whole);
+                (bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries), stores, blocks)
             })
             .collect();
         Ok(GpuOutput {
@@ -411,15 +417,24 @@ impl Tessellator {
 
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
+        let dims = ready.topology.dims;
         let mut pipeline = None;
-        for (chunk, (output_group, stores)) in ready.chunks[output.chunks.clone()].iter().zip(&output.groups) {
-            if pipeline != Some(*stores) {
-                pass.set_pipeline(self.pipelines.tessellate(ready.topology.dims, *stores));
-                pipeline = Some(*stores);
-            }
-            pass.set_bind_group(0, &chunk.inputs, &[]);
+        for (chunk, (output_group, stores, blocks)) in ready.chunks[output.chunks.clone()].iter().zip(&output.groups) {
+            let [x, _, z] = chunk.chunk.groups;
             pass.set_bind_group(1, output_group, &[]);
-            pass.dispatch_workgroups(chunk.chunk.groups[0], chunk.chunk.groups[1], 1);
+            // Whole blocks from block 0 (parameter slot 0), then the rest from the slot after them.
+            let dispatches = [(true, blocks.whole, 0), (false, blocks.rest, usize::from(blocks.whole > 0))];
+            for (whole, y, slot) in dispatches {
+                if y == 0 {
+                    continue;
+                }
+                if pipeline != Some((*stores, whole)) {
+                    pass.set_pipeline(self.pipelines.tessellate(dims, *stores, whole));
+                    pipeline = Some((*stores, whole));
+                }
+                pass.set_bind_group(0, &chunk.inputs[slot], &[]);
+                pass.dispatch_workgroups(x, y, z);
+            }
         }
         if let Some(draw) = &ready.draw {
             pass.set_pipeline(self.pipelines.draw_args());
@@ -465,8 +480,11 @@ fn write_chunk_points(
 ) {
     let d = batch.dims().count();
     layout::windows_into(batch, windows);
+    let whole_blocks = options.samples / BLOCK_POINTS;
     for c in chunks {
-        queue.write_buffer(buffers.params.get(), c.params_offset, bytemuck::bytes_of(&c.chunk.params(options)));
+        let [from_zero, after_whole] = [0, whole_blocks].map(|base| c.chunk.params(options, base));
+        queue.write_buffer(buffers.params.get(), c.params_offset, bytemuck::bytes_of(&from_zero));
+        queue.write_buffer(buffers.params.get(), c.params_offset + c.params_stride, bytemuck::bytes_of(&after_whole));
         let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(points));
     }
