@@ -308,6 +308,47 @@ fn rendered_curve_lights_pixels_on_it_and_not_far_from_it() {
 }
 
 #[test]
+fn separate_curves_stay_separate_strips_in_one_draw() {
+    let Some((context, _guard)) = context() else { return };
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    // Three small curves in three corners of a [-1, 1] view, none near the origin or each other:
+    // a strip restart that does not work joins them (or runs to (0, 0), as on GL without it).
+    let mut batch = CurveBatch::new(Dims::D2);
+    let ring = |cx: f32, cy: f32| [[cx - 0.15, cy], [cx, cy + 0.15], [cx + 0.15, cy], [cx, cy - 0.15]];
+    batch.push_curve(&ring(-0.6, 0.6), Ends::Closed).unwrap();
+    batch.push_curve(&[[0.45f32, 0.5], [0.6, 0.7], [0.75, 0.5]], Ends::Reflect).unwrap();
+    batch.push_curve(&ring(0.6, -0.6), Ends::Closed).unwrap();
+    let options = TessellateOptions::DEFAULT.with_samples(32);
+    let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    let renderer = LineRenderer::new(device, Dims::D2, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    renderer.set_view(queue, [-1.0, -1.0], [1.0, 1.0], [0.0, 0.0, 0.0, 1.0]);
+    let size = 128u32;
+    let image = render_frame(device, queue, &tessellator, &renderer, &prepared, &output, [size, size]).unwrap();
+    let to_pixel = |p: &[f32]| ((p[0] + 1.0) / 2.0 * size as f32, (1.0 - p[1]) / 2.0 * size as f32);
+    let reference = cpu::tessellate(&batch, &options.with_samples(128)).unwrap();
+    let samples: Vec<(f32, f32)> = reference.positions().chunks(2).map(to_pixel).collect();
+    let mut lit_count = 0;
+    for py in 0..size {
+        for px in 0..size {
+            if image.pixel(px, py).is_some_and(|p| p[0] < 128) {
+                lit_count += 1;
+                let (cx, cy) = (px as f32 + 0.5, py as f32 + 0.5);
+                let nearest = samples.iter().map(|&(x, y)| (x - cx).hypot(y - cy)).fold(f32::INFINITY, f32::min);
+                assert!(
+                    nearest < 3.0,
+                    "pixel ({px}, {py}) is lit {nearest} pixels from every curve on {:?}: the line strips are \
+                     joined, so the restart index did not end a strip",
+                    context.adapter_info().backend
+                );
+            }
+        }
+    }
+    assert!(lit_count > 100, "the curves are drawn ({lit_count} pixels lit)");
+}
+
+#[test]
 fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
     let Some((context, _guard)) = context() else { return };
     let (device, queue) = (context.device(), context.queue());

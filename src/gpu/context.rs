@@ -148,3 +148,33 @@ fn no_adapter_reason() -> Error {
         ),
     })
 }
+
+/// Makes the [`PRIMITIVE_RESTART`](crate::gpu::PRIMITIVE_RESTART) index end a line strip on a
+/// GL device, as it already does on Vulkan.
+///
+/// wgpu's GL backend (wgpu-hal 30 `src/gles`) never enables primitive restart, and on a desktop
+/// GL context (what it creates when EGL offers one, e.g. Mesa llvmpipe) restart is off by default:
+/// the restart index is then drawn as a vertex (out of bounds, read as (0, 0)), joining the curves
+/// by stray lines. The state belongs to the context, which wgpu never changes back, so once per
+/// device is enough. Other backends: nothing to do.
+pub(crate) fn enable_strip_restart(device: &wgpu::Device) {
+    #[cfg(not(target_family = "wasm"))]
+    {
+        use glow::HasContext;
+        // SAFETY: only reads the hal device and sets one GL capability that wgpu never touches;
+        // no wgpu resource is used or destroyed.
+        let Some(hal) = (unsafe { device.as_hal::<wgpu::hal::api::Gles>() }) else { return };
+        let gl = hal.context().lock();
+        let version = gl.version();
+        // Fixed-index restart (u32::MAX for Uint32) is core in GL ES 3.0 and GL 4.3.
+        if version.is_embedded
+            || (version.major, version.minor) >= (4, 3)
+            || gl.supported_extensions().contains("GL_ARB_ES3_compatibility")
+        {
+            // SAFETY: a valid capability on these versions, with the context current (the lock).
+            unsafe { gl.enable(glow::PRIMITIVE_RESTART_FIXED_INDEX) };
+        }
+    }
+    #[cfg(target_family = "wasm")]
+    let _ = device; // WebGL 2 always restarts strips at the fixed index.
+}

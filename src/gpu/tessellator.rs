@@ -100,6 +100,8 @@ impl GpuOutput {
 impl Tessellator {
     /// Compiles the pipelines on `device` (once; keep the tessellator).
     pub fn new(device: &wgpu::Device) -> Result<Self> {
+        // wgpu's GL backend never turns primitive restart on; draw_line_strips needs it.
+        crate::gpu::context::enable_strip_restart(device);
         Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
     }
 
