@@ -6,7 +6,7 @@ mod common;
 use std::io::Write;
 use std::process::{Command, Output, Stdio};
 
-use common::{files_in, gpu_skipped, run_binary, scratch};
+use common::{NO_ADAPTER_FIX, files_in, run_binary, scratch};
 
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, cpu};
 
@@ -66,11 +66,8 @@ fn floats_are_the_shortest_text_of_the_library_values() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn gpu_and_cpu_backends_agree() {
-    if gpu_skipped() {
-        eprintln!("SKIPPED GPU test `gpu_and_cpu_backends_agree`: CARDINAL_TESS_SKIP_GPU=1");
-        return;
-    }
     let mut input = String::from("curve,x,y,z,w\n");
     for c in 0..50 {
         for i in 0..(3 + c % 5) {
@@ -79,7 +76,7 @@ fn gpu_and_cpu_backends_agree() {
     }
     let gpu = run(&["tessellate", "--ends", "closed", "--backend", "gpu", "--samples", "9"], &input);
     let cpu = run(&["tessellate", "--ends", "closed", "--backend", "cpu", "--samples", "9"], &input);
-    assert!(gpu.status.success(), "GPU backend failed (needs mesa-vulkan-drivers): {}", stderr(&gpu));
+    assert!(gpu.status.success(), "GPU backend failed: {}; {NO_ADAPTER_FIX}", stderr(&gpu));
     assert!(stderr(&gpu).contains("on the GPU"), "{}", stderr(&gpu));
     let (g, c) = (stdout(&gpu), stdout(&cpu));
     assert_eq!(g.lines().count(), c.lines().count());
@@ -211,9 +208,6 @@ fn demo_writes_the_svg_and_the_summary() {
     for part in ["2400 curves", "tessellated", "adapter:", "CPU time", "max error"] {
         assert!(out.contains(part), "summary lacks {part:?}: {out}");
     }
-    if !gpu_skipped() {
-        assert!(out.contains("GPU time"), "the demo ran on the GPU: {out}");
-    }
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.trim_end().ends_with("</svg>"));
     assert_eq!(
@@ -224,13 +218,19 @@ fn demo_writes_the_svg_and_the_summary() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn demo_runs_on_the_gpu() {
+    let dir = scratch("demo-gpu");
+    let o = run(&["demo", "-o", dir.join("demo.svg").to_str().unwrap()], "");
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("GPU time"), "the demo ran on the GPU: {}; {NO_ADAPTER_FIX}", stdout(&o));
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn info_names_the_chosen_adapter() {
-    if gpu_skipped() {
-        eprintln!("SKIPPED GPU test `info_names_the_chosen_adapter`: CARDINAL_TESS_SKIP_GPU=1");
-        return;
-    }
     let o = run(&["info"], "");
-    assert!(o.status.success(), "info needs an adapter (mesa-vulkan-drivers): {}", stderr(&o));
+    assert!(o.status.success(), "info needs an adapter: {}; {NO_ADAPTER_FIX}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("chosen: ") && out.contains("max_storage_buffer_binding_size"), "{out}");
 }
@@ -316,7 +316,8 @@ fn bench_writes_json_and_svg() {
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(out.contains("adapter: ") && out.contains("fill all cores"), "{out}");
-    assert!(out.contains("2D: the GPU end to end") && out.contains("3D: "), "{out}");
+    // "the GPU end to end overtakes ..." or, without an adapter, "no GPU adapter to compare".
+    assert!(out.contains("2D: ") && out.contains("3D: "), "{out}");
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(text.starts_with("{\"adapter\": ") && text.contains("\"cores\": "));
     for key in [
@@ -332,12 +333,21 @@ fn bench_writes_json_and_svg() {
     ] {
         assert_eq!(text.matches(&format!("\"{key}\": ")).count(), 4, "{key} in each of 2 sizes x 2 dims: {text}");
     }
-    if !gpu_skipped() {
-        assert!(!text.contains("null"), "GPU figures present: {text}");
-    }
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.contains("fill all cores (limit)"));
     assert!(picture.matches("<polyline").count() >= 8, "a line per path and panel");
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn bench_compares_the_gpu() {
+    let json = scratch("bench-gpu").join("bench.json");
+    let o = run(&["bench", "--max-points", "10000", "--json", json.to_str().unwrap()], "");
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("2D: the GPU end to end"), "{out}; {NO_ADAPTER_FIX}");
+    let text = std::fs::read_to_string(&json).unwrap();
+    assert!(!text.contains("null"), "GPU figures present: {text}");
 }
 
 #[test]

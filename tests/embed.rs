@@ -54,14 +54,16 @@ fn assert_points_match(points: Vec<f32>, batch: &CurveBatch, options: &Tessellat
     assert_control_points_exact(batch, &layout_of);
 }
 
-fn context() -> Option<(GpuContext, std::sync::MutexGuard<'static, cardinal_tess::gpu::GpuTessellator>)> {
-    let guard = gpu("embed")?;
-    Some((guard.context().clone(), guard))
+/// The shared device (see `common::gpu`) and the lock on it: every test here needs the GPU.
+fn context() -> (GpuContext, std::sync::MutexGuard<'static, cardinal_tess::gpu::GpuTessellator>) {
+    let guard = gpu();
+    (guard.context().clone(), guard)
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn several_prepared_batches_in_one_encoder_keep_their_own_parameters() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let a = (sample_batch(40, 2, 1), TessellateOptions::DEFAULT.with_tension(0.0).with_samples(5));
@@ -82,8 +84,9 @@ fn several_prepared_batches_in_one_encoder_keep_their_own_parameters() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn output_in_the_callers_buffer_at_an_offset_across_chunks() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     // Small chunks: each binds the caller's buffer at an aligned-down offset and shifts.
     let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(3000);
@@ -107,8 +110,9 @@ fn output_in_the_callers_buffer_at_an_offset_across_chunks() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn draw_args_are_written_on_the_gpu() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let batch = sample_batch(20, 2, 4);
@@ -135,8 +139,9 @@ fn draw_args_are_written_on_the_gpu() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn update_with_the_same_topology_reuses_buffers_and_outputs() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let batch = sample_batch(50, 2, 5);
@@ -164,8 +169,9 @@ fn update_with_the_same_topology_reuses_buffers_and_outputs() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn a_changed_topology_invalidates_old_outputs() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let options = TessellateOptions::DEFAULT;
@@ -182,8 +188,9 @@ fn a_changed_topology_invalidates_old_outputs() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn bad_use_is_a_typed_error() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let (one, other) = (Tessellator::new(device).unwrap(), Tessellator::new(device).unwrap());
     let batch = sample_batch(10, 2, 8);
@@ -230,8 +237,9 @@ fn bad_use_is_a_typed_error() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn a_lost_device_is_a_typed_error_for_the_middleware() {
-    let Some((_context, guard)) = context() else { return };
+    let (_context, guard) = context();
     drop(guard);
     let context = GpuContext::new().unwrap();
     let (device, queue) = (context.device(), context.queue());
@@ -263,8 +271,9 @@ fn a_lost_device_is_a_typed_error_for_the_middleware() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn rendered_curve_lights_pixels_on_it_and_not_far_from_it() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     // The golden curve and a closed loop, in a 4 x 4 view on a 256 x 256 target.
@@ -308,8 +317,9 @@ fn rendered_curve_lights_pixels_on_it_and_not_far_from_it() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn separate_curves_stay_separate_strips_in_one_draw() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     // Three small curves in three corners of a [-1, 1] view, none near the origin or each other:
@@ -349,8 +359,9 @@ fn separate_curves_stay_separate_strips_in_one_draw() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(2000);
     let batch = sample_batch(80, 3, 21);
@@ -378,8 +389,9 @@ fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn a_new_dimension_or_ends_invalidate_outputs_even_with_the_same_offsets() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let options = TessellateOptions::DEFAULT.with_samples(4);
@@ -398,8 +410,9 @@ fn a_new_dimension_or_ends_invalidate_outputs_even_with_the_same_offsets() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn an_empty_batch_records_and_its_output_needs_a_points_room() {
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let prepared = tessellator.prepare(device, queue, &CurveBatch::new(Dims::D2), &TessellateOptions::DEFAULT).unwrap();

@@ -83,8 +83,9 @@ fn golden_values_cpu_f32() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn golden_values_gpu() {
-    let Some(mut gpu) = gpu("golden_values_gpu") else { return };
+    let mut gpu = gpu();
     check_golden(1e-5, |ends, options| gpu.tessellate(&golden_batch(ends), &options).unwrap());
 }
 

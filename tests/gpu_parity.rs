@@ -9,8 +9,9 @@ use common::{assert_control_points_exact, assert_matches_reference, gpu, sample_
 use proptest::prelude::*;
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn every_end_mode_dimension_and_tension_matches_the_reference() {
-    let Some(mut gpu) = gpu("every_end_mode_dimension_and_tension_matches_the_reference") else { return };
+    let mut gpu = gpu();
     let mut worst = 0.0f64;
     for dims in 2..=4 {
         let batch = sample_batch(80, dims, dims as u64);
@@ -26,8 +27,9 @@ fn every_end_mode_dimension_and_tension_matches_the_reference() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn gpu_reproduces_control_points_bit_for_bit() {
-    let Some(mut gpu) = gpu("gpu_reproduces_control_points_bit_for_bit") else { return };
+    let mut gpu = gpu();
     for dims in 2..=4 {
         let batch = sample_batch(200, dims, 40 + dims as u64);
         for (k, s) in [(0.5, 16), (0.0, 1), (1.0, 9), (0.3, 8)] {
@@ -38,8 +40,9 @@ fn gpu_reproduces_control_points_bit_for_bit() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn gpu_and_cpu_f32_share_the_layout() {
-    let Some(mut gpu) = gpu("gpu_and_cpu_f32_share_the_layout") else { return };
+    let mut gpu = gpu();
     let batch = sample_batch(50, 3, 8);
     let options = TessellateOptions::DEFAULT.with_samples(12);
     let (g, c) = (gpu.tessellate(&batch, &options).unwrap(), cpu::tessellate(&batch, &options).unwrap());
@@ -49,8 +52,9 @@ fn gpu_and_cpu_f32_share_the_layout() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn small_chunks_give_the_same_points_as_one_chunk() {
-    let Some(mut gpu) = gpu("small_chunks_give_the_same_points_as_one_chunk") else { return };
+    let mut gpu = gpu();
     let batch = sample_batch(300, 2, 77);
     let options = TessellateOptions::DEFAULT.with_samples(13);
     let whole = gpu.tessellate(&batch, &options).unwrap();
@@ -61,8 +65,9 @@ fn small_chunks_give_the_same_points_as_one_chunk() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn batches_started_before_the_previous_finishes_give_the_same_points() {
-    let Some(gpu) = gpu("batches_started_before_the_previous_finishes_give_the_same_points") else { return };
+    let gpu = gpu();
     let options = TessellateOptions::DEFAULT.with_samples(9).with_tangents(true);
     let batches: Vec<_> = (0..5).map(|i| sample_batch(40 + 30 * i, 2 + i % 3, 5 + i as u64)).collect();
     // Small chunks: every batch spans several chunks, each read back while the next runs.
@@ -85,8 +90,9 @@ fn batches_started_before_the_previous_finishes_give_the_same_points() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn output_beyond_one_binding_is_chunked_transparently() {
-    let Some(mut gpu) = gpu("output_beyond_one_binding_is_chunked_transparently") else { return };
+    let mut gpu = gpu();
     // 4D: 1000 curves x 9 segments x 1024 samples = 9.2M points = 147 MB of output.
     let mut batch = CurveBatch::new(Dims::D4);
     for c in 0..1000 {
@@ -106,8 +112,9 @@ fn output_beyond_one_binding_is_chunked_transparently() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn more_than_65535_workgroups_use_a_2d_dispatch() {
-    let Some(mut gpu) = gpu("more_than_65535_workgroups_use_a_2d_dispatch") else { return };
+    let mut gpu = gpu();
     // S = 1: one invocation per segment; 4.5M segments need 70k workgroups of 64.
     let n = 4_500_000;
     let coords: Vec<f32> = (0..n * 2).map(|i| ((i * 7919) % 1000) as f32 * 0.5).collect();
@@ -122,15 +129,17 @@ fn more_than_65535_workgroups_use_a_2d_dispatch() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn empty_batch_gives_empty_output_on_gpu() {
-    let Some(mut gpu) = gpu("empty_batch_gives_empty_output_on_gpu") else { return };
+    let mut gpu = gpu();
     let t = gpu.tessellate(&CurveBatch::new(Dims::D2), &TessellateOptions::DEFAULT).unwrap();
     assert!(t.is_empty());
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn invalid_options_are_typed_errors_on_gpu() {
-    let Some(mut gpu) = gpu("invalid_options_are_typed_errors_on_gpu") else { return };
+    let mut gpu = gpu();
     let batch = common::golden_batch(Ends::Reflect);
     assert!(matches!(
         gpu.tessellate(&batch, &TessellateOptions::DEFAULT.with_tension(f32::NAN)),
@@ -143,8 +152,9 @@ fn invalid_options_are_typed_errors_on_gpu() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn a_lost_device_is_an_error_not_a_panic() {
-    let Some(gpu) = gpu("a_lost_device_is_an_error_not_a_panic") else { return };
+    let gpu = gpu();
     drop(gpu);
     let context = GpuContext::new().unwrap();
     let mut tessellator = GpuTessellator::new(&context).unwrap();
@@ -172,14 +182,15 @@ fn arbitrary_batch() -> impl Strategy<Value = CurveBatch> {
     })
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(64))]
-    #[test]
-    fn random_batches_match_the_reference(batch in arbitrary_batch(), k in 0.0f32..=1.0, s in 1u32..40) {
-        let Some(mut gpu) = gpu("random_batches_match_the_reference") else { return Ok(()) };
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn random_batches_match_the_reference() {
+    let strategy = (arbitrary_batch(), 0.0f32..=1.0, 1u32..40);
+    common::gpu_proptest(file!(), 64, strategy, |gpu, (batch, k, s)| {
         let options = TessellateOptions::DEFAULT.with_tension(k).with_samples(s);
         let t = gpu.tessellate(&batch, &options).unwrap();
         assert_matches_reference(&t, &batch, &options);
         assert_control_points_exact(&batch, &t);
-    }
+        Ok(())
+    });
 }

@@ -254,25 +254,35 @@ proptest! {
             }
         }
     }
+}
 
-    #[test]
-    fn gpu_matches_the_reference_for_any_alpha_with_tangents(batch in arbitrary_batch(), k in 0.0f32..=1.0, alpha in 0.0f32..=1.0, s in 1u32..24) {
-        let Some(mut gpu) = gpu("gpu_matches_the_reference_for_any_alpha_with_tangents") else { return Ok(()) };
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn gpu_matches_the_reference_for_any_alpha_with_tangents() {
+    let strategy = (arbitrary_batch(), 0.0f32..=1.0, 0.0f32..=1.0, 1u32..24);
+    common::gpu_proptest(file!(), 48, strategy, |gpu, (batch, k, alpha, s)| {
         let o = options(alpha).with_tension(k).with_samples(s).with_tangents(true);
         let got = gpu.tessellate(&batch, &o).unwrap();
         common::assert_matches_reference(&got, &batch, &o);
         common::assert_control_points_exact(&batch, &got);
         let reference = cpu::reference(&batch, &o).unwrap();
         let scale = reference.tangents().unwrap().iter().fold(extent(&batch), |m, v| m.max(v.abs()));
-        let error = got.tangents().unwrap().iter().zip(reference.tangents().unwrap())
-            .map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max);
+        let error = got
+            .tangents()
+            .unwrap()
+            .iter()
+            .zip(reference.tangents().unwrap())
+            .map(|(&a, &b)| (f64::from(a) - b).abs())
+            .fold(0.0, f64::max);
         prop_assert!(error <= 1e-5 * scale, "tangent error {error} of {scale}");
-    }
+        Ok(())
+    });
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn every_dimension_and_parameterization_with_tangents_on_gpu() {
-    let Some(mut gpu) = gpu("every_dimension_and_parameterization_with_tangents_on_gpu") else { return };
+    let mut gpu = gpu();
     for dims in 2..=4 {
         let batch = sample_batch(60, dims, 70 + dims as u64);
         for param in [Parameterization::Uniform, Parameterization::Centripetal, Parameterization::Chordal] {

@@ -1,34 +1,57 @@
 //! Shared by the integration tests: one GPU device per test binary, and GPU-vs-CPU comparison.
 #![allow(dead_code)]
 
+use std::cell::RefCell;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
 use cardinal_tess::gpu::{GpuContext, GpuTessellator};
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, Tessellation, cpu};
+use proptest::strategy::Strategy;
+use proptest::test_runner::{Config, TestCaseResult, TestRunner};
 
 /// The golden control points of GOLDEN.md.
 pub const GOLDEN_POINTS: [[f32; 2]; 4] = [[0.0, 1.0], [1.0, 3.0], [2.0, 1.0], [3.0, 3.0]];
 
-/// The shared GPU tessellator, or `None` when CARDINAL_TESS_SKIP_GPU=1 (the skip is printed).
-/// Without an adapter this panics, naming the package to install: a GPU test never passes silently.
-pub fn gpu(test: &str) -> Option<MutexGuard<'static, GpuTessellator>> {
-    if std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1") {
-        eprintln!("SKIPPED GPU test `{test}`: CARDINAL_TESS_SKIP_GPU=1");
-        return None;
-    }
+/// The fix for a GPU test that finds no adapter.
+pub const NO_ADAPTER_FIX: &str = "with no GPU, install lavapipe (`apt-get install mesa-vulkan-drivers`) \
+    or set CARDINAL_TESS_SKIP_GPU=1 to skip the GPU tests (they then show as ignored)";
+
+/// The shared GPU tessellator: one device per test binary.
+///
+/// Every GPU test is marked `#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]` (build.rs
+/// sets `skip_gpu`) and calls this first, outside any proptest closure: without an adapter it
+/// panics naming the fix, and a missing adapter never reaches proptest's failure persistence.
+pub fn gpu() -> MutexGuard<'static, GpuTessellator> {
     static SHARED: OnceLock<Mutex<GpuTessellator>> = OnceLock::new();
     let shared = SHARED.get_or_init(|| {
         let context = GpuContext::new().unwrap_or_else(|e| {
-            panic!(
-                "GPU test `{test}` needs a GPU adapter: {e}. Install lavapipe with \
-                 `apt-get install mesa-vulkan-drivers`, or set CARDINAL_TESS_SKIP_GPU=1 to skip GPU tests"
-            )
+            panic!("this GPU test needs a GPU adapter: {e}; or set CARDINAL_TESS_SKIP_GPU=1 to skip the GPU tests")
         });
         eprintln!("GPU tests run on: {} ({:?})", context.adapter_info().name, context.adapter_info().backend);
         Mutex::new(GpuTessellator::new(&context).expect("pipelines compile"))
     });
     // A failed test must not poison the device for the others.
-    Some(shared.lock().unwrap_or_else(|e| e.into_inner()))
+    shared.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// A GPU proptest: `cases` cases of `strategy`, each run by `test` on the shared tessellator.
+///
+/// The tessellator is taken before the first case, so a missing adapter fails the test here and
+/// never becomes a "failing case" that proptest would shrink and save as a regression seed.
+/// Real failures are saved as usual, beside `source_file` (pass `file!()`).
+pub fn gpu_proptest<S: Strategy>(
+    source_file: &'static str,
+    cases: u32,
+    strategy: S,
+    test: impl Fn(&mut GpuTessellator, S::Value) -> TestCaseResult,
+) {
+    let gpu = RefCell::new(gpu());
+    let mut config = Config::with_cases(cases);
+    config.source_file = Some(source_file);
+    let mut runner = TestRunner::new(config);
+    if let Err(e) = runner.run(&strategy, |value| test(&mut gpu.borrow_mut(), value)) {
+        panic!("{e}\n{runner}");
+    }
 }
 
 /// Largest |coordinate| of a batch, at least 1: the scale of the GPU-vs-CPU tolerance.
@@ -130,9 +153,10 @@ pub fn files_in(dir: &std::path::Path) -> Vec<String> {
     names
 }
 
-/// Whether CARDINAL_TESS_SKIP_GPU=1 asks to skip GPU tests (each skip says so).
+/// Whether this build skips the GPU tests (CARDINAL_TESS_SKIP_GPU=1 when it was built; see
+/// build.rs): for the parts of a CPU test that only hold with a GPU.
 pub fn gpu_skipped() -> bool {
-    std::env::var("CARDINAL_TESS_SKIP_GPU").as_deref() == Ok("1")
+    cfg!(skip_gpu)
 }
 
 /// Runs the `cardinal-tess` binary with `args`, feeding `stdin` from a thread (a large output
