@@ -152,11 +152,13 @@ fn no_adapter_reason() -> Error {
 /// Makes the [`PRIMITIVE_RESTART`](crate::gpu::PRIMITIVE_RESTART) index end a line strip on a
 /// GL device, as it already does on Vulkan.
 ///
-/// wgpu's GL backend (wgpu-hal 30 `src/gles`) never enables primitive restart, and on a desktop
-/// GL context (what it creates when EGL offers one, e.g. Mesa llvmpipe) restart is off by default:
-/// the restart index is then drawn as a vertex (out of bounds, read as (0, 0)), joining the curves
-/// by stray lines. The state belongs to the context, which wgpu never changes back, so once per
-/// device is enough. Other backends: nothing to do.
+/// wgpu's GL backend (wgpu-hal 30 `src/gles`) never enables primitive restart (its Vulkan backend
+/// sets `primitive_restart_enable` from `strip_index_format`), and in a GL context restart is off
+/// by default. wgpu makes a desktop GL context whenever EGL offers one (Mesa's llvmpipe does), so
+/// the restart index was drawn as a vertex: out of bounds, read as (0, 0), spokes from every curve
+/// end to the origin. The capability belongs to the context and wgpu never turns it off, so once
+/// per device is enough. Other backends: nothing to do. A desktop GL below 4.3 without
+/// `GL_ARB_ES3_compatibility` has no fixed-index restart; strips stay joined there.
 pub(crate) fn enable_strip_restart(device: &wgpu::Device) {
     #[cfg(not(target_family = "wasm"))]
     {
