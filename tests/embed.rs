@@ -431,11 +431,12 @@ fn an_empty_batch_records_and_its_output_needs_a_points_room() {
 }
 
 #[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn outputs_at_any_offset_write_their_points_and_nothing_else() {
     // The kernel stores 16-byte vectors: at offsets that are not multiples of 16 its first and
     // last vectors are written component by component, and a buffer ending inside the last
     // vector falls back to f32 stores. Every other byte of the caller's buffer stays as it was.
-    let Some((context, _guard)) = context() else { return };
+    let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
     for (dims, max_chunk_bytes) in [(2, u64::MAX), (3, 1000), (4, 2000), (2, 700)] {
         let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(max_chunk_bytes);
