@@ -1,4 +1,4 @@
-//! CSV exactly as DESIGN.md says: `curve,x,y[,z[,w]]` in, `curve,segment,u,x,y[,z[,w]]` out,
+//! CSV exactly as docs/FORMATS.md says: `curve,x,y[,z[,w]]` in, `curve,segment,u,x,y[,z[,w]]` out,
 //! floats as the shortest text that reads back to the same f32. Both sides stream.
 
 use std::collections::BTreeMap;

@@ -1,5 +1,5 @@
 //! Numbers as text, fast: floats exactly as Rust's `{}` writes them (the shortest text that
-//! reads back to the same f32, never an exponent), which DESIGN.md's CSV contract names.
+//! reads back to the same f32, never an exponent), which the CSV contract in docs/FORMATS.md names.
 //! zmij finds the shortest digits; they are laid out here without an exponent.
 
 /// Reusable space for formatting.
