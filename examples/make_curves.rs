@@ -4,15 +4,59 @@
 //!     cargo run --release --example make_curves -- 60000 64 > big.csv
 //!     cardinal-tess tessellate big.csv -o big-out.csv
 //!
-//! Arguments: curve count (default 1000), points per curve (default 64), dimension (default 2).
+//! Arguments: curve count (default 1000), points per curve (default 64, at least 2), dimension
+//! (2, 3 or 4; default 2).
 
 use std::io::{BufWriter, Write};
+use std::process::ExitCode;
 
-fn main() -> std::io::Result<()> {
-    let args: Vec<usize> = std::env::args().skip(1).map(|a| a.parse().expect("a whole number")).collect();
-    let curves = args.first().copied().unwrap_or(1000);
-    let points = args.get(1).copied().unwrap_or(64);
-    let dims = args.get(2).copied().unwrap_or(2).clamp(2, 4);
+const USAGE: &str = "usage: make_curves [CURVES [POINTS [DIMS]]]
+Writes CURVES random-walk curves (default 1000) of POINTS points (default 64, at least 2) in DIMS
+dimensions (2, 3 or 4; default 2) as CSV `curve,x,y[,z[,w]]` to stdout, the same on every machine.";
+
+/// The three numbers, or a message for a bad argument.
+fn parse(args: &[String]) -> Result<(usize, usize, usize), String> {
+    if args.len() > 3 {
+        return Err(format!("at most 3 arguments, not {}", args.len()));
+    }
+    let mut values = [1000, 64, 2];
+    for (value, arg) in values.iter_mut().zip(args) {
+        *value = arg.parse().map_err(|_| format!("`{arg}` is not a whole number"))?;
+    }
+    let [curves, points, dims] = values;
+    if points < 2 {
+        return Err(format!("a curve needs at least 2 points, not {points}"));
+    }
+    if !(2..=4).contains(&dims) {
+        return Err(format!("the dimension is 2, 3 or 4, not {dims}"));
+    }
+    Ok((curves, points, dims))
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "-h" || a == "--help") {
+        println!("{USAGE}");
+        return ExitCode::SUCCESS;
+    }
+    let (curves, points, dims) = match parse(&args) {
+        Ok(values) => values,
+        Err(message) => {
+            eprintln!("make_curves: {message}\n{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match write(curves, points, dims) {
+        // A reader that stops early (`| head`) is not an error.
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            eprintln!("make_curves: cannot write to stdout: {e}");
+            ExitCode::FAILURE
+        }
+        _ => ExitCode::SUCCESS,
+    }
+}
+
+fn write(curves: usize, points: usize, dims: usize) -> std::io::Result<()> {
     let mut out = BufWriter::new(std::io::stdout().lock());
     writeln!(out, "curve,{}", ["x", "y", "z", "w"][..dims].join(","))?;
     // A fixed-seed xorshift: the same file on every machine.
