@@ -1,6 +1,6 @@
 //! `cardinal-tess info`: the adapters, the one chosen and its limits.
 
-use cardinal_tess::gpu::{adapter_candidates, create_instance, preferred_backends};
+use cardinal_tess::gpu::{GpuContext, adapter_candidates, create_instance, preferred_backends};
 
 pub fn run() -> Result<(), String> {
     let instance = create_instance();
@@ -21,9 +21,10 @@ pub fn run() -> Result<(), String> {
         println!("  (none)");
     }
     let Some(chosen) = adapter_candidates(&instance).into_iter().next() else {
-        return Err("no usable GPU adapter (for a software Vulkan driver: apt-get install mesa-vulkan-drivers); \
-                    tessellate --backend auto runs on the CPU"
-            .into());
+        // The library's error says why (no driver, or WGPU_ADAPTER_NAME matches nothing) and
+        // gives the install hint once; the CLI adds only what it does about it.
+        let reason = GpuContext::new().err().map_or("no usable GPU adapter".to_string(), |e| e.to_string());
+        return Err(format!("{reason}; tessellate --backend auto runs on the CPU"));
     };
     let info = chosen.get_info();
     let limits = chosen.limits();

@@ -11,3 +11,9 @@ pub mod pipeline;
 pub mod progress;
 pub mod svg;
 pub mod tessellate;
+
+/// `1 curve`, `2 curves`: a count and its noun, for messages.
+pub fn count(n: impl Into<u64>, noun: &str) -> String {
+    let n = n.into();
+    if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
+}

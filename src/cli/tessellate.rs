@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use cardinal_tess::{Ends, TessellateOptions};
 
+use crate::cli;
 use crate::cli::backend::{Backend, Runner};
 use crate::cli::formats::chunk::BytesRead;
 use crate::cli::formats::{self, ChunkBudget, Format, Source};
@@ -43,7 +44,11 @@ pub fn run(args: Args) -> Result<(), String> {
         Ok::<(), Failed>(())
     })?;
     if let (Some(s), false) = (summary, args.quiet) {
-        eprintln!("cardinal-tess: {} curves -> {} points on the {backend}", s.curves, s.points);
+        eprintln!(
+            "cardinal-tess: {} -> {} on the {backend}",
+            cli::count(s.curves, "curve"),
+            cli::count(s.points, "point")
+        );
     }
     Ok(())
 }
