@@ -43,20 +43,43 @@ pub enum Failed {
 }
 
 impl From<std::io::Error> for Failed {
+    /// A writer's complaint about the data (see [`bad_data`]) is not a write failure: it is
+    /// reported as it is, without "cannot write".
     fn from(e: std::io::Error) -> Self {
-        Failed::Write(e)
+        match e.get_ref().and_then(|inner| inner.downcast_ref::<BadData>()) {
+            Some(BadData(message)) => Failed::Other(message.clone()),
+            None => Failed::Write(e),
+        }
     }
+}
+
+/// Data a writer cannot hold (a non-finite value for SVG or JSON, 3D points for SVG).
+#[derive(Debug)]
+struct BadData(String);
+
+impl std::fmt::Display for BadData {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadData {}
+
+/// An I/O error that stands for bad data, reported as `message` alone (writers return
+/// `io::Result`, but this is not a failure to write).
+pub fn bad_data(message: impl Into<String>) -> std::io::Error {
+    std::io::Error::new(std::io::ErrorKind::InvalidData, BadData(message.into()))
 }
 
 /// Writes `path` through `fill`: into a temporary file in the same folder, renamed over `path`
 /// only when everything was written, so a failure leaves no partial file and clobbers nothing.
 pub fn write_atomically(path: &Path, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
-    stream_to(Some(path), |w, _| fill(w).map_err(Failed::Write))
+    stream_to(Some(path), |w, _| fill(w).map_err(Failed::from))
 }
 
 /// Writes `path` atomically, or stdout for `None` or `-`, through `fill`.
 pub fn write_to(path: Option<&Path>, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), String> {
-    stream_to(path, |w, _| fill(w).map_err(Failed::Write))
+    stream_to(path, |w, _| fill(w).map_err(Failed::from))
 }
 
 /// Writes `path` atomically, or stdout for `None` or `-`, through `fill`, which also gets a

@@ -26,6 +26,7 @@ pub struct Reader {
 
 /// What is known once the header is read.
 struct State {
+    columns: Columns,
     builder: ChunkBuilder,
     /// The curve being read: its id and first line, and its coordinates so far.
     current: Option<(i64, usize)>,
@@ -75,7 +76,7 @@ impl Reader {
         }
     }
 
-    fn read_header(&mut self) -> Result<Dims, String> {
+    fn read_header(&mut self) -> Result<Columns, String> {
         let source = &self.source;
         let (n, header) = loop {
             match self.lines.next_line()? {
@@ -89,25 +90,59 @@ impl Reader {
             }
         };
         let columns: Vec<&str> = header.split(',').map(str::trim).collect();
-        match columns.as_slice() {
-            ["curve", "x", "y"] => Ok(Dims::D2),
-            ["curve", "x", "y", "z"] => Ok(Dims::D3),
-            ["curve", "x", "y", "z", "w"] => Ok(Dims::D4),
-            _ => Err(format!(
-                "{source} line {n}: the header must be `curve,x,y`, `curve,x,y,z` or `curve,x,y,z,w`, not `{}`",
+        Columns::of_header(&columns).ok_or_else(|| {
+            format!(
+                "{source} line {n}: the header must be `curve,x,y[,z[,w]]` (or tessellate's `curve,segment,u,x,y..`), not `{}`",
                 quote(header)
-            )),
-        }
+            )
+        })
+    }
+}
+
+/// Where a row's fields are: the id first, then `skip` ignored columns, the point, and
+/// `ignore_after` more ignored columns.
+#[derive(Clone, Copy)]
+struct Columns {
+    dims: Dims,
+    skip: usize,
+    ignore_after: usize,
+}
+
+impl Columns {
+    /// The columns of `curve,x,y[,z[,w]]`, or of tessellate's own output
+    /// `curve,segment,u,x,y[,z[,w]][,dx,dy[,dz[,dw]]]`, whose point columns are read as control points.
+    fn of_header(columns: &[&str]) -> Option<Columns> {
+        const NAMES: [&str; 4] = ["x", "y", "z", "w"];
+        let (skip, rest) = match columns {
+            ["curve", "segment", "u", rest @ ..] => (2, rest),
+            ["curve", rest @ ..] => (0, rest),
+            _ => return None,
+        };
+        let d = rest.iter().zip(NAMES).take_while(|(c, n)| *c == n).count();
+        let dims = Dims::from_count(d).ok()?;
+        let tangents = &rest[d..];
+        let ignore_after = match tangents.len() {
+            0 => 0,
+            t if skip == 2 && t == d && tangents.iter().zip(NAMES).all(|(c, n)| c.strip_prefix('d') == Some(n)) => d,
+            _ => return None,
+        };
+        Some(Columns { dims, skip, ignore_after })
+    }
+
+    /// Every column of a row.
+    fn count(&self) -> usize {
+        1 + self.skip + self.dims.count() + self.ignore_after
     }
 }
 
 impl ChunkReader for Reader {
     fn next_chunk(&mut self) -> Result<Option<InputChunk>, String> {
         if self.state.is_none() {
-            let dims = self.read_header()?;
-            let builder = ChunkBuilder::new(dims, self.budget);
-            self.state =
-                Some(State { builder, current: None, coords: Vec::new(), seen: IdRuns::default(), done: false });
+            let columns = self.read_header()?;
+            let builder = ChunkBuilder::new(columns.dims, self.budget);
+            let state =
+                State { columns, builder, current: None, coords: Vec::new(), seen: IdRuns::default(), done: false };
+            self.state = Some(state);
         }
         let mut row = [0.0f32; 4];
         while let Some((n, line)) = self.lines.next_line()? {
@@ -117,7 +152,7 @@ impl ChunkReader for Reader {
             let source = &self.source;
             let state = self.state.as_mut().expect("the header is read");
             let d = state.builder.dims().count();
-            let id = parse_row(line, n, source, &mut row[..d])?;
+            let id = parse_row(line, n, source, state.columns, &mut row[..d])?;
             if state.current.map(|(c, _)| c) != Some(id) {
                 let full = match state.current {
                     Some((prev, first_line)) => {
@@ -157,18 +192,22 @@ impl ChunkReader for Reader {
     }
 }
 
-/// Parses one data row into `row`; returns its curve id.
-fn parse_row(line: &str, n: usize, source: &str, row: &mut [f32]) -> Result<i64, String> {
-    let d = row.len();
+/// Parses one data row into `row`; returns its curve id. Ignored columns must be there but are
+/// not read.
+fn parse_row(line: &str, n: usize, source: &str, columns: Columns, row: &mut [f32]) -> Result<i64, String> {
     let mut fields = line.split(',').map(str::trim);
     let id_text = fields.next().unwrap_or("");
     let id: i64 =
         id_text.parse().map_err(|_| format!("{source} line {n}: curve id `{}` is not an integer", quote(id_text)))?;
+    let count = columns.count();
+    let missing =
+        |name: &str| format!("{source} line {n}, curve {id}: missing column `{name}` (expected {count} columns)");
+    for name in ["segment", "u"].iter().take(columns.skip) {
+        fields.next().ok_or_else(|| missing(name))?;
+    }
     for (c, value) in row.iter_mut().enumerate() {
         let name = ["x", "y", "z", "w"][c];
-        let text = fields.next().ok_or_else(|| {
-            format!("{source} line {n}, curve {id}: missing column `{name}` (expected {} columns)", d + 1)
-        })?;
+        let text = fields.next().ok_or_else(|| missing(name))?;
         *value = text
             .parse()
             .map_err(|_| format!("{source} line {n}, curve {id}: `{name}` value `{}` is not a number", quote(text)))?;
@@ -176,8 +215,11 @@ fn parse_row(line: &str, n: usize, source: &str, row: &mut [f32]) -> Result<i64,
             return Err(format!("{source} line {n}, curve {id}: `{name}` value `{}` is not finite", quote(text)));
         }
     }
+    for name in ["dx", "dy", "dz", "dw"].iter().take(columns.ignore_after) {
+        fields.next().ok_or_else(|| missing(name))?;
+    }
     if fields.next().is_some() {
-        return Err(format!("{source} line {n}, curve {id}: more than the header's {} columns", d + 1));
+        return Err(format!("{source} line {n}, curve {id}: more than the header's {count} columns"));
     }
     Ok(id)
 }

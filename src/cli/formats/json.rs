@@ -18,6 +18,7 @@ use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqA
 
 use crate::cli::formats::ChunkWriter;
 use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, Emit, InputChunk, Threaded};
+use crate::cli::output_file::bad_data;
 
 /// Streams curves out of a JSON file, parsed on its own thread.
 pub fn reader(input: Box<dyn Read + Send>, source: &str, ends: Ends, budget: ChunkBudget) -> Threaded {
@@ -175,7 +176,8 @@ struct Curves<'c, 'e>(&'c mut Context<'e>);
 impl<'de> DeserializeSeed<'de> for Curves<'_, '_> {
     type Value = ();
     fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_seq(self)
+        // Any, not seq: a lone curve object gets its own message rather than "invalid type: map".
+        d.deserialize_any(self)
     }
 }
 
@@ -187,6 +189,9 @@ impl<'de> Visitor<'de> for Curves<'_, '_> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
         while seq.next_element_seed(Curve(&mut *self.0))?.is_some() {}
         Ok(())
+    }
+    fn visit_map<A: MapAccess<'de>>(self, _: A) -> Result<(), A::Error> {
+        Err(de::Error::custom("expected an array of curves, not an object (wrap a single curve in [ ])"))
     }
 }
 
@@ -247,7 +252,11 @@ impl<'de> Visitor<'de> for Points<'_, '_> {
         write!(f, "curve number {}: an array of points", self.0.curves + 1)
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
-        while let Some(point) = seq.next_element::<Point>()? {
+        loop {
+            // A number where the file's first point should be: the file is one bare curve.
+            let seed =
+                PointSeed { curve: self.0.curves + 1, bare_curve: self.0.curves == 0 && self.0.coords.is_empty() };
+            let Some(point) = seq.next_element_seed(seed)? else { break };
             self.0.check_point(point.len)?;
             self.0.coords.extend_from_slice(&point.coords[..point.len]);
             let points = (self.0.coords.len() / point.len) as u64;
@@ -266,18 +275,42 @@ struct Point {
     len: usize,
 }
 
-impl<'de> de::Deserialize<'de> for Point {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
-        d.deserialize_seq(PointVisitor)
+/// Reads a [`Point`] of curve number `curve`; `bare_curve` when it would be the file's first point.
+struct PointSeed {
+    curve: usize,
+    bare_curve: bool,
+}
+
+impl<'de> DeserializeSeed<'de> for PointSeed {
+    type Value = Point;
+    fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<Point, D::Error> {
+        d.deserialize_any(self)
     }
 }
 
-struct PointVisitor;
+impl PointSeed {
+    fn not_a_point<E: de::Error>(self) -> Result<Point, E> {
+        Err(E::custom(if self.bare_curve {
+            "expected an array of curves, each an array of points: this is one curve (wrap it in [ ])".to_string()
+        } else {
+            format!("curve number {}: a point must be an array of 2, 3 or 4 numbers, not a number", self.curve)
+        }))
+    }
+}
 
-impl<'de> Visitor<'de> for PointVisitor {
+impl<'de> Visitor<'de> for PointSeed {
     type Value = Point;
     fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
         f.write_str("a point: an array of 2, 3 or 4 numbers")
+    }
+    fn visit_f64<E: de::Error>(self, _: f64) -> Result<Point, E> {
+        self.not_a_point()
+    }
+    fn visit_i64<E: de::Error>(self, _: i64) -> Result<Point, E> {
+        self.not_a_point()
+    }
+    fn visit_u64<E: de::Error>(self, _: u64) -> Result<Point, E> {
+        self.not_a_point()
     }
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Point, A::Error> {
         let mut point = Point { coords: [0.0; 4], len: 0 };
@@ -346,8 +379,7 @@ impl ChunkWriter for Writer<'_> {
 /// limit whose curve overflows is an error, not a file that no parser reads.
 fn write_vectors(out: &mut dyn Write, values: &[f32], d: usize) -> io::Result<()> {
     if values.iter().any(|v| !v.is_finite()) {
-        return Err(io::Error::new(
-            io::ErrorKind::InvalidData,
+        return Err(bad_data(
             "a tessellated value overflows f32 (control points near the f32 limit), and JSON cannot hold infinity",
         ));
     }
