@@ -50,10 +50,11 @@ enum Command {
         #[arg(short, long, default_value = "demo.svg", value_parser = cli::output_file::parse_output_path)]
         output: PathBuf,
     },
-    /// Tessellate curves from CSV, JSON or NPZ into CSV, JSON, NPZ or SVG, streaming any size.
+    /// Tessellate curves from CSV, JSON or NPZ into CSV, JSON, NPZ or SVG (2D), streaming any size.
     ///
     /// Formats follow the extension (stdin and stdout are CSV) unless --from / --to name one.
-    /// CSV: `curve,x,y[,z[,w]]` in, `curve,segment,u,x,y[,z[,w]]` out. JSON: an array of curves,
+    /// CSV: `curve,x,y[,z[,w]]` (or this command's own CSV output) in, `curve,segment,u,x,y[,z[,w]]`
+    /// out. JSON: an array of curves,
     /// each an array of points or {"curve": id, "points": [[x, y], ..]}. NPZ: `points` (N, D) and
     /// `offsets` (one per curve plus one) in; `points`, `offsets`, `curve`, `segment`, `u` out.
     Tessellate {
@@ -87,19 +88,31 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Backend::Auto)]
         backend: Backend,
     },
-    /// Convert every segment exactly to a cubic Bézier: CSV (`curve,segment,x0,y0,..,x3,y3`), or
-    /// an SVG path of `C` commands when OUTPUT ends in .svg (2D).
+    /// Convert every segment exactly to a cubic Bézier: CSV (`curve,segment,x0,y0,..,x3,y3`) or
+    /// SVG (a path of `C` commands per curve, 2D only). Runs on the CPU.
+    ///
+    /// The output format follows OUTPUT's extension (stdout is CSV) unless --to names one.
     Bezier {
         /// Input CSV, JSON or NPZ; `-` or nothing reads stdin.
         input: Option<PathBuf>,
         /// Input format (instead of the input's extension): csv, json or npz.
         #[arg(long, value_enum, value_parser = parse_input_format)]
         from: Option<Format>,
-        /// Output CSV or .svg; `-` or nothing writes CSV to stdout.
+        /// Output file; `-` or nothing writes stdout.
         #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
         output: Option<PathBuf>,
+        /// Output format (instead of the output's extension): csv or svg.
+        #[arg(long, value_enum, value_parser = parse_bezier_format)]
+        to: Option<Format>,
+        /// No summary on stderr: only errors.
+        #[arg(short, long)]
+        quiet: bool,
         #[command(flatten)]
         curve: CurveArgs,
+        /// Accepted like tessellate's: auto and cpu both run on the CPU, the only path for the
+        /// Bézier form (a few multiply-adds per segment); gpu is refused, as there is no GPU path.
+        #[arg(long, value_enum, default_value_t = Backend::Auto)]
+        backend: Backend,
     },
     /// List the GPU adapters, the one chosen and its limits.
     Info,
@@ -134,6 +147,30 @@ fn parse_input_format(text: &str) -> Result<Format, String> {
     }
 }
 
+/// A format bezier writes: CSV or SVG.
+fn parse_bezier_format(text: &str) -> Result<Format, String> {
+    match <Format as clap::ValueEnum>::from_str(text, true)? {
+        format @ (Format::Csv | Format::Svg) => Ok(format),
+        _ => Err("bezier writes csv or svg".to_string()),
+    }
+}
+
+/// Bezier's output format: --to, else OUTPUT's extension, else CSV; a usage error (exit 2) when
+/// the extension names a format bezier does not write, or --backend asks for the GPU.
+fn bezier_output(output: &Option<PathBuf>, to: Option<Format>, backend: Backend) -> Format {
+    let usage = |message: &str| Cli::command().error(clap::error::ErrorKind::InvalidValue, message).exit();
+    if backend == Backend::Gpu {
+        usage("bezier runs on the CPU only (the Bézier form has no GPU path): use --backend auto or cpu");
+    }
+    match Format::choose(to, output.as_deref().filter(|p| p.as_os_str() != "-")) {
+        format @ (Format::Csv | Format::Svg) => format,
+        other => usage(&format!(
+            "bezier writes CSV or SVG, not {} (name one with --to)",
+            format!("{other:?}").to_uppercase()
+        )),
+    }
+}
+
 /// Stops with a usage error (exit 2) when an input's extension names SVG and --from names nothing.
 fn check_input_format(input: &Option<PathBuf>, from: Option<Format>) {
     if from.is_none() && Format::choose(None, input.as_deref()) == Format::Svg {
@@ -159,9 +196,11 @@ fn main() -> ExitCode {
             let args = cli::tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
             cli::tessellate::run(args)
         }
-        Command::Bezier { input, from, output, curve } => {
+        Command::Bezier { input, from, output, to, quiet, curve, backend } => {
             check_input_format(&input, from);
-            cli::bezier::run(input, from, output, curve.ends, curve.options())
+            let to = bezier_output(&output, to, backend);
+            let (ends, options) = (curve.ends, curve.options());
+            cli::bezier::run(cli::bezier::Args { input, from, output, to, ends, options, quiet })
         }
         Command::Info => cli::info::run(),
         Command::Bench { json, svg, max_points } => cli::bench::run(cli::bench::Args { json, svg, max_points }),

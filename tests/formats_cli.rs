@@ -48,6 +48,11 @@ fn sample_csv() -> String {
     text
 }
 
+/// The same curves in 2D (without z), for SVG, which draws 2D only.
+fn sample_csv_2d() -> String {
+    sample_csv().lines().map(|l| l.rsplit_once(',').unwrap().0.to_string() + "\n").collect()
+}
+
 /// The same curves as JSON, half as bare arrays and half as objects with ids.
 fn sample_json() -> String {
     let csv = sample_csv();
@@ -71,6 +76,25 @@ fn sample_json() -> String {
         })
         .collect();
     format!("[\n  {}\n]\n", items.join(",\n  "))
+}
+
+#[test]
+fn csv_output_with_tangents_reads_back_as_its_points() {
+    let dir = scratch("csv-back");
+    let (csv, out) = (dir.join("in.csv"), dir.join("out.csv"));
+    std::fs::write(&csv, sample_csv()).unwrap();
+    ok(&run(&["tessellate", s(&csv), "-o", s(&out), "--samples", "3", "--tangents", "--backend", "cpu", "-q"]));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.starts_with("curve,segment,u,x,y,z,dx,dy,dz\n"), "{}", &text[..40]);
+    let back = ok(&run(&["tessellate", s(&out), "--samples", "1", "--backend", "cpu", "-q"])).stdout.clone();
+    let points = |text: &str, columns: usize| -> Vec<String> {
+        text.lines().skip(1).map(|l| l.split(',').skip(3).take(columns).collect::<Vec<_>>().join(",")).collect()
+    };
+    assert_eq!(points(&String::from_utf8_lossy(&back), 3), points(&text, 3), "the x,y,z columns are the points");
+    // The ids come back as they were: the rows of each output curve are contiguous.
+    let ids =
+        |text: &str| -> Vec<String> { text.lines().skip(1).map(|l| l.split(',').next().unwrap().into()).collect() };
+    assert_eq!(ids(&String::from_utf8_lossy(&back)), ids(&text));
 }
 
 #[test]
@@ -104,9 +128,17 @@ fn every_output_format_reads_back_or_converts_to_the_same_csv() {
     std::fs::write(&csv, sample_csv()).unwrap();
     let base = ["tessellate", s(&csv), "--samples", "5", "--backend", "cpu", "-q"];
     let expected = ok(&run(&base)).stdout.clone();
-    // JSON and NPZ outputs hold the points of the tessellation: read back with S = 1 they give
-    // the same points again (as new curves, one per input curve).
-    for (name, flag) in [("out.json", None), ("out.npz", None), ("out.bin", Some("npz")), ("out.txt", Some("json"))] {
+    // CSV, JSON and NPZ outputs hold the points of the tessellation: read back with S = 1 they
+    // give the same points again (as new curves, one per input curve).
+    let outputs = [
+        ("out.csv", None),
+        ("out.json", None),
+        ("out.npz", None),
+        ("out.bin", Some("npz")),
+        ("out.txt", Some("json")),
+        ("out.data", Some("csv")),
+    ];
+    for (name, flag) in outputs {
         let out = dir.join(name);
         let mut args = [&base[..], &["-o", s(&out)]].concat();
         if let Some(to) = flag {
@@ -127,8 +159,18 @@ fn every_output_format_reads_back_or_converts_to_the_same_csv() {
         };
         assert_eq!(strip(&points), strip(&expected), "{name}: the points read back exactly");
     }
-    // SVG: one polyline per curve, the viewBox fitted around every point.
+    // SVG draws 2D only: the 3D input is refused, naming its dimension, and nothing is written.
     let svg = dir.join("out.svg");
+    let o = run(&[&base[..], &["-o", s(&svg)]].concat());
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("SVG draws 2D curves, but the input is 3D"), "{}", stderr(&o));
+    assert!(!svg.exists());
+    // In 2D: one polyline per curve, in data coordinates (y up through the flipped group), the
+    // viewBox fitted around every point.
+    let csv_2d = dir.join("in2.csv");
+    std::fs::write(&csv_2d, sample_csv_2d()).unwrap();
+    let base = ["tessellate", s(&csv_2d), "--samples", "5", "--backend", "cpu", "-q"];
+    let expected = ok(&run(&base)).stdout.clone();
     ok(&run(&[&base[..], &["-o", s(&svg)]].concat()));
     let text = std::fs::read_to_string(&svg).unwrap();
     assert_eq!(text.matches("<polyline ").count(), 40);
@@ -158,7 +200,7 @@ fn every_output_format_reads_back_or_converts_to_the_same_csv() {
 fn assert_chunking_invisible(args: &[&str], to: &str) {
     let dir = scratch(&format!("chunks-{to}-{}", args.join("").len()));
     let input = dir.join("in.csv");
-    std::fs::write(&input, sample_csv()).unwrap();
+    std::fs::write(&input, if to == "svg" { sample_csv_2d() } else { sample_csv() }).unwrap();
     let (one, many) = (dir.join(format!("one.{to}")), dir.join(format!("many.{to}")));
     ok(&run(&[&["tessellate", s(&input), "-o", s(&one), "-q"], args].concat()));
     ok(&run(&[&["tessellate", s(&input), "-o", s(&many), "-q", "--chunk-bytes", "200"], args].concat()));
@@ -374,7 +416,8 @@ fn a_full_disk_is_one_sentence_and_exit_1() {
             .stderr(Stdio::piped())
             .spawn()
             .and_then(|mut child| {
-                child.stdin.take().unwrap().write_all(sample_csv().as_bytes())?;
+                let input = if to == "svg" { sample_csv_2d() } else { sample_csv() };
+                child.stdin.take().unwrap().write_all(input.as_bytes())?;
                 child.wait_with_output()
             })
             .unwrap();

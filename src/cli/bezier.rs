@@ -4,31 +4,42 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use cardinal_tess::bezier::{Beziers, to_bezier};
-use cardinal_tess::{Dims, Ends, TessellateOptions};
+use cardinal_tess::{Ends, TessellateOptions};
 
+use crate::cli;
 use crate::cli::formats::{self, Format, Source};
 use crate::cli::output_file;
+use crate::cli::svg::{self, Bounds, View};
 
-pub fn run(
-    input: Option<PathBuf>,
-    from: Option<Format>,
-    output: Option<PathBuf>,
-    ends: Ends,
-    options: TessellateOptions,
-) -> Result<(), String> {
-    let source = Source::new(input.as_deref());
-    let input = formats::read_all(Format::choose(from, source.path.as_deref()), &source, ends)?;
-    let beziers = to_bezier(&input.batch, &options).map_err(|e| e.to_string())?;
-    let svg = output.as_deref().is_some_and(|p| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("svg")));
-    if svg && beziers.dims() != Dims::D2 {
-        return Err(format!(
-            "an SVG path needs 2D curves; the input has {} components (write CSV instead)",
-            beziers.dims().count()
-        ));
+pub struct Args {
+    pub input: Option<PathBuf>,
+    pub from: Option<Format>,
+    pub output: Option<PathBuf>,
+    /// CSV or SVG (main.rs refuses the others).
+    pub to: Format,
+    pub ends: Ends,
+    pub options: TessellateOptions,
+    pub quiet: bool,
+}
+
+/// Converts on the CPU: the Bézier form is a few multiply-adds per segment, with no GPU path.
+pub fn run(args: Args) -> Result<(), String> {
+    let source = Source::new(args.input.as_deref());
+    let input = formats::read_all(Format::choose(args.from, source.path.as_deref()), &source, args.ends)?;
+    let beziers = to_bezier(&input.batch, &args.options).map_err(|e| e.to_string())?;
+    let svg = args.to == Format::Svg;
+    if svg {
+        svg::require_2d(beziers.dims())?;
     }
-    output_file::write_to(output.as_deref(), |w| {
+    output_file::write_to(args.output.as_deref(), |w| {
         if svg { write_svg(&beziers, input.batch.ends(), w) } else { write_csv(&beziers, &input.ids, w) }
-    })
+    })?;
+    if !args.quiet {
+        let (curves, segments) =
+            (cli::count(input.ids.len() as u64, "curve"), cli::count(beziers.len() as u64, "segment"));
+        eprintln!("cardinal-tess: {curves} -> {segments} as cubic Béziers on the CPU");
+    }
+    Ok(())
 }
 
 /// `curve,segment,x0,y0[,z0[,w0]],..,x3,y3[,z3[,w3]]`, floats as the shortest round-trip text.
@@ -52,41 +63,30 @@ fn write_csv(beziers: &Beziers, ids: &[i64], out: &mut dyn Write) -> std::io::Re
 }
 
 /// One `<path>` of `M` and `C` commands per curve (closed curves end with `Z`), in the data's own
-/// coordinates, with a viewBox fitted to the control points.
+/// coordinates, through the shared SVG writer (y up, the viewBox fitted to the control points,
+/// which hold the curve).
 fn write_svg(beziers: &Beziers, ends: &[Ends], out: &mut dyn Write) -> std::io::Result<()> {
-    let (mut min, mut max) = ([f32::INFINITY; 2], [f32::NEG_INFINITY; 2]);
+    let mut bounds = Bounds::default();
     for s in 0..beziers.len() {
-        for p in beziers.segment(s).into_iter().flatten() {
-            min = [min[0].min(p[0]), min[1].min(p[1])];
-            max = [max[0].max(p[0]), max[1].max(p[1])];
-        }
+        beziers.segment(s).into_iter().flatten().for_each(|p| bounds.add(p[0], p[1]));
     }
-    if beziers.is_empty() {
-        (min, max) = ([0.0; 2], [1.0; 2]);
-    }
-    let size = (max[0] - min[0]).max(max[1] - min[1]).max(1e-6);
-    let margin = 0.02 * size;
-    writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="{} {} {} {}">"#,
-        min[0] - margin,
-        min[1] - margin,
-        max[0] - min[0] + 2.0 * margin,
-        max[1] - min[1] + 2.0 * margin
-    )?;
-    writeln!(out, r#"<g fill="none" stroke="black" stroke-width="{}">"#, 0.002 * size)?;
+    bounds.fit().begin(out)?;
     for (c, &e) in ends.iter().enumerate() {
         let segments = beziers.curve_segments()[c]..beziers.curve_segments()[c + 1];
-        write!(out, r#"<path d=""#)?;
+        out.write_all(br#"<path d=""#)?;
         for (i, s) in segments.enumerate() {
             let Some([b0, b1, b2, b3]) = beziers.segment(s) else { continue };
             if i == 0 {
-                write!(out, "M{},{}", b0[0], b0[1])?;
+                out.write_all(b"M")?;
+                svg::xy(out, b0[0], b0[1])?;
             }
-            write!(out, "C{},{},{},{},{},{}", b1[0], b1[1], b2[0], b2[1], b3[0], b3[1])?;
+            for (k, b) in [b1, b2, b3].into_iter().enumerate() {
+                out.write_all(if k == 0 { b"C" } else { b"," })?;
+                svg::xy(out, b[0], b[1])?;
+            }
         }
         let close = if e == Ends::Closed { "Z" } else { "" };
         writeln!(out, r#"{close}"/>"#)?;
     }
-    writeln!(out, "</g>\n</svg>")
+    View::end(out)
 }

@@ -1,13 +1,14 @@
 //! `cardinal-tess demo` (the main job): a bundled sample batch tessellated on the GPU, checked
 //! against the CPU reference, timed against the CPU path, and drawn as SVG.
 
+use std::io::{self, Write};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
 use cardinal_tess::{CurveBatch, Dims, Ends, Parameterization, TessellateOptions, Tessellation, cpu};
 
 use crate::cli::backend::{Backend, Runner};
-use crate::cli::svg::{Annotations, Layer};
+use crate::cli::svg::{Bounds, View};
 use crate::cli::{output_file, svg};
 
 const CURVES_PER_MODE: usize = 600;
@@ -166,17 +167,16 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
         "  uniform, centripetal and chordal curves through the same points: max error {worst:.3e} vs the reference"
     );
 
-    let mut notes = Annotations::default();
+    let mut labels = Vec::new();
     for (m, e) in Ends::ALL.iter().enumerate() {
         let (x, y) = ((m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0);
-        notes.labels.push((e.name().to_string(), x, y));
+        labels.push((e.name().to_string(), x, y));
     }
     let legend_y = -(PANEL + GAP) - GAP + 25.0;
     for (i, (_, name, color)) in PARAMS.iter().enumerate() {
-        let text = format!(r#"<tspan fill="{color}">{name}</tspan>"#);
-        notes.labels.push((text, i as f32 * 560.0, legend_y));
+        labels.push((format!(r#"<tspan fill="{color}">{name}</tspan>"#), i as f32 * 560.0, legend_y));
     }
-    notes.markers.extend(figure.coords().chunks(2).map(|p| ([p[0], p[1]], "black")));
+    let dots: Vec<[f32; 2]> = figure.coords().chunks(2).map(|p| [p[0], p[1]]).collect();
     let style = |c: usize| {
         let ends = batch.ends()[c];
         (COLORS[ends as usize], ends == Ends::Closed)
@@ -185,9 +185,47 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     let styles: Vec<_> = PARAMS.iter().map(|&(_, _, color)| move |_: usize| (color, false)).collect();
     let mut layers = vec![Layer { curves: &picture, style: &style }];
     layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style }));
-    output_file::write_atomically(svg_path, |w| svg::write(&layers, &notes, w))?;
+    output_file::write_atomically(svg_path, |w| draw(&layers, &labels, &dots, w))?;
     println!("  wrote {}", svg_path.display());
     Ok(())
+}
+
+/// One set of 2D curves to draw, with a stroke colour and closedness per curve (a closed curve
+/// is drawn back to its start).
+struct Layer<'a> {
+    curves: &'a Tessellation,
+    style: &'a dyn Fn(usize) -> (&'static str, bool),
+}
+
+/// The picture, through the shared SVG writer: the layers, black dots at `dots` and text
+/// `labels` (markup, x, y) anchored at their baseline's start, in a view fitted to all of them.
+fn draw(layers: &[Layer<'_>], labels: &[(String, f32, f32)], dots: &[[f32; 2]], out: &mut dyn Write) -> io::Result<()> {
+    let mut bounds = Bounds::default();
+    layers.iter().for_each(|layer| bounds.add_coords(layer.curves.positions()));
+    dots.iter().for_each(|p| bounds.add(p[0], p[1]));
+    // Labels sit above their anchor: keep a text line's height above each in view.
+    let line = (0.03 * bounds.extent()) as f32;
+    for &(_, x, y) in labels {
+        bounds.add(x, y);
+        bounds.add(x, y + line);
+    }
+    let view = bounds.fit();
+    view.begin(out)?;
+    for layer in layers {
+        let offsets = layer.curves.curve_offsets();
+        for c in 0..layer.curves.curve_count() {
+            let (color, closed) = (layer.style)(c);
+            let coords = &layer.curves.positions()[2 * offsets[c]..2 * offsets[c + 1]];
+            svg::polyline(out, coords, closed, Some(color))?;
+        }
+    }
+    for p in dots {
+        view.dot(out, p[0], p[1], "black")?;
+    }
+    for (markup, x, y) in labels {
+        view.text(out, *x, *y, markup)?;
+    }
+    View::end(out)
 }
 
 /// The check the demo makes: f32 results within 4e-6 of the extent of the f64 reference (the

@@ -186,23 +186,25 @@ proptest! {
         prop_assert_eq!(&arrays["u.npy"], &infos.iter().map(|p| p.u as f64).collect::<Vec<_>>());
         prop_assert_eq!(&arrays["tangents.npy"], &t.tangents().unwrap().iter().map(|&v| v as f64).collect::<Vec<_>>());
 
-        // SVG: one polyline per curve whose points are the positions, y flipped.
+        // SVG: 2D only; one polyline per curve whose points are the positions (y up comes from
+        // the flipped group, not from the numbers), with no `-0`.
+        if dims != 2 {
+            let dir = scratch("svg-3d");
+            let mut out = Vec::new();
+            let mut writer = open_writer(Format::Svg, &mut out, &dir, false).unwrap();
+            let error = writer.write_chunk(&input, &t).unwrap_err().to_string();
+            prop_assert!(error.contains(&format!("the input is {dims}D")), "{}", error);
+            return Ok(());
+        }
         let svg = String::from_utf8(write_output(Format::Svg, &input, &t, false)).unwrap();
         prop_assert!(svg.starts_with("<svg ") && svg.contains("viewBox=") && svg.trim_end().ends_with("</svg>"));
+        prop_assert!(!svg.contains("-0,") && !svg.contains(",-0 ") && !svg.contains(",-0\""));
         let lines: Vec<Vec<f32>> = svg
             .lines()
             .filter_map(|l| l.strip_prefix("<polyline points=\""))
-            .map(|l| {
-                l.trim_end_matches("\"/>")
-                    .split([' ', ','])
-                    .filter(|v| !v.is_empty())
-                    .enumerate()
-                    .map(|(k, v)| { let v: f32 = v.parse().unwrap(); if k % 2 == 1 { -v } else { v } })
-                    .collect()
-            })
+            .map(|l| l.trim_end_matches("\"/>").split([' ', ',']).filter(|v| !v.is_empty()).map(|v| v.parse().unwrap()).collect())
             .collect();
-        let xy: Vec<Vec<f32>> = expected.iter().map(|c| c.1.chunks(d).flat_map(|p| [p[0], p[1]]).collect()).collect();
-        prop_assert_eq!(lines, xy);
+        prop_assert_eq!(lines, expected.iter().map(|c| c.1.clone()).collect::<Vec<_>>());
     }
 
 }
@@ -335,8 +337,12 @@ fn id_runs_remember_every_id_in_few_runs() {
 
 #[test]
 fn json_errors_name_the_curve_and_the_line() {
-    let cases: [(&str, &[&str]); 8] = [
+    let cases: [(&str, &[&str]); 12] = [
         ("", &["test.json is empty"]),
+        ("[[0,0],[1,1]]", &["expected an array of curves", "one curve", "wrap it in [ ]", "line 1"]),
+        ("[[0.5,0,1],[1,1,1]]", &["expected an array of curves", "one curve"]),
+        ("{\"curve\": 1, \"points\": [[0,0],[1,1]]}", &["expected an array of curves, not an object"]),
+        ("[[[0,0],[1,1]],[[0,0],2]]", &["curve number 2", "not a number"]),
         ("[[[0,0],[1,1]],\n[[0,0]]]", &["curve 1 (number 2)", "1 point", "reflect", "line 2"]),
         ("[[[0,0],[1,1]],\n[[0,0,0],[1,1,1]]]", &["curve number 2", "3 coordinates", "have 2", "mixed dimensions"]),
         ("[[[0,0],[1,\"a\"]]]", &["line 1"]),
@@ -465,4 +471,23 @@ fn echoed_input_is_cut_to_one_short_line() {
     let field = format!("curve,x,y\n0,1,{}\n", "9x".repeat(300));
     let error = read_chunks(csv_reader(field.as_bytes(), TINY)).err().unwrap();
     assert!(error.len() < 200 && error.contains("..."), "{error}");
+}
+
+#[test]
+fn tessellate_csv_output_reads_as_control_points() {
+    let curves = |text: &str| read_chunks(csv_reader(text.as_bytes(), TINY)).map(|c| curves_of(&c));
+    let expected = vec![(7, vec![0.0, 1.0, 2.0, 3.0])];
+    assert_eq!(curves("curve,segment,u,x,y\n7,0,0,0,1\n7,0,1,2,3\n").unwrap(), expected);
+    assert_eq!(curves("curve,segment,u,x,y,dx,dy\n7,0,0,0,1,9,9\n7,0,1,2,3,x,-\n").unwrap(), expected);
+    for bad in ["curve,segment,u,x,y,dx\n", "curve,x,y,dx,dy\n", "curve,segment,x,y\n", "curve,u,segment,x,y\n"] {
+        let error = curves(bad).err().unwrap_or_else(|| panic!("{bad:?} accepted"));
+        assert!(error.contains("the header must be"), "{error}");
+    }
+    let error = curves("curve,segment,u,x,y,dx,dy\n7,0,0,0,1,9\n").err().unwrap();
+    assert!(
+        error.contains("line 2") && error.contains("missing column `dy`") && error.contains("7 columns"),
+        "{error}"
+    );
+    let error = curves("curve,segment,u,x,y\n7,0\n").err().unwrap();
+    assert!(error.contains("missing column `u`"), "{error}");
 }
