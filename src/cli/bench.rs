@@ -280,42 +280,53 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-fn json_string(s: &str) -> String {
-    let escaped: String = s
-        .chars()
-        .flat_map(|c| match c {
-            '"' | '\\' => vec!['\\', c],
-            c if c.is_control() => format!("\\u{:04x}", c as u32).chars().collect(),
-            c => vec![c],
-        })
-        .collect();
-    format!("\"{escaped}\"")
-}
-
-fn json_number(v: Option<f64>) -> String {
-    v.map_or("null".to_string(), |v| format!("{v:e}"))
-}
-
+/// The JSON of a run: `{"adapter": .., "cores": .., "cases": [..]}`, through serde_json.
 fn write_json(adapter: &str, cores: usize, cases: &[Case], out: &mut dyn Write) -> std::io::Result<()> {
-    writeln!(out, "{{\"adapter\": {}, \"cores\": {cores}, \"cases\": [", json_string(adapter))?;
-    for (i, c) in cases.iter().enumerate() {
-        let comma = if i + 1 < cases.len() { "," } else { "" };
-        writeln!(
-            out,
-            "  {{\"dims\": {}, \"points\": {}, \"bytes\": {}, \"gpu_kernel_s\": {}, \"gpu_end_to_end_s\": {}, \
-             \"cpu_1t_s\": {}, \"cpu_all_s\": {}, \"fill_1t_s\": {}, \"fill_all_s\": {}}}{comma}",
-            c.dims,
-            c.points,
-            c.bytes,
-            json_number(c.gpu_kernel_s),
-            json_number(c.gpu_end_to_end_s),
-            json_number(Some(c.cpu_1t_s)),
-            json_number(Some(c.cpu_all_s)),
-            json_number(Some(c.fill_1t_s)),
-            json_number(Some(c.fill_all_s)),
-        )?;
+    use serde::ser::{SerializeStruct, Serializer};
+    let mut serializer = serde_json::Serializer::with_formatter(&mut *out, OneCasePerLine);
+    let mut report = serializer.serialize_struct("Report", 3)?;
+    report.serialize_field("adapter", adapter)?;
+    report.serialize_field("cores", &cores)?;
+    report.serialize_field("cases", cases)?;
+    report.end()?;
+    writeln!(out)
+}
+
+/// A case's keys in order; a figure that was not measured (no GPU) is null.
+impl serde::Serialize for Case {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut case = serializer.serialize_struct("Case", 9)?;
+        case.serialize_field("dims", &self.dims)?;
+        case.serialize_field("points", &self.points)?;
+        case.serialize_field("bytes", &self.bytes)?;
+        case.serialize_field("gpu_kernel_s", &self.gpu_kernel_s)?;
+        case.serialize_field("gpu_end_to_end_s", &self.gpu_end_to_end_s)?;
+        case.serialize_field("cpu_1t_s", &self.cpu_1t_s)?;
+        case.serialize_field("cpu_all_s", &self.cpu_all_s)?;
+        case.serialize_field("fill_1t_s", &self.fill_1t_s)?;
+        case.serialize_field("fill_all_s", &self.fill_all_s)?;
+        case.end()
     }
-    writeln!(out, "]}}")
+}
+
+/// serde_json's layout for the bench file: `"key": value, ..` on one line, the cases array one
+/// case per line, so that runs diff line by line.
+struct OneCasePerLine;
+
+impl serde_json::ser::Formatter for OneCasePerLine {
+    fn begin_array_value<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> std::io::Result<()> {
+        w.write_all(if first { b"\n  " } else { b",\n  " })
+    }
+    fn end_array<W: ?Sized + Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        w.write_all(b"\n]")
+    }
+    fn begin_object_key<W: ?Sized + Write>(&mut self, w: &mut W, first: bool) -> std::io::Result<()> {
+        w.write_all(if first { b"" } else { b", " })
+    }
+    fn begin_object_value<W: ?Sized + Write>(&mut self, w: &mut W) -> std::io::Result<()> {
+        w.write_all(b": ")
+    }
 }
 
 /// Throughput (points/s) against size, log-log, one panel per dimension, one line per path;
