@@ -109,9 +109,9 @@ enum Command {
         quiet: bool,
         #[command(flatten)]
         curve: CurveArgs,
-        /// Accepted like tessellate's: auto and cpu both run on the CPU, the only path for the
-        /// Bézier form (a few multiply-adds per segment); gpu is refused, as there is no GPU path.
-        #[arg(long, value_enum, default_value_t = Backend::Auto)]
+        /// auto, cpu or gpu, as for tessellate: auto and cpu both run on the CPU, the only path
+        /// for the Bézier form (a few multiply-adds per segment); gpu is refused (exit 2).
+        #[arg(long, value_enum, default_value_t = Backend::Auto, hide_possible_values = true)]
         backend: Backend,
     },
     /// List the GPU adapters, the one chosen and its limits.

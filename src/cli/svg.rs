@@ -131,7 +131,7 @@ impl View {
         writeln!(
             out,
             r#"<g transform="scale(1 -1)" fill="none" stroke="{STROKE}" stroke-width="{}" stroke-linejoin="round">"#,
-            0.0015 * self.unit
+            self.length(0.0015)
         )
     }
 
@@ -143,7 +143,7 @@ impl View {
     /// A small filled dot at (x, y).
     pub fn dot(&self, out: &mut dyn Write, x: f32, y: f32, color: &str) -> io::Result<()> {
         let (cx, cy) = (x + 0.0, y + 0.0);
-        writeln!(out, r#"<circle cx="{cx}" cy="{cy}" r="{}" fill="{color}" stroke="none"/>"#, 0.004 * self.unit)
+        writeln!(out, r#"<circle cx="{cx}" cy="{cy}" r="{}" fill="{color}" stroke="none"/>"#, self.length(0.004))
     }
 
     /// Text (markup, already escaped) with its baseline starting at (x, y), upright.
@@ -153,7 +153,12 @@ impl View {
         writeln!(
             out,
             r#"<text x="{x}" y="{y}" transform="scale(1 -1)" fill="black" stroke="none" font-family="sans-serif" font-size="{}">{markup}</text>"#,
-            0.025 * self.unit
+            self.length(0.025)
         )
+    }
+
+    /// `fraction` of the picture's size, for strokes, dots and text (as f32: short text).
+    fn length(&self, fraction: f64) -> f32 {
+        (fraction * self.unit) as f32
     }
 }

@@ -21,13 +21,13 @@ pub use chunk::{ChunkBudget, InputChunk};
 /// A file format, named by `--from` / `--to` or by the path's extension.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Format {
-    /// `curve,x,y[,z[,w]]` in, `curve,segment,u,x,y[,z[,w]]` out.
+    /// `curve,x,y[,z[,w]]` (or tessellate's CSV output) in, `curve,segment,u,x,y[,z[,w]]` out.
     Csv,
     /// An array of curves, each an array of points or `{"curve": id, "points": [...]}`.
     Json,
     /// NumPy `.npz`: `points` (N, D) and `offsets` (one per curve plus one).
     Npz,
-    /// Output only: one polyline per curve in a fitted viewBox.
+    /// Output only, 2D only: a polyline (tessellate) or path (bezier) per curve, y up.
     Svg,
 }
 
