@@ -54,7 +54,7 @@ fn frame(c: &mut Criterion) {
     let context = match GpuContext::new() {
         Ok(context) => context,
         Err(e) => {
-            eprintln!("frame bench needs a GPU adapter (apt-get install mesa-vulkan-drivers): {e}");
+            eprintln!("frame bench needs a GPU adapter: {e}");
             return;
         }
     };

@@ -242,7 +242,7 @@ fn tangents_add_derivative_columns() {
     let out = stdout(&o);
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(lines[0], "curve,segment,u,x,y,dx,dy");
-    // GOLDEN.md: reflect, k = 0.5, segment 0, u = 0.25: (0.25, 1.59375), dF/du (1, 2.625).
+    // docs/GOLDEN.md: reflect, k = 0.5, segment 0, u = 0.25: (0.25, 1.59375), dF/du (1, 2.625).
     assert_eq!(lines[2], "0,0,0.25,0.25,1.59375,1,2.625");
     let o = run(&["tessellate", "--tangents", "--backend", "cpu"], "curve,x,y,z\n0,0,0,0\n0,1,1,1\n");
     assert!(stdout(&o).starts_with("curve,segment,u,x,y,z,dx,dy,dz\n"));

@@ -1,11 +1,11 @@
-//! The golden values (GOLDEN.md: f64 from the formulas, checked against SciPy), on CPU and GPU.
+//! The golden values (docs/GOLDEN.md: f64 from the formulas, checked against SciPy), on CPU and GPU.
 
 mod common;
 
 use cardinal_tess::{Ends, TessellateOptions, Tessellation, cpu};
 use common::{golden_batch, gpu};
 
-/// One row of GOLDEN.md: (ends, tension, segment, u, position, dF/du), to 6 significant digits.
+/// One row of docs/GOLDEN.md: (ends, tension, segment, u, position, dF/du), to 6 significant digits.
 type GoldenRow = (Ends, f32, usize, f32, [f64; 2], [f64; 2]);
 
 const GOLDEN: &[GoldenRow] = &[
@@ -54,7 +54,7 @@ fn tangent_at<T: Copy + Into<f64>>(t: &Tessellation<T>, segment: usize, u: f32) 
     [d[0].into(), d[1].into()]
 }
 
-/// Checks each golden row against `run` within `tolerance` (6 significant digits in GOLDEN.md).
+/// Checks each golden row against `run` within `tolerance` (6 significant digits in docs/GOLDEN.md).
 fn check_golden<T: Copy + Into<f64>>(tolerance: f64, mut run: impl FnMut(Ends, TessellateOptions) -> Tessellation<T>) {
     for &(ends, k, segment, u, position, derivative) in GOLDEN {
         let options = TessellateOptions::DEFAULT.with_tension(k).with_samples(SAMPLES).with_tangents(true);

@@ -148,7 +148,7 @@ fn bezier_export_matches_d3_catmull_rom_alpha() {
 
 #[test]
 fn bezier_export_matches_d3s_golden_middle_segment() {
-    // GOLDEN.md: d3's curveCardinal (k = 0.5) middle segment is B1 = (1.333333, 3), B2 = (1.666667, 1).
+    // docs/GOLDEN.md: d3's curveCardinal (k = 0.5) middle segment is B1 = (1.333333, 3), B2 = (1.666667, 1).
     for ends in [Ends::Reflect, Ends::Clamp, Ends::Closed] {
         let beziers = to_bezier(&common::golden_batch(ends), &TessellateOptions::DEFAULT).unwrap();
         let [b0, b1, b2, b3] = beziers.segment(1).unwrap();

@@ -9,7 +9,7 @@ use cardinal_tess::{CurveBatch, Ends, TessellateOptions, Tessellation, cpu};
 use proptest::strategy::Strategy;
 use proptest::test_runner::{Config, TestCaseResult, TestRunner};
 
-/// The golden control points of GOLDEN.md.
+/// The golden control points of docs/GOLDEN.md.
 pub const GOLDEN_POINTS: [[f32; 2]; 4] = [[0.0, 1.0], [1.0, 3.0], [2.0, 1.0], [3.0, 3.0]];
 
 /// The fix for a GPU test that finds no adapter.
@@ -151,12 +151,6 @@ pub fn files_in(dir: &std::path::Path) -> Vec<String> {
         std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     names.sort();
     names
-}
-
-/// Whether this build skips the GPU tests (CARDINAL_TESS_SKIP_GPU=1 when it was built; see
-/// build.rs): for the parts of a CPU test that only hold with a GPU.
-pub fn gpu_skipped() -> bool {
-    cfg!(skip_gpu)
 }
 
 /// Runs the `cardinal-tess` binary with `args`, feeding `stdin` from a thread (a large output
