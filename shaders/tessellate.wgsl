@@ -162,10 +162,15 @@ fn write_block(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
         } else {
             store_some(v0 + 7u, last, f0, end, tangent);
         }
-        store_some(v0 + 8u, vec4<f32>(p16.xy, 0.0, 0.0), f0, end, tangent);
+        // An open curve's end point after whole pairs.
+        if n > BLOCK_POINTS && !odd {
+            store_some(v0 + 8u, vec4<f32>(p16.xy, 0.0, 0.0), f0, end, tangent);
+        }
     } else if DIMS == 3u {
         // Groups of four points, twelve floats: three vectors, shifted past the head.
-        store_some(v0 - 1u, shifted(vec4<f32>(), vec4<f32>(p0.xyz, 0.0), delta), f0, end, tangent);
+        if delta != 0u {
+            store_some(v0 - 1u, shifted(vec4<f32>(), vec4<f32>(p0.xyz, 0.0), delta), f0, end, tangent);
+        }
         var q0 = p0;
         for (var g = 0u; g < 4u; g++) {
             let base = j0 + 4u * g;
@@ -190,7 +195,9 @@ fn write_block(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
             q0 = q4;
         }
         // Point 16 (an open curve's end point) past the groups.
-        store_some(v0 + 12u, shifted(vec4<f32>(q0.xyz, 0.0), vec4<f32>(), delta), f0, end, tangent);
+        if n > BLOCK_POINTS {
+            store_some(v0 + 12u, shifted(vec4<f32>(q0.xyz, 0.0), vec4<f32>(), delta), f0, end, tangent);
+        }
     } else {
         store_vector(v0, p0, tangent);
         for (var m = 1u; m < 16u; m++) {
