@@ -483,10 +483,19 @@ fn write_chunk_points(
     let d = batch.dims().count();
     layout::windows_into(batch, windows);
     let whole_blocks = options.samples / BLOCK_POINTS;
+    // The second slot serves only a last, partial block after whole ones.
+    let partial_after_whole = whole_blocks > 0 && options.samples % BLOCK_POINTS != 0;
     for c in chunks {
-        let [from_zero, after_whole] = [0, whole_blocks].map(|base| c.chunk.params(options, base));
+        let from_zero = c.chunk.params(options, 0);
         queue.write_buffer(buffers.params.get(), c.params_offset, bytemuck::bytes_of(&from_zero));
-        queue.write_buffer(buffers.params.get(), c.params_offset + c.params_stride, bytemuck::bytes_of(&after_whole));
+        if partial_after_whole {
+            let after_whole = c.chunk.params(options, whole_blocks);
+            queue.write_buffer(
+                buffers.params.get(),
+                c.params_offset + c.params_stride,
+                bytemuck::bytes_of(&after_whole),
+            );
+        }
         let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(points));
     }
