@@ -13,7 +13,10 @@ fn store_vector(v: u32, value: vec4<f32>, tangent: bool) {
     }
 }
 
-// Binding float f alone (the other floats of its vector may be another invocation's).
+// Binding float f alone (the other floats of its vector may be another invocation's). This
+// relies on a store to one component of a storage vector writing only that component, which
+// naga's SPIR-V, GLSL and HLSL output do; WGSL's memory model allows an implementation to
+// rewrite the whole vector. Untested on Metal.
 fn store_float(f: u32, value: f32, tangent: bool) {
     if tangent {
         tangents[f >> 2u][f & 3u] = value;

@@ -6,9 +6,10 @@
 // block index is the workgroup's y, so every invocation of a workgroup evaluates the same
 // samples j and the basis weights are computed once for all of them; the invocation then writes
 // its points as whole 16-byte vectors (2D: two points per vec4; 3D: four points in three; 4D:
-// one), which is what lets the kernel run near the adapter's store rate: scalar f32 stores were
-// the limit. Where a block starts or ends inside a vector (its neighbour's points share it),
-// those few floats are stored one by one.
+// one): scalar f32 stores were the limit. A vector that two blocks share is written whole by the
+// block holding its first float, completed with the next block's first point, so no float is
+// stored twice and none one by one. The chunk's first and last records and partial blocks run
+// point by point under the same rule (write_points).
 
 struct Params {
     tension: f32,
@@ -21,11 +22,18 @@ struct Params {
     // Subtracted from a record's out_offset: the output point at the start of this chunk.
     out_base: u32,
     // Segment records in this chunk.
-    segment_count: u32,
-    // Workgroups in x: segment = (z * groups_x + x) * WORKGROUP_SIZE + the local index.
+    chunk_records: u32,
+    // Workgroups in x: invocation (z * groups_x + x) * WORKGROUP_SIZE + the local index.
     groups_x: u32,
-    // The block of workgroup y = 0 (the whole-block and the general dispatch split the blocks).
+    // Invocation i runs record record_base + i * record_stride, for i < record_count.
+    record_base: u32,
+    record_stride: u32,
+    record_count: u32,
+    // The block of workgroup y = 0.
     block_base: u32,
+    // Point by point: 1 where whole blocks run beside this dispatch, so that each 16-byte vector
+    // is written by the block holding its first float (see write_points).
+    owned: u32,
     _pad0: u32,
     _pad1: u32,
     _pad2: u32,
@@ -104,16 +112,6 @@ fn sample(s: Segment, j: u32, tangent: bool) -> vec4<f32> {
     return sample_point_from(s.q, s.p1, s.p2, j, params.samples, params.tension, params.alpha);
 }
 
-// The floats of vector v that lie in [lo, hi), one by one.
-fn store_some(v: u32, value: vec4<f32>, lo: u32, hi: u32, tangent: bool) {
-    for (var i = 0u; i < 4u; i++) {
-        let f = 4u * v + i;
-        if f >= lo && f < hi {
-            store_float(f, value[i], tangent);
-        }
-    }
-}
-
 // Floats delta..delta + 3 of the eight floats (a, b).
 fn shifted(a: vec4<f32>, b: vec4<f32>, delta: u32) -> vec4<f32> {
     let one = vec4<f32>(a.yzw, b.x);
@@ -122,30 +120,68 @@ fn shifted(a: vec4<f32>, b: vec4<f32>, delta: u32) -> vec4<f32> {
     return select(select(select(a, one, delta == 1u), two, delta == 2u), three, delta == 3u);
 }
 
-// Writes samples j0 .. j0 + n of segment s from binding float f0 on, point by point.
-fn write_points(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
+// The first point after block j0 of segment s (record `record`): the segment's next sample, or
+// after its last block the next record's sample 0 (the chunk's last record has none).
+fn next_point(s: Segment, record: u32, j0: u32, segment_last: bool, tangent: bool) -> vec4<f32> {
+    if !segment_last {
+        return sample(s, j0 + BLOCK_POINTS, tangent);
+    }
+    let next = min(record + 1u, params.chunk_records - 1u);
+    if tangent {
+        return sample(load_segment(next), 0u, true);
+    }
+    return load_point(records[3u * next] - params.point_base + 1u);
+}
+
+// Writes samples j0 .. j0 + n of segment s from binding float f0 on, point by point. Beside whole
+// blocks (params.owned) it follows their rule: a 16-byte vector is the block's that holds its
+// first float, so the block leaves the floats before its first vector boundary to the block
+// before (unless it starts the chunk) and completes its last vector with the next block's first
+// point (unless it ends the chunk).
+fn write_points(s: Segment, record: u32, j0: u32, n: u32, f0: u32, segment_last: bool, tangent: bool) {
+    let end = f0 + n * DIMS;
+    var start = f0;
+    var stop = end;
+    if params.owned != 0u {
+        if record != 0u || j0 != 0u {
+            start = (f0 + 3u) & ~3u;
+        }
+        if record + 1u < params.chunk_records || !segment_last {
+            stop = (end + 3u) & ~3u;
+        }
+    }
     for (var m = 0u; m < n; m++) {
         let p = sample(s, j0 + m, tangent);
         for (var i = 0u; i < DIMS; i++) {
-            store_float(f0 + m * DIMS + i, p[i], tangent);
+            let f = f0 + m * DIMS + i;
+            if f >= start {
+                store_float(f, p[i], tangent);
+            }
+        }
+    }
+    if stop > end {
+        let q = next_point(s, record, j0, segment_last, tangent);
+        for (var i = 0u; i < stop - end; i++) {
+            store_float(end + i, q[i], tangent);
         }
     }
 }
 
 // Writes the whole block of samples j0 .. j0 + n (n = BLOCK_POINTS, or one more for an open
-// curve's end point) of segment s from binding float f0 on: the floats before its first whole
-// vector (delta of them) one by one, then whole vectors, then the floats after them.
-fn write_block(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
+// curve's end point) of segment s from binding float f0 on, as whole vectors: those whose first
+// float is the block's, the last completed with the next block's first point. (The floats before
+// the block's first vector boundary are in the block before's last vector.)
+fn write_block(s: Segment, record: u32, j0: u32, n: u32, f0: u32, segment_last: bool, tangent: bool) {
     let delta = (4u - (f0 & 3u)) & 3u;
     let v0 = (f0 + delta) >> 2u;
-    let end = f0 + n * DIMS;
     let p0 = sample(s, j0, tangent);
+    let p16 = sample(s, j0 + 16u, tangent);
+    let next = select(p16, next_point(s, record, j0, segment_last, tangent), segment_last);
+    // The point after the block's first 16: its own end point, or the next block's first.
+    let after = select(next, p16, n > BLOCK_POINTS);
     if DIMS == 2u {
         // Vectors of (P_2t, P_2t+1), or past a 2-float head of (P_2t+1, P_2t+2).
         let odd = delta != 0u;
-        if odd {
-            store_some(v0 - 1u, vec4<f32>(0.0, 0.0, p0.xy), f0, end, tangent);
-        }
         var previous = p0;
         for (var t = 0u; t < 7u; t++) {
             let a = sample(s, j0 + 2u * t + 1u, tangent);
@@ -153,31 +189,24 @@ fn write_block(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
             store_vector(v0 + t, select(vec4<f32>(previous.xy, a.xy), vec4<f32>(a.xy, b.xy), odd), tangent);
             previous = b;
         }
-        // Points 14 to 16: vectors 7 and 8, whole where the block fills them.
         let p15 = sample(s, j0 + 15u, tangent);
-        let p16 = sample(s, j0 + 16u, tangent);
-        let last = select(vec4<f32>(previous.xy, p15.xy), vec4<f32>(p15.xy, p16.xy), odd);
-        if 4u * v0 + 32u <= end {
-            store_vector(v0 + 7u, last, tangent);
-        } else {
-            store_some(v0 + 7u, last, f0, end, tangent);
-        }
+        store_vector(v0 + 7u, select(vec4<f32>(previous.xy, p15.xy), vec4<f32>(p15.xy, after.xy), odd), tangent);
         // An open curve's end point after whole pairs.
         if n > BLOCK_POINTS && !odd {
-            store_some(v0 + 8u, vec4<f32>(p16.xy, 0.0, 0.0), f0, end, tangent);
+            store_vector(v0 + 8u, vec4<f32>(p16.xy, next.xy), tangent);
         }
     } else if DIMS == 3u {
         // Groups of four points, twelve floats: three vectors, shifted past the head.
-        if delta != 0u {
-            store_some(v0 - 1u, shifted(vec4<f32>(), vec4<f32>(p0.xyz, 0.0), delta), f0, end, tangent);
-        }
         var q0 = p0;
         for (var g = 0u; g < 4u; g++) {
             let base = j0 + 4u * g;
             let q1 = sample(s, base + 1u, tangent);
             let q2 = sample(s, base + 2u, tangent);
             let q3 = sample(s, base + 3u, tangent);
-            let q4 = sample(s, base + 4u, tangent);
+            var q4 = after;
+            if g < 3u {
+                q4 = sample(s, base + 4u, tangent);
+            }
             let f = array<vec4<f32>, 4>(
                 vec4<f32>(q0.xyz, q1.x),
                 vec4<f32>(q1.yz, q2.xy),
@@ -186,17 +215,13 @@ fn write_block(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
             );
             store_vector(v0 + 3u * g, shifted(f[0], f[1], delta), tangent);
             store_vector(v0 + 3u * g + 1u, shifted(f[1], f[2], delta), tangent);
-            let third = shifted(f[2], f[3], delta);
-            if g < 3u || 4u * v0 + 48u <= end {
-                store_vector(v0 + 3u * g + 2u, third, tangent);
-            } else {
-                store_some(v0 + 3u * g + 2u, third, f0, end, tangent);
-            }
+            store_vector(v0 + 3u * g + 2u, shifted(f[2], f[3], delta), tangent);
             q0 = q4;
         }
-        // Point 16 (an open curve's end point) past the groups.
-        if n > BLOCK_POINTS {
-            store_some(v0 + 12u, shifted(vec4<f32>(q0.xyz, 0.0), vec4<f32>(), delta), f0, end, tangent);
+        // An open curve's end point, where a vector starts in it.
+        if n > BLOCK_POINTS && delta < 3u {
+            let tail = shifted(vec4<f32>(p16.xyz, next.x), vec4<f32>(next.yz, 0.0, 0.0), delta);
+            store_vector(v0 + 12u, tail, tangent);
         }
     } else {
         store_vector(v0, p0, tangent);
@@ -204,33 +229,35 @@ fn write_block(s: Segment, j0: u32, n: u32, f0: u32, tangent: bool) {
             store_vector(v0 + m, sample(s, j0 + m, tangent), tangent);
         }
         if n > BLOCK_POINTS {
-            store_vector(v0 + 16u, sample(s, j0 + 16u, tangent), tangent);
+            store_vector(v0 + 16u, p16, tangent);
         }
     }
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let record = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
-    if record >= params.segment_count {
+    let index = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    if index >= params.record_count {
         return;
     }
+    let record = params.record_base + index * params.record_stride;
     let s = load_segment(record);
     // The same in the whole workgroup: the block of samples.
     let j0 = (params.block_base + group.y) * BLOCK_POINTS;
     // A segment's last block runs to its end (S + 1 samples on an open curve's last segment).
-    let n = select(BLOCK_POINTS, s.count - j0, j0 + BLOCK_POINTS >= params.samples);
+    let segment_last = j0 + BLOCK_POINTS >= params.samples;
+    let n = select(BLOCK_POINTS, s.count - j0, segment_last);
     let first = (s.out_start - params.out_base + j0) * DIMS;
     let tangents = (params.flags & FLAG_TANGENTS) != 0u;
     if WHOLE_BLOCKS {
-        write_block(s, j0, n, output.float_offset + first, false);
+        write_block(s, record, j0, n, output.float_offset + first, segment_last, false);
         if tangents {
-            write_block(s, j0, n, output.tangent_float_offset + first, true);
+            write_block(s, record, j0, n, output.tangent_float_offset + first, segment_last, true);
         }
     } else {
-        write_points(s, j0, n, output.float_offset + first, false);
+        write_points(s, record, j0, n, output.float_offset + first, segment_last, false);
         if tangents {
-            write_points(s, j0, n, output.tangent_float_offset + first, true);
+            write_points(s, record, j0, n, output.tangent_float_offset + first, segment_last, true);
         }
     }
 }

@@ -221,7 +221,7 @@ pub fn sample_tangent<T: Real, const D: usize>(
 }
 
 /// The per-segment step: the window of `record` and, for alpha > 0, its tangents (zero
-/// otherwise, unused). Mirrors `cursor_at` in shaders/tessellate.wgsl.
+/// otherwise, unused). Mirrors `load_segment` in shaders/tessellate.wgsl.
 fn segment_step<T: Real, const D: usize>(
     windows: &[T],
     record: &SegmentRecord,

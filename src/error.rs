@@ -153,8 +153,8 @@ pub enum Error {
     Readback(String),
 }
 
-/// A [`wgpu::Error`], shared so that [`Error`] stays `Clone`. It displays the error with its
-/// sources joined (wgpu puts the useful part there) and gives the wgpu error as its source.
+/// A [`wgpu::Error`], shared so that [`Error`] stays `Clone`. It displays the error's sources
+/// joined on one line (wgpu puts the useful part there) and gives the wgpu error as its source.
 #[derive(Clone, Debug)]
 pub struct WgpuError(Arc<wgpu::Error>);
 
@@ -171,10 +171,16 @@ impl WgpuError {
 
 impl fmt::Display for WgpuError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", self.0)?;
+        // wgpu's own Display of a validation or internal error is its whole multi-line chain:
+        // print the parts below it once, on one line.
         let mut source = std::error::Error::source(&*self.0);
+        if source.is_none() {
+            return write!(f, "{}", self.0);
+        }
+        let mut first = true;
         while let Some(s) = source {
-            write!(f, ": {s}")?;
+            write!(f, "{}{s}", if first { "" } else { ": " })?;
+            first = false;
             source = s.source();
         }
         Ok(())

@@ -34,11 +34,19 @@ pub struct Params {
     /// Subtracted from `out_offset`: the output point at the start of this chunk.
     pub out_base: u32,
     /// Segment records in this chunk.
-    pub segment_count: u32,
-    /// Workgroups of the dispatch in x (segments run over x, then z).
+    pub chunk_records: u32,
+    /// Workgroups of the dispatch in x (invocations run over x, then z).
     pub groups_x: u32,
+    /// Invocation i runs record `record_base + i * record_stride`, for i < `record_count`.
+    pub record_base: u32,
+    /// See `record_base`.
+    pub record_stride: u32,
+    /// See `record_base`.
+    pub record_count: u32,
     /// The block of samples of workgroup y = 0.
     pub block_base: u32,
+    /// Point by point beside whole blocks: 1 to follow their rule for shared vectors.
+    pub owned: u32,
     /// Pads the uniform to a multiple of 16 bytes.
     pub _pad: [u32; 3],
 }

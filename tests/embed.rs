@@ -438,10 +438,12 @@ fn outputs_at_any_offset_write_their_points_and_nothing_else() {
     // vector falls back to f32 stores. Every other byte of the caller's buffer stays as it was.
     let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());
-    for (dims, max_chunk_bytes) in [(2, u64::MAX), (3, 1000), (4, 2000), (2, 700)] {
+    let cases =
+        [(2, u64::MAX, 7), (3, 1000, 7), (4, 2000, 7), (2, 700, 7), (2, 2500, 20), (3, 4000, 16), (4, 6000, 17)];
+    for (dims, max_chunk_bytes, samples) in cases {
         let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(max_chunk_bytes);
         let batch = sample_batch(23, dims, 40 + dims as u64);
-        let options = TessellateOptions::DEFAULT.with_samples(7);
+        let options = TessellateOptions::DEFAULT.with_samples(samples);
         let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
         let bytes = prepared.output_bytes();
         for offset in [0u64, 4, 8, 12, 36] {
@@ -449,7 +451,8 @@ fn outputs_at_any_offset_write_their_points_and_nothing_else() {
                 let size = offset + bytes + room;
                 use wgpu::BufferUsages as U;
                 let target = buffer(device, size, U::STORAGE | U::COPY_SRC | U::COPY_DST);
-                queue.write_buffer(&target, 0, &vec![0xA5; size as usize]);
+                // NaN bytes: a float the kernel leaves unwritten cannot pass for a point.
+                queue.write_buffer(&target, 0, &vec![0xFF; size as usize]);
                 let output = tessellator.output_in(device, queue, &prepared, &target, offset).unwrap();
                 let mut encoder = device.create_command_encoder(&Default::default());
                 tessellator.record(&mut encoder, &prepared, &output).unwrap();
@@ -457,9 +460,14 @@ fn outputs_at_any_offset_write_their_points_and_nothing_else() {
                 let all = read_bytes(device, queue, &target, 0, size);
                 let (before, rest) = all.split_at(offset as usize);
                 let (points, after) = rest.split_at(bytes as usize);
-                let untouched = |b: &[u8]| b.iter().all(|&v| v == 0xA5);
-                assert!(untouched(before) && untouched(after), "dims {dims} offset {offset} room {room}");
-                assert_points_match(bytemuck::pod_collect_to_vec(points), &batch, &options);
+                let untouched = |b: &[u8]| b.iter().all(|&v| v == 0xFF);
+                assert!(untouched(before) && untouched(after), "dims {dims} S {samples} offset {offset} room {room}");
+                let points: Vec<f32> = bytemuck::pod_collect_to_vec(points);
+                assert!(
+                    points.iter().all(|v| v.is_finite()),
+                    "every float written: dims {dims} S {samples} offset {offset}"
+                );
+                assert_points_match(points, &batch, &options);
             }
         }
         assert!(max_chunk_bytes == u64::MAX || prepared.chunk_count() > 2, "several chunks");

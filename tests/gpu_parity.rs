@@ -194,3 +194,35 @@ fn random_batches_match_the_reference() {
         Ok(())
     });
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn whole_blocks_across_chunks_give_the_same_bits_as_one_chunk() {
+    // Whole blocks share each 16-byte vector with their neighbours (the block holding its first
+    // float writes it whole): cut into small chunks, every chunk's first and last records and the
+    // partial blocks run point by point, and all of it must give the same bits as one chunk.
+    let gpu = gpu();
+    let mut chunked = GpuTessellator::new(gpu.context()).unwrap().with_max_chunk_bytes(3000);
+    let mut whole = GpuTessellator::new(gpu.context()).unwrap();
+    for dims in 2..=4 {
+        let batch = sample_batch(60, dims, 70 + dims as u64);
+        for (samples, alpha) in [(16, 0.0), (20, 0.5), (33, 0.0), (32, 1.0), (17, 0.0)] {
+            let options = TessellateOptions::DEFAULT.with_samples(samples).with_alpha(alpha).with_tangents(true);
+            let one = whole.tessellate(&batch, &options).unwrap();
+            let many = chunked.tessellate(&batch, &options).unwrap();
+            assert_eq!(many, one, "dims {dims}, S = {samples}, alpha {alpha}");
+            assert_matches_reference(&one, &batch, &options);
+            assert_control_points_exact(&batch, &one);
+            let reference = cpu::reference(&batch, &options).unwrap();
+            let scale = reference.tangents().unwrap().iter().fold(common::extent(&batch), |m, v| m.max(v.abs()));
+            let error = one
+                .tangents()
+                .unwrap()
+                .iter()
+                .zip(reference.tangents().unwrap())
+                .map(|(&a, &b)| (f64::from(a) - b).abs())
+                .fold(0.0, f64::max);
+            assert!(error <= 1e-5 * scale, "tangent error {error} of {scale}, dims {dims}, S = {samples}");
+        }
+    }
+}

@@ -85,9 +85,13 @@ fn params_layout_matches_rust() {
         ("flags", std::mem::offset_of!(Params, flags)),
         ("point_base", std::mem::offset_of!(Params, point_base)),
         ("out_base", std::mem::offset_of!(Params, out_base)),
-        ("segment_count", std::mem::offset_of!(Params, segment_count)),
+        ("chunk_records", std::mem::offset_of!(Params, chunk_records)),
         ("groups_x", std::mem::offset_of!(Params, groups_x)),
+        ("record_base", std::mem::offset_of!(Params, record_base)),
+        ("record_stride", std::mem::offset_of!(Params, record_stride)),
+        ("record_count", std::mem::offset_of!(Params, record_count)),
         ("block_base", std::mem::offset_of!(Params, block_base)),
+        ("owned", std::mem::offset_of!(Params, owned)),
     ];
     let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
     let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();

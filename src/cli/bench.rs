@@ -149,7 +149,7 @@ impl KernelTimer {
 }
 
 /// Shapes of the store-limit kernel tried in every case (invocations per workgroup, vectors per
-/// invocation as a multiple of the tessellate kernel's tile); the fastest is reported.
+/// invocation as a multiple of the tessellate kernel's block of 16 points); the fastest is reported.
 const STORE_LIMIT_SHAPES: [(u32, u32); 4] = [(64, 1), (256, 1), (64, 4), (256, 4)];
 
 /// The GPU side of the benchmark: the headless path, the engine, and the store-limit kernels.
@@ -168,8 +168,9 @@ impl Gpu {
         let tessellator = Tessellator::new(context.device())?;
         let mut store_limits = Vec::new();
         for dims in [2u32, 3] {
-            // A tile is 16 points: 4 * dims vectors.
-            let shape = |(workgroup, tiles): (u32, u32)| StoreLimit::new(context.device(), workgroup, tiles * 4 * dims);
+            // A block is 16 points: 4 * dims vectors.
+            let shape =
+                |(workgroup, blocks): (u32, u32)| StoreLimit::new(context.device(), workgroup, blocks * 4 * dims);
             store_limits.push([
                 shape(STORE_LIMIT_SHAPES[0])?,
                 shape(STORE_LIMIT_SHAPES[1])?,

@@ -21,29 +21,49 @@ pub struct Chunk {
     pub groups: [u32; 3],
 }
 
-/// How a chunk's samples are dispatched: whole blocks with whole-vector stores where the output
-/// allows, then (when S is not a multiple of the block) the last blocks point by point.
+/// Parameter slots per chunk: one per kind of dispatch (see [`Slot`]).
+pub const SLOTS: usize = 4;
+
+/// The kinds of dispatch over a chunk, each with its parameter slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Blocks {
-    /// Blocks of BLOCK_POINTS samples per segment for the whole-block kernel (0 where the output
-    /// does not allow it or S < BLOCK_POINTS).
-    pub whole: u32,
-    /// Blocks after those for the point-by-point kernel.
-    pub rest: u32,
+pub enum Slot {
+    /// Every record and block, point by point (no whole blocks beside it).
+    AllPointByPoint = 0,
+    /// The chunk's first and last records' whole blocks, point by point beside whole blocks.
+    EdgeRecords = 1,
+    /// The other records' whole blocks, as whole vectors.
+    WholeBlocks = 2,
+    /// Every record's last, partial block (S not a multiple of the block), point by point.
+    PartialBlocks = 3,
 }
 
-impl Blocks {
-    /// The split for `samples` per segment, when the output allows whole-vector blocks.
-    pub fn of(samples: u32, whole_allowed: bool) -> Blocks {
-        let all = samples.div_ceil(BLOCK_POINTS).max(1);
-        let whole = if whole_allowed { samples / BLOCK_POINTS } else { 0 };
-        Blocks { whole, rest: all - whole }
+/// One dispatch of a chunk: its slot, whole-block kernel or not, and its workgroups.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Dispatch {
+    /// Its parameter slot.
+    pub slot: Slot,
+    /// The whole-block kernel (else point by point).
+    pub whole: bool,
+    /// Workgroups: records in x and z, blocks in y.
+    pub groups: [u32; 3],
+}
+
+/// The records and blocks a slot covers: (record base, stride, count, block base, blocks).
+fn slot_shape(slot: Slot, records: u32, samples: u32) -> (u32, u32, u32, u32, u32) {
+    let whole = samples / BLOCK_POINTS;
+    match slot {
+        Slot::AllPointByPoint => (0, 1, records, 0, samples.div_ceil(BLOCK_POINTS).max(1)),
+        Slot::EdgeRecords => (0, records.saturating_sub(1).max(1), records.min(2), 0, whole),
+        Slot::WholeBlocks => (1, 1, records.saturating_sub(2), 0, whole),
+        Slot::PartialBlocks => (0, 1, records, whole, u32::from(samples % BLOCK_POINTS != 0)),
     }
 }
 
 impl Chunk {
-    /// The chunk's uniform parameters under `options`, for a dispatch from block `block_base` on.
-    pub fn params(&self, options: &TessellateOptions, block_base: u32) -> Params {
+    /// The uniform parameters of `slot` for this chunk under `options`.
+    pub fn params(&self, options: &TessellateOptions, slot: Slot) -> Params {
+        let records = self.segments.len() as u32;
+        let (record_base, record_stride, record_count, block_base, _) = slot_shape(slot, records, options.samples);
         Params {
             tension: options.tension,
             samples: options.samples,
@@ -51,10 +71,35 @@ impl Chunk {
             flags: if options.tangents { FLAG_TANGENTS } else { 0 },
             point_base: self.points.start as u32,
             out_base: self.out.start as u32,
-            segment_count: self.segments.len() as u32,
-            groups_x: self.groups[0],
+            chunk_records: records,
+            groups_x: dispatch_size(u64::from(record_count), 1)[0],
+            record_base,
+            record_stride,
+            record_count,
             block_base,
+            owned: u32::from(slot != Slot::AllPointByPoint),
             _pad: [0; 3],
+        }
+    }
+
+    /// The dispatches that tessellate the chunk: whole blocks of 16-byte vectors where the output
+    /// allows (`whole_allowed`) and S holds a whole block, the rest point by point; empty ones left
+    /// out (`None`).
+    pub fn dispatches(&self, samples: u32, whole_allowed: bool) -> [Option<Dispatch>; 3] {
+        let records = self.segments.len() as u32;
+        let dispatch = |slot: Slot, whole: bool| {
+            let (_, _, count, _, blocks) = slot_shape(slot, records, samples);
+            let [x, _, z] = dispatch_size(u64::from(count), 1);
+            (count > 0 && blocks > 0).then_some(Dispatch { slot, whole, groups: [x, blocks, z] })
+        };
+        if whole_allowed && samples >= BLOCK_POINTS {
+            [
+                dispatch(Slot::EdgeRecords, false),
+                dispatch(Slot::WholeBlocks, true),
+                dispatch(Slot::PartialBlocks, false),
+            ]
+        } else {
+            [dispatch(Slot::AllPointByPoint, false), None, None]
         }
     }
 

@@ -19,8 +19,9 @@ use crate::spline::{CurveBatch, Dims, TessellateOptions};
 /// two, so that a stream of batches keeps the GPU busy: start the next batch (its upload and
 /// dispatch) before finishing the previous one (waiting for it and copying its points out).
 ///
-/// GPU memory: the batch's inputs (window points and tables, a fraction of its output) plus at
-/// most two chunks of output, whatever the batch's size.
+/// GPU memory: the batch's inputs (window points and records, a fraction of its output) plus
+/// readback buffers of about a chunk each (grown a quarter past the largest chunk and kept): two
+/// in flight, a third while a started batch waits for `finish`, whatever the batch's size.
 #[derive(Debug)]
 pub struct GpuTessellator {
     context: GpuContext,

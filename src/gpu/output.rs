@@ -4,7 +4,6 @@
 use std::ops::Range;
 
 use crate::error::{Error, Result};
-use crate::gpu::chunks::Blocks;
 use crate::gpu::pipeline::Stores;
 use crate::gpu::prepared::PreparedBatch;
 
@@ -23,8 +22,8 @@ pub struct GpuOutput {
     /// tessellator's one-chunk readback outputs.
     pub(crate) chunks: Range<usize>,
     /// Per chunk held: the output binding (where the chunk starts in it), how it is stored, and
-    /// which blocks run whole.
-    pub(crate) groups: Vec<(wgpu::BindGroup, Stores, Blocks)>,
+    /// whether its points start where whole-vector blocks can write them.
+    pub(crate) groups: Vec<(wgpu::BindGroup, Stores, bool)>,
     pub(crate) _params: wgpu::Buffer,
 }
 

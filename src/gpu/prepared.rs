@@ -48,12 +48,12 @@ impl Topology {
 #[derive(Debug)]
 pub(crate) struct PreparedChunk {
     pub chunk: Chunk,
-    /// Its two parameter slots: from block 0, and from the first block after the whole ones.
+    /// Its parameter slots, one per kind of dispatch (`chunks::Slot`), `params_stride` apart.
     pub params_offset: u64,
     pub params_stride: u64,
     pub points: Range<u64>,
-    /// Its inputs with either parameter slot.
-    pub inputs: [wgpu::BindGroup; 2],
+    /// Its inputs with each parameter slot.
+    pub inputs: [wgpu::BindGroup; crate::gpu::chunks::SLOTS],
 }
 
 /// What a batch can be recorded with once its rebuild completed.

@@ -7,14 +7,14 @@ use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
-use crate::gpu::chunks::{Blocks, plan_chunks};
+use crate::gpu::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::errors::{Probe, scoped};
 pub(crate) use crate::gpu::output::GpuOutput;
 use crate::gpu::output::{bytes_needed, chunk_bindings};
 use crate::gpu::pipeline::{Stores, TessellatePipelines, bind_group};
 use crate::gpu::prepared::line_strip_indices;
 use crate::gpu::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
-use crate::gpu_types::{BLOCK_POINTS, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord};
+use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord};
 use crate::layout::{self, Layout};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
@@ -183,16 +183,17 @@ impl Tessellator {
         let created = &mut prepared.buffers_created;
         b.points.ensure(device, points_end, created)?;
         b.records.ensure(device, records_end, created)?;
-        // Two parameter slots per chunk: from block 0, and from the first block after the whole ones.
-        b.params.ensure(device, 2 * placed.len() as u64 * params_stride, created)?;
+        // One parameter slot per kind of dispatch, per chunk.
+        b.params.ensure(device, (SLOTS * placed.len()) as u64 * params_stride, created)?;
         let chunks = placed
             .into_iter()
             .enumerate()
             .map(|(i, (chunk, points, records))| {
                 let own = &layout.segments()[chunk.segments.clone()];
                 queue.write_buffer(b.records.get(), records.start, bytemuck::cast_slice(own));
-                let params_offset = 2 * i as u64 * params_stride;
-                let inputs = [params_offset, params_offset + params_stride].map(|offset| {
+                let params_offset = (SLOTS * i) as u64 * params_stride;
+                let inputs = std::array::from_fn(|slot| {
+                    let offset = params_offset + slot as u64 * params_stride;
                     let entries = [
                         (b.params.get(), offset, size_of::<Params>() as u64),
                         (b.points.get(), points.start, points.end - points.start),
@@ -368,8 +369,7 @@ impl Tessellator {
                     Dims::D4 => float_offset % 4 == 0,
                 };
                 let whole = starts_on(b.float_offset) && (tangents.is_none() || starts_on(t.float_offset));
-                let blocks = Blocks::of(ready.topology.samples, whole);
-                (bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries), stores, blocks)
+                (bind_group(device, "cardinal-tess output", &self.pipelines.output_layout, &entries), stores, whole)
             })
             .collect();
         Ok(GpuOutput {
@@ -419,22 +419,19 @@ impl Tessellator {
 
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
-        let dims = ready.topology.dims;
+        let (dims, samples) = (ready.topology.dims, ready.topology.samples);
         let mut pipeline = None;
-        for (chunk, (output_group, stores, blocks)) in ready.chunks[output.chunks.clone()].iter().zip(&output.groups) {
-            let [x, _, z] = chunk.chunk.groups;
+        for (chunk, (output_group, stores, whole_allowed)) in
+            ready.chunks[output.chunks.clone()].iter().zip(&output.groups)
+        {
             pass.set_bind_group(1, output_group, &[]);
-            // Whole blocks from block 0 (parameter slot 0), then the rest from the slot after them.
-            let dispatches = [(true, blocks.whole, 0), (false, blocks.rest, usize::from(blocks.whole > 0))];
-            for (whole, y, slot) in dispatches {
-                if y == 0 {
-                    continue;
+            for dispatch in chunk.chunk.dispatches(samples, *whole_allowed).into_iter().flatten() {
+                if pipeline != Some((*stores, dispatch.whole)) {
+                    pass.set_pipeline(self.pipelines.tessellate(dims, *stores, dispatch.whole));
+                    pipeline = Some((*stores, dispatch.whole));
                 }
-                if pipeline != Some((*stores, whole)) {
-                    pass.set_pipeline(self.pipelines.tessellate(dims, *stores, whole));
-                    pipeline = Some((*stores, whole));
-                }
-                pass.set_bind_group(0, &chunk.inputs[slot], &[]);
+                pass.set_bind_group(0, &chunk.inputs[dispatch.slot as usize], &[]);
+                let [x, y, z] = dispatch.groups;
                 pass.dispatch_workgroups(x, y, z);
             }
         }
@@ -482,20 +479,18 @@ fn write_chunk_points(
 ) {
     let d = batch.dims().count();
     layout::windows_into(batch, windows);
-    let whole_blocks = options.samples / BLOCK_POINTS;
-    // The second slot serves only a last, partial block after whole ones.
-    let partial_after_whole = whole_blocks > 0 && options.samples % BLOCK_POINTS != 0;
+    // Every slot's parameters in one write per chunk (each write_buffer allocates in wgpu).
+    let mut slots = [0u8; SLOTS * 256];
     for c in chunks {
-        let from_zero = c.chunk.params(options, 0);
-        queue.write_buffer(buffers.params.get(), c.params_offset, bytemuck::bytes_of(&from_zero));
-        if partial_after_whole {
-            let after_whole = c.chunk.params(options, whole_blocks);
-            queue.write_buffer(
-                buffers.params.get(),
-                c.params_offset + c.params_stride,
-                bytemuck::bytes_of(&after_whole),
-            );
+        let stride = c.params_stride as usize;
+        let bytes = &mut slots[..SLOTS * stride];
+        for (i, slot) in
+            [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks].into_iter().enumerate()
+        {
+            let params = c.chunk.params(options, slot);
+            bytes[i * stride..i * stride + size_of::<Params>()].copy_from_slice(bytemuck::bytes_of(&params));
         }
+        queue.write_buffer(buffers.params.get(), c.params_offset, bytes);
         let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(points));
     }
