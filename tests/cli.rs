@@ -376,3 +376,45 @@ fn a_reader_that_stops_early_is_not_an_error() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert_eq!(&first, b"curve,segment,u,");
 }
+
+/// Runs the binary with its stdout a pipe whose reader is gone before it writes (as `| head`
+/// after its lines), or with stdout on `/dev/full`.
+fn run_with_stdout(args: &[&str], full: bool) -> Output {
+    let stdout = if full {
+        Stdio::from(std::fs::OpenOptions::new().write(true).open("/dev/full").expect("/dev/full"))
+    } else {
+        Stdio::piped()
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("binary starts");
+    drop(child.stdout.take());
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn every_command_treats_a_closed_stdout_as_done_and_a_full_one_as_an_error() {
+    let dir = scratch("stdout-everywhere");
+    let svg = dir.join("demo.svg");
+    let svg_arg = svg.to_str().unwrap();
+    let commands: [&[&str]; 3] = [&["info"], &["demo", "-o", svg_arg], &["bench", "--max-points", "1000"]];
+    for args in commands {
+        let closed = run_with_stdout(args, false);
+        // `info` fails without an adapter, after its lines: only a panic or a pipe error is wrong.
+        let quiet = closed.status.success() || (args[0] == "info" && closed.status.code() == Some(1));
+        assert!(quiet, "{args:?} with a closed stdout: {:?} {}", closed.status, stderr(&closed));
+        assert!(!stderr(&closed).contains("panicked") && !stderr(&closed).contains("stdout"), "{}", stderr(&closed));
+        let full = run_with_stdout(args, true);
+        assert_eq!(full.status.code(), Some(1), "{args:?} on a full stdout: {}", stderr(&full));
+        assert!(stderr(&full).contains("cannot write to stdout"), "{}", stderr(&full));
+        assert!(!stderr(&full).contains("panicked"), "{}", stderr(&full));
+    }
+    // The demo still writes its picture when nobody reads its summary.
+    let _ = std::fs::remove_file(&svg);
+    assert!(run_with_stdout(&["demo", "-o", svg_arg], false).status.success());
+    assert!(std::fs::metadata(&svg).is_ok_and(|m| m.len() > 0), "demo.svg written");
+}

@@ -1,6 +1,7 @@
 //! `cardinal-tess bench`: GPU against CPU on this machine, against the limit of filling the same
 //! bytes in host memory. Seconds per run are medians of several runs after a warm-up.
 
+use crate::cli::stdout::say;
 use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -261,15 +262,15 @@ pub fn run(args: Args) -> Result<(), String> {
         Some(_) => "submit to done",
         None => "-",
     };
-    println!("adapter: {adapter}; cores: {cores}; S = {SAMPLES}, curves of {CURVE_POINTS} points");
-    println!(
+    say!("adapter: {adapter}; cores: {cores}; S = {SAMPLES}, curves of {CURVE_POINTS} points")?;
+    say!(
         "medians of {MIN_RUNS} to {MAX_RUNS} runs after a warm-up; M points/s (GB/s written); GPU kernel by {kernel_timing}"
-    );
-    println!(
+    )?;
+    say!(
         "kernels (GPU, CPU) write a reused output from prepared inputs; GPU store limit writes the same bytes in the \
          same 16-byte vectors with no arithmetic (fastest shape); GPU end to end uploads, dispatches and reads back"
-    );
-    println!(
+    )?;
+    say!(
         "{:>4} {:>10} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15}",
         "dims",
         "points",
@@ -280,12 +281,12 @@ pub fn run(args: Args) -> Result<(), String> {
         "CPU all cores",
         "fill 1 thread",
         "fill all cores"
-    );
+    )?;
     let mut cases = Vec::new();
     for dims in [Dims::D2, Dims::D3] {
         for &target in SIZES.iter().filter(|&&s| s <= args.max_points) {
             let c = run_case(dims, target, gpu.as_mut())?;
-            println!(
+            say!(
                 "{:>4} {:>10} {} {} {} {} {} {} {}",
                 format!("{}D", c.dims),
                 c.points,
@@ -296,7 +297,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 rate(c.points, c.bytes, Some(c.cpu_all_s)),
                 rate(c.points, c.bytes, Some(c.fill_1t_s)),
                 rate(c.points, c.bytes, Some(c.fill_all_s)),
-            );
+            )?;
             cases.push(c);
         }
     }
@@ -306,18 +307,18 @@ pub fn run(args: Args) -> Result<(), String> {
             .filter(|c| c.dims == dims)
             .find(|c| c.gpu_end_to_end_s.is_some_and(|g| g < c.cpu_1t_s.min(c.cpu_all_s)));
         match (overtakes, &gpu) {
-            (Some(c), _) => println!("{dims}D: the GPU end to end overtakes the CPU from {} points", c.points),
-            (None, Some(_)) => println!("{dims}D: the GPU end to end never overtakes the CPU here"),
-            (None, None) => println!("{dims}D: no GPU adapter to compare"),
+            (Some(c), _) => say!("{dims}D: the GPU end to end overtakes the CPU from {} points", c.points)?,
+            (None, Some(_)) => say!("{dims}D: the GPU end to end never overtakes the CPU here")?,
+            (None, None) => say!("{dims}D: no GPU adapter to compare")?,
         }
     }
     if let Some(path) = &args.json {
         output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, w))?;
-        println!("wrote {}", path.display());
+        say!("wrote {}", path.display())?;
     }
     if let Some(path) = &args.svg {
         output_file::write_atomically(path, |w| write_svg(&adapter, &cases, w))?;
-        println!("wrote {}", path.display());
+        say!("wrote {}", path.display())?;
     }
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! `cardinal-tess demo` (the main job): a bundled sample batch tessellated on the GPU, checked
 //! against the CPU reference, timed against the CPU path, and drawn as SVG.
 
+use crate::cli::stdout::say;
 use std::io::{self, Write};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -119,36 +120,33 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     let (cpu_time, on_cpu) = timed(runs, || cpu::tessellate(&batch, &options));
     let on_cpu = on_cpu.map_err(|e| e.to_string())?;
 
-    println!(
+    say!(
         "cardinal-tess demo: {} curves ({CURVES_PER_MODE} per end mode: reflect, clamp, phantom, closed), 2D",
         batch.len()
-    );
-    println!("  tension k = {}, {} samples per segment", options.tension, options.samples);
-    println!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len());
+    )?;
+    say!("  tension k = {}, {} samples per segment", options.tension, options.samples)?;
+    say!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len())?;
     let mut runner = match Runner::open(Backend::Gpu, false) {
         Ok(mut gpu) => {
-            println!("  adapter: {}", gpu.describe());
+            say!("  adapter: {}", gpu.describe())?;
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));
             let error = max_error(&result.map_err(|e| e.to_string())?, &reference);
-            println!(
-                "  GPU time: {:.3} ms (upload, dispatch, readback; median of {runs} after a warm-up)",
-                ms(gpu_time)
-            );
-            println!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time));
-            println!(
+            say!("  GPU time: {:.3} ms (upload, dispatch, readback; median of {runs} after a warm-up)", ms(gpu_time))?;
+            say!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time))?;
+            say!(
                 "  max error GPU vs f64 reference: {error:.3e} ({:.2e} of the extent {extent})",
                 error / f64::from(extent)
-            );
+            )?;
             check_error("GPU", error, extent)?;
             gpu
         }
         Err(e) => {
-            println!("  adapter: none ({e}); ran on the CPU only");
-            println!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time));
+            say!("  adapter: none ({e}); ran on the CPU only")?;
+            say!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time))?;
             Runner::Cpu
         }
     };
-    println!("  max error CPU f32 vs f64 reference: {:.3e}", max_error(&on_cpu, &reference));
+    say!("  max error CPU f32 vs f64 reference: {:.3e}", max_error(&on_cpu, &reference))?;
     let picture = runner.run(&batch, &options).map_err(|e| e.to_string())?;
 
     // The last panel: one set of control points, three parameterizations, on the same backend.
@@ -163,9 +161,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     }
     let figure_extent = figure.coords().iter().fold(1.0f32, |m, v| m.max(v.abs()));
     check_error("parameterization", worst, figure_extent)?;
-    println!(
-        "  uniform, centripetal and chordal curves through the same points: max error {worst:.3e} vs the reference"
-    );
+    say!("  uniform, centripetal and chordal curves through the same points: max error {worst:.3e} vs the reference")?;
 
     let mut labels = Vec::new();
     for (m, e) in Ends::ALL.iter().enumerate() {
@@ -186,7 +182,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     let mut layers = vec![Layer { curves: &picture, style: &style }];
     layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style }));
     output_file::write_atomically(svg_path, |w| draw(&layers, &labels, &dots, w))?;
-    println!("  wrote {}", svg_path.display());
+    say!("  wrote {}", svg_path.display())?;
     Ok(())
 }
 

@@ -1,24 +1,29 @@
 //! `cardinal-tess info`: the adapters, the one chosen and its limits.
 
+use crate::cli::stdout::say;
 use cardinal_tess::gpu::{GpuContext, adapter_candidates, create_instance, preferred_backends};
 
 pub fn run() -> Result<(), String> {
     let instance = create_instance();
     let all = pollster::block_on(instance.enumerate_adapters(preferred_backends()));
-    println!("backends: {:?}", preferred_backends());
+    say!("backends: {:?}", preferred_backends())?;
     if let Ok(name) = std::env::var("WGPU_ADAPTER_NAME") {
-        println!("WGPU_ADAPTER_NAME: {name:?}");
+        say!("WGPU_ADAPTER_NAME: {name:?}")?;
     }
-    println!("adapters:");
+    say!("adapters:")?;
     for adapter in &all {
         let info = adapter.get_info();
-        println!(
+        say!(
             "  {} ({:?}, {:?}, driver {} {})",
-            info.name, info.backend, info.device_type, info.driver, info.driver_info
-        );
+            info.name,
+            info.backend,
+            info.device_type,
+            info.driver,
+            info.driver_info
+        )?;
     }
     if all.is_empty() {
-        println!("  (none)");
+        say!("  (none)")?;
     }
     let Some(chosen) = adapter_candidates(&instance).into_iter().next() else {
         // The library's error says why (no driver, or WGPU_ADAPTER_NAME matches nothing) and
@@ -28,14 +33,14 @@ pub fn run() -> Result<(), String> {
     };
     let info = chosen.get_info();
     let limits = chosen.limits();
-    println!("chosen: {} ({:?}, {:?})", info.name, info.backend, info.device_type);
-    println!("limits:");
-    println!("  max_storage_buffer_binding_size: {}", limits.max_storage_buffer_binding_size);
-    println!("  max_buffer_size: {}", limits.max_buffer_size);
-    println!("  max_compute_workgroups_per_dimension: {}", limits.max_compute_workgroups_per_dimension);
-    println!("  max_compute_invocations_per_workgroup: {}", limits.max_compute_invocations_per_workgroup);
-    println!("  max_compute_workgroup_size_x: {}", limits.max_compute_workgroup_size_x);
-    println!("  min_storage_buffer_offset_alignment: {}", limits.min_storage_buffer_offset_alignment);
-    println!("features: {:?}", chosen.features());
+    say!("chosen: {} ({:?}, {:?})", info.name, info.backend, info.device_type)?;
+    say!("limits:")?;
+    say!("  max_storage_buffer_binding_size: {}", limits.max_storage_buffer_binding_size)?;
+    say!("  max_buffer_size: {}", limits.max_buffer_size)?;
+    say!("  max_compute_workgroups_per_dimension: {}", limits.max_compute_workgroups_per_dimension)?;
+    say!("  max_compute_invocations_per_workgroup: {}", limits.max_compute_invocations_per_workgroup)?;
+    say!("  max_compute_workgroup_size_x: {}", limits.max_compute_workgroup_size_x)?;
+    say!("  min_storage_buffer_offset_alignment: {}", limits.min_storage_buffer_offset_alignment)?;
+    say!("features: {:?}", chosen.features())?;
     Ok(())
 }
