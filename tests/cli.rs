@@ -418,3 +418,28 @@ fn every_command_treats_a_closed_stdout_as_done_and_a_full_one_as_an_error() {
     assert!(run_with_stdout(&["demo", "-o", svg_arg], false).status.success());
     assert!(std::fs::metadata(&svg).is_ok_and(|m| m.len() > 0), "demo.svg written");
 }
+
+#[test]
+fn json_with_a_byte_order_mark_reads_like_without() {
+    let json = b"[[[0,1],[1,3],[2,1],[3,3]]]";
+    let plain = run_binary(&["tessellate", "--from", "json", "--samples", "4", "-q"], json);
+    let mut with_bom = b"\xEF\xBB\xBF".to_vec();
+    with_bom.extend_from_slice(json);
+    let bom = run_binary(&["tessellate", "--from", "json", "--samples", "4", "-q"], &with_bom);
+    assert!(plain.status.success() && bom.status.success(), "{}", stderr(&bom));
+    assert_eq!(bom.stdout, plain.stdout);
+    // Half a mark is no mark: one sentence, exit 1.
+    let broken = run_binary(&["tessellate", "--from", "json", "-q"], b"\xEF\xBB[[[0,1],[1,3]]]");
+    assert_eq!(broken.status.code(), Some(1));
+    assert!(stderr(&broken).contains("expected a JSON array of curves"), "{}", stderr(&broken));
+}
+
+#[test]
+fn an_unknown_wgpu_backend_names_the_valid_ones() {
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_cardinal-tess")).arg("info").env("WGPU_BACKEND", "bogus").output().unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let message = stderr(&o);
+    assert!(message.contains("WGPU_BACKEND=\"bogus\"") && message.contains("use vulkan, gl"), "{message}");
+    assert!(!message.contains("Backends(0x0)"), "{message}");
+}

@@ -140,6 +140,12 @@ impl GpuContext {
 fn no_adapter_reason() -> Error {
     let name = std::env::var("WGPU_ADAPTER_NAME").ok();
     let backends = preferred_backends();
+    if !backends.intersects(wgpu::Backends::VULKAN | wgpu::Backends::GL) {
+        let value = std::env::var("WGPU_BACKEND").unwrap_or_default();
+        return Error::NoAdapter(format!(
+            "WGPU_BACKEND={value:?} names no backend this build runs: use vulkan, gl, or both (vulkan,gl)"
+        ));
+    }
     Error::NoAdapter(match name {
         Some(n) => format!("no adapter on backends {backends:?} matches WGPU_ADAPTER_NAME={n:?}"),
         None => format!(

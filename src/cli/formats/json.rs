@@ -36,8 +36,20 @@ fn parse(
 ) -> Result<(), String> {
     let mut reader = BufReader::with_capacity(1 << 16, input);
     let mut first = [0u8; 1];
+    let mut at_start = true;
     loop {
-        match reader.read(&mut first) {
+        let read = reader.read(&mut first);
+        // A UTF-8 byte-order mark, as editors on Windows write (the CSV reader skips it too).
+        if at_start && matches!(read, Ok(1)) && first[0] == 0xEF {
+            let mut rest = [0u8; 2];
+            if reader.read_exact(&mut rest).is_err() || rest != [0xBB, 0xBF] {
+                return Err(format!("{source}: expected a JSON array of curves"));
+            }
+            at_start = false;
+            continue;
+        }
+        at_start = false;
+        match read {
             Ok(0) => return Err(format!("{source} is empty: expected a JSON array of curves")),
             Ok(_) if first[0].is_ascii_whitespace() => continue,
             Ok(_) => break,
