@@ -276,6 +276,11 @@ impl<R: Read> Values<R> {
         Values { inner, dtype }
     }
 
+    /// The stream, positioned after the last element read.
+    pub fn into_inner(self) -> R {
+        self.inner
+    }
+
     fn next_bytes(&mut self) -> io::Result<[u8; 8]> {
         let mut b = [0u8; 8];
         self.inner.read_exact(&mut b[..self.dtype.size])?;

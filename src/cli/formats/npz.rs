@@ -10,7 +10,7 @@
 //! (`zip_store.rs`, ZIP64 where sizes or offsets pass 4 GiB).
 
 use std::fs::File;
-use std::io::{self, BufReader, Write};
+use std::io::{self, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 
 use cardinal_tess::{Dims, Ends, Error, Tessellation};
@@ -62,20 +62,29 @@ fn read_archive(
     // Progress counts the points' side only: it is nearly all of the file.
     let (mut offsets_zip, mut points_zip) =
         (open(offsets_handle, BytesRead::default())?, open(points_handle, progress.clone())?);
+    // numpy.load takes `points` for the array `points` before `points.npy`; readers that try
+    // `points.npy` first read another array from the same archive, so one holding both is refused.
     let entry = |zip: &ZipArchive<Counting<File>>, array: &str| -> Result<String, String> {
-        let found = [format!("{array}.npy"), array.to_string()].into_iter().find(|n| zip.index_for_name(n).is_some());
-        found.ok_or_else(|| {
-            let names: Vec<String> = zip.file_names().take(8).map(quote).collect();
-            let more = if zip.len() > 8 { ", ..." } else { "" };
-            format!("{name} has no array `{array}` (it has: {}{more})", names.join(", "))
-        })
+        let (npy, bare) = (format!("{array}.npy"), array.to_string());
+        match (zip.index_for_name(&npy).is_some(), zip.index_for_name(&bare).is_some()) {
+            (true, true) => Err(format!(
+                "{name} is ambiguous: it holds both `{npy}` and `{bare}`, and readers differ on which is the array `{array}` (numpy.load takes `{bare}`); keep only one of them"
+            )),
+            (true, false) => Ok(npy),
+            (false, true) => Ok(bare),
+            (false, false) => {
+                let names: Vec<String> = zip.file_names().take(8).map(quote).collect();
+                let more = if zip.len() > 8 { ", ..." } else { "" };
+                Err(format!("{name} has no array `{array}` (it has: {}{more})", names.join(", ")))
+            }
+        }
     };
     let (offsets_name, points_name) = (entry(&offsets_zip, "offsets")?, entry(&points_zip, "points")?);
     let offsets_file = offsets_zip.by_name(&offsets_name).map_err(|e| format!("{name}: array `offsets`: {e}"))?;
     let points_file = points_zip.by_name(&points_name).map_err(|e| format!("{name}: array `points`: {e}"))?;
     let (offsets_size, points_size) = (offsets_file.size(), points_file.size());
-    let mut offsets = BufReader::with_capacity(1 << 16, offsets_file);
-    let mut points = BufReader::with_capacity(1 << 16, points_file);
+    let mut offsets = BufReader::with_capacity(1 << 16, Checked::new(offsets_file));
+    let mut points = BufReader::with_capacity(1 << 16, Checked::new(points_file));
     let offsets_header = npy::read_header(&mut offsets).map_err(|e| format!("{name}: array `offsets`: {e}"))?;
     let points_header = npy::read_header(&mut points).map_err(|e| format!("{name}: array `points`: {e}"))?;
 
@@ -114,7 +123,10 @@ fn read_archive(
     let dims = Dims::from_count(d).expect("2..=4");
     let mut offsets = Values::new(offsets, offsets_header.dtype);
     let mut points = Values::new(points, points_header.dtype);
-    let cut_short = |array: &str, e: io::Error| format!("{name}: array `{array}` is cut short or unreadable ({e})");
+    let cut_short = |array: &str, e: io::Error| {
+        let entry = if array == "points" { &points_name } else { &offsets_name };
+        format!("{name}: array `{array}` is cut short or unreadable (entry `{}`: {e})", quote(entry))
+    };
 
     let first = offsets.next_integer().map_err(|e| cut_short("offsets", e))?;
     if first != 0 {
@@ -163,9 +175,55 @@ fn read_archive(
     if start != rows as i128 {
         return Err(format!("{name}: `offsets` ends at {start}, but `points` has {rows} rows"));
     }
+    // An entry's CRC-32 is known only at its end (bytes a buffer holds unread were hashed as
+    // they came in): both are checked before the last chunk goes out, and a mismatch ends the
+    // job with an error, which removes the output however many chunks it already holds.
+    offsets.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `offsets` {e}"))?;
+    points.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `points` {e}"))?;
     match builder.take_last() {
         Some(chunk) => emit.send(chunk).map_err(|_| "the reader was closed".to_string()),
         None => Ok(()),
+    }
+}
+
+/// An archive entry as it is read, with the CRC-32 of what has passed, to check against the
+/// archive's at the end.
+struct Checked<'a> {
+    file: zip::read::ZipFile<'a, Counting<File>>,
+    crc: crc32fast::Hasher,
+    read: u64,
+}
+
+impl<'a> Checked<'a> {
+    fn new(file: zip::read::ZipFile<'a, Counting<File>>) -> Self {
+        Checked { file, crc: crc32fast::Hasher::new(), read: 0 }
+    }
+
+    /// Reads what is left of the entry (bytes past the array's data included) and compares
+    /// the CRC-32 of all of it with the archive's; the error is the rest of a sentence.
+    fn verify(mut self) -> Result<(), String> {
+        let drained = io::copy(&mut self, &mut io::sink());
+        let (entry, size) = (quote(self.file.name()), self.file.size());
+        let (expected, found) = (self.file.crc32(), self.crc.clone().finalize());
+        // The zip crate fails the read at the end of an entry whose CRC-32 is wrong: with all of
+        // the entry read, a mismatch is the CRC's; before that, the error is the data's.
+        match drained {
+            Err(e) if self.read < size => Err(format!("is cut short or unreadable (entry `{entry}`: {e})")),
+            _ if found != expected => Err(format!(
+                "is corrupt: entry `{entry}` fails its CRC-32 check (the archive records {expected:08x}, its data gives {found:08x})"
+            )),
+            Err(e) => Err(format!("is unreadable (entry `{entry}`: {e})")),
+            Ok(_) => Ok(()),
+        }
+    }
+}
+
+impl Read for Checked<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.file.read(buf)?;
+        self.crc.update(&buf[..n]);
+        self.read += n as u64;
+        Ok(n)
     }
 }
 
