@@ -264,18 +264,31 @@ fn bad_json_is_one_sentence_and_exit_1() {
 
 /// A `.npz` of the given arrays, each (name, descr, shape, raw little-endian data).
 fn npz(arrays: &[(&str, &str, &str, Vec<u8>)]) -> Vec<u8> {
+    let entries: Vec<(String, Vec<u8>)> =
+        arrays.iter().map(|(name, descr, shape, data)| (format!("{name}.npy"), npy(descr, shape, data))).collect();
+    zip_of(&entries, zip::CompressionMethod::Deflated)
+}
+
+/// A `.npy` file: header, then `data` as it is.
+fn npy(descr: &str, shape: &str, data: &[u8]) -> Vec<u8> {
+    let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
+    while (header.len() + 11) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut bytes = b"\x93NUMPY\x01\x00".to_vec();
+    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    bytes.extend_from_slice(header.as_bytes());
+    bytes.extend_from_slice(data);
+    bytes
+}
+
+/// A zip archive of the given entries, all stored or all deflated.
+fn zip_of(entries: &[(String, Vec<u8>)], method: zip::CompressionMethod) -> Vec<u8> {
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    for (name, descr, shape, data) in arrays {
-        zip.start_file(format!("{name}.npy"), zip::write::SimpleFileOptions::default()).unwrap();
-        let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
-        while (header.len() + 11) % 64 != 0 {
-            header.push(' ');
-        }
-        header.push('\n');
-        zip.write_all(b"\x93NUMPY\x01\x00").unwrap();
-        zip.write_all(&(header.len() as u16).to_le_bytes()).unwrap();
-        zip.write_all(header.as_bytes()).unwrap();
-        zip.write_all(data).unwrap();
+    for (name, bytes) in entries {
+        zip.start_file(name.as_str(), zip::write::SimpleFileOptions::default().compression_method(method)).unwrap();
+        zip.write_all(bytes).unwrap();
     }
     zip.finish().unwrap().into_inner()
 }
@@ -357,6 +370,111 @@ fn bad_npz_is_one_sentence_and_exit_1() {
     for (bytes, parts) in cases {
         assert_rejected(&bytes, &["--from", "npz"], &parts);
     }
+}
+
+/// 60 curves of 4 points in 2D, as `offsets` and `points` (float32) entries: many chunks at
+/// `--chunk-bytes 100`. Point 1 of curve 0 is (1, 1).
+fn many_curves_npz(points: &[f32]) -> Vec<(String, Vec<u8>)> {
+    let offsets: Vec<i64> = (0..=60).map(|c| c * 4).collect();
+    vec![
+        ("offsets.npy".to_string(), npy("<i8", "(61,)", &i64s(&offsets))),
+        ("points.npy".to_string(), npy("<f4", "(240, 2)", &f32s(points))),
+    ]
+}
+
+fn many_curves_points() -> Vec<f32> {
+    (0..480).map(|v| if v < 4 { [0.0, 0.0, 1.0, 1.0][v] } else { (v % 37) as f32 * 0.25 }).collect()
+}
+
+/// A corrupt entry whose CRC-32 is known only at its end, after many chunks have been written:
+/// exit 1, one sentence naming the entry and its CRC-32, and no output file.
+fn assert_crc_refused(archive: &[u8], what: &str) {
+    let dir = scratch(&format!("crc-{what}"));
+    let input = dir.join("in.npz");
+    std::fs::write(&input, archive).unwrap();
+    for to in ["out.csv", "out.npz"] {
+        let output = dir.join(to);
+        let args = ["tessellate", s(&input), "-o", s(&output), "--backend", "cpu", "--samples", "3"];
+        let o = run(&[&args[..], &["--chunk-bytes", "100"]].concat());
+        let message = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{what} to {to}: {message}");
+        for part in ["in.npz", "`points.npy`", "CRC-32", "corrupt"] {
+            assert!(message.contains(part), "{what} to {to}: message {message:?} lacks {part:?}");
+        }
+        assert_eq!(message.trim().lines().count(), 1, "one sentence: {message:?}");
+        assert_eq!(files_in(&dir), ["in.npz"], "{what} to {to}: no output, no temporary file");
+    }
+    let piped = run_bytes(&["tessellate", "--from", "npz", "--backend", "cpu", "-q", "--chunk-bytes", "100"], archive);
+    assert_eq!(piped.status.code(), Some(1), "{what} on stdin");
+    assert!(stderr(&piped).contains("CRC-32"), "{what} on stdin: {}", stderr(&piped));
+}
+
+#[test]
+fn npz_entries_that_fail_their_crc_are_refused_and_leave_no_output() {
+    let points = many_curves_points();
+    // The intact archives read, stored and deflated.
+    for method in [zip::CompressionMethod::Stored, zip::CompressionMethod::Deflated] {
+        let dir = scratch(&format!("crc-intact-{method:?}"));
+        let (input, output) = (dir.join("in.npz"), dir.join("out.csv"));
+        std::fs::write(&input, zip_of(&many_curves_npz(&points), method)).unwrap();
+        ok(&run(&["tessellate", s(&input), "-o", s(&output), "--backend", "cpu", "-q", "--chunk-bytes", "100"]));
+        assert!(std::fs::read_to_string(&output).unwrap().contains("\n0,1,0,1,1\n"), "point (1, 1) of curve 0");
+    }
+    // Stored, as numpy.savez writes: one data byte flipped makes points[1, 0] 1.0625 for 1.
+    let mut stored = zip_of(&many_curves_npz(&points), zip::CompressionMethod::Stored);
+    let one = stored.windows(8).position(|w| w == f32s(&[1.0, 1.0])).expect("points[1] in the archive");
+    stored[one + 2] ^= 0x08;
+    assert_crc_refused(&stored, "stored");
+    // Deflated, as numpy.savez_compressed writes: the data that inflates differs from what the
+    // CRC-32 was taken of (here the flipped points, with the intact points' CRC-32 recorded).
+    let intact = many_curves_npz(&points);
+    let mut flipped_points = points.clone();
+    flipped_points[2] = 1.0625;
+    let flipped = many_curves_npz(&flipped_points);
+    let mut deflated = zip_of(&flipped, zip::CompressionMethod::Deflated);
+    let (crc_of_flipped, crc_of_intact) = (crc32fast::hash(&flipped[1].1), crc32fast::hash(&intact[1].1));
+    let mut patched = 0;
+    for at in 0..deflated.len() - 4 {
+        if deflated[at..at + 4] == crc_of_flipped.to_le_bytes() {
+            deflated[at..at + 4].copy_from_slice(&crc_of_intact.to_le_bytes());
+            patched += 1;
+        }
+    }
+    assert_eq!(patched, 2, "the CRC-32 of `points.npy` in its local header and in the directory");
+    assert_crc_refused(&deflated, "deflated");
+}
+
+#[test]
+fn npz_holding_an_array_under_two_names_is_refused_as_ambiguous() {
+    let points = f32s(&[0.0, 0.0, 1.0, 1.0, 2.0, 0.0]);
+    let tenfold = f32s(&[0.0, 0.0, 10.0, 10.0, 20.0, 0.0]);
+    let offsets = npy("<i8", "(2,)", &i64s(&[0, 3]));
+    for method in [zip::CompressionMethod::Stored, zip::CompressionMethod::Deflated] {
+        let archive = zip_of(
+            &[
+                ("offsets.npy".into(), offsets.clone()),
+                ("points.npy".into(), npy("<f4", "(3, 2)", &points)),
+                ("points".into(), npy("<f4", "(3, 2)", &tenfold)),
+            ],
+            method,
+        );
+        assert_rejected(&archive, &["--from", "npz"], &["input.data is ambiguous", "`points.npy` and `points`"]);
+    }
+    let archive = zip_of(
+        &[
+            ("offsets".into(), offsets.clone()),
+            ("offsets.npy".into(), offsets.clone()),
+            ("points.npy".into(), npy("<f4", "(3, 2)", &points)),
+        ],
+        zip::CompressionMethod::Stored,
+    );
+    assert_rejected(&archive, &["--from", "npz"], &["ambiguous", "`offsets.npy` and `offsets`"]);
+    // Either name alone reads.
+    let dir = scratch("npz-bare-names");
+    let input = dir.join("in.npz");
+    let bare = [("offsets".into(), offsets), ("points".into(), npy("<f4", "(3, 2)", &points))];
+    std::fs::write(&input, zip_of(&bare, zip::CompressionMethod::Stored)).unwrap();
+    ok(&run(&["tessellate", s(&input), "--backend", "cpu", "-q"]));
 }
 
 #[test]
