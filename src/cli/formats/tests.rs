@@ -415,6 +415,28 @@ fn inputs_that_would_take_unbounded_memory_are_refused() {
 }
 
 #[test]
+fn a_bad_crc_surfaces_at_the_end_of_the_entry_after_its_chunks() {
+    let curves: Vec<(i64, Vec<f32>)> = (0..20).map(|c| (c, vec![c as f32, 0.0, 1.0, 1.0, 2.0, 0.5])).collect();
+    let (input, t) = tessellate(&curves, 2, &TessellateOptions::DEFAULT.with_samples(1));
+    let mut npz = write_output(Format::Npz, &input, &t, false);
+    // points[1, 0] of curve 0: 1.0 becomes 1.0625, still a valid point.
+    let at = npz.windows(8).position(|w| w == [0, 0, 0x80, 0x3f, 0, 0, 0x80, 0x3f]).expect("points[1]");
+    npz[at + 2] ^= 0x08;
+    let dir = scratch("npz-crc");
+    let mut reader = npz_reader(&npz, &dir, TINY).unwrap();
+    let mut chunks = 0;
+    let error = loop {
+        match reader.next_chunk() {
+            Ok(Some(_)) => chunks += 1,
+            Ok(None) => panic!("a corrupt archive read to its end"),
+            Err(e) => break e,
+        }
+    };
+    assert!(chunks >= 2, "the error comes at the end of the entry, after {chunks} chunks");
+    assert!(error.contains("array `points` is corrupt: entry `points.npy` fails its CRC-32 check"), "{error}");
+}
+
+#[test]
 fn zip64_records_read_back_as_the_same_archive() {
     let curves: Vec<(i64, Vec<f32>)> =
         (0..30).map(|c| (c, (0..2 * (3 + c as usize % 4)).map(|v| v as f32 * 0.5).collect())).collect();
