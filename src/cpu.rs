@@ -174,6 +174,17 @@ pub fn segment_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha: 
     }
 }
 
+/// What a segment's basis weights multiply: its window for the cardinal basis (alpha = 0), else
+/// P_i, T_i, P_{i+1}, T_{i+1} for the Hermite basis. Mirrors `basis_inputs` in shaders/cardinal.wgsl.
+pub fn basis_inputs<T: Real, const D: usize>(w: &Window<T, D>, t: &[[T; D]; 2], alpha: T) -> Window<T, D> {
+    if alpha == T::default() { *w } else { [w[1], t[0], w[2], t[1]] }
+}
+
+/// `sum_r basis[r] q[r]`, per component: [`weighted`] over a segment's basis inputs.
+fn weighted_inputs<T: Real, const D: usize>(q: &Window<T, D>, basis: [T; 4]) -> [T; D] {
+    std::array::from_fn(|c| weighted([q[0][c], q[1][c], q[2][c], q[3][c]], basis))
+}
+
 /// Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit); in
 /// between the cardinal basis over the window (alpha = 0) or the Hermite cubic with the
 /// segment's tangents `t` (alpha > 0). Mirrors `sample_point` in shaders/cardinal.wgsl.
@@ -192,13 +203,8 @@ pub fn sample_point<T: Real, const D: usize>(
         return w[2];
     }
     let u = T::from(sample_u(j, samples));
-    if alpha == T::default() {
-        let b = cardinal_basis(u, k);
-        std::array::from_fn(|c| weighted([w[0][c], w[1][c], w[2][c], w[3][c]], b))
-    } else {
-        let b = hermite_basis(u);
-        std::array::from_fn(|c| weighted([w[1][c], t[0][c], w[2][c], t[1][c]], b))
-    }
+    let basis = if alpha == T::default() { cardinal_basis(u, k) } else { hermite_basis(u) };
+    weighted_inputs(&basis_inputs(w, t, alpha), basis)
 }
 
 /// dF/du at sample j. Mirrors `sample_tangent` in shaders/cardinal.wgsl.
@@ -211,13 +217,8 @@ pub fn sample_tangent<T: Real, const D: usize>(
     alpha: T,
 ) -> [T; D] {
     let u = T::from(sample_u(j, samples));
-    if alpha == T::default() {
-        let b = cardinal_basis_derivative(u, k);
-        std::array::from_fn(|c| weighted([w[0][c], w[1][c], w[2][c], w[3][c]], b))
-    } else {
-        let b = hermite_basis_derivative(u);
-        std::array::from_fn(|c| weighted([w[1][c], t[0][c], w[2][c], t[1][c]], b))
-    }
+    let basis = if alpha == T::default() { cardinal_basis_derivative(u, k) } else { hermite_basis_derivative(u) };
+    weighted_inputs(&basis_inputs(w, t, alpha), basis)
 }
 
 /// The per-segment step: the window of `record` and, for alpha > 0, its tangents (zero
@@ -242,7 +243,6 @@ fn segment_step<T: Real, const D: usize>(
 struct SampleTable<T> {
     points: Weights<T>,
     derivatives: Weights<T>,
-    uniform: bool,
 }
 
 /// The four weights of each sample, and the same per pair of samples in 2D lanes
@@ -275,7 +275,7 @@ impl<T: Real> SampleTable<T> {
         } else {
             ((0..=s).map(|j| hermite_basis(u(j))).collect(), (0..=s).map(|j| hermite_basis_derivative(u(j))).collect())
         };
-        SampleTable { points: Weights::new(points), derivatives: Weights::new(derivatives), uniform }
+        SampleTable { points: Weights::new(points), derivatives: Weights::new(derivatives) }
     }
 }
 
@@ -348,8 +348,7 @@ impl<T: Real + Send + Sync> Job<'_, T> {
                     }
                 }
                 Kernel::Simd(table) => {
-                    // What the weights multiply: the window (cardinal basis) or P_i, T_i, P_{i+1}, T_{i+1}.
-                    let q = if table.uniform { w } else { [w[1], t[0], w[2], t[1]] };
+                    let q = basis_inputs(&w, &t, alpha);
                     weighted_points(&q, &table.points, points);
                     points[..D].copy_from_slice(&w[1]);
                     if count > s as usize {

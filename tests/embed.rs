@@ -378,10 +378,7 @@ fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
     assert_points_match(read_points(device, queue, &output), &batch, &options);
     let tangents = output.tangent_buffer().expect("a tangents buffer for a batch with tangents");
     let got: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(device, queue, tangents, 0, output.size()));
-    let reference = cpu::reference(&batch, &options).unwrap();
-    let expected = reference.tangents().unwrap();
-    let scale = expected.iter().fold(common::extent(&batch), |m, v| m.max(v.abs()));
-    let error = got.iter().zip(expected).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max);
+    let (error, scale) = common::tangent_error(&got, &batch, &options);
     assert!(error <= 1e-5 * scale, "tangent error {error} of {scale}");
     // Without tangents, no tangents buffer.
     let plain = tessellator.prepare(device, queue, &batch, &options.with_tangents(false)).unwrap();

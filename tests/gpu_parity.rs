@@ -213,15 +213,7 @@ fn whole_blocks_across_chunks_give_the_same_bits_as_one_chunk() {
             assert_eq!(many, one, "dims {dims}, S = {samples}, alpha {alpha}");
             assert_matches_reference(&one, &batch, &options);
             assert_control_points_exact(&batch, &one);
-            let reference = cpu::reference(&batch, &options).unwrap();
-            let scale = reference.tangents().unwrap().iter().fold(common::extent(&batch), |m, v| m.max(v.abs()));
-            let error = one
-                .tangents()
-                .unwrap()
-                .iter()
-                .zip(reference.tangents().unwrap())
-                .map(|(&a, &b)| (f64::from(a) - b).abs())
-                .fold(0.0, f64::max);
+            let (error, scale) = common::tangent_error(one.tangents().unwrap(), &batch, &options);
             assert!(error <= 1e-5 * scale, "tangent error {error} of {scale}, dims {dims}, S = {samples}");
         }
     }

@@ -265,15 +265,7 @@ fn gpu_matches_the_reference_for_any_alpha_with_tangents() {
         let got = gpu.tessellate(&batch, &o).unwrap();
         common::assert_matches_reference(&got, &batch, &o);
         common::assert_control_points_exact(&batch, &got);
-        let reference = cpu::reference(&batch, &o).unwrap();
-        let scale = reference.tangents().unwrap().iter().fold(extent(&batch), |m, v| m.max(v.abs()));
-        let error = got
-            .tangents()
-            .unwrap()
-            .iter()
-            .zip(reference.tangents().unwrap())
-            .map(|(&a, &b)| (f64::from(a) - b).abs())
-            .fold(0.0, f64::max);
+        let (error, scale) = common::tangent_error(got.tangents().unwrap(), &batch, &o);
         prop_assert!(error <= 1e-5 * scale, "tangent error {error} of {scale}");
         Ok(())
     });

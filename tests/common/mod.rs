@@ -174,3 +174,13 @@ pub fn run_binary(args: &[&str], stdin: &[u8]) -> std::process::Output {
     writer.join().unwrap();
     output
 }
+
+/// The largest |GPU tangent - f64 reference tangent| of `got`, and the scale it is judged
+/// against: the largest reference tangent or the batch's extent, whichever is larger.
+pub fn tangent_error(got: &[f32], batch: &CurveBatch, options: &TessellateOptions) -> (f64, f64) {
+    let reference = cpu::reference(batch, options).expect("reference");
+    let expected = reference.tangents().expect("the options ask for tangents");
+    let scale = expected.iter().fold(extent(batch), |m, v| m.max(v.abs()));
+    let error = got.iter().zip(expected).map(|(&a, &b)| (f64::from(a) - b).abs()).fold(0.0, f64::max);
+    (error, scale)
+}
