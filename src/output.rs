@@ -77,6 +77,22 @@ impl<T> Tessellation<T> {
         let d = self.dims.count();
         self.tangents.as_ref()?.get(i * d..(i + 1) * d)
     }
+    /// Removes the last output point (its position, and its tangent) from the last curve: for a
+    /// caller that tessellates a long curve in pieces, where a piece's end point is the next
+    /// piece's first.
+    #[doc(hidden)]
+    pub fn drop_last_point(&mut self) {
+        let d = self.dims.count();
+        let n = self.curve_out.len();
+        if n >= 2 && self.curve_out[n - 1] > self.curve_out[n - 2] {
+            self.curve_out[n - 1] -= 1;
+            self.positions.truncate(self.positions.len() - d);
+            if let Some(tangents) = &mut self.tangents {
+                tangents.truncate(tangents.len() - d);
+            }
+        }
+    }
+
     /// Takes the positions out.
     pub fn into_positions(self) -> Vec<T> {
         self.positions

@@ -112,9 +112,10 @@ pub fn run(
         loop {
             let message =
                 output_rx.recv().unwrap_or_else(|_| Err("the tessellation thread stopped unexpectedly".into()));
-            let Some((chunk, t)) = message.map_err(Failed::Other)? else { break };
+            let Some((chunk, mut t)) = message.map_err(Failed::Other)? else { break };
+            chunk.trim(&mut t);
             writer.write_chunk(&chunk, &t)?;
-            summary.curves += chunk.ids.len() as u64;
+            summary.curves += (chunk.ids.len() - usize::from(chunk.continues.is_some())) as u64;
             summary.points += t.len() as u64;
             progress.update(read.get(), summary.points);
         }

@@ -43,18 +43,34 @@ pub fn xy(out: &mut dyn Write, x: f32, y: f32) -> io::Result<()> {
 /// Writes one curve's 2D points `coords` (x, y, x, y, ..) as a polyline, or a polygon when
 /// `closed` (drawn back to its start); `stroke` overrides the picture's colour.
 pub fn polyline(out: &mut dyn Write, coords: &[f32], closed: bool, stroke: Option<&str>) -> io::Result<()> {
+    polyline_start(out, closed, stroke)?;
+    polyline_points(out, coords, true)?;
+    polyline_end(out)
+}
+
+/// The start of a polyline (or polygon) whose points follow, in one or more pieces.
+pub fn polyline_start(out: &mut dyn Write, closed: bool, stroke: Option<&str>) -> io::Result<()> {
     let shape = if closed { "polygon" } else { "polyline" };
     write!(out, "<{shape}")?;
     if let Some(color) = stroke {
         write!(out, r#" stroke="{color}""#)?;
     }
-    out.write_all(br#" points=""#)?;
+    out.write_all(br#" points=""#)
+}
+
+/// Points of a polyline begun by [`polyline_start`]; `first` for its first piece.
+pub fn polyline_points(out: &mut dyn Write, coords: &[f32], first: bool) -> io::Result<()> {
     for (k, p) in coords.chunks_exact(2).enumerate() {
-        if k > 0 {
+        if k > 0 || !first {
             out.write_all(b" ")?;
         }
         xy(out, p[0], p[1])?;
     }
+    Ok(())
+}
+
+/// The end of a polyline begun by [`polyline_start`].
+pub fn polyline_end(out: &mut dyn Write) -> io::Result<()> {
     out.write_all(b"\"/>\n")
 }
 

@@ -7,7 +7,7 @@ use std::ops::Range;
 
 use cardinal_tess::{Dims, Ends, Error, Tessellation, sample_u};
 
-use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, InputChunk};
+use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, InputChunk, PushError};
 use crate::cli::formats::text::Text;
 use crate::cli::formats::{ChunkReader, quote, write_parallel};
 
@@ -28,9 +28,8 @@ pub struct Reader {
 struct State {
     columns: Columns,
     builder: ChunkBuilder,
-    /// The curve being read: its id and first line, and its coordinates so far.
+    /// The curve being read: its id and first line.
     current: Option<(i64, usize)>,
-    coords: Vec<f32>,
     seen: IdRuns,
     done: bool,
 }
@@ -139,56 +138,56 @@ impl ChunkReader for Reader {
     fn next_chunk(&mut self) -> Result<Option<InputChunk>, String> {
         if self.state.is_none() {
             let columns = self.read_header()?;
-            let builder = ChunkBuilder::new(columns.dims, self.budget);
-            let state =
-                State { columns, builder, current: None, coords: Vec::new(), seen: IdRuns::default(), done: false };
+            let builder = ChunkBuilder::new(columns.dims, self.ends, self.budget);
+            let state = State { columns, builder, current: None, seen: IdRuns::default(), done: false };
             self.state = Some(state);
         }
         let mut row = [0.0f32; 4];
-        while let Some((n, line)) = self.lines.next_line()? {
+        let source = &self.source;
+        let state = self.state.as_mut().expect("the header is read");
+        let d = state.builder.dims().count();
+        loop {
+            if let Some(chunk) = state.builder.take_ready().map_err(|e| placed(&e, state.current, source))? {
+                return Ok(Some(chunk));
+            }
+            if state.done {
+                return Ok(None);
+            }
+            let Some((n, line)) = self.lines.next_line()? else {
+                state.done = true;
+                if state.current.is_some() {
+                    state.builder.end().map_err(|e| placed(&e, state.current, source))?;
+                }
+                state.builder.finish();
+                continue;
+            };
             if line.trim().is_empty() {
                 continue;
             }
-            let source = &self.source;
-            let state = self.state.as_mut().expect("the header is read");
-            let d = state.builder.dims().count();
             let id = parse_row(line, n, source, state.columns, &mut row[..d])?;
             if state.current.map(|(c, _)| c) != Some(id) {
-                let full = match state.current {
-                    Some((prev, first_line)) => {
-                        push(&mut state.builder, &state.coords, prev, first_line, self.ends, source)?;
-                        state.coords.clear();
-                        state.builder.take_if_full()
+                if state.current.is_some() {
+                    state.builder.end().map_err(|e| placed(&e, state.current, source))?;
+                }
+                match state.seen.insert(id) {
+                    Seen::New => {}
+                    Seen::Again => {
+                        return Err(format!(
+                            "{source} line {n}: curve {id} appears again after other curves (the rows of a curve must be contiguous)"
+                        ));
                     }
-                    None => None,
-                };
-                if !state.seen.insert(id) {
-                    return Err(format!(
-                        "{source} line {n}: curve {id} appears again after other curves (the rows of a curve must be contiguous)"
-                    ));
+                    Seen::Unknown => {
+                        return Err(format!(
+                            "{source} line {n}: curve {id} comes after larger ids, and past {} runs of ids with gaps between them, whether it appeared before is no longer tracked; sort the rows by curve id",
+                            IdRuns::MAX_RUNS
+                        ));
+                    }
                 }
                 state.current = Some((id, n));
-                state.coords.extend_from_slice(&row[..d]);
-                if full.is_some() {
-                    return Ok(full);
-                }
-            } else {
-                state.coords.extend_from_slice(&row[..d]);
-                let points = (state.coords.len() / d) as u64;
-                if self.budget.curve_too_long(points, state.builder.dims()) {
-                    let first = state.current.map_or(n, |(_, line)| line);
-                    return Err(format!("{source} line {first}: curve {id} {}", self.budget.too_long_sentence(points)));
-                }
+                state.builder.begin(id);
             }
+            state.builder.extend(&row[..d]).map_err(|e| placed(&e, state.current, source))?;
         }
-        let state = self.state.as_mut().expect("the header is read");
-        if !state.done {
-            state.done = true;
-            if let Some((prev, first_line)) = state.current.take() {
-                push(&mut state.builder, &state.coords, prev, first_line, self.ends, &self.source)?;
-            }
-        }
-        Ok(state.builder.take_last())
     }
 }
 
@@ -224,51 +223,81 @@ fn parse_row(line: &str, n: usize, source: &str, columns: Columns, row: &mut [f3
     Ok(id)
 }
 
-/// Adds one curve, turning the library's error into a sentence with the file, line and id.
-fn push(
-    builder: &mut ChunkBuilder,
-    coords: &[f32],
-    id: i64,
-    line: usize,
-    ends: Ends,
-    source: &str,
-) -> Result<(), String> {
-    builder.push(coords, id, ends).map_err(|e| match e {
-        Error::CurveTooShort { points, ends, needed, .. } => format!(
+/// The library's error about the curve that starts at `line`, as a sentence with the file, line and id.
+fn placed(e: &PushError, current: Option<(i64, usize)>, source: &str) -> String {
+    let (id, line) = current.unwrap_or_default();
+    match e {
+        PushError::Curve(Error::CurveTooShort { points, ends, needed, .. }) => format!(
             "{source} line {line}: curve {id} has {points} point{} but ends `{ends}` need at least {needed}",
-            if points == 1 { "" } else { "s" }
+            if *points == 1 { "" } else { "s" }
         ),
         other => format!("{source} line {line}, curve {id}: {other}"),
-    })
+    }
 }
 
 /// The ids seen so far, as disjoint runs of consecutive ids (start -> end, inclusive): ids that
-/// count up cost one entry in all, so checking contiguity needs no memory per curve.
+/// count up cost one entry in all, so checking contiguity needs no memory per curve. Ids with
+/// gaps cost an entry per run, up to [`IdRuns::MAX_RUNS`]; past that, an id above every id seen
+/// is still known to be new, but an id below them can no longer be checked.
 #[derive(Default)]
-pub struct IdRuns(BTreeMap<i64, i64>);
+pub struct IdRuns {
+    runs: BTreeMap<i64, i64>,
+    max: Option<i64>,
+    /// Whether runs were dropped to stay within `MAX_RUNS`.
+    forgot: bool,
+}
+
+/// What [`IdRuns::insert`] knows of an id.
+#[derive(Debug, PartialEq)]
+pub enum Seen {
+    New,
+    Again,
+    /// Below the largest id seen, after too many runs to remember them all.
+    Unknown,
+}
 
 impl IdRuns {
-    /// Records `id`; false if it was seen before.
-    pub fn insert(&mut self, id: i64) -> bool {
-        let before = self.0.range(..=id).next_back().map(|(&s, &e)| (s, e));
+    /// Runs remembered at most (about 64 MiB).
+    pub const MAX_RUNS: usize = 1 << 20;
+
+    /// Records `id`.
+    pub fn insert(&mut self, id: i64) -> Seen {
+        let above_all = self.max.is_none_or(|max| id > max);
+        if !above_all && self.forgot {
+            return Seen::Unknown;
+        }
+        if !self.insert_run(id) {
+            return Seen::Again;
+        }
+        self.max = Some(self.max.map_or(id, |max| max.max(id)));
+        if self.runs.len() > Self::MAX_RUNS {
+            // Ids above every id seen stay checkable without the runs.
+            self.runs.clear();
+            self.forgot = true;
+        }
+        Seen::New
+    }
+
+    fn insert_run(&mut self, id: i64) -> bool {
+        let before = self.runs.range(..=id).next_back().map(|(&s, &e)| (s, e));
         if before.is_some_and(|(_, end)| end >= id) {
             return false;
         }
-        let after = id.checked_add(1).and_then(|next| self.0.get(&next).copied().map(|end| (next, end)));
+        let after = id.checked_add(1).and_then(|next| self.runs.get(&next).copied().map(|end| (next, end)));
         match (before.filter(|&(_, end)| end.checked_add(1) == Some(id)), after) {
             (Some((start, _)), Some((next, end))) => {
-                self.0.remove(&next);
-                self.0.insert(start, end);
+                self.runs.remove(&next);
+                self.runs.insert(start, end);
             }
             (Some((start, _)), None) => {
-                self.0.insert(start, id);
+                self.runs.insert(start, id);
             }
             (None, Some((next, end))) => {
-                self.0.remove(&next);
-                self.0.insert(id, end);
+                self.runs.remove(&next);
+                self.runs.insert(id, end);
             }
             (None, None) => {
-                self.0.insert(id, id);
+                self.runs.insert(id, id);
             }
         }
         true
@@ -277,7 +306,7 @@ impl IdRuns {
     /// How many runs are stored.
     #[cfg(test)]
     pub fn runs(&self) -> usize {
-        self.0.len()
+        self.runs.len()
     }
 }
 
@@ -326,7 +355,8 @@ impl crate::cli::formats::ChunkWriter for Writer<'_> {
                 .collect();
         }
         let u_text = &self.u_text;
-        write_parallel(self.out, t.len(), |points, buf| write_rows(t, ids, u_text, points, buf))
+        let base = input.segment_base(0);
+        write_parallel(self.out, t.len(), |points, buf| write_rows(t, ids, base, u_text, points, buf))
     }
 
     fn finish(mut self: Box<Self>) -> io::Result<()> {
@@ -337,11 +367,12 @@ impl crate::cli::formats::ChunkWriter for Writer<'_> {
     }
 }
 
-/// The rows of output points `points`.
-/// `u_text[j]` is the text of u = j / S.
+/// The rows of output points `points`. `u_text[j]` is the text of u = j / S; the first curve's
+/// segments count from `base` (the rest of a cut curve).
 fn write_rows(
     t: &Tessellation,
     ids: &[i64],
+    base: u64,
     u_text: &[Vec<u8>],
     points: Range<usize>,
     buf: &mut Vec<u8>,
@@ -362,7 +393,7 @@ fn write_rows(
             let segment = ((i - first) / s).min(last_segment);
             let j = i - first - segment * s;
             buf.extend_from_slice(&id_text);
-            text.push_int(buf, segment);
+            text.push_int(buf, segment as u64 + if c == 0 { base } else { 0 });
             buf.push(b',');
             buf.extend_from_slice(&u_text[j]);
             let tangent = t.tangents().map(|all| &all[i * d..(i + 1) * d]);

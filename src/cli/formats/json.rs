@@ -12,13 +12,14 @@
 
 use std::fmt;
 use std::io::{self, BufReader, Read, Write};
+use std::path::{Path, PathBuf};
 
-use cardinal_tess::{Dims, Ends, Error, Tessellation};
+use cardinal_tess::{Dims, Ends, Error, Tessellation, sample_u};
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
 use crate::cli::formats::ChunkWriter;
-use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, Emit, InputChunk, Threaded};
-use crate::cli::output_file::bad_data;
+use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, Emit, InputChunk, PushError, Threaded};
+use crate::cli::output_file::{TempFile, bad_data};
 
 /// Streams curves out of a JSON file, parsed on its own thread.
 pub fn reader(input: Box<dyn Read + Send>, source: &str, ends: Ends, budget: ChunkBudget) -> Threaded {
@@ -57,17 +58,18 @@ fn parse(
             Err(e) => return Err(format!("cannot read {source}: {e}")),
         }
     }
-    let mut context = Context { ends, budget, builder: None, coords: Vec::new(), curves: 0, emit, stopped: false };
-    let input = ShortStrings { inner: (&first[..]).chain(reader), in_string: false, escaped: false, run: 0 };
+    let mut context = Context { ends, budget, builder: None, open: false, curves: 0, emit, stopped: false };
+    let input = ShortStrings { inner: (&first[..]).chain(reader), in_string: false, escaped: false, run: 0, depth: 0 };
     let mut de = serde_json::Deserializer::from_reader(input);
     let result = Curves(&mut context).deserialize(&mut de).and_then(|()| de.end());
     match result {
         Ok(()) => {
-            let last = context.builder.unwrap_or_else(|| ChunkBuilder::new(Dims::D2, budget)).take_last();
-            match last {
-                Some(chunk) => emit.send(chunk).map_err(|_| "the reader was closed".to_string()),
-                None => Ok(()),
+            let mut builder = context.builder.unwrap_or_else(|| ChunkBuilder::new(Dims::D2, ends, budget));
+            builder.finish();
+            while let Some(chunk) = builder.take_ready().map_err(|e| format!("{source}: {e}"))? {
+                emit.send(chunk).map_err(|_| "the reader was closed".to_string())?;
             }
+            Ok(())
         }
         // The consumer went away: nobody to tell.
         Err(_) if context.stopped => Err("the reader was closed".to_string()),
@@ -81,12 +83,18 @@ fn parse(
 /// hold a string whole (and echo it in its message) before rejecting it.
 const MAX_STRING: usize = 1024;
 
-/// Passes JSON through, refusing any string longer than [`MAX_STRING`] bytes.
+/// The deepest nesting read: curves need 4 levels (`[{"points": [[x, y]]}]`), and serde_json
+/// skips an ignored value with a byte of memory per level, however deep.
+const MAX_DEPTH: usize = 64;
+
+/// Passes JSON through, refusing any string longer than [`MAX_STRING`] bytes and any nesting
+/// deeper than [`MAX_DEPTH`], so that memory stays bounded whatever the input.
 struct ShortStrings<R> {
     inner: R,
     in_string: bool,
     escaped: bool,
     run: usize,
+    depth: usize,
 }
 
 impl<R: Read> Read for ShortStrings<R> {
@@ -107,8 +115,19 @@ impl<R: Read> Read for ShortStrings<R> {
                         format!("a string is longer than {MAX_STRING} bytes (curves hold numbers and short keys)"),
                     ));
                 }
-            } else if b == b'"' {
-                (self.in_string, self.run) = (true, 0);
+            } else {
+                match b {
+                    b'"' => (self.in_string, self.run) = (true, 0),
+                    b'[' | b'{' => self.depth += 1,
+                    b']' | b'}' => self.depth = self.depth.saturating_sub(1),
+                    _ => {}
+                }
+                if self.depth > MAX_DEPTH {
+                    return Err(io::Error::new(
+                        io::ErrorKind::InvalidData,
+                        format!("arrays or objects nest more than {MAX_DEPTH} deep (curves need 4 levels)"),
+                    ));
+                }
             }
         }
         Ok(n)
@@ -121,8 +140,8 @@ struct Context<'e> {
     budget: ChunkBudget,
     /// Made at the first point, which fixes the dimension.
     builder: Option<ChunkBuilder>,
-    /// The coordinates of the curve being read.
-    coords: Vec<f32>,
+    /// Whether the builder has the curve being read open.
+    open: bool,
     /// Curves read so far: the next curve's index.
     curves: usize,
     emit: &'e Emit,
@@ -131,33 +150,55 @@ struct Context<'e> {
 }
 
 impl Context<'_> {
-    /// Adds the curve in `coords`, and sends the chunk when it is full.
+    /// Ends the curve being read (named `id` when the file names it), and sends the chunks that
+    /// are full.
     fn finish_curve<E: de::Error>(&mut self, id: Option<i64>) -> Result<(), E> {
         let index = self.curves;
-        let id = id.unwrap_or(index as i64);
-        let points = self.coords.len();
-        let builder = match &mut self.builder {
-            Some(builder) => builder,
-            None if points == 0 => {
-                return Err(E::custom(format!("curve {id} (number {}) has no points", index + 1)));
-            }
-            None => unreachable!("the first point makes the builder"),
+        let name = id.unwrap_or(index as i64);
+        let Some(builder) = &mut self.builder else {
+            return Err(E::custom(format!("curve {name} (number {}) has no points", index + 1)));
         };
-        builder.push(&self.coords, id, self.ends).map_err(|e| match e {
-            Error::CurveTooShort { points, ends, needed, .. } => E::custom(format!(
-                "curve {id} (number {}) has {points} point{} but ends `{ends}` need at least {needed}",
+        if !std::mem::take(&mut self.open) {
+            builder.begin(name);
+        }
+        if id.is_some() && !builder.set_id(name) {
+            return Err(E::custom(format!(
+                "curve number {}: its `curve` key comes after {} points, too many to hold; put `curve` before `points`",
+                index + 1,
+                builder.open_points()
+            )));
+        }
+        builder.end().map_err(|e| match e {
+            PushError::Curve(Error::CurveTooShort { points, ends, needed, .. }) => E::custom(format!(
+                "curve {name} (number {}) has {points} point{} but ends `{ends}` need at least {needed}",
                 index + 1,
                 if points == 1 { "" } else { "s" }
             )),
-            other => E::custom(format!("curve {id} (number {}): {other}", index + 1)),
+            other => E::custom(format!("curve {name} (number {}): {other}", index + 1)),
         })?;
-        self.coords.clear();
         self.curves += 1;
-        if let Some(chunk) = builder.take_if_full()
-            && self.emit.send(chunk).is_err()
-        {
-            self.stopped = true;
-            return Err(E::custom("the reader was closed"));
+        self.send_ready()
+    }
+
+    /// Adds one point to the curve being read (opened as curve `id` at its first point).
+    fn add_point<E: de::Error>(&mut self, coords: &[f32], id: Option<i64>) -> Result<(), E> {
+        let index = self.curves;
+        let builder = self.builder.as_mut().expect("check_point makes the builder");
+        if !std::mem::replace(&mut self.open, true) {
+            builder.begin(id.unwrap_or(index as i64));
+        }
+        builder.extend(coords).map_err(|e| E::custom(format!("curve number {}: {e}", index + 1)))?;
+        self.send_ready()
+    }
+
+    /// Sends the chunks that are full.
+    fn send_ready<E: de::Error>(&mut self) -> Result<(), E> {
+        let builder = self.builder.as_mut().expect("a curve was read");
+        while let Some(chunk) = builder.take_ready().map_err(|e| E::custom(e.to_string()))? {
+            if self.emit.send(chunk).is_err() {
+                self.stopped = true;
+                return Err(E::custom("the reader was closed"));
+            }
         }
         Ok(())
     }
@@ -175,7 +216,7 @@ impl Context<'_> {
                 let dims = Dims::from_count(count).map_err(|_| {
                     E::custom(format!("curve number {curve}: a point has {count} coordinates; expected 2, 3 or 4"))
                 })?;
-                self.builder = Some(ChunkBuilder::new(dims, self.budget));
+                self.builder = Some(ChunkBuilder::new(dims, self.ends, self.budget));
                 Ok(())
             }
         }
@@ -223,7 +264,7 @@ impl<'de> Visitor<'de> for Curve<'_, '_> {
         write!(f, "curve number {}: an array of points or an object with `points`", self.0.curves + 1)
     }
     fn visit_seq<A: SeqAccess<'de>>(self, seq: A) -> Result<(), A::Error> {
-        Points(&mut *self.0).visit_seq(seq)?;
+        Points(&mut *self.0, None).visit_seq(seq)?;
         self.0.finish_curve(None)
     }
     fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
@@ -233,7 +274,7 @@ impl<'de> Visitor<'de> for Curve<'_, '_> {
                 "curve" => id = Some(map.next_value::<i64>()?),
                 "points" if !has_points => {
                     has_points = true;
-                    map.next_value_seed(Points(&mut *self.0))?;
+                    map.next_value_seed(Points(&mut *self.0, id))?;
                 }
                 "points" => return Err(de::Error::duplicate_field("points")),
                 _ => {
@@ -248,8 +289,9 @@ impl<'de> Visitor<'de> for Curve<'_, '_> {
     }
 }
 
-/// A curve's array of points, appended to the context's coordinates.
-struct Points<'c, 'e>(&'c mut Context<'e>);
+/// A curve's array of points, added to the curve being read (named by its id when the file gave
+/// it before the points).
+struct Points<'c, 'e>(&'c mut Context<'e>, Option<i64>);
 
 impl<'de> DeserializeSeed<'de> for Points<'_, '_> {
     type Value = ();
@@ -266,16 +308,10 @@ impl<'de> Visitor<'de> for Points<'_, '_> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
         loop {
             // A number where the file's first point should be: the file is one bare curve.
-            let seed =
-                PointSeed { curve: self.0.curves + 1, bare_curve: self.0.curves == 0 && self.0.coords.is_empty() };
+            let seed = PointSeed { curve: self.0.curves + 1, bare_curve: self.0.curves == 0 && !self.0.open };
             let Some(point) = seq.next_element_seed(seed)? else { break };
             self.0.check_point(point.len)?;
-            self.0.coords.extend_from_slice(&point.coords[..point.len]);
-            let points = (self.0.coords.len() / point.len) as u64;
-            if self.0.budget.curve_too_long(points, Dims::from_count(point.len).expect("checked")) {
-                let sentence = self.0.budget.too_long_sentence(points);
-                return Err(de::Error::custom(format!("curve number {} {sentence}", self.0.curves + 1)));
-            }
+            self.0.add_point(&point.coords[..point.len], self.1)?;
         }
         Ok(())
     }
@@ -341,41 +377,88 @@ impl<'de> Visitor<'de> for PointSeed {
     }
 }
 
-/// Streams the tessellation out as the JSON array described above.
+/// Streams the tessellation out as the JSON array described above. A curve cut into pieces is
+/// still one object: its points are written as they come, its `segment` and `u` made from its
+/// counts at its end, and its tangents (which follow the points) kept in a scratch file until then.
 pub struct Writer<'a> {
     out: &'a mut dyn Write,
+    scratch: PathBuf,
     curves: usize,
+    /// The curve being written, when it goes on in the next chunk.
+    open: Option<OpenCurve>,
+}
+
+/// What a curve written over several chunks needs at its end.
+#[derive(Default)]
+struct OpenCurve {
+    points: u64,
+    segments: u64,
+    tangents: Option<TempFile>,
 }
 
 impl<'a> Writer<'a> {
-    pub fn new(out: &'a mut dyn Write) -> Self {
-        Writer { out, curves: 0 }
+    pub fn new(out: &'a mut dyn Write, scratch: &Path) -> Self {
+        Writer { out, scratch: scratch.to_path_buf(), curves: 0, open: None }
     }
 }
 
 impl ChunkWriter for Writer<'_> {
     fn write_chunk(&mut self, input: &InputChunk, t: &Tessellation) -> io::Result<()> {
-        let ids = &input.ids;
         let d = t.dims().count();
-        for (c, id) in ids.iter().enumerate() {
-            let out = &mut *self.out;
-            out.write_all(if self.curves == 0 { b"[\n" } else { b",\n" })?;
-            self.curves += 1;
+        for (c, id) in input.ids.iter().enumerate() {
             let range = t.curve_offsets()[c]..t.curve_offsets()[c + 1];
-            write!(out, "{{\"curve\":{id},\"points\":")?;
-            write_vectors(out, &t.positions()[range.start * d..range.end * d], d)?;
-            out.write_all(b",\"segment\":[")?;
-            for (k, (segment, _, _)) in t.curve_points(c).enumerate() {
-                write!(out, "{}{segment}", if k == 0 { "" } else { "," })?;
+            let (positions, tangents) = (&t.positions()[range.start * d..range.end * d], t.tangents());
+            let tangents = tangents.map(|all| &all[range.start * d..range.end * d]);
+            let out = &mut *self.out;
+            let mut curve = match self.open.take() {
+                Some(curve) if !input.starts(c) => curve,
+                _ => {
+                    out.write_all(if self.curves == 0 { b"[\n" } else { b",\n" })?;
+                    self.curves += 1;
+                    write!(out, "{{\"curve\":{id},\"points\":[")?;
+                    let spool = tangents.is_some() && !input.ends_here(c);
+                    OpenCurve {
+                        tangents: if spool { Some(TempFile::new(&self.scratch, "json-tangents")?) } else { None },
+                        ..Default::default()
+                    }
+                }
+            };
+            write_vector_items(out, positions, d, curve.points == 0)?;
+            if let (Some(spool), Some(tangents)) = (&mut curve.tangents, tangents) {
+                write_vector_items(spool.writer(), tangents, d, curve.points == 0)?;
+            }
+            curve.points += (range.end - range.start) as u64;
+            curve.segments += t.segment_count(c).expect("in range") as u64;
+            if !input.ends_here(c) {
+                self.open = Some(curve);
+                continue;
+            }
+            out.write_all(b"],\"segment\":[")?;
+            let (s, segments) = (u64::from(t.samples()), curve.segments);
+            let sample = |p: u64| {
+                let segment = (p / s).min(segments.saturating_sub(1));
+                (segment, sample_u((p - segment * s) as u32, t.samples()))
+            };
+            for p in 0..curve.points {
+                write!(out, "{}{}", if p == 0 { "" } else { "," }, sample(p).0)?;
             }
             out.write_all(b"],\"u\":[")?;
-            for (k, (_, u, _)) in t.curve_points(c).enumerate() {
-                write!(out, "{}{u}", if k == 0 { "" } else { "," })?;
+            for p in 0..curve.points {
+                write!(out, "{}{}", if p == 0 { "" } else { "," }, sample(p).1)?;
             }
             out.write_all(b"]")?;
-            if let Some(tangents) = t.tangents() {
-                out.write_all(b",\"tangents\":")?;
-                write_vectors(out, &tangents[range.start * d..range.end * d], d)?;
+            match (curve.tangents, tangents) {
+                (Some(mut spool), _) => {
+                    out.write_all(b",\"tangents\":[")?;
+                    spool.copy_to(out)?;
+                    out.write_all(b"]")?;
+                }
+                (None, Some(tangents)) => {
+                    out.write_all(b",\"tangents\":[")?;
+                    write_vector_items(out, tangents, d, true)?;
+                    out.write_all(b"]")?;
+                }
+                (None, None) => {}
             }
             out.write_all(b"}")?;
         }
@@ -387,21 +470,21 @@ impl ChunkWriter for Writer<'_> {
     }
 }
 
-/// `[[a,b],[c,d],..]` of `d`-component vectors. JSON has no infinity: an input near the f32
-/// limit whose curve overflows is an error, not a file that no parser reads.
-fn write_vectors(out: &mut dyn Write, values: &[f32], d: usize) -> io::Result<()> {
+/// `[a,b],[c,d],..` of `d`-component vectors, after a comma unless `first`. JSON has no
+/// infinity: an input near the f32 limit whose curve overflows is an error, not a file that no
+/// parser reads.
+fn write_vector_items(out: &mut dyn Write, values: &[f32], d: usize, first: bool) -> io::Result<()> {
     if values.iter().any(|v| !v.is_finite()) {
         return Err(bad_data(
             "a tessellated value overflows f32 (control points near the f32 limit), and JSON cannot hold infinity",
         ));
     }
-    out.write_all(b"[")?;
     for (k, v) in values.chunks_exact(d).enumerate() {
-        out.write_all(if k == 0 { b"[" } else { b",[" })?;
+        out.write_all(if first && k == 0 { b"[" } else { b",[" })?;
         for (j, x) in v.iter().enumerate() {
             write!(out, "{}{x}", if j == 0 { "" } else { "," })?;
         }
         out.write_all(b"]")?;
     }
-    out.write_all(b"]")
+    Ok(())
 }

@@ -119,7 +119,7 @@ pub fn open_writer<'a>(
 ) -> io::Result<Box<dyn ChunkWriter + 'a>> {
     Ok(match format {
         Format::Csv => Box::new(csv::Writer::new(out, tangents)),
-        Format::Json => Box::new(json::Writer::new(out)),
+        Format::Json => Box::new(json::Writer::new(out, scratch)),
         Format::Npz => Box::new(npz::Writer::new(out, scratch, tangents)?),
         Format::Svg => Box::new(svg::Writer::new(out, scratch)?),
     })
@@ -151,12 +151,6 @@ pub fn write_parallel(
         start += pieces_at_once * PIECE;
     }
     Ok(())
-}
-
-/// Reads the whole input as one chunk (for commands that need every curve at once).
-pub fn read_all(format: Format, source: &Source, ends: Ends) -> Result<InputChunk, String> {
-    let mut reader = open_reader(format, source, ends, ChunkBudget::UNLIMITED, &chunk::BytesRead::default())?;
-    Ok(reader.next_chunk()?.expect("the first chunk is always handed out"))
 }
 
 #[cfg(test)]

@@ -16,11 +16,13 @@ use std::path::{Path, PathBuf};
 use cardinal_tess::{Dims, Ends, Error, Tessellation};
 use zip::ZipArchive;
 
-use crate::cli::formats::chunk::{BytesRead, ChunkBudget, ChunkBuilder, Counting, Emit, InputChunk, Threaded};
+use crate::cli::formats::chunk::{
+    BytesRead, ChunkBudget, ChunkBuilder, Counting, Emit, InputChunk, PushError, Threaded,
+};
 use crate::cli::formats::npy::{self, DType, Kind, Values};
 use crate::cli::formats::zip_store::{StoredZip, ZIP64_ABOVE};
 use crate::cli::formats::{ChunkWriter, Source, quote};
-use crate::cli::output_file::TempFile;
+use crate::cli::output_file::{TempFile, bad_data};
 
 /// Streams curves out of an `.npz`; stdin is first copied to a scratch file (zip needs to seek).
 pub fn reader(source: &Source, ends: Ends, budget: ChunkBudget, progress: &BytesRead) -> Result<Threaded, String> {
@@ -132,8 +134,16 @@ fn read_archive(
     if first != 0 {
         return Err(format!("{name}: `offsets` must start at 0, not {first}"));
     }
-    let mut builder = ChunkBuilder::new(dims, budget);
-    let mut coords = Vec::new();
+    let mut builder = ChunkBuilder::new(dims, ends, budget);
+    let send_ready = |builder: &mut ChunkBuilder, c: u64| -> Result<(), String> {
+        while let Some(chunk) = builder.take_ready().map_err(|e| format!("{name}: curve {c}: {e}"))? {
+            emit.send(chunk).map_err(|_| "the reader was closed".to_string())?;
+        }
+        Ok(())
+    };
+    // Points go to the builder a block at a time, so a curve of any length streams.
+    const BLOCK: usize = 4096;
+    let mut coords = Vec::with_capacity(BLOCK * d);
     let mut start = 0i128;
     for c in 0..curves {
         let end = offsets.next_integer().map_err(|e| cut_short("offsets", e))?;
@@ -146,12 +156,9 @@ fn read_archive(
         if end > rows as i128 {
             return Err(format!("{name}: offsets[{}] = {end} is past the {rows} rows of `points` (curve {c})", c + 1));
         }
-        let count = (end - start) as u64;
-        if budget.curve_too_long(count, dims) {
-            return Err(format!("{name}: curve {c} {}", budget.too_long_sentence(count)));
-        }
-        coords.clear();
-        for k in 0..count as usize * d {
+        builder.begin(c as i64);
+        let values = (end - start) as usize * d;
+        for k in 0..values {
             let v = points.next_f64().map_err(|e| cut_short("points", e))?;
             let value = v as f32;
             if !value.is_finite() {
@@ -159,17 +166,20 @@ fn read_archive(
                 return Err(format!("{name}: points[{row}, {}] = {v} is not a finite f32 (curve {c})", k % d));
             }
             coords.push(value);
+            if coords.len() == BLOCK * d || k + 1 == values {
+                builder.extend(&coords).map_err(|e| format!("{name}: curve {c}: {e}"))?;
+                coords.clear();
+                send_ready(&mut builder, c)?;
+            }
         }
-        builder.push(&coords, c as i64, ends).map_err(|e| match e {
-            Error::CurveTooShort { points, ends, needed, .. } => format!(
+        builder.end().map_err(|e| match e {
+            PushError::Curve(Error::CurveTooShort { points, ends, needed, .. }) => format!(
                 "{name}: curve {c} (points {start}..{end}) has {points} point{} but ends `{ends}` need at least {needed}",
                 if points == 1 { "" } else { "s" }
             ),
             other => format!("{name}: curve {c}: {other}"),
         })?;
-        if let Some(chunk) = builder.take_if_full() {
-            emit.send(chunk).map_err(|_| "the reader was closed".to_string())?;
-        }
+        send_ready(&mut builder, c)?;
         start = end;
     }
     if start != rows as i128 {
@@ -180,10 +190,8 @@ fn read_archive(
     // job with an error, which removes the output however many chunks it already holds.
     offsets.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `offsets` {e}"))?;
     points.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `points` {e}"))?;
-    match builder.take_last() {
-        Some(chunk) => emit.send(chunk).map_err(|_| "the reader was closed".to_string()),
-        None => Ok(()),
-    }
+    builder.finish();
+    send_ready(&mut builder, curves)
 }
 
 /// An archive entry as it is read, with the CRC-32 of what has passed, to check against the
@@ -317,13 +325,20 @@ impl ChunkWriter for Writer<'_> {
         arrays[0].write_f32s(t.positions())?;
         let (mut curve, mut segment, mut u) = (Vec::new(), Vec::new(), Vec::new());
         for (c, &id) in input.ids.iter().enumerate() {
+            let base = input.segment_base(c);
             for (s, v, _) in t.curve_points(c) {
                 curve.extend_from_slice(&id.to_le_bytes());
-                segment.extend_from_slice(&(s as i32).to_le_bytes());
+                let s = i32::try_from(s as u64 + base).map_err(|_| {
+                    bad_data(format!("curve {id} has more segments than NPZ's int32 `segment` holds: write CSV"))
+                })?;
+                segment.extend_from_slice(&s.to_le_bytes());
                 u.extend_from_slice(&v.to_le_bytes());
             }
             written += (t.curve_offsets()[c + 1] - t.curve_offsets()[c]) as i64;
-            arrays[1].write(&written.to_le_bytes())?;
+            // A curve that goes on in the next chunk gets its offset there.
+            if input.ends_here(c) {
+                arrays[1].write(&written.to_le_bytes())?;
+            }
         }
         arrays[2].write(&curve)?;
         arrays[3].write(&segment)?;

@@ -29,10 +29,18 @@ impl ChunkWriter for Writer<'_> {
     fn write_chunk(&mut self, input: &InputChunk, t: &Tessellation) -> io::Result<()> {
         svg::require_2d(t.dims()).map_err(bad_data)?;
         let offsets = t.curve_offsets();
-        for (c, ends) in input.batch.ends().iter().enumerate() {
+        for c in 0..input.ids.len() {
             let coords = &t.positions()[2 * offsets[c]..2 * offsets[c + 1]];
             self.bounds.add_coords(coords);
-            svg::polyline(self.body.writer(), coords, *ends == Ends::Closed, None)?;
+            // A curve cut into pieces is one polyline over its chunks.
+            let body = self.body.writer();
+            if input.starts(c) {
+                svg::polyline_start(body, input.ends == Ends::Closed, None)?;
+            }
+            svg::polyline_points(body, coords, input.starts(c))?;
+            if input.ends_here(c) {
+                svg::polyline_end(body)?;
+            }
         }
         Ok(())
     }

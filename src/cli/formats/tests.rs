@@ -8,7 +8,7 @@ use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu
 use proptest::prelude::*;
 
 use super::chunk::{BytesRead, ChunkBudget, InputChunk};
-use super::csv::IdRuns;
+use super::csv::{IdRuns, Seen};
 use super::{ChunkReader, Format, Source, csv, json, npz, open_writer};
 
 /// A small budget: a chunk closes after nearly every curve.
@@ -118,7 +118,9 @@ fn tessellate(curves: &[(i64, Vec<f32>)], dims: usize, options: &TessellateOptio
         batch.push_curve_flat(coords, Ends::Reflect).unwrap();
     }
     let t = cpu::tessellate(&batch, options).unwrap();
-    (InputChunk { batch, ids: curves.iter().map(|c| c.0).collect() }, t)
+    let mut input = InputChunk::whole(batch, Ends::Reflect);
+    input.ids = curves.iter().map(|c| c.0).collect();
+    (input, t)
 }
 
 /// The output of `format` for `t`, written in one chunk.
@@ -324,15 +326,30 @@ fn an_input_without_curves_still_gives_its_dimension() {
 #[test]
 fn id_runs_remember_every_id_in_few_runs() {
     let mut seen = IdRuns::default();
+    let new = |seen: &mut IdRuns, id| seen.insert(id) == Seen::New;
     for id in 0..10_000 {
-        assert!(seen.insert(id));
+        assert!(new(&mut seen, id));
     }
     assert_eq!(seen.runs(), 1, "ids counting up are one run");
-    assert!(!seen.insert(5_000));
-    assert!(seen.insert(20_000) && seen.insert(19_999) && seen.insert(10_000));
+    assert_eq!(seen.insert(5_000), Seen::Again);
+    assert!(new(&mut seen, 20_000) && new(&mut seen, 19_999) && new(&mut seen, 10_000));
     assert_eq!(seen.runs(), 2);
-    assert!(!seen.insert(19_999) && !seen.insert(0) && !seen.insert(10_000));
-    assert!(seen.insert(i64::MAX) && seen.insert(i64::MIN) && !seen.insert(i64::MAX));
+    assert!([19_999, 0, 10_000].into_iter().all(|id| seen.insert(id) == Seen::Again));
+    assert!(new(&mut seen, i64::MAX) && new(&mut seen, i64::MIN) && seen.insert(i64::MAX) == Seen::Again);
+}
+
+#[test]
+fn id_runs_stay_bounded_with_gaps_and_never_accept_a_repeat() {
+    let mut seen = IdRuns::default();
+    let runs = IdRuns::MAX_RUNS as i64;
+    for id in 0..runs + 10 {
+        assert_eq!(seen.insert(2 * id), Seen::New);
+    }
+    assert!(seen.runs() <= IdRuns::MAX_RUNS, "{} runs", seen.runs());
+    // Ids above all are still new; below them they cannot be checked, and are not accepted.
+    assert_eq!(seen.insert(4 * runs), Seen::New);
+    assert_eq!(seen.insert(2), Seen::Unknown);
+    assert_eq!(seen.insert(3), Seen::Unknown);
 }
 
 #[test]
@@ -465,18 +482,16 @@ fn hostile_sizes_are_refused_before_memory_is_spent() {
     let long = format!("[[[\"{}\"]]]", "a".repeat(100_000));
     let error = read_chunks(json_reader(long.as_bytes(), TINY)).err().unwrap();
     assert!(error.contains("longer than 1024 bytes") && error.len() < 200, "{error}");
-    // One curve whose output passes 1 GiB: refused as its points arrive, in every reader.
-    let budget = ChunkBudget { output_bytes: 1 << 20, samples: 65536, tangents: false };
+    // Nesting: refused past 64 levels, inside an ignored key too (serde_json skips it with a
+    // byte per level, however deep).
+    let deep = format!("[{{\"x\":{}{},\"points\":[[0,0],[1,1]]}}]", "[".repeat(100_000), "]".repeat(100_000));
+    let error = read_chunks(json_reader(deep.as_bytes(), TINY)).err().unwrap();
+    assert!(error.contains("nest more than 64 deep"), "{error}");
+    let shallow = format!("[{{\"x\":{}{},\"points\":[[0,0],[1,1]]}}]", "[".repeat(50), "]".repeat(50));
+    assert_eq!(curves_of(&read_chunks(json_reader(shallow.as_bytes(), TINY)).unwrap()).len(), 1);
     let rows: Vec<(i64, Vec<f32>)> = vec![(7, (0..2 * 2100).map(|v| v as f32).collect())];
-    let error = read_chunks(csv_reader(input_csv(&rows, 2).as_bytes(), budget)).err().unwrap();
-    assert!(error.contains("line 2: curve 7 has 2048 points") && error.contains("split it"), "{error}");
-    let error = read_chunks(json_reader(input_json(&rows, 2).as_bytes(), budget)).err().unwrap();
-    assert!(error.contains("curve number 1 has 2048 points"), "{error}");
     let (input, t) = tessellate(&rows, 2, &TessellateOptions::DEFAULT.with_samples(1));
     let dir = scratch("npz-long");
-    let error =
-        read_chunks(npz_reader(&write_output(Format::Npz, &input, &t, false), &dir, budget).unwrap()).err().unwrap();
-    assert!(error.contains("curve 0 has 2100 points"), "{error}");
     // A shape far past the entry's bytes (and past u64 when multiplied out).
     let mut npz = write_output(Format::Npz, &input, &t, false);
     let at = npz.windows(9).position(|w| w == b"(2100, 2)").expect("points shape in the archive");
