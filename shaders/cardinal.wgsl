@@ -54,9 +54,18 @@ fn weighted(q0: vec4<f32>, q1: vec4<f32>, q2: vec4<f32>, q3: vec4<f32>, w: vec4<
     return w.x * q0 + w.y * q1 + w.z * q2 + w.w * q3;
 }
 
-// A knot interval |b - a|^alpha (three.js: pow(distanceSquared, alpha / 2)).
+// A knot interval |b - a|^alpha (three.js: pow(distanceSquared, alpha / 2)). Mirrors
+// `knot_interval` in src/cpu.rs.
 fn knot_interval(a: vec4<f32>, b: vec4<f32>, alpha: f32) -> f32 {
     let d = b - a;
+    let m = max(max(abs(d.x), abs(d.y)), max(abs(d.z), abs(d.w)));
+    // |d|^2 overflows f32 once m nears 2^64 and underflows below 2^-63: outside [2^-60, 2^60]
+    // the length is taken of d scaled by 2^-64 (2^64), exactly, and scaled back.
+    if m > 0x1p60f || m < 0x1p-60f {
+        let scale = select(0x1p64f, 0x1p-64f, m > 1.0);
+        let s = d * scale;
+        return pow(sqrt(dot(s, s)) / scale, alpha);
+    }
     return pow(dot(d, d), 0.5 * alpha);
 }
 
@@ -101,11 +110,21 @@ fn sample_point_from(q: Window, p1: vec4<f32>, p2: vec4<f32>, j: u32, samples: u
     return select(select(v, p2, j == samples), p1, j == 0u);
 }
 
-// dF/du at sample j from the segment's basis inputs q.
+// v with +0 for every zero. A zero tangent (tension 0) is a sum of zero products whose sign GPU
+// compilers need not keep (they may reorder or fuse it, or fold x + 0.0), so both backends
+// write +0. Done on the bits, which no float optimisation touches. Mirrors `unsigned_zeros` in
+// src/cpu.rs.
+fn unsigned_zeros(v: vec4<f32>) -> vec4<f32> {
+    let bits = bitcast<vec4<u32>>(v);
+    let zero = (bits & vec4<u32>(0x7fffffffu)) == vec4<u32>(0u);
+    return bitcast<vec4<f32>>(select(bits, vec4<u32>(0u), zero));
+}
+
+// dF/du at sample j from the segment's basis inputs q, zeros as +0.
 fn sample_tangent_from(q: Window, j: u32, samples: u32, k: f32, alpha: f32) -> vec4<f32> {
     let u = sample_u(j, samples);
     let basis = select(hermite_basis_derivative(u), cardinal_basis_derivative(u, k), alpha == 0.0);
-    return weighted(q.p0, q.p1, q.p2, q.p3, basis);
+    return unsigned_zeros(weighted(q.p0, q.p1, q.p2, q.p3, basis));
 }
 
 // Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit);

@@ -28,6 +28,12 @@ pub trait Real:
 {
     /// `self` to the power `e`.
     fn powf(self, e: Self) -> Self;
+    /// The square root.
+    fn sqrt(self) -> Self;
+    /// The magnitude.
+    fn abs(self) -> Self;
+    /// The larger of `self` and `other` (neither is NaN here).
+    fn max(self, other: Self) -> Self;
 
     /// Two 2D points per step: `out[4m + l] = sum_r pairs[m][r][l] q[r][l]`, lanes
     /// (x_j, y_j, x_j+1, y_j+1), left to right as `weighted`. f32 runs it four-wide in SIMD.
@@ -52,6 +58,15 @@ pub trait Real:
 impl Real for f32 {
     fn powf(self, e: Self) -> Self {
         f32::powf(self, e)
+    }
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
+    fn abs(self) -> Self {
+        f32::abs(self)
+    }
+    fn max(self, other: Self) -> Self {
+        f32::max(self, other)
     }
 
     fn weighted_pairs(q: &[[f32; 4]; 4], pairs: &[[[f32; 4]; 4]], out: &mut [f32]) {
@@ -79,6 +94,15 @@ impl Real for f32 {
 impl Real for f64 {
     fn powf(self, e: Self) -> Self {
         f64::powf(self, e)
+    }
+    fn sqrt(self) -> Self {
+        f64::sqrt(self)
+    }
+    fn abs(self) -> Self {
+        f64::abs(self)
+    }
+    fn max(self, other: Self) -> Self {
+        f64::max(self, other)
     }
 }
 
@@ -132,11 +156,26 @@ pub fn weighted<T: Real>(q: [T; 4], w: [T; 4]) -> T {
     w[0] * q[0] + w[1] * q[1] + w[2] * q[2] + w[3] * q[3]
 }
 
-/// A knot interval |b - a|^alpha. Mirrors `knot_interval`.
+/// A knot interval |b - a|^alpha. Mirrors `knot_interval`: |d|^2 would overflow f32 for
+/// differences near 1e19 and underflow near 1e-19, so outside [2^-60, 2^60] the length is taken
+/// of d scaled exactly by 2^-64 (2^64) and scaled back.
 fn knot_interval<T: Real, const D: usize>(a: &[T; D], b: &[T; D], alpha: T) -> T {
-    let squared = (0..D).fold(T::default(), |s, c| s + (b[c] - a[c]) * (b[c] - a[c]));
+    let d: [T; D] = std::array::from_fn(|c| b[c] - a[c]);
+    let m = d.iter().fold(T::default(), |m, &v| m.max(v.abs()));
+    let (big, small) = (T::from(KNOT_SCALE_THRESHOLD), T::from(1.0 / KNOT_SCALE_THRESHOLD));
+    if m > big || m < small {
+        let scale = T::from(if m > T::from(1.0) { 1.0 / KNOT_SCALE } else { KNOT_SCALE });
+        let squared = (0..D).fold(T::default(), |s, c| s + (d[c] * scale) * (d[c] * scale));
+        return (squared.sqrt() / scale).powf(alpha);
+    }
+    let squared = (0..D).fold(T::default(), |s, c| s + d[c] * d[c]);
     squared.powf(T::from(0.5) * alpha)
 }
+
+/// Beyond this largest |component| (or below its inverse) [`knot_interval`] scales: 2^60.
+const KNOT_SCALE_THRESHOLD: f32 = (1u64 << 60) as f32;
+/// The exact power of two it scales by: 2^64.
+const KNOT_SCALE: f32 = 18446744073709551616.0;
 
 /// The segment's tangents T_i, T_{i+1} for u in [0, 1] with non-uniform knots (alpha > 0), as
 /// three.js's `initNonuniformCatmullRom`, times 2k. Mirrors `nonuniform_tangents`.
@@ -207,7 +246,7 @@ pub fn sample_point<T: Real, const D: usize>(
     weighted_inputs(&basis_inputs(w, t, alpha), basis)
 }
 
-/// dF/du at sample j. Mirrors `sample_tangent` in shaders/cardinal.wgsl.
+/// dF/du at sample j, zeros as +0. Mirrors `sample_tangent` in shaders/cardinal.wgsl.
 pub fn sample_tangent<T: Real, const D: usize>(
     w: &Window<T, D>,
     t: &[[T; D]; 2],
@@ -218,7 +257,20 @@ pub fn sample_tangent<T: Real, const D: usize>(
 ) -> [T; D] {
     let u = T::from(sample_u(j, samples));
     let basis = if alpha == T::default() { cardinal_basis_derivative(u, k) } else { hermite_basis_derivative(u) };
-    weighted_inputs(&basis_inputs(w, t, alpha), basis)
+    let mut tangent = weighted_inputs(&basis_inputs(w, t, alpha), basis);
+    unsigned_zeros(&mut tangent);
+    tangent
+}
+
+/// Every zero of `values` as +0: a zero tangent's sign is not kept by GPU compilers, so the
+/// shader writes +0 (on the bits) and so does the CPU. Mirrors `unsigned_zeros`.
+#[inline(always)]
+fn unsigned_zeros<T: Real>(values: &mut [T]) {
+    for v in values {
+        if *v == T::default() {
+            *v = T::default();
+        }
+    }
 }
 
 /// The per-segment step: the window of `record` and, for alpha > 0, its tangents (zero
@@ -355,7 +407,9 @@ impl<T: Real + Send + Sync> Job<'_, T> {
                         points[s as usize * D..].copy_from_slice(&w[2]);
                     }
                     if let Some(tangents) = tangents_out.as_deref_mut() {
-                        weighted_points(&q, &table.derivatives, &mut tangents[start..start + count * D]);
+                        let tangents = &mut tangents[start..start + count * D];
+                        weighted_points(&q, &table.derivatives, tangents);
+                        unsigned_zeros(tangents);
                     }
                 }
             }

@@ -65,6 +65,17 @@ pub enum Error {
         /// The offending value.
         value: f32,
     },
+    /// A coordinate is finite but beyond [`crate::spline::MAX_COORDINATE`] in magnitude, where
+    /// the tessellation could overflow f32.
+    #[error("curve {curve}, point {point}: coordinate {value:e} is outside the accepted range ±{max:e}", max = crate::spline::MAX_COORDINATE)]
+    CoordinateOutOfRange {
+        /// Index of the curve in the batch.
+        curve: usize,
+        /// Index of the point within its curve.
+        point: usize,
+        /// The offending value.
+        value: f32,
+    },
     /// A curve has fewer points than its end mode needs.
     #[error("curve {curve} has {points} points but ends `{ends}` need at least {needed}")]
     CurveTooShort {

@@ -38,6 +38,13 @@
 //! | `Phantom` | none: P_0 and P_{n-1} only shape the ends | n - 3 | 4 |
 //! | `Closed` | wrap around | n | 3 |
 //!
+//! ## Coordinates
+//!
+//! A batch accepts finite coordinates of magnitude at most [`MAX_COORDINATE`] (1e30) and refuses
+//! others with [`Error::NonFinitePoint`] or [`Error::CoordinateOutOfRange`]. Within that range no
+//! intermediate overflows f32, so every point and tangent is finite on the GPU and the CPU alike
+//! (knot intervals take their length without squaring where the square would overflow).
+//!
 //! With S samples per segment, segment i emits u = j / S for j = 0..S; an open curve then adds
 //! its end point, so it gives segments * S + 1 points and a closed one segments * S.
 //!
@@ -125,4 +132,4 @@ pub mod internals {
 
 pub use error::{Error, Result, WgpuError};
 pub use output::{PointInfo, Tessellation, sample_u};
-pub use spline::{ControlPoint, CurveBatch, Dims, Ends, Parameterization, TessellateOptions};
+pub use spline::{ControlPoint, CurveBatch, Dims, Ends, MAX_COORDINATE, Parameterization, TessellateOptions};

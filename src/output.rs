@@ -77,6 +77,11 @@ impl<T> Tessellation<T> {
         let d = self.dims.count();
         self.tangents.as_ref()?.get(i * d..(i + 1) * d)
     }
+    /// The positions, writable: for tests of what handles a corrupted output (not a stable API).
+    #[doc(hidden)]
+    pub fn positions_mut(&mut self) -> &mut [T] {
+        &mut self.positions
+    }
     /// Takes the positions out.
     pub fn into_positions(self) -> Vec<T> {
         self.positions

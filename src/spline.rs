@@ -290,10 +290,27 @@ impl CurveBatch {
     }
 }
 
-/// Validates one curve's coordinates: finite, and enough points for its end mode.
+/// The largest |coordinate| a batch accepts (1e30, about 2^100); beyond it
+/// [`Error::CoordinateOutOfRange`].
+///
+/// Within it no intermediate of the tessellation overflows f32 (at most about 3.4e38, 2^128),
+/// so every point and tangent is finite: with M this bound, a window's reflected phantom point
+/// 2P_0 - P_1 is at most 3M, a difference of window points 6M per component and 12M long in 4D,
+/// so a knot interval |d|^alpha is at most 12M (its length is taken without squaring beyond
+/// 2^60), and the non-uniform tangents (each quotient d / |d|^alpha times 2k |d'|^alpha) stay
+/// below about 100M = 1e32; the basis weights are at most 2 in magnitude. The largest
+/// intermediate is thus below 2^107, and the bound leaves more than 2^20 to spare.
+pub const MAX_COORDINATE: f32 = 1e30;
+
+/// Validates one curve's coordinates: finite and within [`MAX_COORDINATE`], and enough points
+/// for its end mode.
 fn check_curve(curve: usize, coords: &[f32], dims: usize, ends: Ends) -> Result<()> {
-    if let Some(i) = coords.iter().position(|v| !v.is_finite()) {
-        return Err(Error::NonFinitePoint { curve, point: i / dims, value: coords[i] });
+    if let Some(i) = coords.iter().position(|v| v.is_nan() || v.abs() > MAX_COORDINATE) {
+        let (point, value) = (i / dims, coords[i]);
+        return Err(match value.is_finite() {
+            true => Error::CoordinateOutOfRange { curve, point, value },
+            false => Error::NonFinitePoint { curve, point, value },
+        });
     }
     let points = coords.len() / dims;
     if points < ends.min_points() {

@@ -443,3 +443,108 @@ fn an_unknown_wgpu_backend_names_the_valid_ones() {
     assert!(message.contains("WGPU_BACKEND=\"bogus\"") && message.contains("use vulkan, gl"), "{message}");
     assert!(!message.contains("Backends(0x0)"), "{message}");
 }
+
+#[test]
+fn the_issues_reproduction_near_the_f32_limit_is_exit_1_not_nan() {
+    for backend in ["auto", "cpu"] {
+        let o = run(&["tessellate", "--samples", "4", "-q", "--backend", backend], "curve,x,y\n0,2e38,0\n0,-2e38,0\n");
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        assert_eq!(
+            stderr(&o),
+            "cardinal-tess: stdin line 2, curve 0: `x` value `2e38` is outside the accepted range ±1e30\n"
+        );
+        assert!(!stdout(&o).contains("NaN") && !stdout(&o).contains("inf"), "{}", stdout(&o));
+    }
+}
+
+#[test]
+fn coordinates_just_past_the_range_are_refused_in_every_input_format() {
+    let past = "1.0000001e30";
+    for (input, from, expected) in [
+        (format!("curve,x,y\n0,0,0\n0,1,{past}\n"), "csv", vec!["stdin line 3", "curve 0", "`y`", past]),
+        (format!("curve,x,y\n0,0,0\n0,-{past},1\n"), "csv", vec!["stdin line 3", "`x`", "-1.0000001e30"]),
+        (
+            format!("[[[0, 0], [1e30, -1e30]], [[0, 0], [{past}, 0]]]"),
+            "json",
+            vec!["stdin: the coordinate 1.0000001e30", "line 1 column"],
+        ),
+    ] {
+        let mut parts = expected;
+        parts.push("is outside the accepted range ±1e30");
+        assert_rejected(&input, &["--from", from], &parts);
+    }
+}
+
+/// A ±1e30 zigzag (with reflect its phantom points are 3e30) in `dims` components.
+fn largest_coordinates_csv(dims: usize) -> String {
+    let mut input = format!("curve,{}\n", ["x", "y", "z", "w"][..dims].join(","));
+    for (i, sign) in [1.0f32, -1.0, 1.0, -1.0, -1.0].iter().enumerate() {
+        let p: Vec<String> =
+            (0..dims).map(|c| format!("{}", if (i + c) % 2 == 0 { sign * 1e30 } else { -sign * 1e30 })).collect();
+        input += &format!("0,{}\n", p.join(","));
+    }
+    input
+}
+
+/// Runs tessellate on `backend` at the range's top for every parameterization, tension 0 and 1,
+/// and every output format: exit 0 and only finite numbers.
+fn assert_the_largest_coordinates_tessellate(backend: &str) {
+    let dir = scratch(&format!("edge-{backend}"));
+    for dims in [2, 4] {
+        let input = largest_coordinates_csv(dims);
+        for param in ["uniform", "centripetal", "chordal"] {
+            for k in ["0", "1"] {
+                let args = ["tessellate", "--backend", backend, "--param", param, "--tension", k, "--tangents", "-q"];
+                let o = run(&args, &input);
+                assert!(o.status.success(), "{dims}D {param} k {k}: {}; {NO_ADAPTER_FIX}", stderr(&o));
+                for row in stdout(&o).lines().skip(1) {
+                    for v in row.split(',').skip(3) {
+                        let v: f32 = v.parse().unwrap();
+                        assert!(v.is_finite() && v.to_bits() != (-0.0f32).to_bits(), "{dims}D {param} k {k}: {row}");
+                    }
+                }
+                for to in ["json", "npz", "svg"].iter().filter(|&&f| f != "svg" || dims == 2) {
+                    let out = dir.join(format!("out-{dims}-{param}-{k}.{to}"));
+                    let mut all = args.to_vec();
+                    all.extend(["-o", out.to_str().unwrap()]);
+                    let o = run(&all, &input);
+                    assert!(o.status.success(), "{dims}D {param} k {k} {to}: {}", stderr(&o));
+                    let bytes = std::fs::read(&out).unwrap();
+                    let text = String::from_utf8_lossy(&bytes);
+                    assert!(!text.contains("NaN") && !text.contains("inf"), "{to}: {text}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_largest_coordinates_tessellate_to_finite_numbers_on_the_cpu() {
+    assert_the_largest_coordinates_tessellate("cpu");
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn the_largest_coordinates_tessellate_to_finite_numbers_on_the_gpu() {
+    assert_the_largest_coordinates_tessellate("gpu");
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn with_tension_0_zero_tangents_print_as_0_on_both_backends() {
+    let input = "curve,x,y\n0,0,0\n0,-1,2\n0,3,-4\n0,5,1\n1,-1,-2\n1,-3,-4\n1,-2,-7\n";
+    for param in ["uniform", "centripetal", "chordal"] {
+        let mut outputs = Vec::new();
+        for backend in ["gpu", "cpu"] {
+            let o = run(&["tessellate", "--tension", "0", "--tangents", "--param", param, "--backend", backend], input);
+            assert!(o.status.success(), "{backend}: {}; {NO_ADAPTER_FIX}", stderr(&o));
+            let text = stdout(&o);
+            assert!(text.lines().all(|l| !l.split(',').any(|v| v == "-0")), "{backend} {param}: {text}");
+            outputs.push(text);
+        }
+        let zeros = |text: &str| -> Vec<bool> {
+            text.lines().flat_map(|l| l.split(',').map(|v| v == "0").collect::<Vec<_>>()).collect()
+        };
+        assert_eq!(zeros(&outputs[0]), zeros(&outputs[1]), "{param}: the same values are 0");
+    }
+}

@@ -77,7 +77,7 @@ fn a_zero_is_never_written_as_minus_zero() {
 }
 
 #[test]
-fn a_curve_that_overflows_is_an_error_not_inf_in_the_picture() {
+fn a_curve_near_the_f32_limit_is_an_error_not_inf_in_the_picture() {
     let dir = scratch("svg-inf");
     let input = format!("curve,x,y\n0,0,0\n0,{},0\n0,{},0\n", f32::MAX, -f32::MAX);
     for (command, name) in [("tessellate", "t.svg"), ("bezier", "b.svg")] {
@@ -85,7 +85,7 @@ fn a_curve_that_overflows_is_an_error_not_inf_in_the_picture() {
         let o = run_binary(&[command, "-o", out.to_str().unwrap(), "--backend", "cpu"], input.as_bytes());
         let message = text(&o.stderr);
         assert_eq!(o.status.code(), Some(1), "{command}: {message}");
-        assert!(message.contains("not finite") && !message.contains("cannot write"), "{command}: {message}");
+        assert!(message.contains("is outside the accepted range ±1e30"), "{command}: {message}");
         assert_eq!(message.trim().lines().count(), 1, "{message}");
         assert!(!out.exists(), "{command}: no picture");
     }

@@ -113,6 +113,7 @@ pub fn run(
             let message =
                 output_rx.recv().unwrap_or_else(|_| Err("the tessellation thread stopped unexpectedly".into()));
             let Some((chunk, t)) = message.map_err(Failed::Other)? else { break };
+            check_finite(&chunk, &t).map_err(Failed::Other)?;
             writer.write_chunk(&chunk, &t)?;
             summary.curves += chunk.ids.len() as u64;
             summary.points += t.len() as u64;
@@ -129,4 +130,45 @@ pub fn run(
     written?;
     progress.finish();
     Ok(summary)
+}
+
+/// Refuses a tessellated chunk holding a non-finite position or tangent, naming its curve, so
+/// that no writer ever sees one. Inputs within `MAX_COORDINATE` cannot produce one: this is a
+/// guard against a bug, cheap beside writing.
+fn check_finite(chunk: &InputChunk, t: &Tessellation) -> Result<(), String> {
+    let d = t.dims().count();
+    let bad = |values: &[f32]| values.iter().position(|v| !v.is_finite()).map(|i| i / d);
+    let Some(point) = bad(t.positions()).or_else(|| t.tangents().and_then(bad)) else { return Ok(()) };
+    // The curve whose output holds `point`: the last whose output starts at or before it.
+    let curve = t.curve_offsets().partition_point(|&start| start <= point).saturating_sub(1);
+    let id = chunk.ids.get(curve).copied().unwrap_or(curve as i64);
+    Err(format!(
+        "internal error: the tessellation of curve {id} holds a value that is not finite, though its control points are in range; please report this"
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
+
+    use super::*;
+
+    #[test]
+    fn a_chunk_with_a_value_that_is_not_finite_is_refused_naming_its_curve() {
+        let mut batch = CurveBatch::new(Dims::D2);
+        for _ in 0..3 {
+            batch.push_curve_flat(&[0.0, 0.0, 1.0, 1.0, 2.0, 0.0], Ends::Reflect).unwrap();
+        }
+        let options = TessellateOptions::DEFAULT.with_samples(4).with_tangents(true);
+        let mut t = cpu::tessellate(&batch, &options).unwrap();
+        let chunk = InputChunk { batch, ids: vec![7, 8, 9] };
+        assert_eq!(check_finite(&chunk, &t), Ok(()));
+        // The first point of curve 1 (id 8): its first output point.
+        let first = t.curve_offsets()[1] * 2;
+        t.positions_mut()[first] = f32::NAN;
+        let error = check_finite(&chunk, &t).unwrap_err();
+        assert!(
+            error.starts_with("internal error: the tessellation of curve 8 ") && error.ends_with("please report this")
+        );
+    }
 }

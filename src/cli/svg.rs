@@ -34,7 +34,7 @@ fn unsigned_zero(v: f64) -> f64 {
 pub fn xy(out: &mut dyn Write, x: f32, y: f32) -> io::Result<()> {
     if !(x.is_finite() && y.is_finite()) {
         return Err(bad_data(
-            "a point to draw is not finite (the curve overflows f32 near the f32 limit), and SVG cannot hold it",
+            "internal error: a point to draw is not finite, and SVG cannot hold it; please report this",
         ));
     }
     write!(out, "{},{}", x + 0.0, y + 0.0)

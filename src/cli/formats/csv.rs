@@ -5,11 +5,11 @@ use std::collections::BTreeMap;
 use std::io::{self, BufRead, BufReader, Read, Write};
 use std::ops::Range;
 
-use cardinal_tess::{Dims, Ends, Error, Tessellation, sample_u};
+use cardinal_tess::{Dims, Ends, Error, MAX_COORDINATE, Tessellation, sample_u};
 
 use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, InputChunk};
 use crate::cli::formats::text::Text;
-use crate::cli::formats::{ChunkReader, quote, write_parallel};
+use crate::cli::formats::{ChunkReader, out_of_range, quote, write_parallel};
 
 /// The longest line read: anything longer is not a point, and reading it whole could use any
 /// amount of memory.
@@ -213,6 +213,9 @@ fn parse_row(line: &str, n: usize, source: &str, columns: Columns, row: &mut [f3
             .map_err(|_| format!("{source} line {n}, curve {id}: `{name}` value `{}` is not a number", quote(text)))?;
         if !value.is_finite() {
             return Err(format!("{source} line {n}, curve {id}: `{name}` value `{}` is not finite", quote(text)));
+        }
+        if value.abs() > MAX_COORDINATE {
+            return Err(format!("{source} line {n}, curve {id}: `{name}` value `{}` {}", quote(text), out_of_range()));
         }
     }
     for name in ["dx", "dy", "dz", "dw"].iter().take(columns.ignore_after) {

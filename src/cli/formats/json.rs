@@ -13,11 +13,11 @@
 use std::fmt;
 use std::io::{self, BufReader, Read, Write};
 
-use cardinal_tess::{Dims, Ends, Error, Tessellation};
+use cardinal_tess::{Dims, Ends, Error, MAX_COORDINATE, Tessellation};
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
-use crate::cli::formats::ChunkWriter;
 use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, Emit, InputChunk, Threaded};
+use crate::cli::formats::{ChunkWriter, out_of_range};
 use crate::cli::output_file::bad_data;
 
 /// Streams curves out of a JSON file, parsed on its own thread.
@@ -331,6 +331,9 @@ impl<'de> Visitor<'de> for PointSeed {
             if !value.is_finite() {
                 return Err(de::Error::custom(format!("the coordinate {v} is not a finite f32")));
             }
+            if value.abs() > MAX_COORDINATE {
+                return Err(de::Error::custom(format!("the coordinate {value:e} {}", out_of_range())));
+            }
             if point.len == 4 {
                 return Err(de::Error::custom("a point has more than 4 coordinates"));
             }
@@ -387,12 +390,13 @@ impl ChunkWriter for Writer<'_> {
     }
 }
 
-/// `[[a,b],[c,d],..]` of `d`-component vectors. JSON has no infinity: an input near the f32
-/// limit whose curve overflows is an error, not a file that no parser reads.
+/// `[[a,b],[c,d],..]` of `d`-component vectors. JSON has no infinity: a value that is not finite
+/// (which in-range inputs never give; the pipeline refuses it first) is an error, not a file that
+/// no parser reads.
 fn write_vectors(out: &mut dyn Write, values: &[f32], d: usize) -> io::Result<()> {
     if values.iter().any(|v| !v.is_finite()) {
         return Err(bad_data(
-            "a tessellated value overflows f32 (control points near the f32 limit), and JSON cannot hold infinity",
+            "internal error: a tessellated value is not finite, and JSON cannot hold it; please report this",
         ));
     }
     out.write_all(b"[")?;

@@ -162,6 +162,12 @@ pub fn read_all(format: Format, source: &Source, ends: Ends) -> Result<InputChun
 #[cfg(test)]
 mod tests;
 
+/// The end of the sentence for a coordinate beyond the library's range: "is outside the
+/// accepted range ±1e30".
+pub fn out_of_range() -> String {
+    format!("is outside the accepted range ±{:e}", cardinal_tess::MAX_COORDINATE)
+}
+
 /// Text from the input, cut to 60 characters and escaped, for a one-line message.
 pub fn quote(text: &str) -> String {
     let mut cut: String = text.chars().take(60).collect::<String>().escape_debug().collect();

@@ -13,13 +13,13 @@ use std::fs::File;
 use std::io::{self, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 
-use cardinal_tess::{Dims, Ends, Error, Tessellation};
+use cardinal_tess::{Dims, Ends, Error, MAX_COORDINATE, Tessellation};
 use zip::ZipArchive;
 
 use crate::cli::formats::chunk::{BytesRead, ChunkBudget, ChunkBuilder, Counting, Emit, InputChunk, Threaded};
 use crate::cli::formats::npy::{self, DType, Kind, Values};
 use crate::cli::formats::zip_store::{StoredZip, ZIP64_ABOVE};
-use crate::cli::formats::{ChunkWriter, Source, quote};
+use crate::cli::formats::{ChunkWriter, Source, out_of_range, quote};
 use crate::cli::output_file::TempFile;
 
 /// Streams curves out of an `.npz`; stdin is first copied to a scratch file (zip needs to seek).
@@ -157,6 +157,10 @@ fn read_archive(
             if !value.is_finite() {
                 let row = start as usize + k / d;
                 return Err(format!("{name}: points[{row}, {}] = {v} is not a finite f32 (curve {c})", k % d));
+            }
+            if value.abs() > MAX_COORDINATE {
+                let row = start as usize + k / d;
+                return Err(format!("{name}: points[{row}, {}] = {value:e} {} (curve {c})", k % d, out_of_range()));
             }
             coords.push(value);
         }

@@ -4,7 +4,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu};
+use cardinal_tess::{CurveBatch, Dims, Ends, MAX_COORDINATE, TessellateOptions, Tessellation, cpu};
 use proptest::prelude::*;
 
 use super::chunk::{BytesRead, ChunkBudget, InputChunk};
@@ -79,12 +79,12 @@ fn input_json(curves: &[(i64, Vec<f32>)], dims: usize) -> String {
     format!("[{}]", items.join(",\n"))
 }
 
-/// Curves with ids counting up with gaps, 2-9 points each, any finite f32 coordinates.
+/// Curves with ids counting up with gaps, 2-9 points each, any coordinates the library accepts.
 fn curves_strategy() -> impl Strategy<Value = (usize, Vec<(i64, Vec<f32>)>)> {
-    curves_within(f32::MAX)
+    curves_within(MAX_COORDINATE)
 }
 
-/// Curves whose coordinates stay within `limit` (tessellating near f32::MAX overflows).
+/// Curves whose coordinates stay within `limit` (at most the library's `MAX_COORDINATE`).
 fn curves_within(limit: f32) -> impl Strategy<Value = (usize, Vec<(i64, Vec<f32>)>)> {
     (2usize..=4).prop_flat_map(move |dims| {
         let value = prop_oneof![
@@ -145,8 +145,9 @@ proptest! {
         }
     }
 
+    // Within 1e29: a curve may overshoot its control points, and outputs past 1e30 are no input.
     #[test]
-    fn outputs_read_back_to_the_same_bits((dims, curves) in curves_within(1e30), samples in 1u32..6) {
+    fn outputs_read_back_to_the_same_bits((dims, curves) in curves_within(1e29), samples in 1u32..6) {
         let options = TessellateOptions::DEFAULT.with_samples(samples).with_tangents(true);
         let (input, t) = tessellate(&curves, dims, &options);
         let d = dims;
@@ -250,7 +251,6 @@ proptest! {
     fn npz_parser_survives_mutated_files((dims, curves) in curves_strategy(), edits in edits()) {
         // A valid input archive: the output of a tessellation with S = 1 has `points` and `offsets`.
         let (input, t) = tessellate(&curves, dims, &TessellateOptions::DEFAULT.with_samples(1));
-        prop_assume!(t.positions().iter().all(|v| v.is_finite()));
         let npz = mutate(write_output(Format::Npz, &input, &t, false), &edits);
         let dir = scratch("npz-mutated");
         if let Ok(reader) = npz_reader(&npz, &dir, TINY) {
@@ -386,13 +386,29 @@ fn a_failing_writer_leaves_no_scratch_files() {
 
 #[test]
 fn json_refuses_to_write_infinity() {
-    let (input, t) = tessellate(&[(0, vec![0.0, 0.0, f32::MAX, 0.0, -f32::MAX, 0.0])], 2, &TessellateOptions::DEFAULT);
-    assert!(t.positions().iter().any(|v| !v.is_finite()), "the case overflows");
+    // In-range inputs never overflow (the pipeline refuses a chunk that did): corrupt one here.
+    let (input, mut t) = tessellate(&[(0, vec![0.0, 0.0, 1.0, 0.0, 2.0, 0.0])], 2, &TessellateOptions::DEFAULT);
+    t.positions_mut()[3] = f32::INFINITY;
     let mut out = Vec::new();
     let dir = scratch("json-inf");
     let mut writer = open_writer(Format::Json, &mut out, &dir, false).unwrap();
     let error = writer.write_chunk(&input, &t).unwrap_err();
-    assert!(error.to_string().contains("JSON cannot hold infinity"), "{error}");
+    assert!(error.to_string().contains("JSON cannot hold it; please report this"), "{error}");
+}
+
+#[test]
+fn readers_refuse_coordinates_beyond_the_range_naming_where() {
+    let csv = b"curve,x,y\n0,0,0\n\n0,1e30,-1e30\n0,2,1.0000001e30\n";
+    let error = read_chunks(csv_reader(csv, TINY)).err().unwrap();
+    assert_eq!(error, "test.csv line 5, curve 0: `y` value `1.0000001e30` is outside the accepted range ±1e30");
+    let json = b"[[[0, 0], [1e30, -1e30]], [[0, 0], [-2e38, 0]]]";
+    let error = read_chunks(json_reader(json, TINY)).err().unwrap();
+    assert!(error.contains("the coordinate -2e38 is outside the accepted range ±1e30"), "{error}");
+    let (input, mut t) = tessellate(&[(0, vec![0.0, 0.0, 1.0, 0.0])], 2, &TessellateOptions::DEFAULT.with_samples(1));
+    t.positions_mut()[3] = 3e30;
+    let npz = write_output(Format::Npz, &input, &t, false);
+    let error = read_chunks(npz_reader(&npz, &scratch("npz-range"), TINY).unwrap()).err().unwrap();
+    assert!(error.contains("points[1, 1] = 3e30 is outside the accepted range ±1e30 (curve 0)"), "{error}");
 }
 
 #[test]
