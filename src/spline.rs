@@ -226,11 +226,42 @@ impl CurveBatch {
         self.commit_pushed(start, ends)
     }
 
+    /// Appends a piece of a longer curve as a `phantom` curve of the window points its segments
+    /// read (the phantom or wrapped points spelled out): a caller that cuts a long curve at
+    /// segment boundaries gets exactly that curve's segments. Window points may reach three times
+    /// [`MAX_COORDINATE`] (a reflected phantom point), which the bound on intermediates allows.
+    #[doc(hidden)]
+    pub fn push_window_piece(&mut self, window: &[f32]) -> Result<usize> {
+        let d = self.dims.count();
+        if window.len() % d != 0 {
+            return Err(Error::RaggedCoordinates { len: window.len(), dims: d });
+        }
+        let curve = self.len();
+        if let Some(i) = window.iter().position(|v| v.is_nan() || v.abs() > 3.0 * MAX_COORDINATE) {
+            return Err(Error::CoordinateOutOfRange { curve, point: i / d, value: window[i] });
+        }
+        let start = self.coords.len();
+        self.coords.extend_from_slice(window);
+        self.commit_checked(start, Ends::Phantom, |_, coords, _, ends| {
+            check_curve_length(curve, coords.len() / d, ends)
+        })
+    }
+
     /// Checks the coordinates appended from `start` as a new curve; keeps or drops them.
     fn commit_pushed(&mut self, start: usize, ends: Ends) -> Result<usize> {
+        self.commit_checked(start, ends, check_curve)
+    }
+
+    /// Checks the coordinates appended from `start` with `check`; keeps or drops them.
+    fn commit_checked(
+        &mut self,
+        start: usize,
+        ends: Ends,
+        check: impl Fn(usize, &[f32], usize, Ends) -> Result<()>,
+    ) -> Result<usize> {
         let curve = self.len();
         let d = self.dims.count();
-        if let Err(e) = check_curve(curve, &self.coords[start..], d, ends) {
+        if let Err(e) = check(curve, &self.coords[start..], d, ends) {
             self.coords.truncate(start);
             return Err(e);
         }
@@ -290,12 +321,33 @@ impl CurveBatch {
     }
 }
 
-/// Validates one curve's coordinates: finite, and enough points for its end mode.
+/// The largest |coordinate| a batch accepts (1e30, about 2^100); beyond it
+/// [`Error::CoordinateOutOfRange`].
+///
+/// Within it no intermediate of the tessellation overflows f32 (at most about 3.4e38, 2^128),
+/// so every point and tangent is finite: with M this bound, a window's reflected phantom point
+/// 2P_0 - P_1 is at most 3M, a difference of window points 6M per component and 12M long in 4D,
+/// so a knot interval |d|^alpha is at most 12M (its length is taken without squaring beyond
+/// 2^60), and the non-uniform tangents (each quotient d / |d|^alpha times 2k |d'|^alpha) stay
+/// below about 100M = 1e32; the basis weights are at most 2 in magnitude. The largest
+/// intermediate is thus below 2^107, and the bound leaves more than 2^20 to spare.
+pub const MAX_COORDINATE: f32 = 1e30;
+
+/// Validates one curve's coordinates: finite and within [`MAX_COORDINATE`], and enough points
+/// for its end mode.
 fn check_curve(curve: usize, coords: &[f32], dims: usize, ends: Ends) -> Result<()> {
-    if let Some(i) = coords.iter().position(|v| !v.is_finite()) {
-        return Err(Error::NonFinitePoint { curve, point: i / dims, value: coords[i] });
+    if let Some(i) = coords.iter().position(|v| v.is_nan() || v.abs() > MAX_COORDINATE) {
+        let (point, value) = (i / dims, coords[i]);
+        return Err(match value.is_finite() {
+            true => Error::CoordinateOutOfRange { curve, point, value },
+            false => Error::NonFinitePoint { curve, point, value },
+        });
     }
-    let points = coords.len() / dims;
+    check_curve_length(curve, coords.len() / dims, ends)
+}
+
+/// Checks that a curve of `points` points has enough for its end mode.
+fn check_curve_length(curve: usize, points: usize, ends: Ends) -> Result<()> {
     if points < ends.min_points() {
         return Err(Error::CurveTooShort { curve, points, ends, needed: ends.min_points() });
     }

@@ -299,7 +299,7 @@ impl ChunkBuilder {
             self.close_chunk();
             self.chunk.continues = Some(before);
         }
-        self.chunk.batch.push_curve_flat(window, Ends::Phantom)?;
+        self.chunk.batch.push_window_piece(window)?;
         self.chunk.ids.push(id);
         if goes_on {
             self.chunk.continued = true;
@@ -384,7 +384,7 @@ impl ChunkBuilder {
             replay.window.extend_from_slice(&replay.tail);
         }
         let mut chunk = InputChunk::empty(self.dims, self.ends);
-        chunk.batch.push_curve_flat(&replay.window, Ends::Phantom)?;
+        chunk.batch.push_window_piece(&replay.window)?;
         chunk.ids.push(replay.id);
         chunk.continues = (replay.segments_before > 0).then_some(replay.segments_before);
         chunk.continued = !last;

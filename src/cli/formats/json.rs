@@ -14,11 +14,11 @@ use std::fmt;
 use std::io::{self, BufReader, Read, Write};
 use std::path::{Path, PathBuf};
 
-use cardinal_tess::{Dims, Ends, Error, Tessellation, sample_u};
+use cardinal_tess::{Dims, Ends, Error, MAX_COORDINATE, Tessellation, sample_u};
 use serde::de::{self, DeserializeSeed, Deserializer, IgnoredAny, MapAccess, SeqAccess, Visitor};
 
-use crate::cli::formats::ChunkWriter;
 use crate::cli::formats::chunk::{ChunkBudget, ChunkBuilder, Emit, InputChunk, PushError, Threaded};
+use crate::cli::formats::{ChunkWriter, out_of_range};
 use crate::cli::output_file::{TempFile, bad_data};
 
 /// Streams curves out of a JSON file, parsed on its own thread.
@@ -367,6 +367,9 @@ impl<'de> Visitor<'de> for PointSeed {
             if !value.is_finite() {
                 return Err(de::Error::custom(format!("the coordinate {v} is not a finite f32")));
             }
+            if value.abs() > MAX_COORDINATE {
+                return Err(de::Error::custom(format!("the coordinate {value:e} {}", out_of_range())));
+            }
             if point.len == 4 {
                 return Err(de::Error::custom("a point has more than 4 coordinates"));
             }
@@ -471,12 +474,12 @@ impl ChunkWriter for Writer<'_> {
 }
 
 /// `[a,b],[c,d],..` of `d`-component vectors, after a comma unless `first`. JSON has no
-/// infinity: an input near the f32 limit whose curve overflows is an error, not a file that no
-/// parser reads.
+/// infinity: a value that is not finite (which in-range inputs never give; the pipeline refuses
+/// it first) is an error, not a file that no parser reads.
 fn write_vector_items(out: &mut dyn Write, values: &[f32], d: usize, first: bool) -> io::Result<()> {
     if values.iter().any(|v| !v.is_finite()) {
         return Err(bad_data(
-            "a tessellated value overflows f32 (control points near the f32 limit), and JSON cannot hold infinity",
+            "internal error: a tessellated value is not finite, and JSON cannot hold it; please report this",
         ));
     }
     for (k, v) in values.chunks_exact(d).enumerate() {
