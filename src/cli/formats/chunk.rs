@@ -249,20 +249,24 @@ impl ChunkBuilder {
 
     /// Appends points (`dims` components each, checked finite by the reader) to the open curve,
     /// cutting a piece off whenever it holds more than one.
-    pub fn extend(&mut self, coords: &[f32]) -> Result<(), PushError> {
+    pub fn extend(&mut self, mut coords: &[f32]) -> Result<(), PushError> {
         let d = self.dims.count();
         let limit = (self.budget.piece_points(self.dims) as usize + 3) * d;
-        let curve = self.curve.as_mut().expect("begin opens a curve");
-        curve.points += (coords.len() / d) as u64;
-        if let Some(spool) = &mut curve.spool {
-            spool.file.write_all(bytemuck::cast_slice(coords))?;
-            return Ok(());
+        self.curve.as_mut().expect("begin opens a curve").points += (coords.len() / d) as u64;
+        while !coords.is_empty() {
+            let curve = self.curve.as_mut().expect("open");
+            if let Some(spool) = &mut curve.spool {
+                spool.file.write_all(bytemuck::cast_slice(coords))?;
+                return Ok(());
+            }
+            let room = limit.saturating_sub(curve.coords.len()).max(d).min(coords.len());
+            curve.coords.extend_from_slice(&coords[..room]);
+            coords = &coords[room..];
+            if curve.coords.len() >= limit {
+                if self.ends == Ends::Closed { self.start_spool()? } else { self.cut_piece()? }
+            }
         }
-        curve.coords.extend_from_slice(coords);
-        if curve.coords.len() < limit {
-            return Ok(());
-        }
-        if self.ends == Ends::Closed { self.start_spool() } else { self.cut_piece() }
+        Ok(())
     }
 
     /// Hands out the open (not closed) curve's segments whose windows are known but the last,

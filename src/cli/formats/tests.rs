@@ -544,3 +544,88 @@ fn tessellate_csv_output_reads_as_control_points() {
     let error = curves("curve,segment,u,x,y\n7,0\n").err().unwrap();
     assert!(error.contains("missing column `u`"), "{error}");
 }
+
+/// A budget whose pieces hold the fewest window points (64): long curves are cut many times.
+const PIECES: ChunkBudget = ChunkBudget { output_bytes: 1, samples: 4, tangents: true };
+
+/// Curves of these point counts, 2D, on a wiggly path.
+fn wiggly(counts: &[usize]) -> Vec<(i64, Vec<f32>)> {
+    counts
+        .iter()
+        .enumerate()
+        .map(|(c, &n)| {
+            let coords = (0..n).flat_map(|i| [i as f32 * 0.5 + c as f32, (i as f32 * 0.7).sin() * 3.0]).collect();
+            (3 * c as i64 + 1, coords)
+        })
+        .collect()
+}
+
+/// The output of `format` for chunks tessellated one by one on the CPU, as the pipeline does.
+fn write_chunked(format: Format, chunks: &[InputChunk], options: &TessellateOptions) -> Vec<u8> {
+    let dir = scratch(&format!("chunked-{format:?}"));
+    let mut out = Vec::new();
+    let mut writer = open_writer(format, &mut out, &dir, options.tangents).unwrap();
+    for chunk in chunks {
+        let mut t = cpu::tessellate(&chunk.batch, options).unwrap();
+        chunk.trim(&mut t);
+        writer.write_chunk(chunk, &t).unwrap();
+    }
+    writer.finish().unwrap();
+    out
+}
+
+#[test]
+fn long_curves_cut_into_pieces_write_the_same_bytes_as_whole_ones_in_every_format_and_end_mode() {
+    let curves = wiggly(&[5, 1000, 7, 131, 68, 4]);
+    let options = TessellateOptions::DEFAULT.with_samples(3).with_tangents(true);
+    for ends in Ends::ALL {
+        let csv = |budget| {
+            let text = input_csv(&curves, 2).into_bytes();
+            read_chunks(Box::new(csv::Reader::new(Box::new(std::io::Cursor::new(text)), "t.csv", ends, budget)))
+                .unwrap()
+        };
+        let json = |budget| {
+            let text = input_json(&curves, 2).into_bytes();
+            read_chunks(Box::new(json::reader(Box::new(std::io::Cursor::new(text)), "t.json", ends, budget))).unwrap()
+        };
+        let whole = csv(ChunkBudget::UNLIMITED);
+        assert_eq!(whole.len(), 1);
+        for cut in [csv(PIECES), json(PIECES)] {
+            assert!(cut.len() > 20, "{ends}: {} chunks", cut.len());
+            assert!(cut.iter().any(|c| c.continues.is_some() && c.continued), "{ends}: a middle piece");
+            // No piece holds more than about one piece of window points.
+            assert!(cut.iter().all(|c| c.batch.point_count() <= 2 * 68), "{ends}");
+            for format in [Format::Csv, Format::Json, Format::Npz, Format::Svg] {
+                let options = options.with_tangents(format != Format::Svg);
+                let (expected, found) =
+                    (write_chunked(format, &whole, &options), write_chunked(format, &cut, &options));
+                assert!(expected == found, "{ends} {format:?}: the cut curves' output differs");
+            }
+        }
+    }
+}
+
+#[test]
+fn npz_input_cuts_long_curves_too() {
+    let curves = wiggly(&[3, 1000]);
+    let (input, t) = tessellate(&curves, 2, &TessellateOptions::DEFAULT.with_samples(1));
+    // The tessellated points of the two curves, read back as control points.
+    let archive = write_output(Format::Npz, &input, &t, false);
+    let dir = scratch("npz-cut");
+    let cut = read_chunks(npz_reader(&archive, &dir, PIECES).unwrap()).unwrap();
+    assert!(cut.len() > 10 && cut.iter().any(|c| c.continued));
+    let whole = read_chunks(npz_reader(&archive, &dir, ChunkBudget::UNLIMITED).unwrap()).unwrap();
+    let options = TessellateOptions::DEFAULT.with_samples(5);
+    assert!(write_chunked(Format::Csv, &whole, &options) == write_chunked(Format::Csv, &cut, &options));
+}
+
+#[test]
+fn a_json_curve_named_after_too_many_points_is_refused_saying_why() {
+    let points: Vec<String> = (0..200).map(|i| format!("[{i},0]")).collect();
+    let late = format!("[{{\"points\":[{}],\"curve\":5}}]", points.join(","));
+    let error = read_chunks(json_reader(late.as_bytes(), PIECES)).err().unwrap();
+    assert!(error.contains("put `curve` before `points`"), "{error}");
+    // A short curve may name itself last.
+    let short = "[{\"points\":[[0,0],[1,1]],\"curve\":5}]";
+    assert_eq!(curves_of(&read_chunks(json_reader(short.as_bytes(), PIECES)).unwrap())[0].0, 5);
+}
