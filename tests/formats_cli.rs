@@ -578,6 +578,12 @@ fn a_terminal_gets_a_progress_bar_with_rate_and_eta_unless_quiet() {
     assert!(quiet.trim().is_empty(), "{quiet:?}");
 }
 
+/// How many files in `folder` process `pid` has open.
+fn open_files_in(pid: u32, folder: &Path) -> usize {
+    let Ok(fds) = std::fs::read_dir(format!("/proc/{pid}/fd")) else { return 0 };
+    fds.flatten().filter(|fd| std::fs::read_link(fd.path()).is_ok_and(|target| target.starts_with(folder))).count()
+}
+
 #[test]
 fn an_interrupted_run_leaves_no_files_and_exits_130() {
     let dir = scratch("interrupt");
@@ -590,13 +596,14 @@ fn an_interrupted_run_leaves_no_files_and_exits_130() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Some curves, and stdin left open: the job waits for more, its files half-written.
+    // Some curves, and stdin left open: the job waits for more, its files half-written (the
+    // temporary output, and scratch files, which have no name: seen as open files).
     let mut stdin = child.stdin.take().unwrap();
     stdin.write_all(sample_csv().as_bytes()).unwrap();
     stdin.flush().unwrap();
     let deadline = std::time::Instant::now() + std::time::Duration::from_secs(20);
-    while files_in(&dir).len() < 3 {
-        assert!(std::time::Instant::now() < deadline, "scratch files appear: {:?}", files_in(&dir));
+    while open_files_in(child.id(), &dir) < 3 {
+        assert!(std::time::Instant::now() < deadline, "scratch files are open: {:?}", files_in(&dir));
         std::thread::sleep(std::time::Duration::from_millis(20));
     }
     let killed = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();

@@ -1,11 +1,13 @@
-//! Output that is complete or absent: a temporary file beside the target, renamed on success.
+//! Output that is complete or absent: a temporary file beside the target, renamed on success;
+//! scratch files without names; the temporaries of killed runs removed by the next.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::os::unix::fs::MetadataExt;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// Files to remove if the process is interrupted: temporary outputs and scratch files.
+/// Files to remove if the process is interrupted: temporary outputs (scratch files have no name).
 static UNFINISHED: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 fn unfinished() -> std::sync::MutexGuard<'static, Vec<PathBuf>> {
@@ -84,6 +86,12 @@ pub fn write_to(path: Option<&Path>, fill: impl FnOnce(&mut dyn Write) -> std::i
 
 /// Writes `path` atomically, or stdout for `None` or `-`, through `fill`, which also gets a
 /// folder for scratch files (beside the output, or the system's temporary folder for stdout).
+///
+/// An existing output keeps what makes it that file: a symlink is written through (the new
+/// file is renamed over its target), the permission bits and, where allowed, the owner carry
+/// over, and a file with other hard links is rewritten in place once the whole output exists.
+/// A file the user may not write, or with no write permission bit at all (which root could
+/// otherwise write), is refused rather than replaced.
 pub fn stream_to(
     path: Option<&Path>,
     fill: impl FnOnce(&mut dyn Write, &Path) -> Result<(), Failed>,
@@ -91,30 +99,104 @@ pub fn stream_to(
     let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
         return write_stdout(fill);
     };
+    if path.file_name().is_none() {
+        return Err(format!("{}: not a file path", path.display()));
+    }
+    let target = through_links(path);
+    let existing = std::fs::metadata(&target).ok();
     // A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming a file
     // over it would replace the device itself.
-    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+    if existing.as_ref().is_some_and(|m| !m.is_file()) {
         return write_special(path, fill);
     }
-    let name = path.file_name().ok_or_else(|| format!("{}: not a file path", path.display()))?;
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
+    if let Some(meta) = &existing {
+        refuse_read_only(path, &target, meta)?;
+    }
+    let folder = folder_of(&target);
+    remove_stale_temporaries(&folder);
     let result = (|| {
-        let (temp, file) = TempFile::create_beside(path, &name.to_string_lossy())?;
+        let (temp, file) = TempPath::create_in(&folder)?;
         let mut writer = BufWriter::with_capacity(1 << 16, file);
         fill(&mut writer, &folder)?;
         let file = writer.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
-        std::fs::rename(&temp.path, path)?;
-        temp.keep();
-        Ok(())
+        Ok(put_in_place(temp, file, &target, existing.as_ref())?)
     })();
     result.map_err(|e| match e {
         Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
         Failed::Other(message) => message,
     })
+}
+
+/// Puts the finished temporary file in place of `target`: renamed over it, with the replaced
+/// file's owner and mode; or, for a file with other hard links, copied into it.
+fn put_in_place(
+    temp: TempPath,
+    file: File,
+    target: &Path,
+    existing: Option<&std::fs::Metadata>,
+) -> std::io::Result<()> {
+    match existing {
+        Some(meta) if meta.nlink() > 1 => return copy_into(file, target),
+        Some(meta) => take_owner_and_mode(&file, meta)?,
+        None => {}
+    }
+    file.sync_all()?;
+    std::fs::rename(&temp.path, target)?;
+    temp.keep();
+    Ok(())
+}
+
+/// The file `path` names after following symlinks (up to 40, as the kernel does), so that
+/// the link stays a link; a dangling link names the file it would create.
+fn through_links(path: &Path) -> PathBuf {
+    let mut path = path.to_path_buf();
+    for _ in 0..40 {
+        let Ok(link) = std::fs::read_link(&path) else { break };
+        path = folder_of(&path).join(link);
+    }
+    path
+}
+
+/// The folder `path` is in (`.` for a bare name).
+fn folder_of(path: &Path) -> PathBuf {
+    match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    }
+}
+
+/// Refuses to replace a file the user may not write: renaming over it needs only the folder's
+/// permission, which would silently defeat a read-only file. No write bit at all counts as
+/// read-only for root too (access() says root may write anything).
+fn refuse_read_only(path: &Path, target: &Path, meta: &std::fs::Metadata) -> Result<(), String> {
+    use std::os::unix::ffi::OsStrExt;
+    let writable = std::ffi::CString::new(target.as_os_str().as_bytes())
+        // SAFETY: access reads a NUL-terminated path that lives through the call.
+        .is_ok_and(|c| unsafe { libc::access(c.as_ptr(), libc::W_OK) } == 0);
+    if writable && meta.mode() & 0o222 != 0 {
+        return Ok(());
+    }
+    Err(format!("{} is read-only: refusing to replace it (make it writable or remove it first)", path.display()))
+}
+
+/// Gives the new file the replaced one's owner (where allowed: root, or a group the user is
+/// in) and mode; set-id bits only if the owner carried over.
+fn take_owner_and_mode(file: &File, meta: &std::fs::Metadata) -> std::io::Result<()> {
+    use std::os::unix::fs::PermissionsExt;
+    let same_owner = std::os::unix::fs::fchown(file, Some(meta.uid()), Some(meta.gid())).is_ok();
+    let mode = meta.mode() & if same_owner { 0o7777 } else { 0o777 };
+    file.set_permissions(std::fs::Permissions::from_mode(mode))
+}
+
+/// Copies the finished output over a hard-linked file's contents: a rename would leave its
+/// other names on the old contents. Not atomic: only a failure while copying can leave it
+/// partly written (the output was complete before the copy began).
+fn copy_into(mut temp: File, target: &Path) -> std::io::Result<()> {
+    use std::io::{Seek, SeekFrom};
+    temp.seek(SeekFrom::Start(0))?;
+    let mut out = std::fs::OpenOptions::new().write(true).truncate(true).open(target)?;
+    std::io::copy(&mut std::io::BufReader::with_capacity(1 << 16, temp), &mut out)?;
+    out.sync_all()
 }
 
 /// Writes an existing device or pipe through `fill`, with scratch files in the temporary folder.
@@ -152,6 +234,82 @@ pub fn parse_output_path(text: &str) -> Result<PathBuf, String> {
     Ok(path)
 }
 
+/// Temporary files are `.cardinal-tess-PID-N.tmp`: short whatever the output's name (which
+/// may take all 255 bytes a name may have), and recognisable by a later run as a dead
+/// process's, to remove.
+const TEMP_PREFIX: &str = ".cardinal-tess-";
+const TEMP_SUFFIX: &str = ".tmp";
+
+/// Creates a new temporary file in `folder`, open to read and write, never following or
+/// reusing an existing file (a link planted there is not written through). It is locked while
+/// open, so that no other run removes it as stale (see [`remove_stale_temporaries`]).
+fn create_temp(folder: &Path) -> std::io::Result<(PathBuf, File)> {
+    use std::os::fd::AsRawFd;
+    use std::sync::atomic::{AtomicU32, Ordering};
+    static NEXT: AtomicU32 = AtomicU32::new(0);
+    let pid = std::process::id();
+    for _ in 0..100 {
+        let n = NEXT.fetch_add(1, Ordering::Relaxed);
+        let path = folder.join(format!("{TEMP_PREFIX}{pid}-{n}{TEMP_SUFFIX}"));
+        match std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path) {
+            Ok(file) => {
+                // Best effort: a file system without locks still has the pid check.
+                // SAFETY: flock on a descriptor this function owns.
+                unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) };
+                return Ok((path, file));
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::new(std::io::ErrorKind::AlreadyExists, "no free temporary file name beside it"))
+}
+
+/// The pid in a temporary file's name, if `name` is exactly one of ours.
+fn temp_owner(name: &str) -> Option<i32> {
+    let middle = name.strip_prefix(TEMP_PREFIX)?.strip_suffix(TEMP_SUFFIX)?;
+    let (pid, n) = middle.split_once('-')?;
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    if !digits(pid) || !digits(n) {
+        return None;
+    }
+    pid.parse().ok().filter(|&pid| pid > 0)
+}
+
+/// Whether no process `pid` exists (a process of another user still exists: EPERM).
+fn is_dead(pid: i32) -> bool {
+    // SAFETY: signal 0 sends nothing; it only asks whether the process exists.
+    let failed = unsafe { libc::kill(pid, 0) } == -1;
+    failed && std::io::Error::last_os_error().raw_os_error() == Some(libc::ESRCH)
+}
+
+/// Removes the temporary files a killed run (SIGKILL, a crash, a power cut) left in `folder`:
+/// ours by name, of a process that no longer exists, and not locked by a live one (a pid in
+/// another pid namespace may look dead here). Anything else is left alone; failures are ignored.
+fn remove_stale_temporaries(folder: &Path) {
+    let Ok(entries) = std::fs::read_dir(folder) else { return };
+    for entry in entries.flatten() {
+        let name = entry.file_name();
+        if name.to_str().and_then(temp_owner).is_some_and(is_dead) {
+            remove_if_unlocked(&entry.path());
+        }
+    }
+}
+
+/// Removes `path` if it is a regular file that no process holds locked.
+fn remove_if_unlocked(path: &Path) {
+    use std::os::fd::AsRawFd;
+    use std::os::unix::fs::OpenOptionsExt;
+    let open = std::fs::OpenOptions::new().read(true).custom_flags(libc::O_NOFOLLOW | libc::O_NONBLOCK).open(path);
+    let Ok(file) = open else { return };
+    // SAFETY: flock on a descriptor this function owns.
+    if file.metadata().is_ok_and(|m| m.is_file())
+        && unsafe { libc::flock(file.as_raw_fd(), libc::LOCK_EX | libc::LOCK_NB) } == 0
+    {
+        let _ = std::fs::remove_file(path);
+    }
+}
+
 /// The temporary file an output is written to: removed when dropped (an error, a panic),
 /// unless kept once renamed into place.
 struct TempPath {
@@ -159,28 +317,14 @@ struct TempPath {
     kept: bool,
 }
 
-impl TempFile {
-    /// Creates `.NAME.cardinal-tess-PID[-N].tmp` beside `path`, never following or reusing an
-    /// existing file (a link planted there is not written through).
-    fn create_beside(path: &Path, name: &str) -> std::io::Result<(TempPath, File)> {
-        let pid = std::process::id();
-        for n in 0..100 {
-            let suffix = if n == 0 { String::new() } else { format!("-{n}") };
-            let temp = path.with_file_name(format!(".{name}.cardinal-tess-{pid}{suffix}.tmp"));
-            match std::fs::OpenOptions::new().write(true).create_new(true).open(&temp) {
-                Ok(file) => {
-                    unfinished_push(&temp);
-                    return Ok((TempPath { path: temp, kept: false }, file));
-                }
-                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-                Err(e) => return Err(e),
-            }
-        }
-        Err(std::io::Error::new(std::io::ErrorKind::AlreadyExists, "no free temporary file name beside it"))
-    }
-}
-
 impl TempPath {
+    /// Creates a temporary file in `folder`, removed on Ctrl-C or SIGTERM until finished.
+    fn create_in(folder: &Path) -> std::io::Result<(TempPath, File)> {
+        let (path, file) = create_temp(folder)?;
+        unfinished_push(&path);
+        Ok((TempPath { path, kept: false }, file))
+    }
+
     /// The file is in place: nothing to remove.
     fn keep(mut self) {
         self.kept = true;
@@ -196,22 +340,20 @@ impl Drop for TempPath {
     }
 }
 
-/// A scratch file that is removed when dropped: the parts of an output assembled at the end.
+/// A scratch file: the parts of an output assembled at the end, or a copy of an input that
+/// must be read out of order. It has no name: it is removed as soon as it is made, so the
+/// system reclaims it however the process ends (even SIGKILL); it is read back through its
+/// open handle.
 pub struct TempFile {
-    path: PathBuf,
     file: BufWriter<File>,
 }
 
 impl TempFile {
-    /// Creates an empty scratch file in `folder`; `label` goes into its name.
-    pub fn new(folder: &Path, label: &str) -> std::io::Result<TempFile> {
-        use std::sync::atomic::{AtomicU32, Ordering};
-        static NEXT: AtomicU32 = AtomicU32::new(0);
-        let n = NEXT.fetch_add(1, Ordering::Relaxed);
-        let path = folder.join(format!(".cardinal-tess-{}-{n}-{label}.tmp", std::process::id()));
-        let file = std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path)?;
-        unfinished_push(&path);
-        Ok(TempFile { path, file: BufWriter::with_capacity(1 << 16, file) })
+    /// Creates an empty, already removed, scratch file in `folder` (so on its file system).
+    pub fn new(folder: &Path) -> std::io::Result<TempFile> {
+        let (path, file) = create_temp(folder)?;
+        std::fs::remove_file(&path)?;
+        Ok(TempFile { file: BufWriter::with_capacity(1 << 16, file) })
     }
 
     /// Where new bytes go.
@@ -234,14 +376,8 @@ impl TempFile {
         std::io::copy(&mut std::io::BufReader::with_capacity(1 << 16, &*file), out)
     }
 
-    pub fn path(&self) -> &Path {
-        &self.path
-    }
-}
-
-impl Drop for TempFile {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_file(&self.path);
-        finished(&self.path);
+    /// The file with everything written, to read by position.
+    pub fn into_file(self) -> std::io::Result<File> {
+        self.file.into_inner().map_err(|e| e.into_error())
     }
 }

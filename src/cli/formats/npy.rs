@@ -106,22 +106,28 @@ pub struct Header {
     pub shape: Vec<u64>,
 }
 
+/// A read that ends early is `cut_short`; any other failure is the reader's own (compressed
+/// data that does not inflate, a disk error), said as it is.
+fn short(e: io::Error, cut_short: &str) -> String {
+    if e.kind() == io::ErrorKind::UnexpectedEof { cut_short.to_string() } else { e.to_string() }
+}
+
 /// Reads the magic, version and header dictionary. Errors say what is wrong, without a file name.
 pub fn read_header(r: &mut dyn Read) -> Result<Header, String> {
     let mut magic = [0u8; 8];
-    r.read_exact(&mut magic).map_err(|_| "it is not an .npy array (too short)".to_string())?;
+    r.read_exact(&mut magic).map_err(|e| short(e, "it is not an .npy array (too short)"))?;
     if &magic[..6] != b"\x93NUMPY" {
         return Err("it is not an .npy array (no \\x93NUMPY magic)".to_string());
     }
     let len = match magic[6] {
         1 => {
             let mut b = [0u8; 2];
-            r.read_exact(&mut b).map_err(|_| "its header is cut short".to_string())?;
+            r.read_exact(&mut b).map_err(|e| short(e, "its header is cut short"))?;
             u16::from_le_bytes(b) as usize
         }
         2 | 3 => {
             let mut b = [0u8; 4];
-            r.read_exact(&mut b).map_err(|_| "its header is cut short".to_string())?;
+            r.read_exact(&mut b).map_err(|e| short(e, "its header is cut short"))?;
             u32::from_le_bytes(b) as usize
         }
         v => return Err(format!("its .npy format version {v} is not one NumPy writes (1, 2 or 3)")),
@@ -130,7 +136,7 @@ pub fn read_header(r: &mut dyn Read) -> Result<Header, String> {
         return Err(format!("its header of {len} bytes is longer than {MAX_HEADER}"));
     }
     let mut text = vec![0u8; len];
-    r.read_exact(&mut text).map_err(|_| "its header is cut short".to_string())?;
+    r.read_exact(&mut text).map_err(|e| short(e, "its header is cut short"))?;
     let text = String::from_utf8(text).map_err(|_| "its header is not text".to_string())?;
     parse_header(&text)
 }

@@ -10,8 +10,10 @@
 //! (`zip_store.rs`, ZIP64 where sizes or offsets pass 4 GiB).
 
 use std::fs::File;
-use std::io::{self, BufReader, Read, Write};
+use std::io::{self, BufReader, Read, Seek, SeekFrom, Write};
+use std::os::unix::fs::FileExt;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use cardinal_tess::{Dims, Ends, Error, Tessellation};
 use zip::ZipArchive;
@@ -22,41 +24,71 @@ use crate::cli::formats::zip_store::{StoredZip, ZIP64_ABOVE};
 use crate::cli::formats::{ChunkWriter, Source, quote};
 use crate::cli::output_file::TempFile;
 
-/// Streams curves out of an `.npz`; stdin is first copied to a scratch file (zip needs to seek).
+/// Streams curves out of an `.npz`; stdin, a FIFO or any other input that is not a regular
+/// file is first copied to a scratch file (zip needs to seek).
 pub fn reader(source: &Source, ends: Ends, budget: ChunkBudget, progress: &BytesRead) -> Result<Threaded, String> {
     let name = source.name.clone();
-    let (path, scratch) = match &source.path {
-        Some(path) => (path.clone(), None),
-        None => {
-            let mut temp = TempFile::new(&std::env::temp_dir(), "stdin.npz")
-                .map_err(|e| format!("cannot store stdin to read it as .npz: {e}"))?;
-            let mut input = source.open(progress)?;
-            io::copy(&mut input, temp.writer())
-                .and_then(|_| temp.writer().flush())
-                .map_err(|e| format!("cannot store stdin to read it as .npz: {e}"))?;
-            (temp.path().to_path_buf(), Some(temp))
-        }
+    // A path that is missing is opened as a file, to fail saying so.
+    let file_path = source.path.as_ref().filter(|p| !std::fs::metadata(p).is_ok_and(|m| !m.is_file()));
+    let copied = file_path.is_none();
+    let file = match file_path {
+        Some(path) => File::open(path).map_err(|e| format!("cannot read {name}: {e}"))?,
+        None => copy_to_scratch(source, progress)?,
     };
-    // Two handles, one per array, opened now: the stdin copy is then removed at once (open
-    // handles keep its data), so no exit path can leave it behind.
-    let open = || File::open(&path).map_err(|e| format!("cannot read {name}: {e}"));
-    let files = (open()?, open()?);
-    drop(scratch);
-    // Reading stdin already counted its bytes; a file is counted as its points are read.
-    let counter = if source.path.is_none() { BytesRead::default() } else { progress.clone() };
+    // Two handles, one per array, each with its own position in the one file.
+    let file = Arc::new(file);
+    let files = (At { file: file.clone(), pos: 0 }, At { file, pos: 0 });
+    // Copying already counted the bytes; a file is counted as its points are read.
+    let counter = if copied { BytesRead::default() } else { progress.clone() };
     Ok(Threaded::spawn(move |emit| read_archive(files, &name, ends, budget, &counter, emit)))
+}
+
+/// Copies the whole input into a nameless scratch file in the system's temporary folder.
+fn copy_to_scratch(source: &Source, progress: &BytesRead) -> Result<File, String> {
+    let failed = |e: io::Error| format!("cannot store {} to read it as .npz: {e}", source.name);
+    let mut input = source.open(progress)?;
+    let mut temp = TempFile::new(&std::env::temp_dir()).map_err(failed)?;
+    io::copy(&mut input, temp.writer()).map_err(failed)?;
+    temp.into_file().map_err(failed)
+}
+
+/// A reading position in a file shared with another: the two arrays are read side by side.
+struct At {
+    file: Arc<File>,
+    pos: u64,
+}
+
+impl Read for At {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.file.read_at(buf, self.pos)?;
+        self.pos += n as u64;
+        Ok(n)
+    }
+}
+
+impl Seek for At {
+    fn seek(&mut self, to: SeekFrom) -> io::Result<u64> {
+        let (base, delta) = match to {
+            SeekFrom::Start(pos) => (pos, 0),
+            SeekFrom::Current(delta) => (self.pos, delta),
+            SeekFrom::End(delta) => (self.file.metadata()?.len(), delta),
+        };
+        let before_start = || io::Error::new(io::ErrorKind::InvalidInput, "seek before the start of the file");
+        self.pos = base.checked_add_signed(delta).ok_or_else(before_start)?;
+        Ok(self.pos)
+    }
 }
 
 /// The two arrays of an input archive, each read through its own handle on the file.
 fn read_archive(
-    (offsets_handle, points_handle): (File, File),
+    (offsets_handle, points_handle): (At, At),
     name: &str,
     ends: Ends,
     budget: ChunkBudget,
     progress: &BytesRead,
     emit: &Emit,
 ) -> Result<(), String> {
-    let open = |file: File, count: BytesRead| -> Result<ZipArchive<Counting<File>>, String> {
+    let open = |file: At, count: BytesRead| -> Result<ZipArchive<Counting<At>>, String> {
         ZipArchive::new(Counting { inner: file, count }).map_err(|e| format!("{name} is not a NumPy .npz archive: {e}"))
     };
     // Progress counts the points' side only: it is nearly all of the file.
@@ -64,7 +96,7 @@ fn read_archive(
         (open(offsets_handle, BytesRead::default())?, open(points_handle, progress.clone())?);
     // numpy.load takes `points` for the array `points` before `points.npy`; readers that try
     // `points.npy` first read another array from the same archive, so one holding both is refused.
-    let entry = |zip: &ZipArchive<Counting<File>>, array: &str| -> Result<String, String> {
+    let entry = |zip: &ZipArchive<Counting<At>>, array: &str| -> Result<String, String> {
         let (npy, bare) = (format!("{array}.npy"), array.to_string());
         match (zip.index_for_name(&npy).is_some(), zip.index_for_name(&bare).is_some()) {
             (true, true) => Err(format!(
@@ -125,7 +157,10 @@ fn read_archive(
     let mut points = Values::new(points, points_header.dtype);
     let cut_short = |array: &str, e: io::Error| {
         let entry = if array == "points" { &points_name } else { &offsets_name };
-        format!("{name}: array `{array}` is cut short or unreadable (entry `{}`: {e})", quote(entry))
+        match Corrupt::of(&e) {
+            Some(corrupt) => format!("{name}: array `{array}`: {corrupt}"),
+            None => format!("{name}: array `{array}` is cut short or unreadable (entry `{}`: {e})", quote(entry)),
+        }
     };
 
     let first = offsets.next_integer().map_err(|e| cut_short("offsets", e))?;
@@ -178,8 +213,8 @@ fn read_archive(
     // An entry's CRC-32 is known only at its end (bytes a buffer holds unread were hashed as
     // they came in): both are checked before the last chunk goes out, and a mismatch ends the
     // job with an error, which removes the output however many chunks it already holds.
-    offsets.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `offsets` {e}"))?;
-    points.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `points` {e}"))?;
+    offsets.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `offsets`{e}"))?;
+    points.into_inner().into_inner().verify().map_err(|e| format!("{name}: array `points`{e}"))?;
     match builder.take_last() {
         Some(chunk) => emit.send(chunk).map_err(|_| "the reader was closed".to_string()),
         None => Ok(()),
@@ -189,18 +224,19 @@ fn read_archive(
 /// An archive entry as it is read, with the CRC-32 of what has passed, to check against the
 /// archive's at the end.
 struct Checked<'a> {
-    file: zip::read::ZipFile<'a, Counting<File>>,
+    file: zip::read::ZipFile<'a, Counting<At>>,
     crc: crc32fast::Hasher,
     read: u64,
 }
 
 impl<'a> Checked<'a> {
-    fn new(file: zip::read::ZipFile<'a, Counting<File>>) -> Self {
+    fn new(file: zip::read::ZipFile<'a, Counting<At>>) -> Self {
         Checked { file, crc: crc32fast::Hasher::new(), read: 0 }
     }
 
     /// Reads what is left of the entry (bytes past the array's data included) and compares
-    /// the CRC-32 of all of it with the archive's; the error is the rest of a sentence.
+    /// the CRC-32 of all of it with the archive's; the error is the rest of a sentence, from
+    /// right after the array's name.
     fn verify(mut self) -> Result<(), String> {
         let drained = io::copy(&mut self, &mut io::sink());
         let (entry, size) = (quote(self.file.name()), self.file.size());
@@ -208,19 +244,52 @@ impl<'a> Checked<'a> {
         // The zip crate fails the read at the end of an entry whose CRC-32 is wrong: with all of
         // the entry read, a mismatch is the CRC's; before that, the error is the data's.
         match drained {
-            Err(e) if self.read < size => Err(format!("is cut short or unreadable (entry `{entry}`: {e})")),
+            Err(e) if Corrupt::of(&e).is_some() => Err(format!(": {e}")),
+            Err(e) if self.read < size => Err(format!(" is cut short or unreadable (entry `{entry}`: {e})")),
             _ if found != expected => Err(format!(
-                "is corrupt: entry `{entry}` fails its CRC-32 check (the archive records {expected:08x}, its data gives {found:08x})"
+                " is corrupt: entry `{entry}` fails its CRC-32 check (the archive records {expected:08x}, its data gives {found:08x})"
             )),
-            Err(e) => Err(format!("is unreadable (entry `{entry}`: {e})")),
+            Err(e) => Err(format!(" is unreadable (entry `{entry}`: {e})")),
             Ok(_) => Ok(()),
         }
     }
+
+    /// A compressed entry that fails before its end has compressed data that does not inflate
+    /// (a bad CRC-32 fails only at the end): said so, naming the entry, rather than leaving the
+    /// reader to call the array too short.
+    fn inflate_failed(&self, e: io::Error) -> io::Error {
+        if self.file.compression() == zip::CompressionMethod::Stored || self.read >= self.file.size() {
+            return e;
+        }
+        let entry = quote(self.file.name());
+        io::Error::new(
+            io::ErrorKind::InvalidData,
+            Corrupt(format!("the compressed data of entry `{entry}` is corrupt ({e})")),
+        )
+    }
 }
+
+/// Compressed data that does not inflate: a sentence fragment naming the entry.
+#[derive(Debug)]
+struct Corrupt(String);
+
+impl Corrupt {
+    fn of(e: &io::Error) -> Option<&Corrupt> {
+        e.get_ref()?.downcast_ref::<Corrupt>()
+    }
+}
+
+impl std::fmt::Display for Corrupt {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for Corrupt {}
 
 impl Read for Checked<'_> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
-        let n = self.file.read(buf)?;
+        let n = self.file.read(buf).map_err(|e| self.inflate_failed(e))?;
         self.crc.update(&buf[..n]);
         self.read += n as u64;
         Ok(n)
@@ -240,7 +309,7 @@ struct Array {
 
 impl Array {
     fn new(scratch: &Path, name: &'static str, dtype: DType, columns: usize) -> io::Result<Array> {
-        Ok(Array { name, dtype, columns, data: TempFile::new(scratch, name)?, crc: crc32fast::Hasher::new() })
+        Ok(Array { name, dtype, columns, data: TempFile::new(scratch)?, crc: crc32fast::Hasher::new() })
     }
 
     fn write(&mut self, bytes: &[u8]) -> io::Result<()> {

@@ -20,7 +20,7 @@ pub struct Writer<'a> {
 
 impl<'a> Writer<'a> {
     pub fn new(out: &'a mut dyn Write, scratch: &Path) -> io::Result<Self> {
-        let body = TempFile::new(scratch, "svg-body")?;
+        let body = TempFile::new(scratch)?;
         Ok(Writer { out, body, bounds: Bounds::default() })
     }
 }
