@@ -112,7 +112,7 @@ struct SvgWriter {
 
 impl SvgWriter {
     fn new(scratch: &std::path::Path) -> std::io::Result<Self> {
-        Ok(SvgWriter { body: TempFile::new(scratch, "bezier-svg")?, bounds: Bounds::default() })
+        Ok(SvgWriter { body: TempFile::new(scratch)?, bounds: Bounds::default() })
     }
 }
 

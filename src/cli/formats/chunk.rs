@@ -10,6 +10,8 @@ use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, Tessellation};
 
+use crate::cli::output_file::TempFile;
+
 /// Curves read from the input, in input order, with each curve's id.
 ///
 /// A curve too long for one chunk is cut at segment boundaries into pieces, each a `phantom`
@@ -188,7 +190,7 @@ struct OpenCurve {
 /// happens to the process.
 struct Spool {
     first_two: Vec<f32>,
-    file: io::BufWriter<File>,
+    file: TempFile,
 }
 
 /// A long closed curve handed out piece by piece from its spool, once its last point is known.
@@ -256,7 +258,7 @@ impl ChunkBuilder {
         while !coords.is_empty() {
             let curve = self.curve.as_mut().expect("open");
             if let Some(spool) = &mut curve.spool {
-                spool.file.write_all(bytemuck::cast_slice(coords))?;
+                spool.file.writer().write_all(bytemuck::cast_slice(coords))?;
                 return Ok(());
             }
             let room = limit.saturating_sub(curve.coords.len()).max(d).min(coords.len());
@@ -317,8 +319,8 @@ impl ChunkBuilder {
     fn start_spool(&mut self) -> Result<(), PushError> {
         let d = self.dims.count();
         let curve = self.curve.as_mut().expect("open");
-        let mut file = io::BufWriter::with_capacity(1 << 16, unlinked_scratch()?);
-        file.write_all(bytemuck::cast_slice(&curve.coords[2 * d..]))?;
+        let mut file = TempFile::new(&std::env::temp_dir())?;
+        file.writer().write_all(bytemuck::cast_slice(&curve.coords[2 * d..]))?;
         let first_two = curve.coords[..2 * d].to_vec();
         curve.coords = Vec::new();
         curve.spool = Some(Spool { first_two, file });
@@ -360,7 +362,7 @@ impl ChunkBuilder {
     /// Starts handing out a spooled closed curve: the window is [P_{n-1}, P0, .., P_{n-1}, P0, P1].
     fn replay_spool(&mut self, id: i64, points: u64, spool: Spool) -> Result<(), PushError> {
         let d = self.dims.count();
-        let file = spool.file.into_inner().map_err(|e| e.into_error())?;
+        let file = spool.file.into_file()?;
         let mut file = io::BufReader::with_capacity(1 << 16, file);
         file.seek(io::SeekFrom::End(-(4 * d as i64)))?;
         let mut last = vec![0f32; d];
@@ -430,17 +432,6 @@ impl ChunkBuilder {
         self.handed_out |= next.is_some();
         Ok(next)
     }
-}
-
-/// A scratch file in the system's temporary folder, unlinked at once: only its handle keeps it.
-fn unlinked_scratch() -> io::Result<File> {
-    use std::sync::atomic::{AtomicU32, Ordering};
-    static NEXT: AtomicU32 = AtomicU32::new(0);
-    let n = NEXT.fetch_add(1, Ordering::Relaxed);
-    let path = std::env::temp_dir().join(format!(".ct-{}-{n}.spool", std::process::id()));
-    let file = std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path)?;
-    std::fs::remove_file(&path)?;
-    Ok(file)
 }
 
 /// Bytes of input consumed so far, shared with the progress bar.

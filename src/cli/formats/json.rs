@@ -421,7 +421,7 @@ impl ChunkWriter for Writer<'_> {
                     write!(out, "{{\"curve\":{id},\"points\":[")?;
                     let spool = tangents.is_some() && !input.ends_here(c);
                     OpenCurve {
-                        tangents: if spool { Some(TempFile::new(&self.scratch, "json-tangents")?) } else { None },
+                        tangents: if spool { Some(TempFile::new(&self.scratch)?) } else { None },
                         ..Default::default()
                     }
                 }
