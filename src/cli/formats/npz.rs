@@ -81,6 +81,37 @@ impl Seek for At {
     }
 }
 
+/// The most entries an input archive may hold: a NumPy archive has a few arrays, and the zip
+/// reader keeps every entry's record in memory (two million empty entries took 1.95 GB).
+const MAX_ENTRIES: u64 = 1024;
+
+/// The entry count an archive's end-of-central-directory record declares (its ZIP64 form when
+/// the classic one says 0xFFFF), or `None` when there is no such record (the zip reader then
+/// says what is wrong).
+fn declared_entries(file: &File) -> Option<u64> {
+    const EOCD: [u8; 4] = *b"PK\x05\x06";
+    const ZIP64_LOCATOR: [u8; 4] = *b"PK\x06\x07";
+    const ZIP64_EOCD: [u8; 4] = *b"PK\x06\x06";
+    let len = file.metadata().ok()?.len();
+    // The record is 22 bytes plus a comment of at most 65535.
+    let tail_len = len.min(22 + 65535);
+    let mut tail = vec![0u8; tail_len as usize];
+    file.read_exact_at(&mut tail, len - tail_len).ok()?;
+    let at = (0..tail.len().checked_sub(21)?).rev().find(|&i| tail[i..i + 4] == EOCD)?;
+    let entries = u16::from_le_bytes([tail[at + 10], tail[at + 11]]);
+    if entries != u16::MAX {
+        return Some(u64::from(entries));
+    }
+    let locator = tail.get(at.checked_sub(20)?..at)?;
+    if locator[..4] != ZIP64_LOCATOR {
+        return Some(u64::from(entries));
+    }
+    let record_at = u64::from_le_bytes(locator[8..16].try_into().ok()?);
+    let mut record = [0u8; 40];
+    file.read_exact_at(&mut record, record_at).ok()?;
+    (record[..4] == ZIP64_EOCD).then(|| u64::from_le_bytes(record[32..40].try_into().expect("8 bytes")))
+}
+
 /// The two arrays of an input archive, each read through its own handle on the file.
 fn read_archive(
     (offsets_handle, points_handle): (At, At),
@@ -90,6 +121,11 @@ fn read_archive(
     progress: &BytesRead,
     emit: &Emit,
 ) -> Result<(), String> {
+    if let Some(entries) = declared_entries(&offsets_handle.file).filter(|&n| n > MAX_ENTRIES) {
+        return Err(format!(
+            "{name} holds {entries} entries, more than the {MAX_ENTRIES} a NumPy archive of curves needs; keep only `points` and `offsets`"
+        ));
+    }
     let open = |file: At, count: BytesRead| -> Result<ZipArchive<Counting<At>>, String> {
         ZipArchive::new(Counting { inner: file, count }).map_err(|e| format!("{name} is not a NumPy .npz archive: {e}"))
     };

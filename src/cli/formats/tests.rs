@@ -629,3 +629,28 @@ fn a_json_curve_named_after_too_many_points_is_refused_saying_why() {
     let short = "[{\"points\":[[0,0],[1,1]],\"curve\":5}]";
     assert_eq!(curves_of(&read_chunks(json_reader(short.as_bytes(), PIECES)).unwrap())[0].0, 5);
 }
+
+#[test]
+fn an_archive_of_many_entries_is_refused_before_its_directory_is_read() {
+    use super::zip_store::StoredZip;
+    let dir = scratch("npz-entries");
+    for zip64_above in [u64::MAX, 0] {
+        for entries in [1000, 2000] {
+            let mut bytes = Vec::new();
+            let mut zip = StoredZip::new(&mut bytes, zip64_above);
+            for e in 0..entries {
+                zip.add(&format!("e{e}"), 0, 0, |_| Ok(0)).unwrap();
+            }
+            zip.finish().unwrap();
+            let error = match npz_reader(&bytes, &dir, TINY) {
+                Ok(reader) => read_chunks(reader).err().unwrap(),
+                Err(e) => e,
+            };
+            if entries > 1024 {
+                assert!(error.contains(&format!("holds {entries} entries, more than the 1024")), "{error}");
+            } else {
+                assert!(error.contains("has no array `offsets`"), "{error}");
+            }
+        }
+    }
+}
