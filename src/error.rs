@@ -76,6 +76,32 @@ pub enum Error {
         /// The offending value.
         value: f32,
     },
+    /// New coordinates for a batch in place are not as many as it holds (moving points keeps
+    /// the topology: curves, their sizes and the dimension).
+    #[error(
+        "{found} coordinates were given to move a batch that holds {expected} (moving points keeps every curve's size)"
+    )]
+    CoordinateCountChanged {
+        /// The coordinates the batch holds.
+        expected: usize,
+        /// The coordinates given.
+        found: usize,
+    },
+    /// The device lacks a limit or capability that [`crate::gpu::Tessellator`] needs.
+    #[error(
+        "the device's `{limit}` is {available}, but cardinal-tess needs at least {needed} (request Tessellator::required_limits())"
+    )]
+    DeviceTooLimited {
+        /// The name of the `wgpu::Limits` field.
+        limit: &'static str,
+        /// What the tessellator needs.
+        needed: u64,
+        /// What the device has.
+        available: u64,
+    },
+    /// The adapter lacks downlevel capabilities that [`crate::gpu::Tessellator`] needs.
+    #[error("the adapter lacks {0:?}, which cardinal-tess needs (compute shaders, and indirect execution to draw)")]
+    MissingDownlevelFlags(wgpu::DownlevelFlags),
     /// A curve has fewer points than its end mode needs.
     #[error("curve {curve} has {points} points but ends `{ends}` need at least {needed}")]
     CurveTooShort {

@@ -155,3 +155,97 @@ where
         push_window(coords, d, ends, out);
     }
 }
+
+/// The first window point of every curve, and the total: curve `c`'s window is
+/// `window_starts[c]..window_starts[c + 1]` of the batch's windows.
+pub(crate) fn window_starts(offsets: &[usize], ends: &[Ends]) -> Vec<usize> {
+    let mut starts = Vec::with_capacity(ends.len() + 1);
+    starts.push(0);
+    for (c, &e) in ends.iter().enumerate() {
+        starts.push(starts[c] + window_len(e, offsets[c + 1] - offsets[c]));
+    }
+    starts
+}
+
+/// Hands the batch's window points `range` to `sink` in order, as runs of whole points: the
+/// curves' own coordinates as slices of `coords` (no copy), and each phantom or wrapped point on
+/// its own, computed as [`push_window`] computes it in f32 (bit for bit). Allocates nothing, so
+/// a per-frame update can write the windows straight into the GPU's staging memory.
+pub(crate) fn for_window_runs(
+    coords: &[f32],
+    d: usize,
+    (offsets, ends, window_starts): (&[usize], &[Ends], &[usize]),
+    range: std::ops::Range<usize>,
+    mut sink: impl FnMut(&[f32]),
+) {
+    let mut c = window_starts.partition_point(|&s| s <= range.start).saturating_sub(1);
+    let mut w = range.start;
+    while w < range.end {
+        let (start, end) = (window_starts[c], window_starts[c + 1].min(range.end));
+        let curve = &coords[offsets[c] * d..offsets[c + 1] * d];
+        let n = offsets[c + 1] - offsets[c];
+        // The window index of P0: after the one phantom or wrapped point, if any.
+        let lead = usize::from(ends[c] != Ends::Phantom);
+        let mut i = w - start;
+        while i < end - start {
+            if (lead..lead + n).contains(&i) {
+                let run_end = (end - start).min(lead + n);
+                sink(&curve[(i - lead) * d..(run_end - lead) * d]);
+                i = run_end;
+            } else {
+                let mut point = [0f32; 4];
+                extra_window_point(curve, d, ends[c], i, &mut point[..d]);
+                sink(&point[..d]);
+                i += 1;
+            }
+        }
+        w = end;
+        c += 1;
+    }
+}
+
+/// Window point `i` of a curve that is not one of its own points: reflect's 2P0 - P1 and
+/// 2Pn-1 - Pn-2, clamp's repeated ends, closed's wrapped Pn-1, P0 and P1.
+fn extra_window_point(coords: &[f32], d: usize, ends: Ends, i: usize, out: &mut [f32]) {
+    let n = coords.len() / d;
+    let p = |k: usize| &coords[k * d..(k + 1) * d];
+    let reflect = |a: usize, b: usize, out: &mut [f32]| {
+        for (o, (pa, pb)) in out.iter_mut().zip(p(a).iter().zip(p(b))) {
+            *o = 2.0 * pa - pb;
+        }
+    };
+    match (ends, i) {
+        (Ends::Reflect, 0) => reflect(0, 1, out),
+        (Ends::Reflect, _) => reflect(n - 1, n - 2, out),
+        (Ends::Clamp, 0) => out.copy_from_slice(p(0)),
+        (Ends::Clamp, _) => out.copy_from_slice(p(n - 1)),
+        (Ends::Closed, 0) => out.copy_from_slice(p(n - 1)),
+        (Ends::Closed, _) => out.copy_from_slice(p(i - n - 1)),
+        (Ends::Phantom, _) => out.copy_from_slice(p(i)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn window_runs_spell_out_the_same_windows_as_push_window() {
+        let mut batch = CurveBatch::new(crate::spline::Dims::D3);
+        for (c, ends) in Ends::ALL.into_iter().cycle().take(9).enumerate() {
+            let coords: Vec<f32> = (0..3 * (4 + c)).map(|v| (v as f32 * 0.37 + c as f32).sin() * 1e3).collect();
+            batch.push_curve_flat(&coords, ends).unwrap();
+        }
+        let all: Vec<f32> = windows(&batch);
+        let starts = window_starts(batch.offsets(), batch.ends());
+        let total = *starts.last().unwrap();
+        for range in [0..total, 1..total - 1, 5..6, 17..40, total - 3..total] {
+            let mut found = Vec::new();
+            for_window_runs(batch.coords(), 3, (batch.offsets(), batch.ends(), &starts), range.clone(), |run| {
+                found.extend_from_slice(run)
+            });
+            let expected: Vec<u32> = all[range.start * 3..range.end * 3].iter().map(|v| v.to_bits()).collect();
+            assert_eq!(found.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), expected, "{range:?}");
+        }
+    }
+}

@@ -310,6 +310,16 @@ impl CurveBatch {
         let d = self.dims.count();
         self.offsets.windows(2).zip(&self.ends).map(move |(o, &e)| (&self.coords[o[0] * d..o[1] * d], e))
     }
+    /// Moves every point in place: `coords` replaces all coordinates (as many as the batch holds,
+    /// curve after curve), so curves, their sizes and end modes stay. Checked as a new batch would
+    /// be (finite, within [`MAX_COORDINATE`]; the error names the curve and point) before anything
+    /// changes. Allocates nothing: a per-frame path for moving curves.
+    pub fn set_coords(&mut self, coords: &[f32]) -> Result<()> {
+        check_moved(&self.offsets, self.dims.count(), self.coords.len(), coords)?;
+        self.coords.copy_from_slice(coords);
+        Ok(())
+    }
+
     /// Sets every curve's end mode, checking that each curve still has enough points.
     pub fn set_all_ends(&mut self, ends: Ends) -> Result<()> {
         let d = self.dims.count();
@@ -344,6 +354,22 @@ fn check_curve(curve: usize, coords: &[f32], dims: usize, ends: Ends) -> Result<
         });
     }
     check_curve_length(curve, coords.len() / dims, ends)
+}
+
+/// Checks coordinates that move the points of curves with `offsets` (`dims` per point, `held`
+/// values in all) in place: as many, each finite and within [`MAX_COORDINATE`].
+pub(crate) fn check_moved(offsets: &[usize], dims: usize, held: usize, coords: &[f32]) -> Result<()> {
+    if coords.len() != held {
+        return Err(Error::CoordinateCountChanged { expected: held, found: coords.len() });
+    }
+    let Some(i) = coords.iter().position(|v| v.is_nan() || v.abs() > MAX_COORDINATE) else { return Ok(()) };
+    let (point, value) = (i / dims, coords[i]);
+    let curve = offsets.partition_point(|&o| o <= point).saturating_sub(1);
+    let point = point - offsets[curve];
+    Err(match value.is_finite() {
+        true => Error::CoordinateOutOfRange { curve, point, value },
+        false => Error::NonFinitePoint { curve, point, value },
+    })
 }
 
 /// Checks that a curve of `points` points has enough for its end mode.

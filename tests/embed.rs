@@ -470,3 +470,129 @@ fn outputs_at_any_offset_write_their_points_and_nothing_else() {
         assert!(max_chunk_bytes == u64::MAX || prepared.chunk_count() > 2, "several chunks");
     }
 }
+
+/// Records `prepared` into `output` and reads the points back.
+fn record_and_read(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    tessellator: &Tessellator,
+    prepared: &PreparedBatch,
+    output: &GpuOutput,
+) -> Vec<u32> {
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, prepared, output).unwrap();
+    queue.submit([encoder.finish()]);
+    read_points(device, queue, output).iter().map(|v| v.to_bits()).collect()
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn moving_points_in_place_keeps_buffers_and_outputs_and_refuses_bad_values() {
+    let (context, _guard) = context();
+    let (device, queue) = (context.device(), context.queue());
+    // Small chunks: the windows of every chunk are built into staging memory on their own.
+    let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(4000);
+    for (dims, options) in [(2, TessellateOptions::DEFAULT), (3, TessellateOptions::DEFAULT.with_alpha(0.5))] {
+        let batch = sample_batch(60, dims, 21 + dims as u64);
+        let options = options.with_samples(5);
+        let mut prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+        assert!(prepared.chunk_count() > 3, "{} chunks", prepared.chunk_count());
+        let output = tessellator.create_output(device, queue, &prepared).unwrap();
+        let created = prepared.buffers_created();
+        let coords: Vec<f32> = batch.coords().iter().enumerate().map(|(i, v)| v + (i as f32 * 0.3).sin()).collect();
+        let mut moved = batch.clone();
+        moved.set_coords(&coords).unwrap();
+        tessellator.update_points(device, queue, &mut prepared, &coords).unwrap();
+        assert_eq!(prepared.buffers_created(), created, "moving points makes no GPU buffer");
+        let in_place = record_and_read(device, queue, &tessellator, &prepared, &output);
+        // The same bits as a batch prepared afresh from the moved points.
+        let fresh = tessellator.prepare(device, queue, &moved, &options).unwrap();
+        let fresh_output = tessellator.create_output(device, queue, &fresh).unwrap();
+        assert_eq!(in_place, record_and_read(device, queue, &tessellator, &fresh, &fresh_output));
+        assert_points_match(bytemuck::cast_slice(&in_place).to_vec(), &moved, &options);
+
+        // Bad values are refused naming curve and point, and nothing is written.
+        let point = moved.offsets()[7] + 2;
+        let mut bad = coords.clone();
+        bad[point * dims + 1] = f32::NAN;
+        let error = tessellator.update_points(device, queue, &mut prepared, &bad).unwrap_err();
+        assert!(matches!(error, Error::NonFinitePoint { curve: 7, point: 2, .. }), "{error:?}");
+        assert!(matches!(moved.set_coords(&bad), Err(Error::NonFinitePoint { curve: 7, point: 2, .. })));
+        bad[point * dims + 1] = 2e30;
+        let error = tessellator.update_points(device, queue, &mut prepared, &bad).unwrap_err();
+        assert!(matches!(error, Error::CoordinateOutOfRange { curve: 7, point: 2, .. }), "{error:?}");
+        let short = &coords[..coords.len() - dims];
+        let error = tessellator.update_points(device, queue, &mut prepared, short).unwrap_err();
+        assert_eq!(error, Error::CoordinateCountChanged { expected: coords.len(), found: coords.len() - dims });
+        assert_eq!(moved.coords(), coords.as_slice(), "a refused set_coords changes nothing");
+        assert_eq!(record_and_read(device, queue, &tessellator, &prepared, &output), in_place, "nothing written");
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn one_batch_recorded_into_two_outputs_fills_and_draws_both() {
+    let (context, _guard) = context();
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let batch = sample_batch(30, 2, 77);
+    let options = TessellateOptions::DEFAULT.with_samples(6);
+    let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    let own = tessellator.create_output(device, queue, &prepared).unwrap();
+    let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC;
+    let theirs_buffer = buffer(device, 40 + prepared.output_bytes() + 16, usage);
+    let theirs = tessellator.output_in(device, queue, &prepared, &theirs_buffer, 40).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, &prepared, &own).unwrap();
+    tessellator.record(&mut encoder, &prepared, &theirs).unwrap();
+    queue.submit([encoder.finish()]);
+    let (a, b) = (read_points(device, queue, &own), read_points(device, queue, &theirs));
+    assert_eq!(a, b);
+    assert_points_match(a, &batch, &options);
+    // Both draws use the batch's one set of arguments, which fit either output.
+    let indirect = prepared.indirect_buffer().unwrap();
+    let args: Vec<u32> = bytemuck::pod_collect_to_vec(&read_bytes(device, queue, indirect, 0, DRAW_ARGS_BUFFER_SIZE));
+    let at = DRAW_INDEXED_ARGS_OFFSET as usize / 4;
+    assert_eq!(args[at], prepared.index_count());
+    for output in [&own, &theirs] {
+        let draw = cardinal_tess::gpu::line_strip_draw(&prepared, output).unwrap();
+        assert_eq!(draw.indirect_offset, DRAW_INDEXED_ARGS_OFFSET);
+        assert_eq!(draw.index_format, wgpu::IndexFormat::Uint32);
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_device_without_compute_is_refused_naming_the_limit() {
+    use cardinal_tess::gpu::requirements::{check_adapter, check_limits, required_limits};
+    let _guard = gpu();
+    let instance = cardinal_tess::gpu::create_instance();
+    let adapter = cardinal_tess::gpu::adapter_candidates(&instance).into_iter().next().expect("an adapter");
+    check_adapter(&adapter).unwrap();
+    for limits in [required_limits(), wgpu::Limits::downlevel_defaults(), wgpu::Limits::defaults()] {
+        check_limits(&limits).unwrap();
+    }
+    // WebGL2's limits have no storage buffers: a device made with them cannot tessellate.
+    let (device, _queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        required_limits: wgpu::Limits::downlevel_webgl2_defaults(),
+        ..Default::default()
+    }))
+    .unwrap();
+    let error = Tessellator::new(&device).unwrap_err();
+    assert_eq!(
+        error,
+        Error::DeviceTooLimited { limit: "max_storage_buffers_per_shader_stage", needed: 4, available: 0 }
+    );
+    assert!(error.to_string().contains("required_limits"), "{error}");
+    // A device with the required limits works.
+    let (device, queue) = pollster::block_on(
+        adapter.request_device(&wgpu::DeviceDescriptor { required_limits: required_limits(), ..Default::default() }),
+    )
+    .unwrap();
+    let tessellator = Tessellator::new(&device).unwrap();
+    let batch = sample_batch(5, 2, 3);
+    let prepared = tessellator.prepare(&device, &queue, &batch, &TessellateOptions::DEFAULT).unwrap();
+    let output = tessellator.create_output(&device, &queue, &prepared).unwrap();
+    let points = record_and_read(&device, &queue, &tessellator, &prepared, &output);
+    assert_points_match(bytemuck::cast_slice(&points).to_vec(), &batch, &TessellateOptions::DEFAULT);
+}

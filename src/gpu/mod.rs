@@ -12,6 +12,7 @@ pub(crate) mod pipeline;
 mod prepared;
 pub mod preview;
 mod readback;
+pub mod requirements;
 pub(crate) mod store_limit;
 mod tessellator;
 
@@ -20,4 +21,6 @@ pub use context::{GpuContext, adapter_candidates, create_instance, preferred_bac
 pub use headless::{GpuTessellator, Pending};
 pub use output::GpuOutput;
 pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
-pub use tessellator::{Tessellator, draw_line_strips, vertex_buffer_layout, vertex_buffer_layout_xy};
+pub use tessellator::{
+    LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
+};

@@ -21,6 +21,8 @@ pub(crate) struct Topology {
     pub tangents: bool,
     pub offsets: Vec<usize>,
     pub ends: Vec<Ends>,
+    /// Derived: each curve's first window point (see `layout::window_starts`).
+    pub window_starts: Vec<usize>,
 }
 
 impl Topology {
@@ -40,6 +42,7 @@ impl Topology {
             tangents: options.tangents,
             offsets: batch.offsets().to_vec(),
             ends: batch.ends().to_vec(),
+            window_starts: crate::layout::window_starts(batch.offsets(), batch.ends()),
         }
     }
 }
@@ -106,8 +109,6 @@ pub struct PreparedBatch {
     pub(crate) options: TessellateOptions,
     pub(crate) buffers: BatchBuffers,
     pub(crate) buffers_created: u64,
-    /// The last upload's window points, kept to reuse the allocation.
-    pub(crate) windows: Vec<f32>,
 }
 
 impl PreparedBatch {
@@ -128,7 +129,6 @@ impl PreparedBatch {
                 draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
             },
             buffers_created: 0,
-            windows: Vec::new(),
         }
     }
 
@@ -167,8 +167,10 @@ impl PreparedBatch {
 
     /// Line-strip indices into the output (`wgpu::IndexFormat::Uint32`, primitive restart
     /// [`PRIMITIVE_RESTART`] between curves, closed curves closed by repeating their first point).
+    /// `None` while the batch is unprepared: its last update failed (a topology change that could
+    /// not be uploaded), so nothing may be drawn from it until an update succeeds.
     pub fn index_buffer(&self) -> Option<&wgpu::Buffer> {
-        self.buffers.indices.buffer()
+        self.drawable().and(self.buffers.indices.buffer())
     }
     /// Indices in the index buffer.
     pub fn index_count(&self) -> u32 {
@@ -177,8 +179,16 @@ impl PreparedBatch {
     /// Indirect draw arguments, written on the GPU by each record: a
     /// `wgpu::util::DrawIndexedIndirectArgs` at [`DRAW_INDEXED_ARGS_OFFSET`](crate::gpu::DRAW_INDEXED_ARGS_OFFSET)
     /// and a `wgpu::util::DrawIndirectArgs` at [`DRAW_ARGS_OFFSET`](crate::gpu::DRAW_ARGS_OFFSET).
+    /// `None` exactly when [`PreparedBatch::index_buffer`] is. The arguments depend on the batch
+    /// alone (its index and point counts), not on the output: a batch recorded into several
+    /// outputs draws each of them with the same arguments.
     pub fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
-        self.buffers.draw_args.buffer()
+        self.drawable().and(self.buffers.draw_args.buffer())
+    }
+
+    /// Whether the batch is prepared for drawing (every batch from `prepare` is, once ready).
+    fn drawable(&self) -> Option<()> {
+        self.ready().and_then(|r| r.draw.as_ref()).map(|_| ())
     }
 }
 

@@ -26,18 +26,84 @@ fn next_id() -> u64 {
 
 /// Tessellates prepared batches into outputs, recording into the caller's command encoder.
 ///
+/// A whole frame loop with the caller's own device, queue, line-strip pipeline and target
+/// (the device must meet [`Tessellator::new`]'s requirements):
+///
 /// ```no_run
-/// # fn frame(device: &wgpu::Device, queue: &wgpu::Queue, batch: &cardinal_tess::CurveBatch) -> cardinal_tess::Result<()> {
-/// use cardinal_tess::{TessellateOptions, gpu::Tessellator};
-/// let tessellator = Tessellator::new(device)?;                          // once
-/// let mut prepared = tessellator.prepare(device, queue, batch, &TessellateOptions::DEFAULT)?;
-/// let output = tessellator.create_output(device, queue, &prepared)?;  // STORAGE | VERTEX
-/// // each frame: update positions (same topology: no new buffers), record, draw, submit once
-/// tessellator.update(device, queue, &mut prepared, batch, &TessellateOptions::DEFAULT)?;
-/// let mut encoder = device.create_command_encoder(&Default::default());
-/// tessellator.record(&mut encoder, &prepared, &output)?;
-/// // ... a render pass drawing with cardinal_tess::gpu::draw_line_strips(&mut pass, &prepared, &output)
-/// queue.submit([encoder.finish()]);
+/// use cardinal_tess::gpu::{Tessellator, draw_line_strips, vertex_buffer_layout};
+/// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
+///
+/// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, target: &wgpu::TextureView) -> cardinal_tess::Result<()> {
+/// let curves = [[[0.0f32, 0.0], [0.5, 0.8], [1.0, 0.0], [1.5, 0.6]]];
+/// let mut batch = CurveBatch::from_curves(curves, Ends::Reflect)?;
+/// let options = TessellateOptions::DEFAULT;
+///
+/// // Once: the tessellator, the prepared batch, an output (STORAGE | VERTEX) and a pipeline.
+/// let tessellator = Tessellator::new(device)?;
+/// let mut prepared = tessellator.prepare(device, queue, &batch, &options)?;
+/// let output = tessellator.create_output(device, queue, &prepared)?;
+/// let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+///     label: Some("curves"),
+///     source: wgpu::ShaderSource::Wgsl(
+///         "@vertex fn vs(@location(0) p: vec2<f32>) -> @builtin(position) vec4<f32> {
+///              return vec4<f32>(p - vec2<f32>(0.75, 0.3), 0.0, 1.0);
+///          }
+///          @fragment fn fs() -> @location(0) vec4<f32> { return vec4<f32>(1.0, 1.0, 1.0, 1.0); }"
+///             .into(),
+///     ),
+/// });
+/// let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+///     label: Some("curves"),
+///     layout: None,
+///     vertex: wgpu::VertexState {
+///         module: &shader,
+///         entry_point: Some("vs"),
+///         compilation_options: Default::default(),
+///         buffers: &[Some(vertex_buffer_layout(batch.dims()))],
+///     },
+///     primitive: wgpu::PrimitiveState {
+///         topology: wgpu::PrimitiveTopology::LineStrip,
+///         // Restart between curves: one draw for every curve.
+///         strip_index_format: Some(wgpu::IndexFormat::Uint32),
+///         ..Default::default()
+///     },
+///     depth_stencil: None,
+///     multisample: Default::default(),
+///     fragment: Some(wgpu::FragmentState {
+///         module: &shader,
+///         entry_point: Some("fs"),
+///         compilation_options: Default::default(),
+///         targets: &[Some(wgpu::TextureFormat::Rgba8Unorm.into())],
+///     }),
+///     multiview_mask: None,
+///     cache: None,
+/// });
+///
+/// // Each frame: move the points in place (no allocation, no new buffer), record, draw, submit.
+/// let mut coords = batch.coords().to_vec();
+/// for frame in 0..60 {
+///     coords[1] = (frame as f32 * 0.1).sin() * 0.5;
+///     tessellator.update_points(device, queue, &mut prepared, &coords)?;
+///     let mut encoder = device.create_command_encoder(&Default::default());
+///     tessellator.record(&mut encoder, &prepared, &output)?;
+///     {
+///         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+///             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+///                 view: target,
+///                 depth_slice: None,
+///                 resolve_target: None,
+///                 ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
+///             })],
+///             ..Default::default()
+///         });
+///         pass.set_pipeline(&pipeline);
+///         draw_line_strips(&mut pass, &prepared, &output)?; // sets vertex slot 0 and the index buffer
+///     }
+///     queue.submit([encoder.finish()]);
+/// }
+/// // Or keep a CurveBatch in step: `batch.set_coords(&coords)?` then `update(.., &batch, ..)`.
+/// batch.set_coords(&coords)?;
+/// tessellator.update(device, queue, &mut prepared, &batch, &options)?;
 /// # Ok(()) }
 /// ```
 #[derive(Debug)]
@@ -67,7 +133,27 @@ pub(crate) struct Target<'a> {
 
 impl Tessellator {
     /// Compiles the pipelines on `device` (once; keep the tessellator).
+    ///
+    /// # Device requirements
+    /// No optional `wgpu::Features`. Downlevel capabilities
+    /// [`REQUIRED_DOWNLEVEL_FLAGS`](crate::gpu::requirements::REQUIRED_DOWNLEVEL_FLAGS): compute
+    /// shaders, and indirect execution (the indirect draw arguments, and
+    /// [`draw_line_strips`]). Limits [`required_limits`](crate::gpu::requirements::required_limits),
+    /// which `wgpu::Limits::downlevel_defaults()` and `defaults()` meet (WebGL2's do not: no
+    /// compute):
+    /// - 2 bind groups; per compute stage 4 storage buffers (window points and segment records,
+    ///   read; positions and tangents, written) and 2 uniform buffers (per-chunk parameters);
+    /// - `max_storage_buffer_binding_size` of at least 2 MiB (batches are cut into chunks that
+    ///   fit the device's binding size, each holding at least one segment);
+    /// - workgroups of 64 invocations along x, and up to 65535 workgroups a dimension.
+    ///
+    /// Outputs are written as storage and read as vertex buffers; draws use the index buffer with
+    /// primitive restart. `new` checks the device's limits and returns
+    /// [`Error::DeviceTooLimited`] naming the first that falls short; the downlevel flags belong
+    /// to the adapter, so check them before making the device with
+    /// [`check_adapter`](crate::gpu::requirements::check_adapter).
     pub fn new(device: &wgpu::Device) -> Result<Self> {
+        crate::gpu::requirements::check_limits(&device.limits())?;
         // wgpu's GL backend never turns primitive restart on; draw_line_strips needs it.
         crate::gpu::context::enable_strip_restart(device);
         Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
@@ -120,10 +206,37 @@ impl Tessellator {
         }
         options.validate()?;
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
-            return scoped(device, Probe::OnError, || write_points(queue, prepared, batch, options));
+            return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
         }
         let layout = Layout::new(batch, options)?;
         self.upload(device, queue, prepared, &Upload { batch, options, layout: &layout, drawable: true })
+    }
+
+    /// Moves the points of `prepared` in place, the per-frame path for moving curves: `coords`
+    /// are the batch's coordinates in its order (curve after curve, `dims` per point, as many as
+    /// it holds), so its topology stays. They are checked as a batch's are (finite, within
+    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE); the error names the curve and point) before
+    /// anything is written, then their windows are built straight into wgpu's staging memory
+    /// (`Queue::write_buffer_with`), with no heap allocation in this crate and no GPU buffer made.
+    /// Tension, alpha and samples stay as prepared (change them with [`Tessellator::update`]).
+    /// Outputs made for `prepared` stay valid. The same lost-device rule as `update` applies.
+    pub fn update_points(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedBatch,
+        coords: &[f32],
+    ) -> Result<()> {
+        if prepared.owner != self.id {
+            return Err(Error::ForeignTessellator);
+        }
+        let Some(ready) = prepared.ready() else {
+            return Err(Error::OutputMismatch("the batch was never prepared"));
+        };
+        let topology = &ready.topology;
+        let held = topology.offsets.last().copied().unwrap_or(0) * topology.dims.count();
+        crate::spline::check_moved(&topology.offsets, topology.dims.count(), held, coords)?;
+        scoped(device, Probe::OnError, || write_points(queue, prepared, coords, None))
     }
 
     /// Uploads a batch whose layout the caller made: only its points when the topology is the
@@ -139,7 +252,8 @@ impl Tessellator {
             r.topology.matches(upload.batch, upload.options) && (r.draw.is_some() || !upload.drawable)
         });
         if same {
-            return scoped(device, Probe::OnError, || write_points(queue, prepared, upload.batch, upload.options));
+            let (coords, options) = (upload.batch.coords(), Some(upload.options));
+            return scoped(device, Probe::OnError, || write_points(queue, prepared, coords, options));
         }
         // Until the rebuild completes the batch records nothing and fits no output made before.
         prepared.state = State::Unprepared;
@@ -211,7 +325,7 @@ impl Tessellator {
             chunks,
             draw: draw.transpose()?,
         };
-        write_chunk_points(queue, &prepared.buffers, &ready.chunks, &mut prepared.windows, batch, options);
+        write_chunk_points(queue, &prepared.buffers, &ready, batch.coords(), Some(options));
         prepared.options = *options;
         Ok(ready)
     }
@@ -452,47 +566,58 @@ impl Tessellator {
     }
 }
 
-/// Writes the window points and per-chunk parameters of `batch` into `prepared`'s buffers
-/// (its chunks already fit the batch's topology).
+/// Writes the window points of `coords` (and, with `options`, the per-chunk parameters) into
+/// `prepared`'s buffers (its chunks already fit the topology).
 fn write_points(
     queue: &wgpu::Queue,
     prepared: &mut PreparedBatch,
-    batch: &CurveBatch,
-    options: &TessellateOptions,
+    coords: &[f32],
+    options: Option<&TessellateOptions>,
 ) -> Result<()> {
     if let State::Ready(ready) = &prepared.state {
-        write_chunk_points(queue, &prepared.buffers, &ready.chunks, &mut prepared.windows, batch, options);
+        write_chunk_points(queue, &prepared.buffers, ready, coords, options);
     }
-    prepared.options = *options;
+    if let Some(options) = options {
+        prepared.options = *options;
+    }
     Ok(())
 }
 
-/// Per chunk: its parameters and window points, through `windows` (reused: a same-topology
-/// update allocates nothing here).
+/// Per chunk: its parameters (when `options` are given) and its window points, built from
+/// `coords` straight into wgpu's staging memory (`Queue::write_buffer_with`): no heap allocation
+/// in this crate.
 fn write_chunk_points(
     queue: &wgpu::Queue,
     buffers: &crate::gpu::prepared::BatchBuffers,
-    chunks: &[PreparedChunk],
-    windows: &mut Vec<f32>,
-    batch: &CurveBatch,
-    options: &TessellateOptions,
+    ready: &Ready,
+    coords: &[f32],
+    options: Option<&TessellateOptions>,
 ) {
-    let d = batch.dims().count();
-    layout::windows_into(batch, windows);
-    // Every slot's parameters in one write per chunk (each write_buffer allocates in wgpu).
-    let mut slots = [0u8; SLOTS * 256];
-    for c in chunks {
-        let stride = c.params_stride as usize;
-        let bytes = &mut slots[..SLOTS * stride];
-        for (i, slot) in
-            [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks].into_iter().enumerate()
-        {
-            let params = c.chunk.params(options, slot);
-            bytes[i * stride..i * stride + size_of::<Params>()].copy_from_slice(bytemuck::bytes_of(&params));
+    let topology = &ready.topology;
+    let d = topology.dims.count();
+    let curves = (topology.offsets.as_slice(), topology.ends.as_slice(), topology.window_starts.as_slice());
+    for c in &ready.chunks {
+        if let Some(options) = options {
+            // Every slot's parameters in one write per chunk (each write_buffer allocates in wgpu).
+            let mut slots = [0u8; SLOTS * 256];
+            let stride = c.params_stride as usize;
+            let bytes = &mut slots[..SLOTS * stride];
+            let kinds = [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks];
+            for (i, slot) in kinds.into_iter().enumerate() {
+                let params = c.chunk.params(options, slot);
+                bytes[i * stride..i * stride + size_of::<Params>()].copy_from_slice(bytemuck::bytes_of(&params));
+            }
+            queue.write_buffer(buffers.params.get(), c.params_offset, bytes);
         }
-        queue.write_buffer(buffers.params.get(), c.params_offset, bytes);
-        let points = &windows[c.chunk.points.start * d..c.chunk.points.end * d];
-        queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(points));
+        let Some(size) = wgpu::BufferSize::new(c.points.end - c.points.start) else { continue };
+        // None: a validation error, which the caller's error scope reports.
+        let Some(mut view) = queue.write_buffer_with(buffers.points.get(), c.points.start, size) else { continue };
+        let mut at = 0;
+        layout::for_window_runs(coords, d, curves, c.chunk.points.clone(), |run| {
+            let bytes: &[u8] = bytemuck::cast_slice(run);
+            view.slice(at..at + bytes.len()).copy_from_slice(bytes);
+            at += bytes.len();
+        });
     }
 }
 
@@ -522,16 +647,54 @@ pub fn vertex_buffer_layout_xy(dims: Dims) -> wgpu::VertexBufferLayout<'static> 
     wgpu::VertexBufferLayout { attributes: &XY_ATTRIBUTES, ..vertex_buffer_layout(dims) }
 }
 
+/// What [`draw_line_strips`] binds and draws, for callers who issue the draw themselves (for
+/// instance with their own vertex slot, or alongside other vertex buffers).
+#[derive(Debug)]
+pub struct LineStripDraw<'a> {
+    /// The output's positions, a vertex buffer (layout [`vertex_buffer_layout`]).
+    pub vertices: wgpu::BufferSlice<'a>,
+    /// The line-strip indices, with primitive restart between curves.
+    pub indices: wgpu::BufferSlice<'a>,
+    /// Always `wgpu::IndexFormat::Uint32`.
+    pub index_format: wgpu::IndexFormat,
+    /// The indirect arguments buffer ([`PreparedBatch::indirect_buffer`]).
+    pub indirect: &'a wgpu::Buffer,
+    /// Where its `wgpu::util::DrawIndexedIndirectArgs` are.
+    pub indirect_offset: u64,
+}
+
+/// The pieces of the line-strip draw of `output`: checked as [`draw_line_strips`] checks them.
+pub fn line_strip_draw<'a>(prepared: &'a PreparedBatch, output: &'a GpuOutput) -> Result<LineStripDraw<'a>> {
+    output.check_fits(prepared)?;
+    let (Some(indices), Some(indirect)) = (prepared.index_buffer(), prepared.indirect_buffer()) else {
+        return Err(Error::OutputMismatch("the batch was never prepared"));
+    };
+    Ok(LineStripDraw {
+        vertices: output.vertex_slice()?,
+        indices: indices.slice(..),
+        index_format: wgpu::IndexFormat::Uint32,
+        indirect,
+        indirect_offset: DRAW_INDEXED_ARGS_OFFSET,
+    })
+}
+
 /// Draws every curve of `output` as line strips in one indirect indexed draw. The pass's
 /// pipeline needs `PrimitiveTopology::LineStrip` with `strip_index_format: Some(Uint32)` and
 /// a vertex layout from [`vertex_buffer_layout`] at slot 0.
+///
+/// Pass state it changes: **vertex buffer slot 0** (the output's positions) and **the index
+/// buffer** (the batch's line-strip indices, `Uint32`); rebind them before drawing anything else
+/// that uses them in the same pass. It leaves the pipeline, bind groups, other vertex slots,
+/// viewport, scissor and blend constant as they were. To draw with other slots, take the pieces
+/// from [`line_strip_draw`] and issue the draw yourself.
+///
+/// The indirect arguments are written by [`Tessellator::record`] (or `record_in_pass`), so
+/// record before this draw is executed, in the same submission or an earlier one. They depend
+/// on the batch only: one batch recorded into several outputs draws each correctly.
 pub fn draw_line_strips(pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
-    output.check_fits(prepared)?;
-    let (Some(indices), Some(args)) = (prepared.index_buffer(), prepared.indirect_buffer()) else {
-        return Err(Error::OutputMismatch("the batch was never prepared"));
-    };
-    pass.set_vertex_buffer(0, output.vertex_slice()?);
-    pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
-    pass.draw_indexed_indirect(args, DRAW_INDEXED_ARGS_OFFSET);
+    let draw = line_strip_draw(prepared, output)?;
+    pass.set_vertex_buffer(0, draw.vertices);
+    pass.set_index_buffer(draw.indices, draw.index_format);
+    pass.draw_indexed_indirect(draw.indirect, draw.indirect_offset);
     Ok(())
 }
