@@ -1,8 +1,11 @@
-//! Cost per frame for embedders: `record` of a prepared batch (host time, heap allocations) and
-//! `update` when only point positions change (host time, GPU buffers created).
+//! Cost per frame for embedders: `record` of a prepared batch (host time, heap allocations),
+//! `update_points` (moving points in place) and `update` when only point positions change
+//! (host time, heap allocations, GPU buffers created).
 //!
-//! Targets: `record` under 10 microseconds with zero heap allocations; `update` with unchanged
-//! topology creates no GPU buffer. Allocations are counted by a counting global allocator.
+//! Targets: `record` under 10 microseconds with zero heap allocations; `update_points` with no
+//! heap allocation made by this crate (what it costs is wgpu's: the same calls made bare are
+//! counted beside it); no GPU buffer created by either update. Allocations are counted by a
+//! counting global allocator.
 //! `cargo bench --bench frame`
 
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -76,6 +79,10 @@ fn frame(c: &mut Criterion) {
     group.bench_function("update_same_topology", |b| {
         b.iter(|| tessellator.update(device, queue, &mut prepared, &moved, &options).unwrap())
     });
+    let moved_coords = moved.coords().to_vec();
+    group.bench_function("update_points", |b| {
+        b.iter(|| tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap())
+    });
     group.finish();
     // Let the queued writes go through before counting.
     queue.submit([]);
@@ -96,13 +103,38 @@ fn frame(c: &mut Criterion) {
     let buffers_before = prepared.buffers_created();
     let update_allocations =
         allocations_during(|| tessellator.update(device, queue, &mut prepared, &first, &options).unwrap());
+    tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap();
+    let points_allocations =
+        allocations_during(|| tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap());
+    // The wgpu calls update_points makes, made bare: three error scopes (out of memory,
+    // internal, validation), and per chunk one staging write of the chunk's window points.
+    let scratch = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: 1 << 20,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let chunks = prepared.chunk_count() as u64;
+    let wgpu_allocations = allocations_during(|| {
+        let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        for _ in 0..chunks {
+            drop(queue.write_buffer_with(&scratch, 0, wgpu::BufferSize::new(1024).unwrap()));
+        }
+        for scope in [validation, internal, oom] {
+            let _ = pollster::block_on(scope.pop());
+        }
+    });
     println!(
         "frame: {} points in {} chunk(s); record: {record_allocations} heap allocations \
          (an empty wgpu compute pass alone: {empty_pass_allocations}; record_in_pass into an open pass: \
-         {in_pass_allocations}); update with the same topology: {update_allocations} heap allocations, \
-         {} new GPU buffers",
+         {in_pass_allocations}); update with the same topology: {update_allocations} heap allocations; \
+         update_points: {points_allocations} heap allocations (the same wgpu calls made bare: \
+         {wgpu_allocations}, so {} made by this crate); {} new GPU buffers",
         prepared.point_count(),
         prepared.chunk_count(),
+        points_allocations.saturating_sub(wgpu_allocations),
         prepared.buffers_created() - buffers_before
     );
 }

@@ -1,6 +1,7 @@
 //! Embedding in a renderer's frame loop: create the tessellator once, prepare once, then each
-//! frame update the points (same topology: no new GPU buffers), record the tessellation and the
-//! draw into one encoder, and submit once. Headless here (a texture), a window works the same.
+//! frame move the points in place (`update_points`: no heap allocation in the crate, no new GPU
+//! buffer), record the tessellation and the draw into one encoder, and submit once. Headless
+//! here (a texture), a window works the same.
 //!
 //! `cargo run --release --example embed`
 
@@ -8,17 +9,21 @@ use cardinal_tess::gpu::preview::{LineRenderer, begin_clear_pass};
 use cardinal_tess::gpu::{GpuContext, Tessellator};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
-/// Waving strands: curve c's point i moves with time t.
-fn strands(t: f32) -> CurveBatch {
-    let curves = (0..64).map(|c| {
-        (0..8)
-            .map(|i| {
-                let x = -1.0 + i as f32 * 2.0 / 7.0;
-                [x, -0.9 + c as f32 * 0.028 + 0.08 * (3.0 * x + t + c as f32 * 0.2).sin()]
-            })
-            .collect::<Vec<[f32; 2]>>()
-    });
-    CurveBatch::from_curves(curves, Ends::Reflect).expect("valid strands")
+/// Waving strands at time t, written into `coords` (curve c's point i at 16 c + 2 i).
+fn wave(t: f32, coords: &mut [f32]) {
+    for (k, point) in coords.chunks_exact_mut(2).enumerate() {
+        let (c, i) = (k / 8, k % 8);
+        let x = -1.0 + i as f32 * 2.0 / 7.0;
+        point.copy_from_slice(&[x, -0.9 + c as f32 * 0.028 + 0.08 * (3.0 * x + t + c as f32 * 0.2).sin()]);
+    }
+}
+
+/// 64 strands of 8 points at time 0.
+fn strands() -> CurveBatch {
+    let mut coords = vec![0.0; 64 * 8 * 2];
+    wave(0.0, &mut coords);
+    let offsets = (0..=64).map(|c| c * 8).collect();
+    CurveBatch::from_flat(Dims::D2, coords, offsets, Ends::Reflect).expect("valid strands")
 }
 
 fn main() -> Result<(), cardinal_tess::Error> {
@@ -41,16 +46,19 @@ fn main() -> Result<(), cardinal_tess::Error> {
     // Once.
     let options = TessellateOptions::DEFAULT.with_samples(24);
     let tessellator = Tessellator::new(device)?;
-    let mut prepared = tessellator.prepare(device, queue, &strands(0.0), &options)?;
+    let batch = strands();
+    let mut prepared = tessellator.prepare(device, queue, &batch, &options)?;
     let output = tessellator.create_output(device, queue, &prepared)?;
     let lines = LineRenderer::new(device, Dims::D2, format)?;
     lines.set_view(queue, [-1.0, -1.0], [1.0, 1.0], [0.1, 0.3, 0.8, 1.0]);
     let buffers_after_setup = prepared.buffers_created();
 
     let frames = 120;
+    let mut coords = batch.coords().to_vec();
     let start = std::time::Instant::now();
     for frame in 0..frames {
-        tessellator.update(device, queue, &mut prepared, &strands(frame as f32 / 30.0), &options)?;
+        wave(frame as f32 / 30.0, &mut coords);
+        tessellator.update_points(device, queue, &mut prepared, &coords)?;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
         tessellator.record(&mut encoder, &prepared, &output)?;
         {
@@ -63,8 +71,8 @@ fn main() -> Result<(), cardinal_tess::Error> {
     device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| cardinal_tess::Error::DeviceLost(e.to_string()))?;
     let elapsed = start.elapsed();
     println!(
-        "{frames} frames of {} curves / {} points on {}: {:.2} ms per frame (update + record + draw + submit)",
-        strands(0.0).len(),
+        "{frames} frames of {} curves / {} points on {}: {:.2} ms per frame (update_points + record + draw + submit)",
+        batch.len(),
         prepared.point_count(),
         context.adapter_info().name,
         elapsed.as_secs_f64() * 1e3 / frames as f64
