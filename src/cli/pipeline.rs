@@ -1,4 +1,4 @@
-//! The streaming job behind `tessellate`: a reader thread parses chunks of whole curves, a
+//! The streaming job behind `tessellate`: a reader thread parses chunks of curves, a
 //! compute thread tessellates them on the chosen backend, and the calling thread writes them, in
 //! input order. Bounded channels keep at most a few chunks in memory and let parsing, the GPU and
 //! writing run at the same time; on the GPU the next chunk is uploaded and dispatched before the

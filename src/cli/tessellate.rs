@@ -1,5 +1,5 @@
 //! `cardinal-tess tessellate`: curves in (CSV, JSON, NPZ), points out (CSV, JSON, NPZ, SVG),
-//! streamed in chunks of whole curves.
+//! streamed in chunks of curves (a long curve in pieces cut at segment boundaries).
 
 use std::path::PathBuf;
 

@@ -8,7 +8,7 @@
 //!
 //! Output is the same array with, per curve, its id, points, and each point's segment and u
 //! (and tangents when asked): `[{"curve":7,"points":[[x,y],..],"segment":[0,..],"u":[0,..]}]`.
-//! Reading streams: a parser thread hands out chunks of whole curves as it goes.
+//! Reading streams: a parser thread hands out chunks of curves as it goes (long ones in pieces).
 
 use std::fmt;
 use std::io::{self, BufReader, Read, Write};

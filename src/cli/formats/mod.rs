@@ -1,5 +1,5 @@
 //! The data formats of `tessellate`: which one a path or flag names, and the readers and
-//! writers behind them. Readers hand out chunks of whole curves so that any input size runs in
+//! writers behind them. Readers hand out chunks of curves (long ones in pieces) so that any input runs in
 //! bounded memory; writers take one tessellated chunk at a time, in input order.
 
 pub mod chunk;
@@ -79,7 +79,7 @@ impl Source {
     }
 }
 
-/// Reads chunks of whole curves, in input order.
+/// Reads chunks of curves (long ones cut into pieces at segment boundaries), in input order.
 pub trait ChunkReader: Send {
     /// The next chunk, or `None` at the end. Errors are one sentence naming the input, line and curve.
     fn next_chunk(&mut self) -> Result<Option<InputChunk>, String>;
