@@ -77,11 +77,20 @@ fn frame(c: &mut Criterion) {
         )
     });
     group.bench_function("update_same_topology", |b| {
-        b.iter(|| tessellator.update(device, queue, &mut prepared, &moved, &options).unwrap())
+        b.iter(|| {
+            tessellator.update(device, queue, &mut prepared, &moved, &options).unwrap();
+            // As a frame would: submit, so that wgpu recycles its staging memory.
+            queue.submit([]);
+            let _ = device.poll(wgpu::PollType::Poll);
+        })
     });
     let moved_coords = moved.coords().to_vec();
     group.bench_function("update_points", |b| {
-        b.iter(|| tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap())
+        b.iter(|| {
+            tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap();
+            queue.submit([]);
+            let _ = device.poll(wgpu::PollType::Poll);
+        })
     });
     group.finish();
     // Let the queued writes go through before counting.

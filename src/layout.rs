@@ -167,19 +167,19 @@ pub(crate) fn window_starts(offsets: &[usize], ends: &[Ends]) -> Vec<usize> {
     starts
 }
 
-/// Hands the batch's window points `range` to `sink` in order, as runs of whole points: the
-/// curves' own coordinates as slices of `coords` (no copy), and each phantom or wrapped point on
-/// its own, computed as [`push_window`] computes it in f32 (bit for bit). Allocates nothing, so
-/// a per-frame update can write the windows straight into the GPU's staging memory.
-pub(crate) fn for_window_runs(
+/// Writes the batch's window points `range` into `out` (`d` floats each, exactly its length),
+/// as [`push_window`] computes them in f32 (bit for bit): each curve's own points in one copy,
+/// its phantom or wrapped points one by one. Allocates nothing, so a per-frame update builds the
+/// windows of moved points into a buffer it keeps.
+pub(crate) fn fill_windows(
     coords: &[f32],
     d: usize,
     (offsets, ends, window_starts): (&[usize], &[Ends], &[usize]),
     range: std::ops::Range<usize>,
-    mut sink: impl FnMut(&[f32]),
+    out: &mut [f32],
 ) {
     let mut c = window_starts.partition_point(|&s| s <= range.start).saturating_sub(1);
-    let mut w = range.start;
+    let (mut w, mut at) = (range.start, 0);
     while w < range.end {
         let (start, end) = (window_starts[c], window_starts[c + 1].min(range.end));
         let curve = &coords[offsets[c] * d..offsets[c + 1] * d];
@@ -190,12 +190,13 @@ pub(crate) fn for_window_runs(
         while i < end - start {
             if (lead..lead + n).contains(&i) {
                 let run_end = (end - start).min(lead + n);
-                sink(&curve[(i - lead) * d..(run_end - lead) * d]);
+                let run = &curve[(i - lead) * d..(run_end - lead) * d];
+                out[at..at + run.len()].copy_from_slice(run);
+                at += run.len();
                 i = run_end;
             } else {
-                let mut point = [0f32; 4];
-                extra_window_point(curve, d, ends[c], i, &mut point[..d]);
-                sink(&point[..d]);
+                extra_window_point(curve, d, ends[c], i, &mut out[at..at + d]);
+                at += d;
                 i += 1;
             }
         }
@@ -208,20 +209,22 @@ pub(crate) fn for_window_runs(
 /// 2Pn-1 - Pn-2, clamp's repeated ends, closed's wrapped Pn-1, P0 and P1.
 fn extra_window_point(coords: &[f32], d: usize, ends: Ends, i: usize, out: &mut [f32]) {
     let n = coords.len() / d;
-    let p = |k: usize| &coords[k * d..(k + 1) * d];
-    let reflect = |a: usize, b: usize, out: &mut [f32]| {
-        for (o, (pa, pb)) in out.iter_mut().zip(p(a).iter().zip(p(b))) {
-            *o = 2.0 * pa - pb;
-        }
+    // A few floats: element by element (a copy call per point costs more).
+    let (a, b) = match (ends, i) {
+        (Ends::Reflect, 0) => (0, Some(1)),
+        (Ends::Reflect, _) => (n - 1, Some(n - 2)),
+        (Ends::Clamp, 0) => (0, None),
+        (Ends::Clamp, _) => (n - 1, None),
+        (Ends::Closed, 0) => (n - 1, None),
+        (Ends::Closed, _) => (i - n - 1, None),
+        (Ends::Phantom, _) => (i, None),
     };
-    match (ends, i) {
-        (Ends::Reflect, 0) => reflect(0, 1, out),
-        (Ends::Reflect, _) => reflect(n - 1, n - 2, out),
-        (Ends::Clamp, 0) => out.copy_from_slice(p(0)),
-        (Ends::Clamp, _) => out.copy_from_slice(p(n - 1)),
-        (Ends::Closed, 0) => out.copy_from_slice(p(n - 1)),
-        (Ends::Closed, _) => out.copy_from_slice(p(i - n - 1)),
-        (Ends::Phantom, _) => out.copy_from_slice(p(i)),
+    for (k, o) in out.iter_mut().enumerate() {
+        let pa = coords[a * d + k];
+        *o = match b {
+            Some(b) => 2.0 * pa - coords[b * d + k],
+            None => pa,
+        };
     }
 }
 
@@ -230,7 +233,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn window_runs_spell_out_the_same_windows_as_push_window() {
+    fn filled_windows_are_the_same_as_push_window() {
         let mut batch = CurveBatch::new(crate::spline::Dims::D3);
         for (c, ends) in Ends::ALL.into_iter().cycle().take(9).enumerate() {
             let coords: Vec<f32> = (0..3 * (4 + c)).map(|v| (v as f32 * 0.37 + c as f32).sin() * 1e3).collect();
@@ -240,10 +243,8 @@ mod tests {
         let starts = window_starts(batch.offsets(), batch.ends());
         let total = *starts.last().unwrap();
         for range in [0..total, 1..total - 1, 5..6, 17..40, total - 3..total] {
-            let mut found = Vec::new();
-            for_window_runs(batch.coords(), 3, (batch.offsets(), batch.ends(), &starts), range.clone(), |run| {
-                found.extend_from_slice(run)
-            });
+            let mut found = vec![0.0; range.len() * 3];
+            fill_windows(batch.coords(), 3, (batch.offsets(), batch.ends(), &starts), range.clone(), &mut found);
             let expected: Vec<u32> = all[range.start * 3..range.end * 3].iter().map(|v| v.to_bits()).collect();
             assert_eq!(found.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), expected, "{range:?}");
         }

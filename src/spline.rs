@@ -362,6 +362,10 @@ pub(crate) fn check_moved(offsets: &[usize], dims: usize, held: usize, coords: &
     if coords.len() != held {
         return Err(Error::CoordinateCountChanged { expected: held, found: coords.len() });
     }
+    // A branch-free pass first (it vectorizes); the position only when something is wrong.
+    if coords.iter().fold(true, |ok, v| ok & (v.abs() <= MAX_COORDINATE)) {
+        return Ok(());
+    }
     let Some(i) = coords.iter().position(|v| v.is_nan() || v.abs() > MAX_COORDINATE) else { return Ok(()) };
     let (point, value) = (i / dims, coords[i]);
     let curve = offsets.partition_point(|&o| o <= point).saturating_sub(1);

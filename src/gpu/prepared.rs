@@ -109,6 +109,8 @@ pub struct PreparedBatch {
     pub(crate) options: TessellateOptions,
     pub(crate) buffers: BatchBuffers,
     pub(crate) buffers_created: u64,
+    /// One chunk's window points, rebuilt by each upload (kept to reuse the allocation).
+    pub(crate) windows: Vec<f32>,
 }
 
 impl PreparedBatch {
@@ -129,6 +131,7 @@ impl PreparedBatch {
                 draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
             },
             buffers_created: 0,
+            windows: Vec::new(),
         }
     }
 

@@ -325,7 +325,7 @@ impl Tessellator {
             chunks,
             draw: draw.transpose()?,
         };
-        write_chunk_points(queue, &prepared.buffers, &ready, batch.coords(), Some(options));
+        write_chunk_points(queue, &prepared.buffers, &mut prepared.windows, &ready, batch.coords(), Some(options));
         prepared.options = *options;
         Ok(ready)
     }
@@ -575,7 +575,7 @@ fn write_points(
     options: Option<&TessellateOptions>,
 ) -> Result<()> {
     if let State::Ready(ready) = &prepared.state {
-        write_chunk_points(queue, &prepared.buffers, ready, coords, options);
+        write_chunk_points(queue, &prepared.buffers, &mut prepared.windows, ready, coords, options);
     }
     if let Some(options) = options {
         prepared.options = *options;
@@ -584,11 +584,11 @@ fn write_points(
 }
 
 /// Per chunk: its parameters (when `options` are given) and its window points, built from
-/// `coords` straight into wgpu's staging memory (`Queue::write_buffer_with`): no heap allocation
-/// in this crate.
+/// `coords` into `windows` (reused: no heap allocation in this crate once it has grown).
 fn write_chunk_points(
     queue: &wgpu::Queue,
     buffers: &crate::gpu::prepared::BatchBuffers,
+    windows: &mut Vec<f32>,
     ready: &Ready,
     coords: &[f32],
     options: Option<&TessellateOptions>,
@@ -609,15 +609,14 @@ fn write_chunk_points(
             }
             queue.write_buffer(buffers.params.get(), c.params_offset, bytes);
         }
-        let Some(size) = wgpu::BufferSize::new(c.points.end - c.points.start) else { continue };
-        // None: a validation error, which the caller's error scope reports.
-        let Some(mut view) = queue.write_buffer_with(buffers.points.get(), c.points.start, size) else { continue };
-        let mut at = 0;
-        layout::for_window_runs(coords, d, curves, c.chunk.points.clone(), |run| {
-            let bytes: &[u8] = bytemuck::cast_slice(run);
-            view.slice(at..at + bytes.len()).copy_from_slice(bytes);
-            at += bytes.len();
-        });
+        // Built in a buffer the batch keeps (no allocation once it has grown), then one write:
+        // measured faster than building into `Queue::write_buffer_with`'s staging view.
+        let len = c.chunk.points.len() * d;
+        if windows.len() < len {
+            windows.resize(len, 0.0);
+        }
+        layout::fill_windows(coords, d, curves, c.chunk.points.clone(), &mut windows[..len]);
+        queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
     }
 }
 
