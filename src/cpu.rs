@@ -14,6 +14,9 @@ use crate::layout::{self, Layout};
 use crate::output::{Tessellation, sample_u};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
+pub(crate) mod tolerance;
+pub use tolerance::{tolerance_samples, tolerance_scale};
+
 /// The float types the CPU paths run in: `f32` (fast path) and `f64` (reference).
 pub trait Real:
     Copy
@@ -26,6 +29,8 @@ pub trait Real:
     + Div<Output = Self>
     + Neg<Output = Self>
 {
+    /// The gap between 1 and the next value: tolerance mode's rounding margins are multiples of it.
+    const EPSILON: Self;
     /// `self` to the power `e`.
     fn powf(self, e: Self) -> Self;
     /// The square root.
@@ -56,6 +61,7 @@ pub trait Real:
     }
 }
 impl Real for f32 {
+    const EPSILON: Self = f32::EPSILON;
     fn powf(self, e: Self) -> Self {
         f32::powf(self, e)
     }
@@ -92,6 +98,7 @@ impl Real for f32 {
     }
 }
 impl Real for f64 {
+    const EPSILON: Self = f64::EPSILON;
     fn powf(self, e: Self) -> Self {
         f64::powf(self, e)
     }
@@ -360,10 +367,23 @@ enum Kernel<T> {
     Simd(SampleTable<T>),
 }
 
+impl<T: Real> Kernel<T> {
+    /// The SIMD path when asked for and every segment has the same S (its weights are per S);
+    /// tolerance mode's per-segment counts run the scalar mirror, which gives the same bits.
+    fn new(options: &TessellateOptions, simd: bool) -> Self {
+        match simd && options.tolerance.is_none() {
+            true => Kernel::Simd(SampleTable::new(options)),
+            false => Kernel::Scalar,
+        }
+    }
+}
+
 /// One evaluation: the window points and records it reads, the options, and how it runs.
 struct Job<'a, T> {
     windows: &'a [T],
     records: &'a [SegmentRecord],
+    /// Each record's samples in tolerance mode (beside `records`); None: `options.samples`.
+    samples: Option<&'a [u32]>,
     options: &'a TessellateOptions,
     kernel: Kernel<T>,
     /// On all cores (read only with the `parallel` feature).
@@ -372,17 +392,18 @@ struct Job<'a, T> {
 }
 
 impl<T: Real + Send + Sync> Job<'_, T> {
-    /// Evaluates `records` (a run of the job's) into `out` (and `tangents_out`), whose first
-    /// point is output point `out_base`.
+    /// Evaluates the job's records from `first` on (`len` of them) into `out` (and
+    /// `tangents_out`), whose first point is output point `out_base`.
     fn records_into<const D: usize>(
         &self,
-        records: &[SegmentRecord],
+        (first, len): (usize, usize),
         out_base: usize,
         out: &mut [T],
         mut tangents_out: Option<&mut [T]>,
     ) {
-        let (k, alpha, s) = (T::from(self.options.tension), T::from(self.options.alpha), self.options.samples);
-        for record in records {
+        let (k, alpha) = (T::from(self.options.tension), T::from(self.options.alpha));
+        for (g, record) in self.records.iter().enumerate().skip(first).take(len) {
+            let s = self.samples.map_or(self.options.samples, |n| n[g]);
             let (w, t) = segment_step::<T, D>(self.windows, record, k, alpha);
             let count = record.count as usize;
             let start = (record.out_offset as usize - out_base) * D;
@@ -424,7 +445,7 @@ impl<T: Real + Send + Sync> Job<'_, T> {
             // Consecutive segments write consecutive output ranges: split the output to match.
             let mut tasks = Vec::with_capacity(self.records.len().div_ceil(SEGMENTS_PER_TASK));
             let (mut rest, mut rest_tangents) = (out, tangents);
-            for group in self.records.chunks(SEGMENTS_PER_TASK) {
+            for (g, group) in self.records.chunks(SEGMENTS_PER_TASK).enumerate() {
                 let last = &group[group.len() - 1];
                 let points = (last.out_offset + last.count - group[0].out_offset) as usize * D;
                 let (head, tail) = std::mem::take(&mut rest).split_at_mut(points);
@@ -434,14 +455,14 @@ impl<T: Real + Send + Sync> Job<'_, T> {
                     rest_tangents = Some(tail);
                     h
                 });
-                tasks.push((group, head, head_tangents));
+                tasks.push((g * SEGMENTS_PER_TASK, group, head, head_tangents));
             }
-            tasks.into_par_iter().for_each(|(group, points, tangents)| {
-                self.records_into::<D>(group, group[0].out_offset as usize, points, tangents)
+            tasks.into_par_iter().for_each(|(first, group, points, tangents)| {
+                self.records_into::<D>((first, group.len()), group[0].out_offset as usize, points, tangents)
             });
             return;
         }
-        self.records_into::<D>(self.records, 0, out, tangents);
+        self.records_into::<D>((0, self.records.len()), 0, out, tangents);
     }
 
     /// [`Job::run`] for the batch's dimension.
@@ -500,8 +521,9 @@ impl Prepared {
         let job = Job {
             windows: &self.windows,
             records: self.layout.segments(),
+            samples: self.layout.segment_samples(),
             options: &self.options,
-            kernel: Kernel::Simd(SampleTable::new(&self.options)),
+            kernel: Kernel::new(&self.options, true),
             parallel,
         };
         job.run_dims(self.dims, positions, tangents);
@@ -522,8 +544,15 @@ fn tessellate_in<T: Real + Send + Sync>(
     let len = layout.point_count() * batch.dims().count();
     let mut out = vec![T::default(); len];
     let mut tangents = options.tangents.then(|| vec![T::default(); len]);
-    let kernel = if simd { Kernel::Simd(SampleTable::new(options)) } else { Kernel::Scalar };
-    let job = Job { windows: &windows, records: layout.segments(), options, kernel, parallel };
+    let kernel = Kernel::new(options, simd);
+    let job = Job {
+        windows: &windows,
+        records: layout.segments(),
+        samples: layout.segment_samples(),
+        options,
+        kernel,
+        parallel,
+    };
     job.run_dims(batch.dims(), &mut out, tangents.as_deref_mut());
     Ok(Tessellation::from_layout(batch.dims(), layout, out, tangents))
 }

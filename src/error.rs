@@ -18,6 +18,12 @@ pub enum Error {
     /// The samples per segment are outside 1..=65536.
     #[error("samples per segment {0} is outside 1..=65536")]
     InvalidSamples(u32),
+    /// The tolerance is NaN, infinite, zero or negative.
+    #[error("tolerance {0} is not a finite number above 0")]
+    InvalidTolerance(f32),
+    /// The GPU backend does not do this yet (the CPU paths in [`crate::cpu`] do).
+    #[error("the GPU backend does not support {0} yet (the CPU does)")]
+    NotOnGpu(&'static str),
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

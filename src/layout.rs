@@ -9,7 +9,10 @@ use crate::spline::{CurveBatch, Ends, TessellateOptions};
 /// [`Layout::new`], so its tables always agree with the batch they were made from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
+    /// S, or in tolerance mode the largest n_i.
     pub(crate) samples: u32,
+    pub(crate) segment_samples: Option<Vec<u32>>,
+    pub(crate) clamped: usize,
     pub(crate) curve_out: Vec<usize>,
     pub(crate) curve_segments: Vec<usize>,
     pub(crate) segments: Vec<SegmentRecord>,
@@ -17,18 +20,30 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// The layout of `batch` sampled as `options` say (options are validated here).
+    /// The layout of `batch` sampled as `options` say (options are validated here): S samples
+    /// per segment, or in tolerance mode each segment's own n_i.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         options.validate()?;
-        let s = u64::from(options.samples);
+        let (counts, clamped) = match options.tolerance {
+            Some(t) => {
+                let (counts, clamped) = crate::cpu::tolerance::segment_counts(batch, options, t);
+                (Some(counts), clamped)
+            }
+            None => (None, 0),
+        };
+        // Segment g (over the batch) emits n(g) samples, plus the end point of an open curve.
+        let n = |g: usize| counts.as_ref().map_or(options.samples, |c| c[g]);
         // Counted in u64 and checked against the u32 indices the records hold.
-        let (mut out, mut segs, mut window_points) = (0u64, 0u64, 0u64);
+        let (mut out, mut segs, mut window_points) = (0u64, 0usize, 0u64);
         for (c, &ends) in batch.ends().iter().enumerate() {
-            let n = batch.offsets()[c + 1] - batch.offsets()[c];
-            let k = ends.segments(n) as u64;
+            let points = batch.offsets()[c + 1] - batch.offsets()[c];
+            let k = ends.segments(points);
+            out += match &counts {
+                Some(counts) => counts[segs..segs + k].iter().map(|&n| u64::from(n)).sum::<u64>(),
+                None => k as u64 * u64::from(options.samples),
+            } + u64::from(ends.is_open());
             segs += k;
-            out += k * s + u64::from(ends.is_open());
-            window_points += window_len(ends, n) as u64;
+            window_points += window_len(ends, points) as u64;
         }
         let max = u64::from(u32::MAX);
         let largest = out.max(window_points);
@@ -37,28 +52,33 @@ impl Layout {
         }
         let mut curve_out = Vec::with_capacity(batch.len() + 1);
         let mut curve_segments = Vec::with_capacity(batch.len() + 1);
-        let mut segments = Vec::with_capacity(segs as usize);
+        let mut segments = Vec::with_capacity(segs);
         let (mut first_out, mut window_start) = (0u32, 0u32);
         curve_out.push(0);
         curve_segments.push(0);
         for (c, &ends) in batch.ends().iter().enumerate() {
-            let n = batch.offsets()[c + 1] - batch.offsets()[c];
-            let k = ends.segments(n) as u32;
+            let points = batch.offsets()[c + 1] - batch.offsets()[c];
+            let k = ends.segments(points) as u32;
             for i in 0..k {
                 let last_open = ends.is_open() && i + 1 == k;
+                let samples = n(segments.len());
                 segments.push(SegmentRecord {
                     first_point: window_start + i,
-                    out_offset: first_out + i * options.samples,
-                    count: options.samples + u32::from(last_open),
+                    out_offset: first_out,
+                    count: samples + u32::from(last_open),
                 });
+                first_out += samples;
             }
-            first_out += k * options.samples + u32::from(ends.is_open());
-            window_start += window_len(ends, n) as u32;
+            first_out += u32::from(ends.is_open());
+            window_start += window_len(ends, points) as u32;
             curve_out.push(first_out as usize);
             curve_segments.push(segments.len());
         }
+        let samples = counts.as_ref().map_or(options.samples, |c| c.iter().copied().max().unwrap_or(1));
         Ok(Layout {
-            samples: options.samples,
+            samples,
+            segment_samples: counts,
+            clamped,
             curve_out,
             curve_segments,
             segments,
@@ -66,7 +86,16 @@ impl Layout {
         })
     }
 
-    /// Samples per segment.
+    /// Samples n_i of every segment in tolerance mode (None in uniform mode, where every
+    /// segment has [`Layout::samples`]).
+    pub fn segment_samples(&self) -> Option<&[u32]> {
+        self.segment_samples.as_deref()
+    }
+    /// Segments whose tolerance count was clamped to [`TessellateOptions::MAX_SAMPLES`].
+    pub fn clamped_segments(&self) -> usize {
+        self.clamped
+    }
+    /// Samples per segment S (in tolerance mode the largest n_i).
     pub fn samples(&self) -> u32 {
         self.samples
     }

@@ -46,7 +46,9 @@
 //! (knot intervals take their length without squaring where the square would overflow).
 //!
 //! With S samples per segment, segment i emits u = j / S for j = 0..S; an open curve then adds
-//! its end point, so it gives segments * S + 1 points and a closed one segments * S.
+//! its end point, so it gives segments * S + 1 points and a closed one segments * S. In
+//! tolerance mode ([`TessellateOptions::with_tolerance`], CPU only for now) each segment has its
+//! own n_i in place of S, the fewest that keep the polyline within the tolerance of the curve.
 //!
 //! ## Example
 //!

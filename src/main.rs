@@ -81,6 +81,10 @@ enum Command {
         /// Samples per segment, 1..=65536.
         #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=65536))]
         samples: u32,
+        /// Adaptive sampling instead of --samples: each segment gets the samples that keep the
+        /// polyline within this distance of the curve (in the curve's units). CPU only for now.
+        #[arg(long, conflicts_with = "samples", value_parser = parse_tolerance)]
+        tolerance: Option<f32>,
         /// Also output dF/du (columns dx,dy[,dz[,dw]] after the position).
         #[arg(long)]
         tangents: bool,
@@ -139,6 +143,13 @@ fn parse_unit<const TENSION: bool>(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
+/// A tolerance: a finite number above 0.
+fn parse_tolerance(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    TessellateOptions::DEFAULT.with_tolerance(v).validate().map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
 /// An input format: any but SVG, which is written only.
 fn parse_input_format(text: &str) -> Result<Format, String> {
     match <Format as clap::ValueEnum>::from_str(text, true)? {
@@ -189,9 +200,22 @@ fn main() -> ExitCode {
     cli::output_file::remove_unfinished_files_on_interrupt();
     let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
         Command::Demo { output } => cli::demo::run(&output),
-        Command::Tessellate { input, output, from, to, quiet, chunk_bytes, curve, samples, tangents, backend } => {
+        Command::Tessellate {
+            input,
+            output,
+            from,
+            to,
+            quiet,
+            chunk_bytes,
+            curve,
+            samples,
+            tolerance,
+            tangents,
+            backend,
+        } => {
             check_input_format(&input, from);
-            let options = curve.options().with_samples(samples).with_tangents(tangents);
+            let mut options = curve.options().with_samples(samples).with_tangents(tangents);
+            options.tolerance = tolerance;
             let ends = curve.ends;
             let args = cli::tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
             cli::tessellate::run(args)

@@ -10,7 +10,8 @@ pub struct PointInfo {
     pub curve: usize,
     /// Segment within the curve, counting from 0.
     pub segment: usize,
-    /// The segment's own parameter, `j as f32 / S as f32` (1 for an open curve's last point).
+    /// The segment's own parameter, `j as f32 / n as f32` with n the segment's samples (S, or
+    /// n_i in tolerance mode); 1 for an open curve's last point.
     pub u: f32,
 }
 
@@ -27,6 +28,9 @@ pub struct Tessellation<T = f32> {
     curve_segments: Vec<usize>,
     /// The first output point of every segment (the layout's table, not `segment * S`).
     segment_out: Vec<u32>,
+    /// Tolerance mode: every segment's samples n_i (None: all have `samples`).
+    segment_samples: Option<Vec<u32>>,
+    clamped: usize,
 }
 
 impl<T> Tessellation<T> {
@@ -39,6 +43,8 @@ impl<T> Tessellation<T> {
             positions,
             tangents,
             segment_out: layout.segments.iter().map(|r| r.out_offset).collect(),
+            segment_samples: layout.segment_samples,
+            clamped: layout.clamped,
             curve_out: layout.curve_out,
             curve_segments: layout.curve_segments,
         }
@@ -48,9 +54,27 @@ impl<T> Tessellation<T> {
     pub fn dims(&self) -> Dims {
         self.dims
     }
-    /// Samples per segment used.
+    /// Samples per segment used: S, or in tolerance mode the largest n_i (see
+    /// [`Tessellation::segment_samples`]).
     pub fn samples(&self) -> u32 {
         self.samples
+    }
+    /// Tolerance mode: the samples n_i of every segment, curve after curve (per curve:
+    /// [`Tessellation::curve_segment_samples`]); None in uniform mode, where every segment has
+    /// [`Tessellation::samples`].
+    pub fn segment_samples(&self) -> Option<&[u32]> {
+        self.segment_samples.as_deref()
+    }
+    /// Tolerance mode: the samples n_i of curve `c`'s segments (None in uniform mode or past
+    /// the last curve).
+    pub fn curve_segment_samples(&self, c: usize) -> Option<&[u32]> {
+        let all = self.segment_samples.as_deref()?;
+        all.get(*self.curve_segments.get(c)?..*self.curve_segments.get(c + 1)?)
+    }
+    /// Segments whose tolerance count was clamped to [`crate::TessellateOptions::MAX_SAMPLES`]
+    /// (the tolerance does not hold on them); 0 in uniform mode.
+    pub fn clamped_segments(&self) -> usize {
+        self.clamped
     }
     /// Number of output points.
     pub fn len(&self) -> usize {
@@ -122,8 +146,8 @@ impl<T> Tessellation<T> {
             return None;
         }
         let curve = self.curve_out.partition_point(|&o| o <= i) - 1;
-        let (segment, j) = self.segment_and_sample(curve, i - self.curve_out[curve]);
-        Some(PointInfo { curve, segment, u: sample_u(j, self.samples) })
+        let (segment, j, n) = self.segment_and_sample(curve, i - self.curve_out[curve]);
+        Some(PointInfo { curve, segment, u: sample_u(j, n) })
     }
 
     /// The points of curve `c` with their segment and u, in order (none past the last curve).
@@ -135,18 +159,21 @@ impl<T> Tessellation<T> {
         };
         let first = range.start;
         range.map(move |i| {
-            let (segment, j) = self.segment_and_sample(c, i - first);
-            (segment, sample_u(j, self.samples), &self.positions[i * d..(i + 1) * d])
+            let (segment, j, n) = self.segment_and_sample(c, i - first);
+            (segment, sample_u(j, n), &self.positions[i * d..(i + 1) * d])
         })
     }
 
-    /// Segment and sample index j of the `local`-th point of curve `c` (both in range), from the
-    /// per-segment output offsets. An open curve's end point belongs to its last segment (j = S).
-    fn segment_and_sample(&self, c: usize, local: usize) -> (usize, u32) {
+    /// Segment, sample index j and the segment's samples n of the `local`-th point of curve `c`
+    /// (both in range), from the per-segment output offsets. An open curve's end point belongs
+    /// to its last segment (j = n).
+    fn segment_and_sample(&self, c: usize, local: usize) -> (usize, u32, u32) {
         let i = self.curve_out[c] + local;
-        let firsts = &self.segment_out[self.curve_segments[c]..self.curve_segments[c + 1]];
+        let first_segment = self.curve_segments[c];
+        let firsts = &self.segment_out[first_segment..self.curve_segments[c + 1]];
         let segment = firsts.partition_point(|&o| o as usize <= i) - 1;
-        (segment, (i - firsts[segment] as usize) as u32)
+        let n = self.segment_samples.as_ref().map_or(self.samples, |n| n[first_segment + segment]);
+        (segment, (i - firsts[segment] as usize) as u32, n)
     }
 }
 

@@ -402,6 +402,12 @@ pub struct TessellateOptions {
     ///
     /// Default value: false.
     pub tangents: bool,
+    /// Adaptive sampling: when set, each segment gets its own sample count n_i (see
+    /// [`crate::cpu::tolerance_samples`]) so that the polyline strays at most this far (in the
+    /// curve's own units) from the curve, and `samples` is not used. CPU only for now.
+    ///
+    /// Default value: None (every segment has `samples`).
+    pub tolerance: Option<f32>,
 }
 
 /// Named parameterizations: the values of [`TessellateOptions::alpha`] they stand for.
@@ -440,7 +446,8 @@ impl FromStr for Parameterization {
 
 impl TessellateOptions {
     /// Catmull-Rom (k = 0.5), uniform, 16 samples per segment, no tangents.
-    pub const DEFAULT: Self = TessellateOptions { tension: 0.5, alpha: 0.0, samples: 16, tangents: false };
+    pub const DEFAULT: Self =
+        TessellateOptions { tension: 0.5, alpha: 0.0, samples: 16, tangents: false, tolerance: None };
     /// The largest number of samples per segment.
     pub const MAX_SAMPLES: u32 = 65536;
 
@@ -463,13 +470,19 @@ impl TessellateOptions {
         self.samples = s;
         self
     }
+    /// These options in tolerance mode: each segment sampled finely enough that the polyline stays
+    /// within `t` of the curve (`samples` is then unused). `t` must be finite and positive.
+    pub const fn with_tolerance(mut self, t: f32) -> Self {
+        self.tolerance = Some(t);
+        self
+    }
     /// These options with tangent output on or off.
     pub const fn with_tangents(mut self, tangents: bool) -> Self {
         self.tangents = tangents;
         self
     }
 
-    /// Checks the tension, alpha and the sample count.
+    /// Checks the tension, alpha, the sample count and the tolerance.
     pub fn validate(&self) -> Result<()> {
         if !(self.tension.is_finite() && (0.0..=1.0).contains(&self.tension)) {
             return Err(Error::InvalidTension(self.tension));
@@ -479,6 +492,11 @@ impl TessellateOptions {
         }
         if !(1..=Self::MAX_SAMPLES).contains(&self.samples) {
             return Err(Error::InvalidSamples(self.samples));
+        }
+        if let Some(t) = self.tolerance
+            && !(t.is_finite() && t > 0.0)
+        {
+            return Err(Error::InvalidTolerance(t));
         }
         Ok(())
     }

@@ -548,3 +548,109 @@ fn with_tension_0_zero_tangents_print_as_0_on_both_backends() {
         assert_eq!(zeros(&outputs[0]), zeros(&outputs[1]), "{param}: the same values are 0");
     }
 }
+
+/// A few curves of every kind for tolerance mode, as CSV, and the same batch for the library.
+fn tolerance_input(ends: Ends) -> (String, CurveBatch) {
+    let mut csv = String::from("curve,x,y\n");
+    let mut curves = Vec::new();
+    for c in 0..3 {
+        let points: Vec<[f32; 2]> =
+            (0..8 + 70 * c).map(|i| [i as f32 * 0.7, ((i * (c + 2)) as f32 * 0.9).sin() * (1 + c) as f32]).collect();
+        for p in &points {
+            csv.push_str(&format!("{c},{},{}\n", p[0], p[1]));
+        }
+        curves.push(points);
+    }
+    (csv, CurveBatch::from_curves(curves, ends).unwrap())
+}
+
+#[test]
+fn tolerance_rows_carry_each_segments_own_u_in_csv_json_and_npz() {
+    for ends in [Ends::Reflect, Ends::Closed] {
+        let (csv, batch) = tolerance_input(ends);
+        let expected = cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_tolerance(0.01)).unwrap();
+        assert!(expected.segment_samples().unwrap().windows(2).any(|n| n[0] != n[1]), "counts vary");
+        let args = ["tessellate", "--tolerance", "0.01", "--ends", ends.name(), "-q"];
+        // CSV, whole and streamed in small chunks (long curves cut into pieces): the same rows.
+        let whole = run(&args, &csv);
+        assert!(whole.status.success(), "{}", stderr(&whole));
+        let cut = run(&[&args[..], &["--chunk-bytes", "300"]].concat(), &csv);
+        assert_eq!(stdout(&cut), stdout(&whole), "chunking changes nothing");
+        let rows: Vec<Vec<String>> =
+            stdout(&whole).lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect();
+        assert_eq!(rows.len(), expected.len());
+        for (i, row) in rows.iter().enumerate() {
+            let info = expected.point_info(i).unwrap();
+            assert_eq!(row[1].parse::<usize>().unwrap(), info.segment, "row {i}");
+            assert_eq!(row[2].parse::<f32>().unwrap(), info.u, "row {i}");
+        }
+        // JSON, whole and cut: per curve, the same segment and u arrays.
+        for chunk in ["16777216", "300"] {
+            let o = run(&[&args[..], &["--to", "json", "--chunk-bytes", chunk]].concat(), &csv);
+            let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            for (c, curve) in json.as_array().unwrap().iter().enumerate() {
+                let (segments, us): (Vec<usize>, Vec<f32>) = expected.curve_points(c).map(|(s, u, _)| (s, u)).unzip();
+                let got_s: Vec<usize> =
+                    curve["segment"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect();
+                let got_u: Vec<f32> =
+                    curve["u"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
+                assert_eq!((got_s, got_u), (segments, us), "JSON curve {c}, chunks of {chunk} bytes");
+            }
+        }
+        // NPZ: the `segment` and `u` arrays.
+        let dir = scratch("tolerance-npz");
+        let path = dir.join("out.npz");
+        let o = run(&[&args[..], &["-o", path.to_str().unwrap()]].concat(), &csv);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let mut array = |name: &str| {
+            let mut bytes = Vec::new();
+            std::io::Read::read_to_end(&mut archive.by_name(name).unwrap(), &mut bytes).unwrap();
+            let header = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+            bytes[10 + header..].chunks_exact(4).map(|b| [b[0], b[1], b[2], b[3]]).collect::<Vec<_>>()
+        };
+        let segments: Vec<i32> = array("segment.npy").into_iter().map(i32::from_le_bytes).collect();
+        let us: Vec<f32> = array("u.npy").into_iter().map(f32::from_le_bytes).collect();
+        let expected_s: Vec<i32> =
+            (0..expected.len()).map(|i| expected.point_info(i).unwrap().segment as i32).collect();
+        let expected_u: Vec<f32> = (0..expected.len()).map(|i| expected.point_info(i).unwrap().u).collect();
+        assert_eq!((segments, us), (expected_s, expected_u), "NPZ");
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn tolerance_usage_errors_are_exit_2() {
+    for bad in ["0", "-1", "nan", "inf", "x"] {
+        let o = run(&["tessellate", "--tolerance", bad], GOLDEN_CSV);
+        assert_eq!(o.status.code(), Some(2), "--tolerance {bad}: {}", stderr(&o));
+    }
+    let o = run(&["tessellate", "--tolerance", "0.1", "--samples", "4"], GOLDEN_CSV);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("cannot be used with"), "{}", stderr(&o));
+}
+
+#[test]
+fn tolerance_runs_on_the_cpu_and_the_gpu_backend_refuses_it() {
+    let o = run(&["tessellate", "--tolerance", "0.1", "--backend", "gpu"], GOLDEN_CSV);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(stderr(&o), "cardinal-tess: the GPU backend does not support tolerance yet (the CPU does)\n");
+    assert!(o.stdout.is_empty());
+    let auto = run(&["tessellate", "--tolerance", "0.1"], GOLDEN_CSV);
+    assert!(auto.status.success());
+    let said = stderr(&auto);
+    assert_eq!(said.matches("does not support tolerance").count(), 1, "{said}");
+    assert!(said.contains("on the CPU"), "{said}");
+    let cpu = run(&["tessellate", "--tolerance", "0.1", "--backend", "cpu", "-q"], GOLDEN_CSV);
+    assert_eq!((stdout(&cpu), stderr(&cpu)), (stdout(&auto), String::new()));
+}
+
+#[test]
+fn a_tiny_tolerance_clamps_and_says_so_once() {
+    let o = run(&["tessellate", "--tolerance", "1e-12", "--backend", "cpu", "-q"], GOLDEN_CSV);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let said = stderr(&o);
+    assert_eq!(said.lines().count(), 1, "{said}");
+    assert!(said.contains("clamped") && said.contains("3 segments"), "{said}");
+    assert_eq!(stdout(&o).lines().count(), 1 + 3 * 65536 + 1);
+}

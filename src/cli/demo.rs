@@ -111,6 +111,20 @@ fn parameterization_batch() -> CurveBatch {
     batch
 }
 
+/// The tolerance the demo compares adaptive and uniform sampling at: a tenth of a unit in a
+/// 1000-unit panel.
+const DEMO_TOLERANCE: f32 = 0.1;
+
+/// Points of `batch` in tolerance mode at `tolerance`, and in uniform mode with the S that gives
+/// the same guarantee (the largest n_i).
+pub fn adaptive_points(batch: &CurveBatch, tolerance: f32) -> Result<(usize, usize), String> {
+    let options = TessellateOptions::DEFAULT.with_tolerance(tolerance);
+    let adaptive = cpu::tessellate_parallel(batch, &options).map_err(|e| e.to_string())?;
+    let uniform = TessellateOptions::DEFAULT.with_samples(adaptive.samples());
+    let uniform = cpu::Prepared::new(batch, &uniform).map_err(|e| e.to_string())?.point_count();
+    Ok((adaptive.len(), uniform))
+}
+
 pub fn run(svg_path: &Path) -> Result<(), String> {
     let batch = sample_batch();
     let options = TessellateOptions::DEFAULT;
@@ -126,7 +140,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     )?;
     say!("  tension k = {}, {} samples per segment", options.tension, options.samples)?;
     say!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len())?;
-    let mut runner = match Runner::open(Backend::Gpu, false) {
+    let mut runner = match Runner::open(Backend::Gpu, &options, false) {
         Ok(mut gpu) => {
             say!("  adapter: {}", gpu.describe())?;
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));
@@ -148,6 +162,11 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     };
     say!("  max error CPU f32 vs f64 reference: {:.3e}", max_error(&on_cpu, &reference))?;
     let picture = runner.run(&batch, &options).map_err(|e| e.to_string())?;
+    let (adaptive, uniform) = adaptive_points(&batch, DEMO_TOLERANCE)?;
+    say!(
+        "  tolerance {DEMO_TOLERANCE}: {adaptive} points adaptive vs {uniform} uniform at the same bound ({:.1}x fewer; CPU)",
+        uniform as f64 / adaptive as f64
+    )?;
 
     // The last panel: one set of control points, three parameterizations, on the same backend.
     let figure = parameterization_batch();

@@ -21,6 +21,8 @@ use crate::cli::progress::Progress;
 pub struct Summary {
     pub curves: u64,
     pub points: u64,
+    /// Segments whose tolerance count was clamped to 65536 samples.
+    pub clamped: u64,
 }
 
 /// Runs the job to the end, or to the first error (input, GPU or write), which is returned.
@@ -107,7 +109,7 @@ pub fn run(
             }
         }
     });
-    let mut summary = Summary { curves: 0, points: 0 };
+    let mut summary = Summary { curves: 0, points: 0, clamped: 0 };
     let written: Result<(), Failed> = (|| {
         loop {
             let message =
@@ -118,6 +120,7 @@ pub fn run(
             writer.write_chunk(&chunk, &t)?;
             summary.curves += (chunk.ids.len() - usize::from(chunk.continues.is_some())) as u64;
             summary.points += t.len() as u64;
+            summary.clamped += t.clamped_segments() as u64;
             progress.update(read.get(), summary.points);
         }
         writer.finish()?;

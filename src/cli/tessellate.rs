@@ -34,7 +34,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ChunkBudget { output_bytes: args.chunk_bytes, samples: args.options.samples, tangents: args.options.tangents };
     let read = BytesRead::default();
     let reader = formats::open_reader(from, &source, args.ends, budget, &read)?;
-    let runner = Runner::open(args.backend, args.quiet)?;
+    let runner = Runner::open(args.backend, &args.options, args.quiet)?;
     let backend = runner.describe();
     let mut progress = Progress::new(args.quiet, source.len());
     let mut summary = None;
@@ -43,6 +43,16 @@ pub fn run(args: Args) -> Result<(), String> {
         summary = Some(pipeline::run(reader, runner, args.options, writer, &read, &mut progress)?);
         Ok::<(), Failed>(())
     })?;
+    // A warning, so even with --quiet: the bound does not hold on those segments.
+    if let (Some(s), Some(t)) = (&summary, args.options.tolerance)
+        && s.clamped > 0
+    {
+        eprintln!(
+            "cardinal-tess: tolerance {t} needs more than {} samples on {}: clamped there, so those may stray further",
+            TessellateOptions::MAX_SAMPLES,
+            cli::count(s.clamped, "segment")
+        );
+    }
     if let (Some(s), false) = (summary, args.quiet) {
         eprintln!(
             "cardinal-tess: {} -> {} on the {backend}",

@@ -205,6 +205,7 @@ impl Tessellator {
             return Err(Error::ForeignTessellator);
         }
         options.validate()?;
+        super::check_supported(options)?;
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
         }

@@ -392,13 +392,21 @@ fn write_rows(
         text.push_int(&mut id_text, ids[c]);
         id_text.push(b',');
         for i in start..end {
-            // Every segment has S samples; an open curve's end point is its last segment's u = 1.
-            let segment = ((i - first) / s).min(last_segment);
-            let j = i - first - segment * s;
             buf.extend_from_slice(&id_text);
-            text.push_int(buf, segment as u64 + if c == 0 { base } else { 0 });
-            buf.push(b',');
-            buf.extend_from_slice(&u_text[j]);
+            if t.segment_samples().is_some() {
+                // Tolerance mode: each segment has its own n_i, so ask the tessellation.
+                let info = t.point_info(i).expect("in range");
+                text.push_int(buf, info.segment as u64 + if c == 0 { base } else { 0 });
+                buf.push(b',');
+                text.push_f32(buf, info.u);
+            } else {
+                // Every segment has S samples; an open curve's end point is its last segment's u = 1.
+                let segment = ((i - first) / s).min(last_segment);
+                let j = i - first - segment * s;
+                text.push_int(buf, segment as u64 + if c == 0 { base } else { 0 });
+                buf.push(b',');
+                buf.extend_from_slice(&u_text[j]);
+            }
             let tangent = t.tangents().map(|all| &all[i * d..(i + 1) * d]);
             for &v in t.positions()[i * d..(i + 1) * d].iter().chain(tangent.into_iter().flatten()) {
                 buf.push(b',');

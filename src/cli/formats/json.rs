@@ -397,6 +397,28 @@ struct OpenCurve {
     points: u64,
     segments: u64,
     tangents: Option<TempFile>,
+    /// Tolerance mode: every segment's samples so far (4 bytes a segment; empty in uniform mode).
+    segment_samples: Vec<u32>,
+}
+
+impl OpenCurve {
+    /// The segment and u of each of the curve's points: S samples a segment (`uniform`), else
+    /// each segment's own; an open curve's end point is its last segment's u = 1.
+    fn samples(&self, uniform: Option<u32>) -> Box<dyn Iterator<Item = (u64, f32)> + '_> {
+        let last = self.segments.saturating_sub(1);
+        match uniform {
+            Some(s) => Box::new((0..self.points).map(move |p| {
+                let segment = (p / u64::from(s)).min(last);
+                (segment, sample_u((p - segment * u64::from(s)) as u32, s))
+            })),
+            None => {
+                let inner = self.segment_samples.iter().enumerate();
+                let inner = inner.flat_map(|(g, &n)| (0..n).map(move |j| (g as u64, sample_u(j, n))));
+                let end = (last, 1.0);
+                Box::new(inner.chain(std::iter::repeat(end)).take(self.points as usize))
+            }
+        }
+    }
 }
 
 impl<'a> Writer<'a> {
@@ -432,22 +454,21 @@ impl ChunkWriter for Writer<'_> {
             }
             curve.points += (range.end - range.start) as u64;
             curve.segments += t.segment_count(c).expect("in range") as u64;
+            if let Some(n) = t.curve_segment_samples(c) {
+                curve.segment_samples.extend_from_slice(n);
+            }
             if !input.ends_here(c) {
                 self.open = Some(curve);
                 continue;
             }
             out.write_all(b"],\"segment\":[")?;
-            let (s, segments) = (u64::from(t.samples()), curve.segments);
-            let sample = |p: u64| {
-                let segment = (p / s).min(segments.saturating_sub(1));
-                (segment, sample_u((p - segment * s) as u32, t.samples()))
-            };
-            for p in 0..curve.points {
-                write!(out, "{}{}", if p == 0 { "" } else { "," }, sample(p).0)?;
+            let uniform = t.segment_samples().is_none().then(|| t.samples());
+            for (p, (segment, _)) in curve.samples(uniform).enumerate() {
+                write!(out, "{}{}", if p == 0 { "" } else { "," }, segment)?;
             }
             out.write_all(b"],\"u\":[")?;
-            for p in 0..curve.points {
-                write!(out, "{}{}", if p == 0 { "" } else { "," }, sample(p).1)?;
+            for (p, (_, u)) in curve.samples(uniform).enumerate() {
+                write!(out, "{}{}", if p == 0 { "" } else { "," }, u)?;
             }
             out.write_all(b"]")?;
             match (curve.tangents, tangents) {
