@@ -116,7 +116,7 @@ fn frame(c: &mut Criterion) {
     let points_allocations =
         allocations_during(|| tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap());
     // The wgpu calls update_points makes, made bare: three error scopes (out of memory,
-    // internal, validation), and per chunk one staging write of the chunk's window points.
+    // internal, validation), and per chunk one write of the chunk's window points.
     let scratch = device.create_buffer(&wgpu::BufferDescriptor {
         label: None,
         size: 1 << 20,
@@ -124,12 +124,13 @@ fn frame(c: &mut Criterion) {
         mapped_at_creation: false,
     });
     let chunks = prepared.chunk_count() as u64;
+    let window_bytes = vec![0u8; 4096];
     let wgpu_allocations = allocations_during(|| {
         let oom = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
         let internal = device.push_error_scope(wgpu::ErrorFilter::Internal);
         let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
         for _ in 0..chunks {
-            drop(queue.write_buffer_with(&scratch, 0, wgpu::BufferSize::new(1024).unwrap()));
+            queue.write_buffer(&scratch, 0, &window_bytes);
         }
         for scope in [validation, internal, oom] {
             let _ = pollster::block_on(scope.pop());
