@@ -38,49 +38,23 @@ pub fn required_limits() -> wgpu::Limits {
 /// that falls short.
 pub fn check_limits(limits: &wgpu::Limits) -> Result<()> {
     let needed = required_limits();
-    let pairs: [(&'static str, u64, u64); 9] = [
-        ("max_bind_groups", u64::from(needed.max_bind_groups), u64::from(limits.max_bind_groups)),
-        (
-            "max_storage_buffers_per_shader_stage",
-            u64::from(needed.max_storage_buffers_per_shader_stage),
-            u64::from(limits.max_storage_buffers_per_shader_stage),
-        ),
-        (
-            "max_uniform_buffers_per_shader_stage",
-            u64::from(needed.max_uniform_buffers_per_shader_stage),
-            u64::from(limits.max_uniform_buffers_per_shader_stage),
-        ),
-        (
-            "max_storage_buffer_binding_size",
-            needed.max_storage_buffer_binding_size,
-            limits.max_storage_buffer_binding_size,
-        ),
-        (
-            "max_compute_workgroup_size_x",
-            u64::from(needed.max_compute_workgroup_size_x),
-            u64::from(limits.max_compute_workgroup_size_x),
-        ),
-        (
-            "max_compute_workgroup_size_y",
-            u64::from(needed.max_compute_workgroup_size_y),
-            u64::from(limits.max_compute_workgroup_size_y),
-        ),
-        (
-            "max_compute_workgroup_size_z",
-            u64::from(needed.max_compute_workgroup_size_z),
-            u64::from(limits.max_compute_workgroup_size_z),
-        ),
-        (
-            "max_compute_invocations_per_workgroup",
-            u64::from(needed.max_compute_invocations_per_workgroup),
-            u64::from(limits.max_compute_invocations_per_workgroup),
-        ),
-        (
-            "max_compute_workgroups_per_dimension",
-            u64::from(needed.max_compute_workgroups_per_dimension),
-            u64::from(limits.max_compute_workgroups_per_dimension),
-        ),
-    ];
+    // (name, needed, available) of every limit the tessellator depends on.
+    macro_rules! pairs {
+        ($($field:ident),*) => {
+            [$((stringify!($field), u64::from(needed.$field), u64::from(limits.$field))),*]
+        };
+    }
+    let pairs = pairs!(
+        max_bind_groups,
+        max_storage_buffers_per_shader_stage,
+        max_uniform_buffers_per_shader_stage,
+        max_storage_buffer_binding_size,
+        max_compute_workgroup_size_x,
+        max_compute_workgroup_size_y,
+        max_compute_workgroup_size_z,
+        max_compute_invocations_per_workgroup,
+        max_compute_workgroups_per_dimension
+    );
     match pairs.into_iter().find(|&(_, needed, available)| available < needed) {
         Some((limit, needed, available)) => Err(Error::DeviceTooLimited { limit, needed, available }),
         None => Ok(()),
