@@ -38,6 +38,12 @@ impl Beziers {
     pub fn curve_segments(&self) -> &[usize] {
         &self.curve_segments
     }
+    /// The control points (4 points of `dims` per segment) and segment offsets: for the Python
+    /// bindings, which hand them to NumPy without a copy (not a stable API).
+    #[doc(hidden)]
+    pub fn into_parts(self) -> (Vec<f32>, Vec<usize>) {
+        (self.controls, self.curve_segments)
+    }
     /// B0..B3 of segment `s` (counted over all curves), or `None` past the last.
     pub fn segment(&self, s: usize) -> Option<[&[f32]; 4]> {
         let d = self.dims.count();

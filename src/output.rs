@@ -102,6 +102,12 @@ impl<T> Tessellation<T> {
     pub fn into_positions(self) -> Vec<T> {
         self.positions
     }
+    /// Takes the positions and tangents out: for the Python bindings, which hand both to NumPy
+    /// without a copy (not a stable API).
+    #[doc(hidden)]
+    pub fn into_parts(self) -> (Vec<T>, Option<Vec<T>>) {
+        (self.positions, self.tangents)
+    }
     /// Output offsets: curve `c` emits points `curve_offsets()[c]..curve_offsets()[c + 1]`.
     pub fn curve_offsets(&self) -> &[usize] {
         &self.curve_out

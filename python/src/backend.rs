@@ -1,0 +1,58 @@
+//! The process's one GPU device, created on first use and shared by every call (behind a
+//! mutex: one tessellation on it at a time), and the CPU path.
+
+use std::sync::{Mutex, OnceLock};
+
+use cardinal_tess::gpu::{GpuContext, GpuTessellator};
+use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
+
+use crate::options::Backend;
+
+/// The GPU, or why there is none (kept: a process that has no adapter keeps having none).
+static GPU: OnceLock<Result<Mutex<GpuTessellator>, String>> = OnceLock::new();
+
+/// The shared GPU tessellator, created on the first call (slow: call without the GIL).
+pub fn gpu() -> Result<&'static Mutex<GpuTessellator>, &'static str> {
+    let made = GPU.get_or_init(|| {
+        GpuContext::new().and_then(|c| GpuTessellator::new(&c)).map(Mutex::new).map_err(|e| e.to_string())
+    });
+    made.as_ref().map_err(String::as_str)
+}
+
+/// Where a call ran, for `Tessellation.backend`.
+#[derive(Clone, Copy)]
+pub enum Ran {
+    Gpu,
+    Cpu,
+}
+
+/// Runs `job` on the GPU that `backend` picks, or on the CPU; `Err(message)` when `gpu` was
+/// asked for and there is none.
+pub fn run<T>(
+    backend: Backend,
+    job: impl FnOnce(Option<&mut GpuTessellator>) -> cardinal_tess::Result<T>,
+) -> Result<(cardinal_tess::Result<T>, Ran), String> {
+    let gpu = match backend {
+        Backend::Cpu => None,
+        Backend::Auto => gpu().ok(),
+        Backend::Gpu => Some(gpu().map_err(|e| format!("{e} (backend=\"gpu\"; \"auto\" or \"cpu\" run on the CPU)"))?),
+    };
+    Ok(match gpu {
+        // A panic while holding it (none is known) poisons the lock; the tessellator checks
+        // its device on each call, so go on with it.
+        Some(lock) => (job(Some(&mut lock.lock().unwrap_or_else(|p| p.into_inner()))), Ran::Gpu),
+        None => (job(None), Ran::Cpu),
+    })
+}
+
+/// Tessellates on the given GPU, or on every CPU core.
+pub fn tessellate(
+    gpu: Option<&mut GpuTessellator>,
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+) -> cardinal_tess::Result<Tessellation> {
+    match gpu {
+        Some(gpu) => gpu.tessellate(batch, options),
+        None => cpu::tessellate_parallel(batch, options),
+    }
+}

@@ -1,0 +1,73 @@
+//! The keyword arguments shared by `tessellate` and `bezier`, checked as the library checks them.
+
+use std::str::FromStr;
+
+use cardinal_tess::{Ends, Parameterization, TessellateOptions};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyInt};
+
+use crate::errors::{to_py, type_error, value_error};
+
+/// Where to compute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Backend {
+    /// The process's GPU when there is one, else the CPU.
+    Auto,
+    /// The process's GPU, or an error.
+    Gpu,
+    /// The CPU on all cores.
+    Cpu,
+}
+
+impl Backend {
+    pub fn parse(name: &str) -> PyResult<Self> {
+        match name {
+            "auto" => Ok(Backend::Auto),
+            "gpu" => Ok(Backend::Gpu),
+            "cpu" => Ok(Backend::Cpu),
+            _ => Err(value_error(format!("unknown backend {name:?} (expected \"auto\", \"gpu\" or \"cpu\")"))),
+        }
+    }
+}
+
+/// The end mode named `name`, with the library's message otherwise.
+pub fn ends(name: &str) -> PyResult<Ends> {
+    Ends::from_str(name).map_err(value_error)
+}
+
+/// The parameterization exponent: `param` by name, else `alpha`; both given is ambiguous.
+pub fn alpha(alpha: f64, param: Option<&str>) -> PyResult<f32> {
+    let Some(name) = param else { return Ok(alpha as f32) };
+    let named = Parameterization::from_str(name).map_err(value_error)?;
+    if alpha != 0.0 && alpha as f32 != named.alpha() {
+        return Err(value_error(format!(
+            "param {name:?} is alpha {}, but alpha={alpha} was also given",
+            named.alpha()
+        )));
+    }
+    Ok(named.alpha())
+}
+
+/// Samples per segment from a Python int (any size: out-of-range values get the library's error).
+pub fn samples(value: &Bound<'_, PyAny>) -> PyResult<u32> {
+    if value.is_instance_of::<PyBool>() || !value.is_instance_of::<PyInt>() {
+        let kind = value.get_type().name()?;
+        return Err(type_error(format!("samples must be an int, not {kind}")));
+    }
+    match value.extract::<i64>() {
+        Ok(s) => u32::try_from(s).map_err(|_| value_error(format!("samples per segment {s} is outside 1..=65536"))),
+        Err(_) => Err(value_error(format!("samples per segment {value} is outside 1..=65536"))),
+    }
+}
+
+/// Options with every field set and validated (tension, alpha and samples in range).
+pub fn build(tension: f64, alpha: f32, samples: u32, tangents: bool) -> PyResult<TessellateOptions> {
+    let options = TessellateOptions::DEFAULT
+        .with_tension(tension as f32)
+        .with_alpha(alpha)
+        .with_samples(samples)
+        .with_tangents(tangents);
+    // An f64 beyond f32's range rounds to infinity, which validate refuses as it should.
+    options.validate().map_err(to_py)?;
+    Ok(options)
+}
