@@ -5,7 +5,7 @@
 The library's time is `CurveBatch::from_flat` + tessellate on the same batch, timed in Rust
 (`cardinal_tess._native._library_seconds`); the Python call is `cardinal_tess.tessellate` with
 `points`, `offsets` (and `tangents`) made; the first access of `curve`, `segment` and `u`, which
-are derived then, is timed apart. Both report the best of N runs, taken alternately.
+are derived then, is timed apart. Both report the best of N runs, taken alternately (and the medians' ratio).
 """
 
 import argparse
@@ -43,8 +43,9 @@ def main() -> None:
         del t
     m = len(cardinal_tess.tessellate(points, offsets, samples=samples, backend=args.backend))
     lib, py = min(library), min(python)
+    median = float(np.median(python) / np.median(library) - 1) * 100
     print(f"{m} output points on {args.backend}: library {lib * 1e3:.2f} ms, Python call {py * 1e3:.2f} ms, "
-          f"overhead {(py / lib - 1) * 100:+.1f}% (best of {args.repeats}); "
+          f"overhead {(py / lib - 1) * 100:+.1f}% (best of {args.repeats}; of the medians {median:+.1f}%); "
           f"first access of curve, segment and u {min(per_point) * 1e3:.2f} ms")
 
 

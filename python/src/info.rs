@@ -34,7 +34,11 @@ macro_rules! adapter {
     }};
 }
 
-/// The adapter and backend, as a dict; see the stubs for its keys.
+/// The GPU this process uses and where backend="auto" runs, as a dict: backend ("gpu" or
+/// "cpu", what "auto" picks), adapter (the device's name, backend, device_type, driver,
+/// driver_info, vendor and device, or None), error (why there is no GPU, or None), adapters
+/// (every usable adapter wgpu sees, best first), wgpu_backends and version. Creates the
+/// process's GPU device if no call has yet.
 #[pyfunction]
 pub fn info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
     // Enumerating adapters and creating the device are slow: without the GIL.

@@ -50,7 +50,9 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// dtype), RuntimeError when the GPU is missing (backend="gpu") or fails. The GIL is released
 /// while computing.
 #[pyfunction]
-#[pyo3(signature = (points, offsets=None, *, tension=0.5, samples=None, ends="reflect", alpha=0.0, param=None, tangents=false, backend="auto"))]
+#[pyo3(signature = (points, offsets=None, *, tension=0.5, samples=None, ends="reflect", alpha=0.0, param=None, tangents=false, backend="auto"),
+    // samples is taken as any object (to word a bad one as the library does); its default is 16.
+    text_signature = "(points, offsets=None, *, tension=0.5, samples=16, ends='reflect', alpha=0.0, param=None, tangents=False, backend='auto')")]
 #[allow(clippy::too_many_arguments)] // Python's keyword arguments
 fn tessellate(
     py: Python<'_>,

@@ -110,3 +110,15 @@ def test_per_point_arrays_are_kept(backend, rng):
     points, offsets = random_batch(rng)
     t = cardinal_tess.tessellate(points, offsets, backend=backend)
     assert t.curve is t.curve and t.u is t.u and t.segment is t.segment
+
+
+def test_package_has_stubs_and_docstrings():
+    import inspect
+    from pathlib import Path
+
+    package = Path(cardinal_tess.__file__).parent
+    assert (package / "py.typed").exists() and (package / "_native.pyi").exists()
+    assert inspect.signature(cardinal_tess.tessellate).parameters["samples"].default == 16
+    for f in [cardinal_tess.tessellate, cardinal_tess.bezier, cardinal_tess.info]:
+        assert len(f.__doc__) > 100, f
+    assert "float32 (M, D)" in cardinal_tess.Tessellation.points.__doc__
