@@ -1,5 +1,6 @@
-//! NumPy input as the library's flat points and offsets: float32 C-contiguous points are read in
-//! place (one copy, into the batch the library owns); any other float layout is converted once.
+//! NumPy input as the library's flat points and offsets. float32 C-contiguous points are
+//! borrowed as one slice and copied once into the vector the batch owns (`CurveBatch::from_flat`
+//! takes it by value); float64 or any other layout is converted once, element by element.
 
 use cardinal_tess::{Dims, Error, MAX_COORDINATE};
 use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};

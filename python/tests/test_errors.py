@@ -101,6 +101,12 @@ def test_bad_options():
         cardinal_tess.bezier(GOOD, backend="gpu")
 
 
+def test_too_large_a_batch(backend):
+    points = np.zeros((100_000, 2), np.float32)
+    points[:, 0] = np.arange(len(points))
+    raises(ValueError, "the batch produces 6553534465 points; at most 4294967295 fit one tessellation (split the batch)", points, samples=65536, backend=backend)
+
+
 def test_many_hostile_inputs_do_not_crash(rng):
     """A fuzz sweep: every call returns or raises ValueError/TypeError, nothing else."""
     values = [0.0, 1.0, -1.0, np.nan, np.inf, -np.inf, 1e30, 1e31, 1e300, 5e-324, -0.0]
