@@ -20,6 +20,8 @@ struct Layout {
     /// Segments of each curve.
     segments: Vec<usize>,
     samples: u32,
+    /// Whether every segment has `samples` (false in tolerance mode, where each has its own).
+    uniform: bool,
     /// Whether curves emit their end point after the last segment.
     open: bool,
 }
@@ -43,17 +45,21 @@ impl Layout {
         if let Some(c) = segments.iter().position(|&s| s > i32::MAX as usize + 1) {
             return Err(format!("curve {c} has more segments than the int32 `segment` array holds"));
         }
-        Ok(Layout { offsets: t.curve_offsets().to_vec(), segments, samples: t.samples(), open })
+        let uniform = t.segment_samples().is_none();
+        Ok(Layout { offsets: t.curve_offsets().to_vec(), segments, samples: t.samples(), uniform, open })
     }
 
-    /// Whether every segment has S samples and every open curve its end point (the library's
-    /// layout today): then the per-point arrays follow from this table alone.
+    /// Whether every segment has S samples and every open curve its end point (uniform mode; a
+    /// tolerance-mode layout never is, even where its counts happen to add up the same): then the
+    /// per-point arrays follow from this table alone.
     fn is_regular(&self) -> bool {
         let s = self.samples as usize;
-        self.segments
-            .iter()
-            .enumerate()
-            .all(|(c, &n)| self.offsets[c + 1] - self.offsets[c] == n * s + usize::from(self.open && n > 0))
+        self.uniform
+            && self
+                .segments
+                .iter()
+                .enumerate()
+                .all(|(c, &n)| self.offsets[c + 1] - self.offsets[c] == n * s + usize::from(self.open && n > 0))
     }
 
     /// The per-point arrays of a regular layout; `curve` on one core, `segment` and `u` on another.
