@@ -54,6 +54,7 @@ def tessellate(
     param: Optional[Param] = None,
     tangents: bool = False,
     backend: Backend = "auto",
+    tolerance: Optional[float] = None,
 ) -> Tessellation:
     """Tessellates Cardinal splines: S samples per segment, u = j / S for j = 0..S-1, and an
     open curve's end point; the endpoints equal the control points bit for bit.
@@ -70,6 +71,10 @@ def tessellate(
     tangents: also output dF/du.
     backend: "gpu" (a RuntimeError when there is none), "cpu" (all cores), or "auto" (the GPU
         when there is one). The GPU device is created on first use and shared by the process.
+    tolerance: instead of samples (giving both is a ValueError), each segment gets its own count
+        n_i = ceil(sqrt(max|F''| / (8 T))), clamped to 65536, so that the polyline strays at most
+        T from the curve; rows then have u = j / n_i. "auto" runs it on the CPU while the GPU
+        path cannot ("gpu" raises RuntimeError).
 
     The GIL is released while computing. Raises ValueError with the library's message naming
     the curve and point (NaN, |coordinate| > 1e30, too few points, bad offsets, shape, tension

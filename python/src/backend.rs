@@ -27,10 +27,11 @@ pub enum Ran {
 }
 
 /// Runs `job` on the GPU that `backend` picks, or on the CPU; `Err(message)` when `gpu` was
-/// asked for and there is none.
+/// asked for and there is none. With "auto", a job the GPU path cannot run (`NotOnGpu`, such as
+/// tolerance mode today) runs on the CPU.
 pub fn run<T>(
     backend: Backend,
-    job: impl FnOnce(Option<&mut GpuTessellator>) -> cardinal_tess::Result<T>,
+    job: impl Fn(Option<&mut GpuTessellator>) -> cardinal_tess::Result<T>,
 ) -> Result<(cardinal_tess::Result<T>, Ran), String> {
     let gpu = match backend {
         Backend::Cpu => None,
@@ -40,7 +41,10 @@ pub fn run<T>(
     Ok(match gpu {
         // A panic while holding it (none is known) poisons the lock; the tessellator checks
         // its device on each call, so go on with it.
-        Some(lock) => (job(Some(&mut lock.lock().unwrap_or_else(|p| p.into_inner()))), Ran::Gpu),
+        Some(lock) => match job(Some(&mut lock.lock().unwrap_or_else(|p| p.into_inner()))) {
+            Err(cardinal_tess::Error::NotOnGpu(_)) if backend == Backend::Auto => (job(None), Ran::Cpu),
+            result => (result, Ran::Gpu),
+        },
         None => (job(None), Ran::Cpu),
     })
 }

@@ -12,6 +12,8 @@ pub fn to_py(error: Error) -> PyErr {
         Error::InvalidTension(_)
         | Error::InvalidAlpha(_)
         | Error::InvalidSamples(_)
+        | Error::InvalidTolerance(_)
+        | Error::CoordinateCountChanged { .. }
         | Error::UnsupportedDimension(_)
         | Error::DimensionMismatch { .. }
         | Error::RaggedCoordinates { .. }

@@ -43,6 +43,9 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// ends: "reflect", "clamp", "phantom" or "closed".
 /// alpha: in [0, 1], or param: "uniform", "centripetal" or "chordal".
 /// tangents: also output dF/du. backend: "auto", "gpu" or "cpu".
+/// tolerance: instead of samples, each segment's own count n_i, so that the polyline strays at
+///     most this far from the curve (u = j / n_i); "auto" runs it on the CPU while the GPU
+///     path cannot.
 ///
 /// Returns a Tessellation with the NPZ output's arrays: points (float32 (M, D)), offsets
 /// (int64), curve (int64), segment (int32), u (float32) and tangents (float32 (M, D) or None).
@@ -50,9 +53,9 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// dtype), RuntimeError when the GPU is missing (backend="gpu") or fails. The GIL is released
 /// while computing.
 #[pyfunction]
-#[pyo3(signature = (points, offsets=None, *, tension=0.5, samples=None, ends="reflect", alpha=0.0, param=None, tangents=false, backend="auto"),
+#[pyo3(signature = (points, offsets=None, *, tension=0.5, samples=None, ends="reflect", alpha=0.0, param=None, tangents=false, backend="auto", tolerance=None),
     // samples is taken as any object (to word a bad one as the library does); its default is 16.
-    text_signature = "(points, offsets=None, *, tension=0.5, samples=16, ends='reflect', alpha=0.0, param=None, tangents=False, backend='auto')")]
+    text_signature = "(points, offsets=None, *, tension=0.5, samples=16, ends='reflect', alpha=0.0, param=None, tangents=False, backend='auto', tolerance=None)")]
 #[allow(clippy::too_many_arguments)] // Python's keyword arguments
 fn tessellate(
     py: Python<'_>,
@@ -65,11 +68,17 @@ fn tessellate(
     param: Option<&str>,
     tangents: bool,
     backend: &str,
+    tolerance: Option<f64>,
 ) -> PyResult<PyTessellation> {
     let backend = Backend::parse(backend)?;
     let ends = options::ends(ends)?;
+    if tolerance.is_some() && samples.is_some() {
+        return Err(value_error(
+            "samples and tolerance are exclusive: give one (tolerance chooses each segment's samples)",
+        ));
+    }
     let samples = samples.map(options::samples).transpose()?.unwrap_or(16);
-    let options = options::build(tension, options::alpha(alpha, param)?, samples, tangents)?;
+    let options = options::build(tension, options::alpha(alpha, param)?, samples, tangents, tolerance)?;
     let mut flat = input::read(points, offsets)?;
     let (parts, ran) = py.detach(|| {
         guarded(|| {
@@ -106,7 +115,7 @@ fn bezier<'py>(
         return Err(value_error("bezier has no GPU path: use backend=\"auto\" or \"cpu\""));
     }
     let ends = options::ends(ends)?;
-    let options = options::build(tension, options::alpha(alpha, param)?, 1, false)?;
+    let options = options::build(tension, options::alpha(alpha, param)?, 1, false, None)?;
     let mut flat = input::read(points, offsets)?;
     let (controls, segments) = py.detach(|| {
         guarded(|| {

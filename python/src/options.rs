@@ -60,13 +60,22 @@ pub fn samples(value: &Bound<'_, PyAny>) -> PyResult<u32> {
     }
 }
 
-/// Options with every field set and validated (tension, alpha and samples in range).
-pub fn build(tension: f64, alpha: f32, samples: u32, tangents: bool) -> PyResult<TessellateOptions> {
-    let options = TessellateOptions::DEFAULT
+/// Options with every field set and validated (tension, alpha, samples and tolerance in range).
+pub fn build(
+    tension: f64,
+    alpha: f32,
+    samples: u32,
+    tangents: bool,
+    tolerance: Option<f64>,
+) -> PyResult<TessellateOptions> {
+    let mut options = TessellateOptions::DEFAULT
         .with_tension(tension as f32)
         .with_alpha(alpha)
         .with_samples(samples)
         .with_tangents(tangents);
+    if let Some(t) = tolerance {
+        options = options.with_tolerance(t as f32);
+    }
     // An f64 beyond f32's range rounds to infinity, which validate refuses as it should.
     options.validate().map_err(to_py)?;
     Ok(options)
