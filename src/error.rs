@@ -21,9 +21,14 @@ pub enum Error {
     /// The tolerance is NaN, infinite, zero or negative.
     #[error("tolerance {0} is not a finite number above 0")]
     InvalidTolerance(f32),
-    /// The GPU backend does not do this yet (the CPU paths in [`crate::cpu`] do).
+    /// The GPU backend does not do this yet (the CPU paths in [`crate::cpu`] do). Nothing
+    /// returns it now that tolerance mode runs on the GPU; kept for callers that match it.
     #[error("the GPU backend does not support {0} yet (the CPU does)")]
     NotOnGpu(&'static str),
+    /// `update_points` on a batch prepared in tolerance mode, whose per-segment sample counts
+    /// follow its points.
+    #[error("update_points keeps the sample counts, so it cannot move a batch prepared in tolerance mode; use update")]
+    ToleranceNeedsUpdate,
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

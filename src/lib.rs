@@ -47,8 +47,9 @@
 //!
 //! With S samples per segment, segment i emits u = j / S for j = 0..S; an open curve then adds
 //! its end point, so it gives segments * S + 1 points and a closed one segments * S. In
-//! tolerance mode ([`TessellateOptions::with_tolerance`], CPU only for now) each segment has its
-//! own n_i in place of S, the fewest that keep the polyline within the tolerance of the curve.
+//! tolerance mode ([`TessellateOptions::with_tolerance`]; on the GPU too, counted on the host)
+//! each segment has its own n_i in place of S, the fewest that keep the polyline within the
+//! tolerance of the curve.
 //!
 //! ## Example
 //!

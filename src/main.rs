@@ -82,7 +82,7 @@ enum Command {
         #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=65536))]
         samples: u32,
         /// Adaptive sampling instead of --samples: each segment gets the samples that keep the
-        /// polyline within this distance of the curve (in the curve's units). CPU only for now.
+        /// polyline within this distance of the curve (in the curve's units).
         #[arg(long, conflicts_with = "samples", value_parser = parse_tolerance)]
         tolerance: Option<f32>,
         /// Also output dF/du (columns dx,dy[,dz[,dw]] after the position).

@@ -408,7 +408,8 @@ pub struct TessellateOptions {
     pub tangents: bool,
     /// Adaptive sampling: when set, each segment gets its own sample count n_i (see
     /// [`crate::cpu::tolerance_samples`]) so that the polyline strays at most this far (in the
-    /// curve's own units) from the curve, and `samples` is not used. CPU only for now.
+    /// curve's own units) from the curve, and `samples` is not used. The GPU runs it too, with
+    /// the counts computed on the host.
     ///
     /// Default value: None (every segment has `samples`).
     pub tolerance: Option<f32>,

@@ -631,18 +631,15 @@ fn tolerance_usage_errors_are_exit_2() {
 }
 
 #[test]
-fn tolerance_runs_on_the_cpu_and_the_gpu_backend_refuses_it() {
-    let o = run(&["tessellate", "--tolerance", "0.1", "--backend", "gpu"], GOLDEN_CSV);
-    assert_eq!(o.status.code(), Some(1));
-    assert_eq!(stderr(&o), "cardinal-tess: the GPU backend does not support tolerance yet (the CPU does)\n");
-    assert!(o.stdout.is_empty());
-    let auto = run(&["tessellate", "--tolerance", "0.1"], GOLDEN_CSV);
-    assert!(auto.status.success());
-    let said = stderr(&auto);
-    assert_eq!(said.matches("does not support tolerance").count(), 1, "{said}");
-    assert!(said.contains("on the CPU"), "{said}");
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn tolerance_runs_on_the_gpu_with_the_cpus_output() {
     let cpu = run(&["tessellate", "--tolerance", "0.1", "--backend", "cpu", "-q"], GOLDEN_CSV);
-    assert_eq!((stdout(&cpu), stderr(&cpu)), (stdout(&auto), String::new()));
+    assert!(cpu.status.success(), "{}", stderr(&cpu));
+    for backend in ["gpu", "auto"] {
+        let o = run(&["tessellate", "--tolerance", "0.1", "--backend", backend, "-q"], GOLDEN_CSV);
+        assert!(o.status.success(), "--backend {backend}: {}", stderr(&o));
+        assert_eq!((stdout(&o), stderr(&o)), (stdout(&cpu), String::new()), "--backend {backend}");
+    }
 }
 
 #[test]

@@ -27,11 +27,14 @@ fn validate(source: &str) -> Vec<String> {
 
 #[test]
 fn shader_parses_and_validates() {
-    assert_eq!(validate(SHADER_SOURCE), ["tessellate"], "one entry point per file");
-    assert_eq!(validate(SCALAR_STORES_SHADER_SOURCE), ["tessellate"], "the f32-store variant");
+    let entries = ["tessellate", "tessellate_variable"];
+    assert_eq!(validate(SHADER_SOURCE), entries, "the uniform and tolerance-mode entry points");
+    assert_eq!(validate(SCALAR_STORES_SHADER_SOURCE), entries, "the f32-store variant");
     let module = module();
-    let entry = module.entry_points.iter().find(|e| e.name == "tessellate").expect("tessellate entry point");
-    assert_eq!(entry.workgroup_size, [WORKGROUP_SIZE, 1, 1], "workgroup size matches gpu_types");
+    for name in entries {
+        let entry = module.entry_points.iter().find(|e| e.name == name).expect("entry point");
+        assert_eq!(entry.workgroup_size, [WORKGROUP_SIZE, 1, 1], "{name}: workgroup size matches gpu_types");
+    }
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! Tolerance mode (adaptive sampling) on the CPU: the bound holds against the true curve measured
+//! Tolerance mode (adaptive sampling) on the CPU and the GPU: the bound holds against the true curve measured
 //! in f64 independently of the library, the counts are the least that guarantee it (within one),
 //! rows carry each segment's own u, endpoints are exact, and bad tolerances are refused.
 
@@ -269,9 +269,28 @@ fn tangents_and_uniform_mode_are_unchanged_by_the_option() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn the_gpu_refuses_tolerance_with_a_typed_error() {
+fn the_tolerance_bound_holds_on_the_gpu_too() {
     let mut gpu = common::gpu();
-    let batch = common::golden_batch(Ends::Reflect);
-    let options = TessellateOptions::DEFAULT.with_tolerance(0.1);
-    assert_eq!(gpu.tessellate(&batch, &options).err(), Some(Error::NotOnGpu("tolerance")));
+    let mut rng = Lcg(0x9e_70);
+    for dims in 2..=4 {
+        for ends in Ends::ALL {
+            for alpha in [0.0, 0.5, 1.0] {
+                for t in [1e-3f32, 1e-2, 0.1, 1.0] {
+                    let batch = random_batch(&mut rng, dims, ends);
+                    let k = [0.0, 0.5, 1.0, rng.next() as f32][(rng.next() * 4.0) as usize];
+                    let options = TessellateOptions::DEFAULT.with_tension(k).with_alpha(alpha).with_tolerance(t);
+                    let out = gpu.tessellate(&batch, &options).unwrap();
+                    let (worst, _) = check_batch(&batch, &options, &out);
+                    let noise = if alpha == 0.0 { 2e-5 } else { 1e-4 };
+                    assert!(worst <= noise, "{dims}D {ends} alpha {alpha} k {k} T {t}: strays {worst:e} past T");
+                    // alpha = 0: the CPU f32 path's bits (alpha > 0 takes the GPU's own pow).
+                    if alpha == 0.0 {
+                        let cpu = cpu::tessellate(&batch, &options).unwrap();
+                        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                        assert_eq!(bits(out.positions()), bits(cpu.positions()), "{dims}D {ends} k {k} T {t}");
+                    }
+                }
+            }
+        }
+    }
 }

@@ -21,21 +21,10 @@ pub enum Runner {
 }
 
 impl Runner {
-    /// Opens `backend` for `options`; `auto` falls back to the CPU and says why on stderr
-    /// (unless `quiet`), as it does for options the GPU does not support yet (tolerance), which
-    /// `gpu` refuses.
-    pub fn open(backend: Backend, options: &TessellateOptions, quiet: bool) -> Result<Runner, String> {
+    /// Opens `backend`; `auto` falls back to the CPU when no GPU opens, and says why on stderr
+    /// (unless `quiet`).
+    pub fn open(backend: Backend, quiet: bool) -> Result<Runner, String> {
         if backend == Backend::Cpu {
-            return Ok(Runner::Cpu);
-        }
-        if options.tolerance.is_some() {
-            let refused = cardinal_tess::Error::NotOnGpu("tolerance");
-            if backend == Backend::Gpu {
-                return Err(refused.to_string());
-            }
-            if !quiet {
-                eprintln!("cardinal-tess: {refused}; using the CPU");
-            }
             return Ok(Runner::Cpu);
         }
         match GpuContext::new().and_then(|c| GpuTessellator::new(&c)) {

@@ -140,7 +140,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     )?;
     say!("  tension k = {}, {} samples per segment", options.tension, options.samples)?;
     say!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len())?;
-    let mut runner = match Runner::open(Backend::Gpu, &options, false) {
+    let mut runner = match Runner::open(Backend::Gpu, false) {
         Ok(mut gpu) => {
             say!("  adapter: {}", gpu.describe())?;
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));

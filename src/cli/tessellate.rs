@@ -34,7 +34,7 @@ pub fn run(args: Args) -> Result<(), String> {
         ChunkBudget { output_bytes: args.chunk_bytes, samples: args.options.samples, tangents: args.options.tangents };
     let read = BytesRead::default();
     let reader = formats::open_reader(from, &source, args.ends, budget, &read)?;
-    let runner = Runner::open(args.backend, &args.options, args.quiet)?;
+    let runner = Runner::open(args.backend, args.quiet)?;
     let backend = runner.describe();
     let mut progress = Progress::new(args.quiet, source.len());
     let mut summary = None;

@@ -22,7 +22,7 @@ pub struct Chunk {
 }
 
 /// Parameter slots per chunk: one per kind of dispatch (see [`Slot`]).
-pub const SLOTS: usize = 4;
+pub const SLOTS: usize = 5;
 
 /// The kinds of dispatch over a chunk, each with its parameter slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,6 +35,15 @@ pub enum Slot {
     WholeBlocks = 2,
     /// Every record's last, partial block (S not a multiple of the block), point by point.
     PartialBlocks = 3,
+    /// Tolerance mode: every output point of the chunk, one per invocation, each segment with
+    /// its own n_i (the `tessellate_variable` entry point).
+    Variable = 4,
+}
+
+impl Slot {
+    /// Every slot, in the order of their parameter slots.
+    pub const ALL: [Slot; SLOTS] =
+        [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks, Slot::Variable];
 }
 
 /// One dispatch of a chunk: its slot, whole-block kernel or not, and its workgroups.
@@ -48,14 +57,16 @@ pub struct Dispatch {
     pub groups: [u32; 3],
 }
 
-/// The records and blocks a slot covers: (record base, stride, count, block base, blocks).
-fn slot_shape(slot: Slot, records: u32, samples: u32) -> (u32, u32, u32, u32, u32) {
+/// The records and blocks a slot covers: (record base, stride, count, block base, blocks); for
+/// [`Slot::Variable`] the count is of the chunk's `points`, one block.
+fn slot_shape(slot: Slot, records: u32, samples: u32, points: u32) -> (u32, u32, u32, u32, u32) {
     let whole = samples / BLOCK_POINTS;
     match slot {
         Slot::AllPointByPoint => (0, 1, records, 0, samples.div_ceil(BLOCK_POINTS).max(1)),
         Slot::EdgeRecords => (0, records.saturating_sub(1).max(1), records.min(2), 0, whole),
         Slot::WholeBlocks => (1, 1, records.saturating_sub(2), 0, whole),
         Slot::PartialBlocks => (0, 1, records, whole, u32::from(samples % BLOCK_POINTS != 0)),
+        Slot::Variable => (0, 1, points, 0, 1),
     }
 }
 
@@ -63,7 +74,8 @@ impl Chunk {
     /// The uniform parameters of `slot` for this chunk under `options`.
     pub fn params(&self, options: &TessellateOptions, slot: Slot) -> Params {
         let records = self.segments.len() as u32;
-        let (record_base, record_stride, record_count, block_base, _) = slot_shape(slot, records, options.samples);
+        let (record_base, record_stride, record_count, block_base, _) =
+            slot_shape(slot, records, options.samples, self.out.len() as u32);
         Params {
             tension: options.tension,
             samples: options.samples,
@@ -82,17 +94,20 @@ impl Chunk {
         }
     }
 
-    /// The dispatches that tessellate the chunk: whole blocks of 16-byte vectors where the output
+    /// The dispatches that tessellate the chunk: with per-segment counts (`variable`, tolerance
+    /// mode) one point per invocation; else whole blocks of 16-byte vectors where the output
     /// allows (`whole_allowed`) and S holds a whole block, the rest point by point; empty ones left
     /// out (`None`).
-    pub fn dispatches(&self, samples: u32, whole_allowed: bool) -> [Option<Dispatch>; 3] {
-        let records = self.segments.len() as u32;
+    pub fn dispatches(&self, samples: u32, whole_allowed: bool, variable: bool) -> [Option<Dispatch>; 3] {
+        let (records, points) = (self.segments.len() as u32, self.out.len() as u32);
         let dispatch = |slot: Slot, whole: bool| {
-            let (_, _, count, _, blocks) = slot_shape(slot, records, samples);
+            let (_, _, count, _, blocks) = slot_shape(slot, records, samples, points);
             let [x, _, z] = dispatch_size(u64::from(count), 1);
             (count > 0 && blocks > 0).then_some(Dispatch { slot, whole, groups: [x, blocks, z] })
         };
-        if whole_allowed && samples >= BLOCK_POINTS {
+        if variable {
+            [dispatch(Slot::Variable, false), None, None]
+        } else if whole_allowed && samples >= BLOCK_POINTS {
             [
                 dispatch(Slot::EdgeRecords, false),
                 dispatch(Slot::WholeBlocks, true),

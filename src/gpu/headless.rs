@@ -86,7 +86,6 @@ impl GpuTessellator {
     /// before the last are read back here, each while the next one runs.
     pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Pending> {
         options.validate()?;
-        super::check_supported(options)?;
         let layout = Layout::new(batch, options)?;
         let dims = batch.dims();
         let mut positions = vec![0.0f32; layout.point_count() * dims.count()];

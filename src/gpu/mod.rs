@@ -24,12 +24,3 @@ pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
 };
-
-/// Refuses options the GPU passes do not implement yet: tolerance mode runs on the CPU only
-/// (its count and scan passes are still to come).
-pub(crate) fn check_supported(options: &crate::spline::TessellateOptions) -> crate::Result<()> {
-    match options.tolerance {
-        Some(_) => Err(crate::Error::NotOnGpu("tolerance")),
-        None => Ok(()),
-    }
-}

@@ -23,11 +23,29 @@ pub(crate) struct Topology {
     pub ends: Vec<Ends>,
     /// Derived: each curve's first window point (see `layout::window_starts`).
     pub window_starts: Vec<usize>,
+    /// Tolerance mode's n_i per segment (they depend on the points, so only a layout tells).
+    pub segment_samples: Option<Vec<u32>>,
 }
 
 impl Topology {
     /// Whether `batch` with `options` has this topology (compared in place, no allocation).
+    /// Never in tolerance mode, whose counts need a new layout: see [`Topology::matches_layout`].
     pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
+        options.tolerance.is_none() && self.segment_samples.is_none() && self.same_shape(batch, options)
+    }
+
+    /// Whether `batch` with `options`, laid out as `layout`, has this topology (in tolerance mode
+    /// the same n_i on every segment).
+    pub fn matches_layout(&self, batch: &CurveBatch, options: &TessellateOptions, layout: &Layout) -> bool {
+        self.segment_samples.as_deref() == layout.segment_samples()
+            && match options.tolerance {
+                Some(_) => self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options }),
+                None => self.same_shape(batch, options),
+            }
+    }
+
+    /// The same dimension, S, tangents and curves.
+    fn same_shape(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
         self.dims == batch.dims()
             && self.samples == options.samples
             && self.tangents == options.tangents
@@ -35,7 +53,12 @@ impl Topology {
             && self.ends == batch.ends()
     }
 
-    pub fn of(batch: &CurveBatch, options: &TessellateOptions) -> Self {
+    /// Whether chunks run tolerance mode's variable kernel.
+    pub fn variable(&self) -> bool {
+        self.segment_samples.is_some()
+    }
+
+    pub fn of(batch: &CurveBatch, options: &TessellateOptions, layout: &Layout) -> Self {
         Topology {
             dims: batch.dims(),
             samples: options.samples,
@@ -43,6 +66,7 @@ impl Topology {
             offsets: batch.offsets().to_vec(),
             ends: batch.ends().to_vec(),
             window_starts: crate::layout::window_starts(batch.offsets(), batch.ends()),
+            segment_samples: layout.segment_samples().map(<[u32]>::to_vec),
         }
     }
 }

@@ -3,6 +3,7 @@
 //! submits, polls or writes through the queue while recording, and stores no Device or Queue.
 //! The headless [`GpuTessellator`](crate::gpu::GpuTessellator) is a client of it.
 
+use std::borrow::Cow;
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -192,7 +193,9 @@ impl Tessellator {
     /// for `prepared` stay valid. A new topology invalidates them (make them again). On a lost
     /// device this same-topology path does nothing and reports nothing (WebGPU raises no error
     /// for it, and it makes no GPU object that would reveal the loss): the device's lost callback
-    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`].
+    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`]. In tolerance mode
+    /// the per-segment counts follow the points, so every update lays the batch out again on the
+    /// host; the topology is the same when every count is.
     pub fn update(
         &self,
         device: &wgpu::Device,
@@ -205,7 +208,6 @@ impl Tessellator {
             return Err(Error::ForeignTessellator);
         }
         options.validate()?;
-        super::check_supported(options)?;
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
         }
@@ -221,6 +223,8 @@ impl Tessellator {
     /// (`Queue::write_buffer_with`), with no heap allocation in this crate and no GPU buffer made.
     /// Tension, alpha and samples stay as prepared (change them with [`Tessellator::update`]).
     /// Outputs made for `prepared` stay valid. The same lost-device rule as `update` applies.
+    /// A batch prepared in tolerance mode is refused ([`Error::ToleranceNeedsUpdate`]): its counts
+    /// follow the points, which only [`Tessellator::update`] recounts.
     pub fn update_points(
         &self,
         device: &wgpu::Device,
@@ -235,6 +239,10 @@ impl Tessellator {
             return Err(Error::OutputMismatch("the batch was never prepared"));
         };
         let topology = &ready.topology;
+        // Tolerance mode's counts follow the points: moving them needs a new layout.
+        if topology.variable() {
+            return Err(Error::ToleranceNeedsUpdate);
+        }
         let held = topology.offsets.last().copied().unwrap_or(0) * topology.dims.count();
         crate::spline::check_moved(&topology.offsets, topology.dims.count(), held, coords)?;
         scoped(device, Probe::OnError, || write_points(queue, prepared, coords, None))
@@ -250,7 +258,8 @@ impl Tessellator {
         upload: &Upload,
     ) -> Result<()> {
         let same = prepared.ready().is_some_and(|r| {
-            r.topology.matches(upload.batch, upload.options) && (r.draw.is_some() || !upload.drawable)
+            r.topology.matches_layout(upload.batch, upload.options, upload.layout)
+                && (r.draw.is_some() || !upload.drawable)
         });
         if same {
             let (coords, options) = (upload.batch.coords(), Some(upload.options));
@@ -304,8 +313,8 @@ impl Tessellator {
             .into_iter()
             .enumerate()
             .map(|(i, (chunk, points, records))| {
-                let own = &layout.segments()[chunk.segments.clone()];
-                queue.write_buffer(b.records.get(), records.start, bytemuck::cast_slice(own));
+                let own = gpu_records(layout, chunk.segments.clone());
+                queue.write_buffer(b.records.get(), records.start, bytemuck::cast_slice(&own));
                 let params_offset = (SLOTS * i) as u64 * params_stride;
                 let inputs = std::array::from_fn(|slot| {
                     let offset = params_offset + slot as u64 * params_stride;
@@ -321,7 +330,7 @@ impl Tessellator {
             .collect();
         let draw = drawable.then(|| self.prepare_draw(device, queue, &mut prepared.buffers, created, layout, batch));
         let ready = Ready {
-            topology: Topology::of(batch, options),
+            topology: Topology::of(batch, options, layout),
             point_count: layout.point_count(),
             chunks,
             draw: draw.transpose()?,
@@ -534,15 +543,18 @@ impl Tessellator {
 
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
-        let (dims, samples) = (ready.topology.dims, ready.topology.samples);
+        let (dims, samples, variable) = (ready.topology.dims, ready.topology.samples, ready.topology.variable());
         let mut pipeline = None;
         for (chunk, (output_group, stores, whole_allowed)) in
             ready.chunks[output.chunks.clone()].iter().zip(&output.groups)
         {
             pass.set_bind_group(1, output_group, &[]);
-            for dispatch in chunk.chunk.dispatches(samples, *whole_allowed).into_iter().flatten() {
+            for dispatch in chunk.chunk.dispatches(samples, *whole_allowed, variable).into_iter().flatten() {
                 if pipeline != Some((*stores, dispatch.whole)) {
-                    pass.set_pipeline(self.pipelines.tessellate(dims, *stores, dispatch.whole));
+                    pass.set_pipeline(match variable {
+                        true => self.pipelines.tessellate_variable(dims, *stores),
+                        false => self.pipelines.tessellate(dims, *stores, dispatch.whole),
+                    });
                     pipeline = Some((*stores, dispatch.whole));
                 }
                 pass.set_bind_group(0, &chunk.inputs[dispatch.slot as usize], &[]);
@@ -603,8 +615,7 @@ fn write_chunk_points(
             let mut slots = [0u8; SLOTS * 256];
             let stride = c.params_stride as usize;
             let bytes = &mut slots[..SLOTS * stride];
-            let kinds = [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks];
-            for (i, slot) in kinds.into_iter().enumerate() {
+            for (i, slot) in Slot::ALL.into_iter().enumerate() {
                 let params = c.chunk.params(options, slot);
                 bytes[i * stride..i * stride + size_of::<Params>()].copy_from_slice(bytemuck::bytes_of(&params));
             }
@@ -618,6 +629,17 @@ fn write_chunk_points(
         }
         layout::fill_windows(coords, d, curves, c.chunk.points.clone(), &mut windows[..len]);
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
+    }
+}
+
+/// The records of `segments` as the kernel reads them: the layout's own, except that in tolerance
+/// mode the third u32 is each segment's n_i (its points run to the next record's out_offset;
+/// see shaders/tessellate_variable.wgsl).
+fn gpu_records(layout: &Layout, segments: Range<usize>) -> Cow<'_, [SegmentRecord]> {
+    let own = &layout.segments()[segments.clone()];
+    match layout.segment_samples() {
+        Some(n) => own.iter().zip(&n[segments]).map(|(r, &n)| SegmentRecord { count: n, ..*r }).collect(),
+        None => Cow::Borrowed(own),
     }
 }
 
