@@ -3,15 +3,17 @@
 //
 // The uniform kernel shares basis weights across a workgroup because every segment has the same
 // S; here they differ, so each invocation evaluates one output point of the chunk: it finds its
-// segment by binary search over the records' out_offset and stores the point float by float.
+// segment by binary search over the records' out_offset (the workgroup's first point's once, over
+// the chunk; then each point's over the 64 records from it) and stores the point float by float.
 // In these chunks a record's third u32 is n_i, not its point count: a segment's points run to
 // the next record's out_offset (the chunk's last, to params.record_count), so an open curve's
 // end point is sample j = n_i, which sample_point_from returns as P_{i+1} itself.
 
-// The chunk's record holding chunk output point `index`: the last whose out_offset is at most it.
-fn find_record(index: u32) -> u32 {
-    var lo = 0u;
-    var hi = params.chunk_records;
+// The chunk's record holding chunk output point `index`: the last whose out_offset is at most it,
+// searched in records lo..hi (out_offset of lo at most `index`).
+fn find_record(index: u32, lo_in: u32, hi_in: u32) -> u32 {
+    var lo = lo_in;
+    var hi = hi_in;
     while hi - lo > 1u {
         let mid = (lo + hi) / 2u;
         if records[3u * mid + 1u] - params.out_base <= index {
@@ -23,6 +25,9 @@ fn find_record(index: u32) -> u32 {
     return lo;
 }
 
+// The record of the workgroup's first point, searched once for the whole workgroup.
+var<workgroup> group_record: u32;
+
 // The DIMS floats of p from binding float f on.
 fn store_point(f: u32, p: vec4<f32>, tangent: bool) {
     for (var i = 0u; i < DIMS; i++) {
@@ -33,11 +38,18 @@ fn store_point(f: u32, p: vec4<f32>, tangent: bool) {
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate_variable(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
     // params.record_count holds the chunk's output points here.
-    let index = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    let first = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE;
+    if local == 0u {
+        group_record = find_record(first, 0u, params.chunk_records);
+    }
+    let lo = workgroupUniformLoad(&group_record);
+    let index = first + local;
     if index >= params.record_count {
         return;
     }
-    let s = load_segment(find_record(index));
+    // Every record after lo starts past `first` and each holds a point, so the workgroup's 64
+    // points lie in records lo .. lo + 63.
+    let s = load_segment(find_record(index, lo, min(params.chunk_records, lo + WORKGROUP_SIZE)));
     let j = index - (s.out_start - params.out_base);
     // s.count is n_i in these chunks (see above).
     let n = s.count;

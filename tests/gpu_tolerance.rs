@@ -263,3 +263,25 @@ fn tolerance_mode_into_a_tight_buffer_at_an_offset_stores_float_by_float() {
         assert_eq!(first_difference(&floats[1..], expected.positions()), None, "{dims}D");
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn one_sample_segments_fill_whole_workgroups_with_records() {
+    // Straight, evenly spaced: n_i = 1, so a workgroup's 64 points span 64 records (the most its
+    // search covers), beside curved segments of many samples.
+    let shared = gpu();
+    let line: Vec<[f32; 2]> = (0..300).map(|i| [i as f32, 2.0 * i as f32]).collect();
+    let curve: Vec<[f32; 2]> = (0..40).map(|i| [i as f32, (i as f32 * 0.9).sin() * 30.0]).collect();
+    let mut batch = CurveBatch::new(Dims::D2);
+    for (c, ends) in Ends::ALL.into_iter().enumerate() {
+        batch.push_curve(if c % 2 == 0 { &line } else { &curve }, ends).unwrap();
+    }
+    let options = TessellateOptions::DEFAULT.with_tolerance(1e-3).with_tangents(true);
+    let expected = cpu::tessellate(&batch, &options).unwrap();
+    assert!(expected.segment_samples().unwrap().iter().filter(|&&n| n == 1).count() > 500);
+    for cap in CAPS {
+        let mut tessellator = GpuTessellator::new(shared.context()).unwrap().with_max_chunk_bytes(cap);
+        let got = tessellator.tessellate(&batch, &options).unwrap();
+        assert_same(&got, &expected, &batch, &options, &format!("cap {cap}"));
+    }
+}
