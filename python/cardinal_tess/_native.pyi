@@ -73,8 +73,7 @@ def tessellate(
         when there is one). The GPU device is created on first use and shared by the process.
     tolerance: instead of samples (giving both is a ValueError), each segment gets its own count
         n_i = ceil(sqrt(max|F''| / (8 T))), clamped to 65536, so that the polyline strays at most
-        T from the curve; rows then have u = j / n_i. "auto" runs it on the CPU while the GPU
-        path cannot ("gpu" raises RuntimeError).
+        T from the curve; rows then have u = j / n_i. Runs on either backend.
 
     The GIL is released while computing. Raises ValueError with the library's message naming
     the curve and point (NaN, |coordinate| > 1e30, too few points, bad offsets, shape, tension

@@ -44,8 +44,7 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// alpha: in [0, 1], or param: "uniform", "centripetal" or "chordal".
 /// tangents: also output dF/du. backend: "auto", "gpu" or "cpu".
 /// tolerance: instead of samples, each segment's own count n_i, so that the polyline strays at
-///     most this far from the curve (u = j / n_i); "auto" runs it on the CPU while the GPU
-///     path cannot.
+///     most this far from the curve (u = j / n_i); on either backend.
 ///
 /// Returns a Tessellation with the NPZ output's arrays: points (float32 (M, D)), offsets
 /// (int64), curve (int64), segment (int32), u (float32) and tangents (float32 (M, D) or None).
