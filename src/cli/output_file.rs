@@ -235,6 +235,13 @@ pub fn parse_output_path(text: &str) -> Result<PathBuf, String> {
 const TEMP_PREFIX: &str = ".cardinal-tess-";
 const TEMP_SUFFIX: &str = ".tmp";
 
+/// A file in `folder` that never has a name (Linux's O_TMPFILE): nothing to remove, whenever
+/// the process ends.
+fn nameless(folder: &Path) -> std::io::Result<File> {
+    use std::os::unix::fs::OpenOptionsExt;
+    std::fs::OpenOptions::new().read(true).write(true).mode(0o600).custom_flags(libc::O_TMPFILE).open(folder)
+}
+
 /// Creates a new temporary file in `folder`, open to read and write, never following or
 /// reusing an existing file (a link planted there is not written through). It is locked while
 /// open, so that no other run removes it as stale (see [`remove_stale_temporaries`]).
@@ -346,8 +353,16 @@ pub struct TempFile {
 impl TempFile {
     /// Creates an empty, already removed, scratch file in `folder` (so on its file system).
     pub fn new(folder: &Path) -> std::io::Result<TempFile> {
-        let (path, file) = create_temp(folder)?;
-        std::fs::remove_file(&path)?;
+        let file = match nameless(folder) {
+            Ok(file) => file,
+            // A file system without O_TMPFILE: a named file, removed at once (a SIGKILL in
+            // between, a window of microseconds, would leave it).
+            Err(_) => {
+                let (path, file) = create_temp(folder)?;
+                std::fs::remove_file(&path)?;
+                file
+            }
+        };
         Ok(TempFile { file: BufWriter::with_capacity(1 << 16, file) })
     }
 
