@@ -60,20 +60,27 @@ pub trait Real:
         }
     }
 }
+/// The methods both floats take from std, word for word.
+macro_rules! std_float_methods {
+    ($t:ty) => {
+        const EPSILON: Self = <$t>::EPSILON;
+        fn powf(self, e: Self) -> Self {
+            <$t>::powf(self, e)
+        }
+        fn sqrt(self) -> Self {
+            <$t>::sqrt(self)
+        }
+        fn abs(self) -> Self {
+            <$t>::abs(self)
+        }
+        fn max(self, other: Self) -> Self {
+            <$t>::max(self, other)
+        }
+    };
+}
+
 impl Real for f32 {
-    const EPSILON: Self = f32::EPSILON;
-    fn powf(self, e: Self) -> Self {
-        f32::powf(self, e)
-    }
-    fn sqrt(self) -> Self {
-        f32::sqrt(self)
-    }
-    fn abs(self) -> Self {
-        f32::abs(self)
-    }
-    fn max(self, other: Self) -> Self {
-        f32::max(self, other)
-    }
+    std_float_methods!(f32);
 
     fn weighted_pairs(q: &[[f32; 4]; 4], pairs: &[[[f32; 4]; 4]], out: &mut [f32]) {
         use glam::Vec4;
@@ -98,19 +105,7 @@ impl Real for f32 {
     }
 }
 impl Real for f64 {
-    const EPSILON: Self = f64::EPSILON;
-    fn powf(self, e: Self) -> Self {
-        f64::powf(self, e)
-    }
-    fn sqrt(self) -> Self {
-        f64::sqrt(self)
-    }
-    fn abs(self) -> Self {
-        f64::abs(self)
-    }
-    fn max(self, other: Self) -> Self {
-        f64::max(self, other)
-    }
+    std_float_methods!(f64);
 }
 
 /// The four control points a segment reads, `D` components each: P_{i-1}, P_i, P_{i+1}, P_{i+2}.

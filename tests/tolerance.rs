@@ -158,10 +158,10 @@ fn check_batch(batch: &CurveBatch, options: &TessellateOptions, out: &Tessellati
     (worst, above)
 }
 
-#[test]
-fn the_tolerance_bound_holds_on_random_batches() {
-    let mut rng = Lcg(0x70_1e);
-    let (mut segments, mut above) = (0, 0);
+/// Every case the bound tests sweep: 2D to 4D, every end mode, alpha 0 / 0.5 / 1 and T from
+/// 1e-3 to 1, each with a random batch and tension from `seed`; `check` gets a description.
+fn for_each_case(seed: u64, mut check: impl FnMut(CurveBatch, TessellateOptions, String)) {
+    let mut rng = Lcg(seed);
     for dims in 2..=4 {
         for ends in Ends::ALL {
             for alpha in [0.0, 0.5, 1.0] {
@@ -169,25 +169,33 @@ fn the_tolerance_bound_holds_on_random_batches() {
                     let batch = random_batch(&mut rng, dims, ends);
                     let k = [0.0, 0.5, 1.0, rng.next() as f32][(rng.next() * 4.0) as usize];
                     let options = TessellateOptions::DEFAULT.with_tension(k).with_alpha(alpha).with_tolerance(t);
-                    let out = cpu::tessellate(&batch, &options).unwrap();
-                    let (worst, a) = check_batch(&batch, &options, &out);
-                    // f32 positions: their rounding on coordinates within 30, and more for the
-                    // f32 non-uniform tangents.
-                    let noise = if alpha == 0.0 { 2e-5 } else { 1e-4 };
-                    assert!(worst <= noise, "{dims}D {ends} alpha {alpha} k {k} T {t}: strays {worst:e} past T");
-                    segments += out.segment_samples().unwrap().len();
-                    above += a;
-                    // The f64 reference has the same layout and u, point for point.
-                    let reference = cpu::reference(&batch, &options).unwrap();
-                    assert_eq!(reference.segment_samples(), out.segment_samples());
-                    assert_eq!(reference.curve_offsets(), out.curve_offsets());
-                    for i in 0..out.len() {
-                        assert_eq!(reference.point_info(i), out.point_info(i));
-                    }
+                    check(batch, options, format!("{dims}D {ends} alpha {alpha} k {k} T {t}"));
                 }
             }
         }
     }
+}
+
+#[test]
+fn the_tolerance_bound_holds_on_random_batches() {
+    let (mut segments, mut above) = (0, 0);
+    for_each_case(0x70_1e, |batch, options, case| {
+        let out = cpu::tessellate(&batch, &options).unwrap();
+        let (worst, a) = check_batch(&batch, &options, &out);
+        // f32 positions: their rounding on coordinates within 30, and more for the f32
+        // non-uniform tangents.
+        let noise = if options.alpha == 0.0 { 2e-5 } else { 1e-4 };
+        assert!(worst <= noise, "{case}: strays {worst:e} past T");
+        segments += out.segment_samples().unwrap().len();
+        above += a;
+        // The f64 reference has the same layout and u, point for point.
+        let reference = cpu::reference(&batch, &options).unwrap();
+        assert_eq!(reference.segment_samples(), out.segment_samples());
+        assert_eq!(reference.curve_offsets(), out.curve_offsets());
+        for i in 0..out.len() {
+            assert_eq!(reference.point_info(i), out.point_info(i));
+        }
+    });
     // The margin is tiny: a count one above the least needed is rare.
     eprintln!("{above} of {segments} counts one above the least needed");
     assert!(above * 50 < segments, "{above} of {segments} counts are one above the least needed");
@@ -271,26 +279,16 @@ fn tangents_and_uniform_mode_are_unchanged_by_the_option() {
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn the_tolerance_bound_holds_on_the_gpu_too() {
     let mut gpu = common::gpu();
-    let mut rng = Lcg(0x9e_70);
-    for dims in 2..=4 {
-        for ends in Ends::ALL {
-            for alpha in [0.0, 0.5, 1.0] {
-                for t in [1e-3f32, 1e-2, 0.1, 1.0] {
-                    let batch = random_batch(&mut rng, dims, ends);
-                    let k = [0.0, 0.5, 1.0, rng.next() as f32][(rng.next() * 4.0) as usize];
-                    let options = TessellateOptions::DEFAULT.with_tension(k).with_alpha(alpha).with_tolerance(t);
-                    let out = gpu.tessellate(&batch, &options).unwrap();
-                    let (worst, _) = check_batch(&batch, &options, &out);
-                    let noise = if alpha == 0.0 { 2e-5 } else { 1e-4 };
-                    assert!(worst <= noise, "{dims}D {ends} alpha {alpha} k {k} T {t}: strays {worst:e} past T");
-                    // alpha = 0: the CPU f32 path's bits (alpha > 0 takes the GPU's own pow).
-                    if alpha == 0.0 {
-                        let cpu = cpu::tessellate(&batch, &options).unwrap();
-                        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-                        assert_eq!(bits(out.positions()), bits(cpu.positions()), "{dims}D {ends} k {k} T {t}");
-                    }
-                }
-            }
+    for_each_case(0x9e_70, |batch, options, case| {
+        let out = gpu.tessellate(&batch, &options).unwrap();
+        let (worst, _) = check_batch(&batch, &options, &out);
+        let noise = if options.alpha == 0.0 { 2e-5 } else { 1e-4 };
+        assert!(worst <= noise, "{case}: strays {worst:e} past T");
+        // alpha = 0: the CPU f32 path's bits (alpha > 0 takes the GPU's own pow).
+        if options.alpha == 0.0 {
+            let cpu = cpu::tessellate(&batch, &options).unwrap();
+            let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(out.positions()), bits(cpu.positions()), "{case}");
         }
-    }
+    });
 }
