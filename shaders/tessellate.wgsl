@@ -69,17 +69,7 @@ const BLOCK_POINTS: u32 = 16u;
 // write them, come from stores_vec4.wgsl or stores_f32.wgsl.
 @group(1) @binding(1) var<uniform> output: OutputParams;
 
-fn load_point(i: u32) -> vec4<f32> {
-    let b = i * DIMS;
-    var p = vec4<f32>(points[b], points[b + 1u], 0.0, 0.0);
-    if DIMS > 2u {
-        p.z = points[b + 2u];
-    }
-    if DIMS > 3u {
-        p.w = points[b + 3u];
-    }
-    return p;
-}
+// load_point and load_window come from window_points.wgsl (appended).
 
 // A segment: what its basis weights multiply, its end points, and its record.
 struct Segment {
@@ -95,7 +85,7 @@ struct Segment {
 fn load_segment(record: u32) -> Segment {
     let r = record * 3u;
     let first = records[r] - params.point_base;
-    let w = Window(load_point(first), load_point(first + 1u), load_point(first + 2u), load_point(first + 3u));
+    let w = load_window(first);
     var t = array<vec4<f32>, 2>(vec4<f32>(), vec4<f32>());
     if params.alpha != 0.0 {
         t = nonuniform_tangents(w, params.tension, params.alpha);

@@ -25,10 +25,25 @@ pub enum Error {
     /// returns it now that tolerance mode runs on the GPU; kept for callers that match it.
     #[error("the GPU backend does not support {0} yet (the CPU does)")]
     NotOnGpu(&'static str),
-    /// `update_points` on a batch prepared in tolerance mode, whose per-segment sample counts
-    /// follow its points.
-    #[error("update_points keeps the sample counts, so it cannot move a batch prepared in tolerance mode; use update")]
-    ToleranceNeedsUpdate,
+    /// An output for a batch prepared in tolerance mode made without a capacity: its point count
+    /// is found on the GPU when it is recorded.
+    #[error(
+        "a batch prepared in tolerance mode counts its points on the GPU when recorded: make its output with create_output_with_capacity (or output_in)"
+    )]
+    CapacityNeeded,
+    /// A batch prepared in tolerance mode whose batch-wide tables (one u32 per segment, two per
+    /// curve) or output exceed one storage binding.
+    #[error(
+        "a batch prepared in tolerance mode binds its {what} whole: {bytes} bytes, past the device's storage binding limit of {max} bytes; split the batch (the headless GpuTessellator does)"
+    )]
+    AdaptiveTooLarge {
+        /// What did not fit.
+        what: &'static str,
+        /// Bytes it needs.
+        bytes: u64,
+        /// The binding limit.
+        max: u64,
+    },
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

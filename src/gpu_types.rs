@@ -92,3 +92,117 @@ pub const WORKGROUP_SIZE: u32 = 64;
 /// Consecutive samples of one segment that one invocation evaluates (a block; the workgroup's y
 /// picks it, so the whole workgroup shares its samples). Keep in sync with the shader.
 pub const BLOCK_POINTS: u32 = 16;
+
+/// Per-chunk parameters of an adaptive batch's passes (a uniform). Keep in sync with
+/// `AdaptiveParams` in shaders/adaptive_common.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct AdaptiveParams {
+    /// The tension k.
+    pub tension: f32,
+    /// The parameterization exponent alpha.
+    pub alpha: f32,
+    /// 1 / (8 T) rounded up (`tolerance_scale`).
+    pub scale: f32,
+    /// Pads to the next field's 16 bytes.
+    pub _pad: u32,
+    /// Subtracted from `first_point`: the window point at index 0 of this chunk's points binding.
+    pub point_base: u32,
+    /// The batch's index of the chunk's first segment.
+    pub segment_base: u32,
+    /// Records in this chunk.
+    pub records: u32,
+    /// Workgroups in x of the per-record dispatches.
+    pub groups_x: u32,
+}
+
+/// One segment of an adaptive batch. Keep in sync with `AdaptiveRecord` in
+/// shaders/adaptive_common.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct AdaptiveRecord {
+    /// Index of the segment's first window point P_{i-1}.
+    pub first_point: u32,
+    /// Its curve's index plus the closed curves before it: an output point's index plus this is
+    /// its place in the line-strip indices.
+    pub index_base: u32,
+    /// [`RECORD_END_POINT`], [`RECORD_CURVE_LAST`], [`RECORD_CLOSED`].
+    pub flags: u32,
+    /// The batch's index of the first segment of its curve.
+    pub curve_first_segment: u32,
+}
+
+/// [`AdaptiveRecord::flags`]: the segment emits its open curve's end point after its samples.
+pub const RECORD_END_POINT: u32 = 1;
+/// [`AdaptiveRecord::flags`]: the last segment of its curve.
+pub const RECORD_CURVE_LAST: u32 = 2;
+/// [`AdaptiveRecord::flags`]: its curve is closed.
+pub const RECORD_CLOSED: u32 = 4;
+
+/// Where an adaptive output's points go (a uniform). Keep in sync with `AdaptiveTarget` in
+/// shaders/adaptive_eval.wgsl and adaptive_indices.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct AdaptiveTarget {
+    /// f32 index in the binding of output point 0.
+    pub float_offset: u32,
+    /// Output points the output holds.
+    pub capacity: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: [u32; 2],
+}
+
+/// The uniform of shaders/adaptive_draw.wgsl (`DrawParams`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct AdaptiveDrawParams {
+    /// Segments of the batch.
+    pub segments: u32,
+    /// Curves of the batch.
+    pub curves: u32,
+    /// Output points the output holds.
+    pub capacity: u32,
+    /// Chunks of the batch.
+    pub chunks: u32,
+}
+
+/// The uniform of shaders/scan.wgsl (`ScanParams`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct ScanParams {
+    /// Elements to scan.
+    pub n: u32,
+    /// The tile of the dispatch's workgroup 0.
+    pub tile_base: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: [u32; 2],
+}
+
+/// Counts a scan workgroup sums (a tile). Keep in sync with `TILE` in shaders/scan.wgsl.
+pub const SCAN_TILE: u32 = 1024;
+
+/// What an adaptive output's record found, as the GPU writes it to the output's
+/// [status buffer](crate::gpu::GpuOutput::status_buffer) (16 bytes, four `u32` in this order).
+/// Keep in sync with shaders/adaptive_draw.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct AdaptiveStatus {
+    /// Output points the whole batch needs (saturated at `u32::MAX`).
+    pub needed_points: u32,
+    /// Points the draw arguments cover: those of the whole curves that fit the capacity.
+    pub drawn_points: u32,
+    /// Curves the draw arguments cover (the first ones, in order).
+    pub drawn_curves: u32,
+    /// Segments whose count was clamped to `TessellateOptions::MAX_SAMPLES`.
+    pub clamped_segments: u32,
+}
+
+impl AdaptiveStatus {
+    /// Whether the output held every point (the picture is whole).
+    pub fn fits(&self, capacity: usize) -> bool {
+        self.needed_points as usize <= capacity && self.needed_points != u32::MAX
+    }
+}
+
+/// Bytes of an adaptive output's status buffer.
+pub const ADAPTIVE_STATUS_SIZE: u64 = size_of::<AdaptiveStatus>() as u64;

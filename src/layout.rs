@@ -24,11 +24,19 @@ impl Layout {
     /// per segment, or in tolerance mode each segment's own n_i.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         options.validate()?;
-        let (counts, clamped) = match options.tolerance {
-            Some(t) => {
-                let (counts, clamped) = crate::cpu::tolerance::segment_counts(batch, options, t);
-                (Some(counts), clamped)
-            }
+        let counts = options.tolerance.map(|t| crate::cpu::tolerance::segment_counts(batch, options, t));
+        Self::with_counts(batch, options, counts)
+    }
+
+    /// The layout of `batch` with tolerance mode's n_i of every segment and the number clamped
+    /// made elsewhere (the GPU's count pass), or S per segment with `None`.
+    pub(crate) fn with_counts(
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        counts: Option<(Vec<u32>, usize)>,
+    ) -> Result<Self> {
+        let (counts, clamped) = match counts {
+            Some((counts, clamped)) => (Some(counts), clamped),
             None => (None, 0),
         };
         // Segment g (over the batch) emits n(g) samples, plus the end point of an open curve.

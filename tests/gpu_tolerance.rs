@@ -1,5 +1,6 @@
 //! Tolerance mode on the GPU: each segment's own n_i, the CPU f32 path's layout and points,
-//! through the headless tessellator and the embedding API, in one chunk or many.
+//! through the headless tessellator and the embedding API, in one chunk or many; the embedding
+//! API's GPU counts, scan, indices, draw arguments and status, and its undersized outputs.
 //!
 //! For alpha = 0 the points and tangents are the CPU's bit for bit. For alpha > 0 they are not,
 //! in tolerance mode as in uniform mode: the non-uniform tangents take WGSL's `pow`, which GPUs
@@ -9,7 +10,9 @@
 mod common;
 
 use cardinal_tess::gpu::preview::read_buffer;
-use cardinal_tess::gpu::{GpuTessellator, Tessellator};
+use cardinal_tess::gpu::{
+    AdaptiveStatus, GpuContext, GpuOutput, GpuTessellator, PRIMITIVE_RESTART, PreparedBatch, Tessellator,
+};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 use common::{gpu, sample_batch};
 
@@ -124,39 +127,93 @@ fn headless_tolerance_mode_gives_the_cpu_f32_paths_points() {
     }
 }
 
-/// Prepares, makes an output, records, submits and reads back positions (and tangents).
+/// What an embedded record left: positions and tangents (the capacity's worth), the status,
+/// the draw arguments and the line-strip indices they cover.
+struct Embedded {
+    positions: Vec<f32>,
+    tangents: Option<Vec<f32>>,
+    status: AdaptiveStatus,
+    /// DrawIndexedIndirectArgs then DrawIndirectArgs.
+    args: [u32; 9],
+    indices: Vec<u32>,
+}
+
+/// Copies `size` bytes of `buffer` (COPY_SRC) out.
+fn read_bytes(context: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Vec<u8> {
+    let device = context.device();
+    let size = size.next_multiple_of(4).max(4);
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("test readback"),
+        size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &readback, 0, size);
+    context.queue().submit([encoder.finish()]);
+    read_buffer(device, &readback).unwrap()[..size as usize].to_vec()
+}
+
+/// Records `prepared` into `output`, submits, and reads everything back.
+fn record_and_read(
+    tessellator: &Tessellator,
+    context: &GpuContext,
+    prepared: &PreparedBatch,
+    output: &GpuOutput,
+) -> Embedded {
+    let (device, queue) = (context.device(), context.queue());
+    let mut encoder = device.create_command_encoder(&Default::default());
+    tessellator.record(&mut encoder, prepared, output).unwrap();
+    queue.submit([encoder.finish()]);
+    let status = tessellator.read_status(device, queue, output).unwrap();
+    let args: [u32; 9] =
+        bytemuck::pod_read_unaligned(&read_bytes(context, output.indirect_buffer().unwrap(), 36)[..36]);
+    let indices: Vec<u32> =
+        bytemuck::pod_collect_to_vec(&read_bytes(context, output.index_buffer().unwrap(), u64::from(args[0]) * 4));
+    let floats = |buffer: &wgpu::Buffer| bytemuck::pod_collect_to_vec(&read_bytes(context, buffer, output.size()));
+    Embedded {
+        positions: floats(output.buffer()),
+        tangents: output.tangent_buffer().map(floats),
+        status,
+        args,
+        indices: indices[..args[0] as usize].to_vec(),
+    }
+}
+
+/// Prepares `batch` in tolerance mode, records it into an output of `capacity` points, reads back.
 fn embedded(
     tessellator: &Tessellator,
-    context: &cardinal_tess::gpu::GpuContext,
+    context: &GpuContext,
     batch: &CurveBatch,
     options: &TessellateOptions,
-) -> (Vec<f32>, Option<Vec<f32>>, u32) {
+    capacity: usize,
+) -> Embedded {
     let (device, queue) = (context.device(), context.queue());
     let prepared = tessellator.prepare(device, queue, batch, options).unwrap();
-    let output = tessellator.create_output(device, queue, &prepared).unwrap();
-    let mut encoder = device.create_command_encoder(&Default::default());
-    tessellator.record(&mut encoder, &prepared, &output).unwrap();
-    queue.submit([encoder.finish()]);
-    let read = |buffer: &wgpu::Buffer, size: u64| -> Vec<f32> {
-        let readback = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("test readback"),
-            size: size.max(4),
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let mut encoder = device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(buffer, 0, &readback, 0, size);
-        queue.submit([encoder.finish()]);
-        bytemuck::pod_collect_to_vec(&read_buffer(device, &readback).unwrap()[..size as usize])
-    };
-    let positions = read(output.buffer(), output.size());
-    let tangents = output.tangent_buffer().map(|t| read(t, output.size()));
-    (positions, tangents, prepared.index_count())
+    assert!(prepared.is_adaptive());
+    let output = tessellator.create_output_with_capacity(device, queue, &prepared, capacity).unwrap();
+    assert_eq!(output.capacity(), capacity);
+    record_and_read(tessellator, context, &prepared, &output)
+}
+
+/// The line-strip indices of the first `curves` curves of `expected` (built here, independently
+/// of the GPU's): each curve's points, its first again if closed, a restart.
+fn expected_indices(expected: &Tessellation, batch: &CurveBatch, curves: usize) -> Vec<u32> {
+    let mut indices = Vec::new();
+    for c in 0..curves {
+        let (start, end) = (expected.curve_offsets()[c] as u32, expected.curve_offsets()[c + 1] as u32);
+        indices.extend(start..end);
+        if batch.ends()[c] == Ends::Closed {
+            indices.push(start);
+        }
+        indices.push(PRIMITIVE_RESTART);
+    }
+    indices
 }
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn embedded_tolerance_mode_gives_the_cpu_f32_paths_points() {
+fn embedded_tolerance_mode_counts_scans_and_draws_on_the_gpu_as_the_cpu_f32_path() {
     // Held to the end: tests polling one device at once can miss each other's mappings.
     let shared = gpu();
     let context = shared.context().clone();
@@ -168,11 +225,20 @@ fn embedded_tolerance_mode_gives_the_cpu_f32_paths_points() {
                 for options in option_sets() {
                     let what = format!("{dims}D {ends} cap {cap} {options:?}");
                     let expected = cpu::tessellate(&batch, &options).unwrap();
-                    let (positions, tangents, indices) = embedded(&tessellator, &context, &batch, &options);
-                    assert_same_points(&positions, tangents.as_deref(), &expected, &batch, &options, &what);
-                    // One index per point, one restart per curve, closed curves repeat their first.
-                    let closing = usize::from(ends == Ends::Closed) * batch.len();
-                    assert_eq!(indices as usize, expected.len() + batch.len() + closing, "{what}: indices");
+                    let got = embedded(&tessellator, &context, &batch, &options, expected.len());
+                    assert_same_points(&got.positions, got.tangents.as_deref(), &expected, &batch, &options, &what);
+                    let n = expected.len() as u32;
+                    let status = AdaptiveStatus {
+                        needed_points: n,
+                        drawn_points: n,
+                        drawn_curves: batch.len() as u32,
+                        clamped_segments: 0,
+                    };
+                    assert_eq!(got.status, status, "{what}: status");
+                    assert!(got.status.fits(expected.len()));
+                    let indices = expected_indices(&expected, &batch, batch.len());
+                    assert_eq!(got.args, [indices.len() as u32, 1, 0, 0, 0, n, 1, 0, 0], "{what}: draw arguments");
+                    assert_eq!(got.indices, indices, "{what}: indices");
                 }
             }
         }
@@ -181,7 +247,7 @@ fn embedded_tolerance_mode_gives_the_cpu_f32_paths_points() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn update_recounts_and_update_points_refuses_tolerance_mode() {
+fn update_points_moves_an_adaptive_batch_and_each_record_recounts() {
     // Held to the end: tests polling one device at once can miss each other's mappings.
     let shared = gpu();
     let context = shared.context().clone();
@@ -189,25 +255,150 @@ fn update_recounts_and_update_points_refuses_tolerance_mode() {
     let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(512);
     let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
     let mut batch = batch_of(2, Ends::Reflect, 3);
+    let before = cpu::tessellate(&batch, &options).unwrap();
     let mut prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
-    let before = prepared.point_count();
-    assert_eq!(
-        tessellator.update_points(device, queue, &mut prepared, batch.coords()).err(),
-        Some(Error::ToleranceNeedsUpdate)
-    );
-    // Stretched tenfold: more samples on every curved segment.
+    let output = tessellator.create_output_with_capacity(device, queue, &prepared, before.len()).unwrap();
+    let got = record_and_read(&tessellator, &context, &prepared, &output);
+    assert_eq!(first_difference(&got.positions, before.positions()), None);
+    // Stretched tenfold: more samples on every curved segment, found by the next record.
     let stretched: Vec<f32> = batch.coords().iter().map(|v| v * 10.0).collect();
+    let created = prepared.buffers_created();
+    tessellator.update_points(device, queue, &mut prepared, &stretched).unwrap();
+    assert_eq!(prepared.buffers_created(), created, "no new buffer");
     batch.set_coords(&stretched).unwrap();
-    tessellator.update(device, queue, &mut prepared, &batch, &options).unwrap();
+    let after = cpu::tessellate(&batch, &options).unwrap();
+    assert!(after.len() > before.len());
+    let got = record_and_read(&tessellator, &context, &prepared, &output);
+    assert_eq!(got.status.needed_points as usize, after.len(), "the status tells the new need");
+    assert!(!got.status.fits(output.capacity()));
+    // Grown to the need: the whole picture.
+    let grown = tessellator.create_output_with_capacity(device, queue, &prepared, after.len()).unwrap();
+    let got = record_and_read(&tessellator, &context, &prepared, &grown);
+    assert_eq!(first_difference(&got.positions, after.positions()), None);
+    // `update` with new options keeps the topology (the counts are the GPU's): outputs stay valid.
+    let finer = options.with_tolerance(0.001);
+    tessellator.update(device, queue, &mut prepared, &batch, &finer).unwrap();
+    let got = record_and_read(&tessellator, &context, &prepared, &grown);
+    assert_eq!(got.status.needed_points as usize, cpu::tessellate(&batch, &finer).unwrap().len());
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn an_undersized_adaptive_output_writes_nothing_past_its_capacity_and_draws_whole_curves() {
+    // Held to the end: tests polling one device at once can miss each other's mappings.
+    let shared = gpu();
+    let context = shared.context().clone();
+    let (device, queue) = (context.device(), context.queue());
+    for cap in [u64::MAX, 300] {
+        let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(cap);
+        for ends in [Ends::Clamp, Ends::Closed] {
+            let batch = batch_of(3, ends, 77);
+            let options = TessellateOptions::DEFAULT.with_tolerance(2e-3).with_tangents(true);
+            let expected = cpu::tessellate(&batch, &options).unwrap();
+            let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+            for capacity in [0, 1, expected.len() / 3, expected.curve_offsets()[2], expected.len() - 1] {
+                let what = format!("{ends} cap {cap} capacity {capacity} of {}", expected.len());
+                // The output's points from byte 16 of a buffer filled with a sentinel: every
+                // float outside them must stay as it was.
+                let (offset, total) = (16u64, 16 + expected.len() as u64 * 12 + 64);
+                let sentinel = f32::from_bits(0x7fc0_1234);
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: None,
+                    size: total,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                queue.write_buffer(&buffer, 0, bytemuck::cast_slice(&vec![sentinel; total as usize / 4]));
+                let view = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: None,
+                    size: offset + capacity as u64 * 12,
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                });
+                drop(view);
+                // A capacity that ends before the buffer does: bind a buffer of exactly that size.
+                let exact = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: None,
+                    size: (offset + capacity as u64 * 12).max(offset + 4).next_multiple_of(4),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let sentinels = vec![sentinel; exact.size() as usize / 4];
+                queue.write_buffer(&exact, 0, bytemuck::cast_slice(&sentinels));
+                let output = tessellator.output_in(device, queue, &prepared, &exact, offset).unwrap();
+                assert_eq!(output.capacity(), capacity, "{what}");
+                let got = record_and_read(&tessellator, &context, &prepared, &output);
+                let all: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(&context, &exact, exact.size()));
+                let (before, points) = all.split_at(offset as usize / 4);
+                assert!(before.iter().all(|v| v.to_bits() == sentinel.to_bits()), "{what}: before the offset");
+                let (written, after) = points.split_at(capacity * 3);
+                assert!(after.iter().all(|v| v.to_bits() == sentinel.to_bits()), "{what}: past the capacity");
+                assert_eq!(first_difference(written, &expected.positions()[..capacity * 3]), None, "{what}: points");
+                let fitted = (0..=batch.len()).rev().find(|&c| expected.curve_offsets()[c] <= capacity).unwrap();
+                let status = got.status;
+                assert_eq!(status.needed_points as usize, expected.len(), "{what}: needed");
+                assert_eq!(status.drawn_curves as usize, fitted, "{what}: curves drawn");
+                assert_eq!(status.drawn_points as usize, expected.curve_offsets()[fitted], "{what}: points drawn");
+                let indices = expected_indices(&expected, &batch, fitted);
+                assert_eq!(got.args[0] as usize, indices.len(), "{what}: index count");
+                assert_eq!(got.args[5], status.drawn_points, "{what}: vertex count");
+                assert_eq!(got.indices, indices, "{what}: indices of the whole curves");
+                // Grown to the need: everything.
+                let grown = tessellator
+                    .create_output_with_capacity(device, queue, &prepared, status.needed_points as usize)
+                    .unwrap();
+                let full = record_and_read(&tessellator, &context, &prepared, &grown);
+                assert_eq!(first_difference(&full.positions, expected.positions()), None, "{what}: grown");
+                assert_eq!(first_difference(full.tangents.as_deref().unwrap(), expected.tangents().unwrap()), None);
+                assert_eq!(full.status.drawn_curves as usize, batch.len());
+            }
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn the_scan_is_right_across_tiles_dispatches_and_chunks() {
+    // 300 000 segments: 293 scan tiles of 1024; a 4 KiB cap makes every scan dispatch one tile
+    // and the chunks a few hundred segments each; no cap runs them in one dispatch each.
+    let shared = gpu();
+    let context = shared.context().clone();
+    let (device, queue) = (context.device(), context.queue());
+    let mut batch = CurveBatch::new(Dims::D2);
+    let mut seed = 1u64;
+    let mut next = move || {
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (seed >> 40) as f32 / (1u64 << 24) as f32
+    };
+    while batch.offsets().last().unwrap() - batch.len() < 300_000 {
+        let n = 4 + (next() * 200.0) as usize;
+        let points: Vec<[f32; 2]> = (0..n).map(|i| [i as f32 + next(), next() * 3.0]).collect();
+        batch.push_curve(&points, Ends::ALL[batch.len() % 4]).unwrap();
+    }
+    let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
     let expected = cpu::tessellate(&batch, &options).unwrap();
-    assert!(prepared.point_count() > before);
-    assert_eq!(prepared.point_count(), expected.len());
-    let output = tessellator.create_output(device, queue, &prepared).unwrap();
-    let mut encoder = device.create_command_encoder(&Default::default());
-    tessellator.record(&mut encoder, &prepared, &output).unwrap();
-    queue.submit([encoder.finish()]);
-    let (positions, _, _) = embedded(&tessellator, &context, &batch, &options);
-    assert_eq!(first_difference(&positions, expected.positions()), None);
+    for cap in [u64::MAX, 4096] {
+        let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(cap);
+        let got = embedded(&tessellator, &context, &batch, &options, expected.len());
+        assert_eq!(got.status.needed_points as usize, expected.len(), "cap {cap}");
+        assert_eq!(first_difference(&got.positions, expected.positions()), None, "cap {cap}");
+        assert_eq!(got.indices, expected_indices(&expected, &batch, batch.len()), "cap {cap}");
+        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+        assert!(cap == u64::MAX || prepared.chunk_count() > 100, "cap {cap}: {} chunks", prepared.chunk_count());
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn an_adaptive_batch_needs_a_capacity() {
+    let shared = gpu();
+    let context = shared.context().clone();
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    let batch = batch_of(2, Ends::Clamp, 5);
+    let prepared = tessellator.prepare(device, queue, &batch, &TessellateOptions::DEFAULT.with_tolerance(0.1)).unwrap();
+    assert_eq!(tessellator.create_output(device, queue, &prepared).err(), Some(Error::CapacityNeeded));
+    assert_eq!(prepared.index_buffer().map(|_| ()), None, "the output holds the indices");
 }
 
 #[test]
@@ -228,7 +419,7 @@ fn uniform_after_tolerance_on_one_prepared_batch_rebuilds() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn tolerance_mode_into_a_tight_buffer_at_an_offset_stores_float_by_float() {
+fn tolerance_mode_into_a_tight_buffer_at_an_offset() {
     let shared = gpu();
     let context = shared.context().clone();
     let (device, queue) = (context.device(), context.queue());
@@ -238,10 +429,9 @@ fn tolerance_mode_into_a_tight_buffer_at_an_offset_stores_float_by_float() {
         let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
         let expected = cpu::tessellate(&batch, &options).unwrap();
         let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
-        assert!(prepared.chunk_count() > 10, "{dims}D: {} chunks", prepared.chunk_count());
-        // Ends exactly on the points, 4 bytes in: the last chunk takes f32 stores, and every
-        // chunk's first point sits inside a 16-byte vector.
-        let size = 4 + prepared.output_bytes();
+        assert!(prepared.chunk_count() > 3, "{dims}D: {} chunks", prepared.chunk_count());
+        // Ends exactly on the points, 4 bytes in.
+        let size = 4 + (expected.len() * dims * 4) as u64;
         let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let buffer =
             device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage, mapped_at_creation: false });

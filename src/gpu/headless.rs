@@ -28,6 +28,8 @@ pub struct GpuTessellator {
     engine: Tessellator,
     /// The engine's batch, reused by every call (its buffers grow and are kept).
     prepared: PreparedBatch,
+    /// Tolerance mode's count pass runs on this adaptive batch of the engine.
+    counting: PreparedBatch,
     /// Readback buffers not in use, kept for the next chunks (at most [`POOL`]).
     pool: Vec<Readback>,
 }
@@ -59,8 +61,8 @@ impl GpuTessellator {
     pub fn new(context: &GpuContext) -> Result<Self> {
         context.check()?;
         let engine = Tessellator::new(context.device())?;
-        let prepared = engine.empty_batch();
-        Ok(GpuTessellator { context: context.clone(), engine, prepared, pool: Vec::new() })
+        let (prepared, counting) = (engine.empty_batch(), engine.empty_batch());
+        Ok(GpuTessellator { context: context.clone(), engine, prepared, counting, pool: Vec::new() })
     }
 
     /// Caps each chunk's bindings (output, window points, tables) at about `bytes`, below the
@@ -68,6 +70,7 @@ impl GpuTessellator {
     pub fn with_max_chunk_bytes(mut self, bytes: u64) -> Self {
         self.engine = self.engine.with_max_chunk_bytes(bytes);
         self.prepared = self.engine.empty_batch();
+        self.counting = self.engine.empty_batch();
         self
     }
 
@@ -86,7 +89,14 @@ impl GpuTessellator {
     /// before the last are read back here, each while the next one runs.
     pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Pending> {
         options.validate()?;
-        let layout = Layout::new(batch, options)?;
+        let layout = match options.tolerance {
+            // Counted on the GPU and read back (a few bytes a segment), then chunked as uniform mode.
+            Some(_) if !batch.is_empty() => {
+                let counts = self.gpu_counts(batch, options)?;
+                Layout::with_counts(batch, options, Some(counts))?
+            }
+            _ => Layout::new(batch, options)?,
+        };
         let dims = batch.dims();
         let mut positions = vec![0.0f32; layout.point_count() * dims.count()];
         let mut tangents = options.tangents.then(|| vec![0.0f32; positions.len()]);
@@ -110,6 +120,19 @@ impl GpuTessellator {
             result?;
         }
         Ok(Pending { dims, layout, positions, tangents, in_flight })
+    }
+
+    /// Tolerance mode's n_i of every segment of `batch` and the number clamped, from the GPU's
+    /// count pass (the engine's adaptive batch, kept in `counting`).
+    fn gpu_counts(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<(Vec<u32>, usize)> {
+        self.context.check()?;
+        let (device, queue) = (self.context.device().clone(), self.context.queue().clone());
+        let result = scoped(&device, Probe::Always, || {
+            self.engine.update(&device, &queue, &mut self.counting, batch, options)?;
+            self.engine.read_counts(&device, &queue, &self.counting)
+        });
+        self.context.check()?;
+        result
     }
 
     /// Waits for a started batch and reads its points back.

@@ -2,6 +2,8 @@
 //! caller's encoder (the embedding API); and the headless [`GpuTessellator`], a client of it
 //! that runs a whole batch and reads it back.
 
+mod adaptive;
+mod adaptive_pipelines;
 pub(crate) mod chunks;
 mod context;
 pub(crate) mod errors;
@@ -16,7 +18,9 @@ pub mod requirements;
 pub(crate) mod store_limit;
 mod tessellator;
 
-pub use crate::gpu_types::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET};
+pub use crate::gpu_types::{
+    ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET,
+};
 pub use context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
 pub use headless::{GpuTessellator, Pending};
 pub use output::GpuOutput;

@@ -4,6 +4,7 @@
 use std::ops::Range;
 
 use crate::error::{Error, Result};
+use crate::gpu::adaptive::AdaptiveOutput;
 use crate::gpu::pipeline::Stores;
 use crate::gpu::prepared::PreparedBatch;
 
@@ -16,6 +17,8 @@ pub struct GpuOutput {
     pub(crate) buffer: wgpu::Buffer,
     pub(crate) offset: u64,
     pub(crate) size: u64,
+    /// Bytes per point.
+    pub(crate) point_bytes: usize,
     /// dF/du beside the points (same layout, from offset 0), when the batch asks for tangents.
     pub(crate) tangents: Option<wgpu::Buffer>,
     /// The prepared chunks this output holds: all of them, except for the headless
@@ -25,6 +28,8 @@ pub struct GpuOutput {
     /// whether its points start where whole-vector blocks can write them.
     pub(crate) groups: Vec<(wgpu::BindGroup, Stores, bool)>,
     pub(crate) _params: wgpu::Buffer,
+    /// An adaptive batch's output: its capacity, indices, arguments and status.
+    pub(crate) adaptive: Option<AdaptiveOutput>,
 }
 
 impl GpuOutput {
@@ -44,6 +49,31 @@ impl GpuOutput {
     /// prepared with tangents.
     pub fn tangent_buffer(&self) -> Option<&wgpu::Buffer> {
         self.tangents.as_ref()
+    }
+    /// Output points the output holds: the batch's point count, or for an adaptive batch the
+    /// capacity it was made with (a record writes no point past it).
+    pub fn capacity(&self) -> usize {
+        match &self.adaptive {
+            Some(a) => a.capacity as usize,
+            None => self.size as usize / self.point_bytes.max(1),
+        }
+    }
+    /// An adaptive output's status (16 bytes: [`AdaptiveStatus`](crate::gpu::AdaptiveStatus)),
+    /// written by each record: points needed, points and curves drawn, segments clamped. Copy or
+    /// map it when convenient, or read it with [`Tessellator::read_status`](crate::gpu::Tessellator::read_status).
+    /// `None` for uniform-mode batches, whose counts are known when prepared.
+    pub fn status_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.adaptive.as_ref().map(|a| &a.status)
+    }
+    /// An adaptive output's line-strip indices (written on the GPU by each record); uniform
+    /// batches keep theirs in [`PreparedBatch::index_buffer`].
+    pub fn index_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.adaptive.as_ref().map(|a| &a.indices)
+    }
+    /// An adaptive output's indirect draw arguments (laid out as [`PreparedBatch::indirect_buffer`]'s),
+    /// covering the whole curves that fit its capacity.
+    pub fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
+        self.adaptive.as_ref().map(|a| &a.draw_args)
     }
     /// The points as a vertex buffer slice (see [`vertex_buffer_layout`](crate::gpu::vertex_buffer_layout));
     /// needs VERTEX usage.

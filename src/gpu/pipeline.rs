@@ -13,6 +13,8 @@ pub const SHADER_SOURCE: &str = concat!(
     "\n",
     include_str!("../../shaders/tessellate.wgsl"),
     "\n",
+    include_str!("../../shaders/window_points.wgsl"),
+    "\n",
     include_str!("../../shaders/tessellate_variable.wgsl")
 );
 /// The same with f32 stores, for outputs whose buffer ends inside their last 16-byte vector.
@@ -22,6 +24,8 @@ pub const SCALAR_STORES_SHADER_SOURCE: &str = concat!(
     include_str!("../../shaders/stores_f32.wgsl"),
     "\n",
     include_str!("../../shaders/tessellate.wgsl"),
+    "\n",
+    include_str!("../../shaders/window_points.wgsl"),
     "\n",
     include_str!("../../shaders/tessellate_variable.wgsl")
 );
@@ -57,7 +61,7 @@ pub struct TessellatePipelines {
     pub no_tangents: wgpu::Buffer,
 }
 
-fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+pub(crate) fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::COMPUTE,
@@ -66,9 +70,9 @@ fn entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntr
     }
 }
 
-const UNIFORM: wgpu::BufferBindingType = wgpu::BufferBindingType::Uniform;
-const READ: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
-const READ_WRITE: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: false };
+pub(crate) const UNIFORM: wgpu::BufferBindingType = wgpu::BufferBindingType::Uniform;
+pub(crate) const READ: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: true };
+pub(crate) const READ_WRITE: wgpu::BufferBindingType = wgpu::BufferBindingType::Storage { read_only: false };
 
 impl TessellatePipelines {
     /// Compiles the shaders and pipelines on `device`; their errors come back as errors.

@@ -23,21 +23,31 @@ pub(crate) struct Topology {
     pub ends: Vec<Ends>,
     /// Derived: each curve's first window point (see `layout::window_starts`).
     pub window_starts: Vec<usize>,
-    /// Tolerance mode's n_i per segment (they depend on the points, so only a layout tells).
+    /// Tolerance mode's n_i per segment when counted on the host (they depend on the points,
+    /// so only a layout tells).
     pub segment_samples: Option<Vec<u32>>,
+    /// Tolerance mode with the counts made on the GPU at each record (an adaptive batch): the
+    /// topology is the curves' alone, as in uniform mode.
+    pub adaptive: bool,
 }
 
 impl Topology {
     /// Whether `batch` with `options` has this topology (compared in place, no allocation).
     /// Never in tolerance mode, whose counts need a new layout: see [`Topology::matches_layout`].
+    /// An adaptive batch matches any tolerance, tension and alpha (its counts are made when recorded).
     pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
+        if self.adaptive {
+            return options.tolerance.is_some()
+                && self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options });
+        }
         options.tolerance.is_none() && self.segment_samples.is_none() && self.same_shape(batch, options)
     }
 
     /// Whether `batch` with `options`, laid out as `layout`, has this topology (in tolerance mode
     /// the same n_i on every segment).
     pub fn matches_layout(&self, batch: &CurveBatch, options: &TessellateOptions, layout: &Layout) -> bool {
-        self.segment_samples.as_deref() == layout.segment_samples()
+        !self.adaptive
+            && self.segment_samples.as_deref() == layout.segment_samples()
             && match options.tolerance {
                 Some(_) => self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options }),
                 None => self.same_shape(batch, options),
@@ -58,7 +68,7 @@ impl Topology {
         self.segment_samples.is_some()
     }
 
-    pub fn of(batch: &CurveBatch, options: &TessellateOptions, layout: &Layout) -> Self {
+    pub fn of(batch: &CurveBatch, options: &TessellateOptions, layout: Option<&Layout>) -> Self {
         Topology {
             dims: batch.dims(),
             samples: options.samples,
@@ -66,7 +76,8 @@ impl Topology {
             offsets: batch.offsets().to_vec(),
             ends: batch.ends().to_vec(),
             window_starts: crate::layout::window_starts(batch.offsets(), batch.ends()),
-            segment_samples: layout.segment_samples().map(<[u32]>::to_vec),
+            segment_samples: layout.and_then(|l| l.segment_samples()).map(<[u32]>::to_vec),
+            adaptive: layout.is_none(),
         }
     }
 }
@@ -89,8 +100,11 @@ pub(crate) struct Ready {
     pub topology: Topology,
     pub point_count: usize,
     pub chunks: Vec<PreparedChunk>,
-    /// The line strips and indirect arguments; `None` for batches prepared only to be read back.
+    /// The line strips and indirect arguments; `None` for batches prepared only to be read back
+    /// and for adaptive ones (whose outputs hold their own).
     pub draw: Option<DrawState>,
+    /// An adaptive batch's GPU side (its `chunks` are then empty).
+    pub adaptive: Option<Box<crate::gpu::adaptive::AdaptiveBatch>>,
 }
 
 /// The index count and the bind group that writes the indirect draw arguments.
@@ -118,6 +132,13 @@ pub(crate) struct BatchBuffers {
     pub indices: GrowBuffer,
     pub counts: GrowBuffer,
     pub draw_args: GrowBuffer,
+    /// Adaptive batches: each segment's point count, scanned in place into offsets (one more
+    /// entry: the total).
+    pub segment_points: GrowBuffer,
+    /// Adaptive batches: the scan's tile sums.
+    pub tile_sums: GrowBuffer,
+    /// Adaptive batches: the chunk and curve tables.
+    pub tables: GrowBuffer,
 }
 
 /// A batch prepared by a [`Tessellator`](crate::gpu::Tessellator): record it as often as you like;
@@ -153,6 +174,9 @@ impl PreparedBatch {
                 indices: GrowBuffer::new("cardinal-tess line-strip indices", U::INDEX | U::COPY_DST),
                 counts: GrowBuffer::new("cardinal-tess draw counts", U::UNIFORM | U::COPY_DST),
                 draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
+                segment_points: crate::gpu::adaptive::segment_points_buffer(),
+                tile_sums: GrowBuffer::new("cardinal-tess scan tile sums", U::STORAGE),
+                tables: GrowBuffer::new("cardinal-tess adaptive tables", U::STORAGE | U::COPY_DST),
             },
             buffers_created: 0,
             windows: Vec::new(),
@@ -175,7 +199,14 @@ impl PreparedBatch {
     pub fn options(&self) -> TessellateOptions {
         self.options
     }
-    /// Output points a record writes (0 while unprepared).
+    /// Whether the batch was prepared in tolerance mode, with its sample counts made on the GPU
+    /// by each record: its outputs have a capacity ([`Tessellator::create_output_with_capacity`](crate::gpu::Tessellator::create_output_with_capacity)),
+    /// and hold their own line-strip indices, indirect arguments and status.
+    pub fn is_adaptive(&self) -> bool {
+        self.ready().is_some_and(|r| r.adaptive.is_some())
+    }
+    /// Output points a record writes (0 while unprepared, and for an adaptive batch, whose count
+    /// the GPU finds: see [`GpuOutput::status_buffer`](crate::gpu::GpuOutput::status_buffer)).
     pub fn point_count(&self) -> usize {
         self.ready().map_or(0, |r| r.point_count)
     }
@@ -185,7 +216,7 @@ impl PreparedBatch {
     }
     /// Chunks a record dispatches (more than one beyond a storage binding's size).
     pub fn chunk_count(&self) -> usize {
-        self.ready().map_or(0, |r| r.chunks.len())
+        self.ready().map_or(0, |r| r.adaptive.as_ref().map_or(r.chunks.len(), |a| a.chunks.len()))
     }
     /// GPU buffers created for this batch so far (unchanged by updates that fit its buffers).
     pub fn buffers_created(&self) -> u64 {

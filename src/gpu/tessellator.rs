@@ -5,9 +5,12 @@
 
 use std::borrow::Cow;
 use std::ops::Range;
+use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
+use crate::gpu::adaptive::{self, AdaptiveDestination};
+use crate::gpu::adaptive_pipelines::AdaptivePipelines;
 use crate::gpu::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::errors::{Probe, scoped};
 pub(crate) use crate::gpu::output::GpuOutput;
@@ -15,7 +18,9 @@ use crate::gpu::output::{bytes_needed, chunk_bindings};
 use crate::gpu::pipeline::{Stores, TessellatePipelines, bind_group};
 use crate::gpu::prepared::line_strip_indices;
 use crate::gpu::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
-use crate::gpu_types::{DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord};
+use crate::gpu_types::{
+    ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord,
+};
 use crate::layout::{self, Layout};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
@@ -111,6 +116,8 @@ fn next_id() -> u64 {
 pub struct Tessellator {
     id: u64,
     pipelines: TessellatePipelines,
+    /// Tolerance mode's passes, compiled with the first batch prepared in it.
+    adaptive: OnceLock<AdaptivePipelines>,
     max_chunk_bytes: u64,
 }
 
@@ -157,7 +164,8 @@ impl Tessellator {
         crate::gpu::requirements::check_limits(&device.limits())?;
         // wgpu's GL backend never turns primitive restart on; draw_line_strips needs it.
         crate::gpu::context::enable_strip_restart(device);
-        Ok(Tessellator { id: next_id(), pipelines: TessellatePipelines::new(device)?, max_chunk_bytes: u64::MAX })
+        let pipelines = TessellatePipelines::new(device)?;
+        Ok(Tessellator { id: next_id(), pipelines, adaptive: OnceLock::new(), max_chunk_bytes: u64::MAX })
     }
 
     /// Caps each chunk's bindings (its output, window points and records) at about `bytes`,
@@ -211,8 +219,55 @@ impl Tessellator {
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
         }
+        if options.tolerance.is_some() {
+            return self.upload_adaptive(device, queue, prepared, batch, options);
+        }
         let layout = Layout::new(batch, options)?;
         self.upload(device, queue, prepared, &Upload { batch, options, layout: &layout, drawable: true })
+    }
+
+    /// Uploads a new topology in tolerance mode with GPU-made counts (see `gpu::adaptive`).
+    fn upload_adaptive(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedBatch,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+    ) -> Result<()> {
+        prepared.state = State::Unprepared;
+        prepared.generation += 1;
+        let ready = scoped(device, Probe::Always, || {
+            let build = adaptive::Build {
+                device,
+                queue,
+                inputs_layout: &self.pipelines.inputs_layout,
+                pipelines: self.adaptive_pipelines(device)?,
+                cap: self.max_chunk_bytes,
+            };
+            let gpu = adaptive::build(&build, &mut prepared.buffers, &mut prepared.buffers_created, batch)?;
+            let ready = Ready {
+                topology: Topology::of(batch, options, None),
+                point_count: 0,
+                chunks: Vec::new(),
+                draw: None,
+                adaptive: Some(Box::new(gpu)),
+            };
+            write_chunk_points(queue, &prepared.buffers, &mut prepared.windows, &ready, batch.coords(), Some(options));
+            Ok(ready)
+        })?;
+        prepared.options = *options;
+        prepared.state = State::Ready(ready);
+        Ok(())
+    }
+
+    /// Tolerance mode's pipelines, compiled on first use.
+    fn adaptive_pipelines(&self, device: &wgpu::Device) -> Result<&AdaptivePipelines> {
+        if self.adaptive.get().is_none() {
+            let pipelines = AdaptivePipelines::new(device, &self.pipelines.inputs_layout)?;
+            let _ = self.adaptive.set(pipelines);
+        }
+        Ok(self.adaptive.get().expect("set above"))
     }
 
     /// Moves the points of `prepared` in place, the per-frame path for moving curves: `coords`
@@ -223,8 +278,8 @@ impl Tessellator {
     /// (`Queue::write_buffer_with`), with no heap allocation in this crate and no GPU buffer made.
     /// Tension, alpha and samples stay as prepared (change them with [`Tessellator::update`]).
     /// Outputs made for `prepared` stay valid. The same lost-device rule as `update` applies.
-    /// A batch prepared in tolerance mode is refused ([`Error::ToleranceNeedsUpdate`]): its counts
-    /// follow the points, which only [`Tessellator::update`] recounts.
+    /// A batch prepared in tolerance mode moves too: each record counts its samples again on
+    /// the GPU.
     pub fn update_points(
         &self,
         device: &wgpu::Device,
@@ -239,9 +294,9 @@ impl Tessellator {
             return Err(Error::OutputMismatch("the batch was never prepared"));
         };
         let topology = &ready.topology;
-        // Tolerance mode's counts follow the points: moving them needs a new layout.
+        // Host-counted tolerance batches (the headless tessellator's) follow their points' counts.
         if topology.variable() {
-            return Err(Error::ToleranceNeedsUpdate);
+            return Err(Error::OutputMismatch("its sample counts were made on the host for other points"));
         }
         let held = topology.offsets.last().copied().unwrap_or(0) * topology.dims.count();
         crate::spline::check_moved(&topology.offsets, topology.dims.count(), held, coords)?;
@@ -330,10 +385,11 @@ impl Tessellator {
             .collect();
         let draw = drawable.then(|| self.prepare_draw(device, queue, &mut prepared.buffers, created, layout, batch));
         let ready = Ready {
-            topology: Topology::of(batch, options, layout),
+            topology: Topology::of(batch, options, Some(layout)),
             point_count: layout.point_count(),
             chunks,
             draw: draw.transpose()?,
+            adaptive: None,
         };
         write_chunk_points(queue, &prepared.buffers, &mut prepared.windows, &ready, batch.coords(), Some(options));
         prepared.options = *options;
@@ -363,30 +419,65 @@ impl Tessellator {
         Ok(DrawState { index_count: indices.len() as u32, args_group })
     }
 
-    /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points.
+    /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points. A batch
+    /// prepared in tolerance mode needs a capacity: [`Tessellator::create_output_with_capacity`]
+    /// (else [`Error::CapacityNeeded`]).
     pub fn create_output(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         prepared: &PreparedBatch,
     ) -> Result<GpuOutput> {
+        if prepared.is_adaptive() {
+            return Err(Error::CapacityNeeded);
+        }
+        self.create_output_with_capacity(device, queue, prepared, prepared.point_count())
+    }
+
+    /// A new output buffer (STORAGE | VERTEX | COPY_SRC) of `points` points. A uniform-mode
+    /// batch needs at least its [`PreparedBatch::point_count`] ([`Error::OutputTooSmall`]
+    /// otherwise). A batch prepared in tolerance mode finds its count on the GPU at each record:
+    /// the record writes no point past the capacity, its draw arguments cover the whole curves
+    /// that fit, and the output's [status](GpuOutput::status_buffer) says how many points the
+    /// batch needed, so an output grown to that draws everything. The output, its tangents and
+    /// its line-strip indices (`points` plus two per curve) are each bound whole, so each must fit
+    /// the device's `max_storage_buffer_binding_size` ([`Error::AdaptiveTooLarge`]).
+    pub fn create_output_with_capacity(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+        points: usize,
+    ) -> Result<GpuOutput> {
         use wgpu::BufferUsages as U;
+        let bytes = (points as u64).saturating_mul(prepared.dims().count() as u64 * 4);
+        if !prepared.is_adaptive() && bytes < prepared.output_bytes() {
+            return Err(Error::OutputTooSmall { needed: prepared.output_bytes(), available: bytes });
+        }
         let buffer = scoped(device, Probe::Always, || {
             Ok(device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output"),
-                size: prepared.output_bytes().next_multiple_of(16).max(16),
+                size: bytes.next_multiple_of(16).max(16),
                 usage: U::STORAGE | U::VERTEX | U::COPY_SRC,
                 mapped_at_creation: false,
             }))
         })?;
-        self.output_in(device, queue, prepared, &buffer, 0)
+        match prepared.ready().and_then(|r| r.adaptive.as_ref()) {
+            Some(gpu) => {
+                let capacity = u32::try_from(points).unwrap_or(u32::MAX);
+                self.adaptive_output(device, queue, prepared, gpu, &buffer, 0, Some(capacity))
+            }
+            None => self.output_in(device, queue, prepared, &buffer, 0),
+        }
     }
 
     /// An output in the caller's `buffer` from byte `offset` (a multiple of 4), checked for
     /// STORAGE usage and capacity. Draw from it with VERTEX usage too. The kernel writes whole
     /// 16-byte vectors (of the points' own bytes only): where the buffer ends inside the last
     /// vector the points touch, that last chunk falls back to slower f32 stores, so leave up to
-    /// 12 bytes of room past the points for full speed.
+    /// 12 bytes of room past the points for full speed. For a batch prepared in tolerance mode
+    /// the capacity is every whole point from `offset` to the buffer's end (see
+    /// [`Tessellator::create_output_with_capacity`]).
     pub fn output_in(
         &self,
         device: &wgpu::Device,
@@ -403,6 +494,9 @@ impl Tessellator {
         };
         let tangents = ready.topology.tangents;
         let chunks = 0..ready.chunks.len();
+        if let Some(gpu) = &ready.adaptive {
+            return self.adaptive_output(device, queue, prepared, gpu, buffer, offset, None);
+        }
         scoped(device, Probe::Always, || {
             let tangent_buffer = tangents.then(|| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -415,6 +509,124 @@ impl Tessellator {
             let target = Target { buffer, offset, tangents: tangent_buffer.as_ref() };
             self.bind_output(device, queue, prepared, chunks, &target)
         })
+    }
+
+    /// An adaptive batch's output in `buffer` from `offset` of `capacity` points (by default
+    /// the whole points there).
+    #[allow(clippy::too_many_arguments)]
+    fn adaptive_output(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+        gpu: &adaptive::AdaptiveBatch,
+        buffer: &wgpu::Buffer,
+        offset: u64,
+        capacity: Option<u32>,
+    ) -> Result<GpuOutput> {
+        if !buffer.usage().contains(wgpu::BufferUsages::STORAGE) {
+            return Err(Error::OutputUsage("STORAGE"));
+        }
+        if offset % 4 != 0 {
+            return Err(Error::OutputMisaligned(offset));
+        }
+        let dims = prepared.dims();
+        let point_bytes = (dims.count() * 4) as u64;
+        let room = (buffer.size().saturating_sub(offset) / point_bytes).min(u64::from(u32::MAX)) as u32;
+        let capacity = capacity.unwrap_or(room).min(room);
+        let tangents = prepared.options.tangents;
+        scoped(device, Probe::Always, || {
+            let tangent_buffer = tangents.then(|| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("cardinal-tess tangents"),
+                    size: (u64::from(capacity) * point_bytes).next_multiple_of(16).max(16),
+                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_SRC,
+                    mapped_at_creation: false,
+                })
+            });
+            let dest = AdaptiveDestination { buffer, offset, capacity, tangents: tangent_buffer.as_ref() };
+            let pipelines = self.adaptive_pipelines(device)?;
+            let out = adaptive::output(device, queue, pipelines, &prepared.buffers, gpu, dims, &dest)?;
+            let params = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cardinal-tess output params"),
+                size: 16,
+                usage: wgpu::BufferUsages::UNIFORM,
+                mapped_at_creation: false,
+            });
+            Ok(GpuOutput {
+                owner: self.id,
+                prepared: prepared.id,
+                generation: prepared.generation,
+                buffer: buffer.clone(),
+                offset,
+                size: u64::from(capacity) * point_bytes,
+                point_bytes: point_bytes as usize,
+                tangents: tangent_buffer,
+                chunks: 0..0,
+                groups: Vec::new(),
+                _params: params,
+                adaptive: Some(out),
+            })
+        })
+    }
+
+    /// Blocks until the GPU has run every record submitted so far that writes `output`'s status,
+    /// then returns it (the headless use of an adaptive output: record, submit, read the status;
+    /// grow the output to `needed_points` and record again if it did not fit). Submits a copy
+    /// and polls the device. A uniform-mode output has no status ([`Error::OutputMismatch`]).
+    pub fn read_status(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        output: &GpuOutput,
+    ) -> Result<AdaptiveStatus> {
+        if output.owner != self.id {
+            return Err(Error::ForeignTessellator);
+        }
+        let Some(status) = output.status_buffer() else {
+            return Err(Error::OutputMismatch("only outputs of batches prepared in tolerance mode have a status"));
+        };
+        let bytes = read_buffer(device, queue, status, ADAPTIVE_STATUS_SIZE)?;
+        Ok(*bytemuck::from_bytes(&bytes))
+    }
+
+    /// The headless tessellator's counts of an adaptive batch: records the clear and count
+    /// passes into an output of no capacity, reads back each segment's n_i (a few bytes a
+    /// segment) and the number clamped.
+    pub(crate) fn read_counts(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+    ) -> Result<(Vec<u32>, usize)> {
+        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()) else {
+            return Err(Error::OutputMismatch("the batch was not prepared in tolerance mode"));
+        };
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("cardinal-tess counts only"),
+            size: 16,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let output = self.adaptive_output(device, queue, prepared, gpu, &buffer, 0, Some(0))?;
+        let out = output.adaptive.as_ref().expect("an adaptive output");
+        let mut encoder = device.create_command_encoder(&Default::default());
+        {
+            let mut pass = encoder.begin_compute_pass(&Default::default());
+            let pipelines = self.adaptive.get().expect("compiled by the output");
+            adaptive::record(&mut pass, pipelines, gpu, out, prepared.dims(), true);
+        }
+        queue.submit([encoder.finish()]);
+        let segments = u64::from(gpu.segments);
+        let points = read_buffer(device, queue, prepared.buffers.segment_points.get(), segments * 4)?;
+        let status: AdaptiveStatus =
+            *bytemuck::from_bytes(&read_buffer(device, queue, &out.status, ADAPTIVE_STATUS_SIZE)?);
+        let counts = bytemuck::cast_slice::<u8, u32>(&points)
+            .iter()
+            .zip(&gpu.end_points)
+            .map(|(&points, &end)| points - u32::from(end))
+            .collect();
+        Ok((counts, status.clamped_segments as usize))
     }
 
     /// An output holding `chunks` of `prepared`, the first of them at the target's offset.
@@ -503,10 +715,12 @@ impl Tessellator {
             buffer: buffer.clone(),
             offset,
             size,
+            point_bytes: ready.topology.dims.count() * 4,
             tangents: tangents.cloned(),
             chunks,
             groups,
             _params: params,
+            adaptive: None,
         })
     }
 
@@ -543,6 +757,10 @@ impl Tessellator {
 
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
+        if let (Some(gpu), Some(out), Some(pipelines)) = (&ready.adaptive, &output.adaptive, self.adaptive.get()) {
+            adaptive::record(pass, pipelines, gpu, out, ready.topology.dims, false);
+            return;
+        }
         let (dims, samples, variable) = (ready.topology.dims, ready.topology.samples, ready.topology.variable());
         let mut pipeline = None;
         for (chunk, (output_group, stores, whole_allowed)) in
@@ -630,6 +848,36 @@ fn write_chunk_points(
         layout::fill_windows(coords, d, curves, c.chunk.points.clone(), &mut windows[..len]);
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
     }
+    for c in ready.adaptive.iter().flat_map(|a| &a.chunks) {
+        if let Some(options) = options {
+            queue.write_buffer(buffers.params.get(), c.params_offset, bytemuck::bytes_of(&c.params(options)));
+        }
+        let len = c.points.len() * d;
+        if windows.len() < len {
+            windows.resize(len, 0.0);
+        }
+        layout::fill_windows(coords, d, curves, c.points.clone(), &mut windows[..len]);
+        queue.write_buffer(buffers.points.get(), c.point_bytes.start, bytemuck::cast_slice(&windows[..len]));
+    }
+}
+
+/// Copies the first `bytes` of `buffer` (COPY_SRC) out and waits for them.
+fn read_buffer(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>> {
+    let size = bytes.next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT).max(4);
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("cardinal-tess readback"),
+        size,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size.min(buffer.size()));
+    queue.submit([encoder.finish()]);
+    let slice = staging.slice(..);
+    crate::gpu::readback::map_and_wait(device, &slice)?;
+    let data = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?[..bytes as usize].to_vec();
+    staging.unmap();
+    Ok(data)
 }
 
 /// The records of `segments` as the kernel reads them: the layout's own, except that in tolerance
@@ -688,7 +936,9 @@ pub struct LineStripDraw<'a> {
 /// The pieces of the line-strip draw of `output`: checked as [`draw_line_strips`] checks them.
 pub fn line_strip_draw<'a>(prepared: &'a PreparedBatch, output: &'a GpuOutput) -> Result<LineStripDraw<'a>> {
     output.check_fits(prepared)?;
-    let (Some(indices), Some(indirect)) = (prepared.index_buffer(), prepared.indirect_buffer()) else {
+    let own = (output.index_buffer(), output.indirect_buffer());
+    let (Some(indices), Some(indirect)) = (own.0.or(prepared.index_buffer()), own.1.or(prepared.indirect_buffer()))
+    else {
         return Err(Error::OutputMismatch("the batch was never prepared"));
     };
     Ok(LineStripDraw {

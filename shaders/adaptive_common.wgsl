@@ -1,0 +1,56 @@
+// Tolerance mode with the sample counts made on the GPU (the embedding engine's adaptive
+// batches): the parameters and segment records the count, evaluate and index passes share.
+// Appended to cardinal.wgsl. Structs are kept in sync with src/gpu_types.rs.
+
+struct AdaptiveParams {
+    tension: f32,
+    alpha: f32,
+    // 1 / (8 T) rounded up: `tolerance_scale` in src/cpu/tolerance.rs.
+    scale: f32,
+    _pad0: u32,
+    // Subtracted from a record's first_point: the window point at index 0 of the points binding.
+    point_base: u32,
+    // The batch's index of the chunk's first segment (in the batch-wide offsets).
+    segment_base: u32,
+    // Records in this chunk.
+    records: u32,
+    // Workgroups in x of the per-record dispatches (count, indices).
+    groups_x: u32,
+}
+
+struct AdaptiveRecord {
+    // Index of the segment's first window point P_{i-1} (it reads four).
+    first_point: u32,
+    // Added to an output point's index to place it in the line-strip indices: its curve's index
+    // plus the closed curves before it (one restart each, one closing index each).
+    index_base: u32,
+    // END_POINT, CURVE_LAST, CLOSED.
+    flags: u32,
+    // The batch's index of the first segment of the segment's curve.
+    curve_first_segment: u32,
+}
+
+// The segment emits its curve's end point after its samples (the last segment of an open curve).
+const END_POINT: u32 = 1u;
+// The last segment of its curve.
+const CURVE_LAST: u32 = 2u;
+// Its curve is closed.
+const CLOSED: u32 = 4u;
+
+// Components per point (2, 3 or 4), set when the pipeline is created.
+override DIMS: u32 = 2u;
+const WORKGROUP_SIZE: u32 = 64u;
+
+@group(0) @binding(0) var<uniform> params: AdaptiveParams;
+@group(0) @binding(1) var<storage, read> points: array<f32>;
+@group(0) @binding(2) var<storage, read> records: array<AdaptiveRecord>;
+
+// The invocation's record in a per-record dispatch (x and z over the records).
+fn record_index(group: vec3<u32>, local: u32) -> u32 {
+    return (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+}
+
+// The segment's window and its tangents.
+fn record_window(r: AdaptiveRecord) -> Window {
+    return load_window(r.first_point - params.point_base);
+}

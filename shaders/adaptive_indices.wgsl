@@ -1,0 +1,39 @@
+// Entry point: the line-strip indices of a chunk of an adaptive batch, one segment per
+// invocation: its points below the capacity, and after a curve that fits whole its closing
+// index (closed curves) and the restart.
+
+struct AdaptiveTarget {
+    float_offset: u32,
+    capacity: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+@group(1) @binding(0) var<storage, read> offsets: array<u32>;
+@group(1) @binding(1) var<storage, read_write> indices: array<u32>;
+@group(1) @binding(2) var<uniform> destination: AdaptiveTarget;
+
+const PRIMITIVE_RESTART: u32 = 0xffffffffu;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn write_indices(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
+    let i = record_index(group, local);
+    if i >= params.records {
+        return;
+    }
+    let s = params.segment_base + i;
+    let r = records[i];
+    let end = offsets[s + 1u];
+    let stop = min(end, destination.capacity);
+    for (var q = offsets[s]; q < stop; q++) {
+        indices[q + r.index_base] = q;
+    }
+    if (r.flags & CURVE_LAST) != 0u && end <= destination.capacity {
+        var k = end + r.index_base;
+        if (r.flags & CLOSED) != 0u {
+            indices[k] = offsets[r.curve_first_segment];
+            k += 1u;
+        }
+        indices[k] = PRIMITIVE_RESTART;
+    }
+}

@@ -1,0 +1,458 @@
+//! Tolerance mode with the counts made on the GPU: the embedding engine's adaptive batches.
+//!
+//! A record runs, all in one compute pass with nothing read back:
+//! 1. `clear_status`, then `count_samples` per chunk: each segment's n_i (mirroring
+//!    `tolerance_samples`), written as its point count into a batch-wide table;
+//! 2. the scan (shaders/scan.wgsl): reduce-then-scan of that table in place into exclusive
+//!    offsets, the total after them;
+//! 3. `write_dispatch_args`: each chunk's indirect `evaluate` dispatch, over its points below
+//!    the output's capacity;
+//! 4. `evaluate` per chunk (again into the tangents for batches with tangents), then
+//!    `write_indices` per chunk: the line strips of the points below the capacity;
+//! 5. `finish`: the status (points needed, points and curves drawn, segments clamped) and the
+//!    indirect draw arguments, which cover the whole curves that fit.
+//!
+//! Limits: the offsets (one u32 per segment, plus one) and the curve table (two per curve) are
+//! bound whole, as are the output and its indices, so each must fit one storage binding
+//! (128 MiB at wgpu's default limits: 33 million segments, 16 million 2D points); window points
+//! and records are chunked like uniform mode's. Counts add up in u32, saturating: a total past
+//! u32::MAX reads as u32::MAX.
+
+use std::ops::Range;
+
+use crate::error::{Error, Result};
+use crate::gpu::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::chunks::dispatch_size;
+use crate::gpu::grow_buffer::GrowBuffer;
+use crate::gpu::pipeline::bind_group;
+use crate::gpu::prepared::BatchBuffers;
+use crate::gpu_types::{
+    ADAPTIVE_STATUS_SIZE, AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE,
+    RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, ScanParams, WORKGROUP_SIZE,
+};
+use crate::layout::window_len;
+use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
+
+/// Workgroups of one scan dispatch at most (the x limit).
+const MAX_SCAN_TILES: u32 = 65535;
+
+/// The GPU side of an adaptive batch, made when its topology is uploaded.
+#[derive(Debug)]
+pub(crate) struct AdaptiveBatch {
+    pub chunks: Vec<AdaptiveChunk>,
+    pub segments: u32,
+    pub curves: u32,
+    /// Each segment's [`RECORD_END_POINT`] flag (to turn read-back point counts into n_i).
+    pub end_points: Vec<bool>,
+    /// The scan's dispatches: their bind group (params slot) and tiles.
+    pub scans: Vec<(wgpu::BindGroup, u32)>,
+    /// Where the chunk table (two u32 per chunk) and the curve table (two per curve) are in the
+    /// tables buffer.
+    pub chunk_table: Range<u64>,
+    pub curve_table: Range<u64>,
+}
+
+/// A run of whole segments whose window points and records each fit one binding.
+#[derive(Debug)]
+pub(crate) struct AdaptiveChunk {
+    pub segments: Range<usize>,
+    /// Window points it reads, and where they are in the points buffer.
+    pub points: Range<usize>,
+    pub point_bytes: Range<u64>,
+    /// Its per-record dispatches (count and indices).
+    pub groups: [u32; 3],
+    /// Its parameters' place in the params buffer.
+    pub params_offset: u64,
+    pub inputs: wgpu::BindGroup,
+}
+
+impl AdaptiveChunk {
+    /// The chunk's parameters under `options` (a tolerance is set).
+    pub fn params(&self, options: &TessellateOptions) -> AdaptiveParams {
+        let t = options.tolerance.unwrap_or(1.0);
+        AdaptiveParams {
+            tension: options.tension,
+            alpha: options.alpha,
+            scale: crate::cpu::tolerance::tolerance_scale(t),
+            _pad: 0,
+            point_base: self.points.start as u32,
+            segment_base: self.segments.start as u32,
+            records: self.segments.len() as u32,
+            groups_x: self.groups[0],
+        }
+    }
+}
+
+/// The records of `batch`'s segments and its curve table (per curve: its end segment and the
+/// index base of the curve after it).
+pub(crate) fn adaptive_records(batch: &CurveBatch) -> Result<(Vec<AdaptiveRecord>, Vec<u32>)> {
+    let (mut records, mut table) = (Vec::new(), Vec::with_capacity(2 * batch.len()));
+    let (mut window_start, mut closed_before) = (0u64, 0u64);
+    let too_large = |points: u64| Error::BatchTooLarge { points, max: u64::from(u32::MAX) };
+    for (c, &ends) in batch.ends().iter().enumerate() {
+        let points = batch.offsets()[c + 1] - batch.offsets()[c];
+        let k = ends.segments(points);
+        let first_segment = records.len() as u32;
+        let closed = ends == Ends::Closed;
+        let index_base = c as u64 + closed_before;
+        for i in 0..k {
+            let last = i + 1 == k;
+            let flags = (u32::from(last && ends.is_open()) * RECORD_END_POINT)
+                | (u32::from(last) * RECORD_CURVE_LAST)
+                | (u32::from(closed) * RECORD_CLOSED);
+            let first_point = window_start + i as u64;
+            records.push(AdaptiveRecord {
+                first_point: u32::try_from(first_point).map_err(|_| too_large(first_point))?,
+                index_base: u32::try_from(index_base).map_err(|_| too_large(index_base))?,
+                flags,
+                curve_first_segment: first_segment,
+            });
+        }
+        closed_before += u64::from(closed);
+        table.push(u32::try_from(records.len()).map_err(|_| too_large(records.len() as u64))?);
+        table.push(u32::try_from(c as u64 + 1 + closed_before).map_err(|_| too_large(c as u64))?);
+        window_start += window_len(ends, points) as u64;
+    }
+    if window_start > u64::from(u32::MAX) {
+        return Err(too_large(window_start));
+    }
+    Ok((records, table))
+}
+
+/// Greedy runs of segments whose window points and records each take at most `cap` bytes (at
+/// least one segment each), and at most one dispatch of records.
+fn plan(records: &[AdaptiveRecord], dims: usize, cap: u64) -> Vec<(Range<usize>, Range<usize>)> {
+    let point_bytes = (dims * 4) as u64;
+    let max_segments = 65535u64 * 65535 * u64::from(WORKGROUP_SIZE);
+    let fits = |start: &AdaptiveRecord, end: &AdaptiveRecord, segments: u64| {
+        u64::from(end.first_point + 4 - start.first_point) * point_bytes <= cap
+            && segments * size_of::<AdaptiveRecord>() as u64 <= cap
+            && segments <= max_segments
+    };
+    let window = |s: Range<usize>| {
+        let points = records[s.start].first_point as usize..records[s.end - 1].first_point as usize + 4;
+        (s, points)
+    };
+    let (mut runs, mut start) = (Vec::new(), 0);
+    for (i, record) in records.iter().enumerate() {
+        if i > start && !fits(&records[start], record, (i - start + 1) as u64) {
+            runs.push(window(start..i));
+            start = i;
+        }
+    }
+    if start < records.len() {
+        runs.push(window(start..records.len()));
+    }
+    runs
+}
+
+/// What building an adaptive batch needs from the engine.
+pub(crate) struct Build<'a> {
+    pub device: &'a wgpu::Device,
+    pub queue: &'a wgpu::Queue,
+    pub inputs_layout: &'a wgpu::BindGroupLayout,
+    pub pipelines: &'a AdaptivePipelines,
+    /// Each chunk's bindings at most this many bytes.
+    pub cap: u64,
+}
+
+/// Plans the chunks of `batch`, sizes and fills the buffers (records, tables), and binds its
+/// inputs and scan. The window points and parameters are written after, by the engine.
+pub(crate) fn build(
+    b: &Build,
+    buffers: &mut BatchBuffers,
+    created: &mut u64,
+    batch: &CurveBatch,
+) -> Result<AdaptiveBatch> {
+    let limits = b.device.limits();
+    let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
+    let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
+    let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+    let d = batch.dims().count();
+    let (records, curve_table) = adaptive_records(batch)?;
+    let segments = records.len() as u32;
+    let offsets_bytes = (u64::from(segments) + 1) * 4;
+    check_binding("segment offsets", offsets_bytes, max_binding)?;
+    check_binding("curve table", curve_table.len() as u64 * 4, max_binding)?;
+    let cap = b.cap.min(max_binding - storage_align);
+    let runs = plan(&records, d, cap);
+
+    // Scan dispatches: at most MAX_SCAN_TILES tiles each, fewer under a small chunk cap (so tests
+    // can force many), one tile at least.
+    let tiles = segments.div_ceil(SCAN_TILE);
+    let per_dispatch = ((cap / (u64::from(SCAN_TILE) * 4)).clamp(1, u64::from(MAX_SCAN_TILES))) as u32;
+    let scan_count = tiles.div_ceil(per_dispatch) as usize;
+
+    let (mut points_end, mut records_end) = (0u64, 0u64);
+    let placed: Vec<_> = runs
+        .into_iter()
+        .map(|(segs, points)| {
+            let point_bytes = points_end..points_end + (points.len() * d * 4) as u64;
+            let record_bytes = records_end..records_end + (segs.len() * size_of::<AdaptiveRecord>()) as u64;
+            points_end = point_bytes.end.next_multiple_of(storage_align);
+            records_end = record_bytes.end.next_multiple_of(storage_align);
+            (segs, points, point_bytes, record_bytes)
+        })
+        .collect();
+    let chunk_table: Vec<u32> = placed.iter().flat_map(|(s, ..)| [s.start as u32, s.end as u32]).collect();
+    let chunk_table_bytes = 0..(chunk_table.len() as u64 * 4).max(4);
+    let curve_start = chunk_table_bytes.end.next_multiple_of(storage_align);
+    let curve_table_bytes = curve_start..curve_start + (curve_table.len() as u64 * 4).max(4);
+    check_binding("chunk table", chunk_table_bytes.end, max_binding)?;
+
+    let params_stride = (size_of::<AdaptiveParams>() as u64).next_multiple_of(uniform_align);
+    buffers.points.ensure(b.device, points_end, created)?;
+    buffers.records.ensure(b.device, records_end, created)?;
+    buffers.params.ensure(b.device, (placed.len() + scan_count) as u64 * params_stride, created)?;
+    buffers.segment_points.ensure(b.device, offsets_bytes, created)?;
+    buffers.tile_sums.ensure(b.device, u64::from(tiles.max(1)) * 4, created)?;
+    buffers.tables.ensure(b.device, curve_table_bytes.end, created)?;
+
+    let q = b.queue;
+    q.write_buffer(buffers.tables.get(), 0, bytemuck::cast_slice(&chunk_table));
+    q.write_buffer(buffers.tables.get(), curve_start, bytemuck::cast_slice(&curve_table));
+    // The total entry of an empty batch (the scan writes it otherwise).
+    q.write_buffer(buffers.segment_points.get(), u64::from(segments) * 4, &0u32.to_le_bytes());
+    let chunks = placed
+        .into_iter()
+        .enumerate()
+        .map(|(i, (segs, points, point_bytes, record_bytes))| {
+            q.write_buffer(buffers.records.get(), record_bytes.start, bytemuck::cast_slice(&records[segs.clone()]));
+            let params_offset = i as u64 * params_stride;
+            let entries = [
+                (buffers.params.get(), params_offset, size_of::<AdaptiveParams>() as u64),
+                (buffers.points.get(), point_bytes.start, point_bytes.end - point_bytes.start),
+                (buffers.records.get(), record_bytes.start, record_bytes.end - record_bytes.start),
+            ];
+            let inputs = bind_group(b.device, "cardinal-tess adaptive inputs", b.inputs_layout, &entries);
+            let groups = dispatch_size(segs.len() as u64, 1);
+            AdaptiveChunk { segments: segs, points, point_bytes, groups, params_offset, inputs }
+        })
+        .collect::<Vec<_>>();
+    let scans = (0..scan_count)
+        .map(|k| {
+            let tile_base = k as u32 * per_dispatch;
+            let params = ScanParams { n: segments, tile_base, _pad: [0; 2] };
+            let offset = (chunks.len() + k) as u64 * params_stride;
+            q.write_buffer(buffers.params.get(), offset, bytemuck::bytes_of(&params));
+            let entries = [
+                (buffers.params.get(), offset, size_of::<ScanParams>() as u64),
+                (buffers.segment_points.get(), 0, offsets_bytes),
+                (buffers.tile_sums.get(), 0, u64::from(tiles.max(1)) * 4),
+            ];
+            let group = bind_group(b.device, "cardinal-tess scan", &b.pipelines.scan_layout, &entries);
+            (group, per_dispatch.min(tiles - tile_base))
+        })
+        .collect();
+    Ok(AdaptiveBatch {
+        chunks,
+        segments,
+        curves: batch.len() as u32,
+        end_points: records.iter().map(|r| r.flags & RECORD_END_POINT != 0).collect(),
+        scans,
+        chunk_table: chunk_table_bytes,
+        curve_table: curve_table_bytes,
+    })
+}
+
+fn check_binding(what: &'static str, bytes: u64, max: u64) -> Result<()> {
+    if bytes > max {
+        return Err(Error::AdaptiveTooLarge { what, bytes, max });
+    }
+    Ok(())
+}
+
+/// An adaptive output's own buffers and bind groups: capacity, line-strip indices, indirect
+/// draw and dispatch arguments, and the status.
+#[derive(Debug)]
+pub(crate) struct AdaptiveOutput {
+    pub capacity: u32,
+    pub indices: wgpu::Buffer,
+    pub draw_args: wgpu::Buffer,
+    pub status: wgpu::Buffer,
+    dispatch_args: wgpu::Buffer,
+    _uniforms: wgpu::Buffer,
+    /// clear_status and finish.
+    finish_group: wgpu::BindGroup,
+    dispatch_group: wgpu::BindGroup,
+    count_group: wgpu::BindGroup,
+    /// Points, then tangents when the batch has them.
+    evaluate_groups: Vec<wgpu::BindGroup>,
+    indices_group: wgpu::BindGroup,
+}
+
+/// Where an adaptive output writes: a buffer from a byte offset for `capacity` points, and
+/// the tangents buffer (from 0) when the batch has tangents.
+pub(crate) struct AdaptiveDestination<'a> {
+    pub buffer: &'a wgpu::Buffer,
+    pub offset: u64,
+    pub capacity: u32,
+    pub tangents: Option<&'a wgpu::Buffer>,
+}
+
+/// Makes the buffers and bind groups of an output of `adaptive` into `dest`.
+pub(crate) fn output(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    pipelines: &AdaptivePipelines,
+    buffers: &BatchBuffers,
+    adaptive: &AdaptiveBatch,
+    dims: Dims,
+    dest: &AdaptiveDestination,
+) -> Result<AdaptiveOutput> {
+    use wgpu::BufferUsages as U;
+    let limits = device.limits();
+    let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
+    let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
+    let max_binding = limits.max_storage_buffer_binding_size;
+    let capacity_bytes = u64::from(dest.capacity) * (dims.count() * 4) as u64;
+    let bind = dest.offset - dest.offset % storage_align;
+    let out_size = (dest.offset + capacity_bytes - bind).max(4).min(dest.buffer.size() - bind);
+    check_binding("output", out_size, max_binding)?;
+    let index_bytes = (u64::from(dest.capacity) + 2 * u64::from(adaptive.curves)) * 4;
+    check_binding("line-strip indices", index_bytes, max_binding)?;
+    let buffer = |label, size: u64, usage| {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: size.max(16).next_multiple_of(4),
+            usage,
+            mapped_at_creation: false,
+        })
+    };
+    let indices = buffer("cardinal-tess adaptive indices", index_bytes, U::STORAGE | U::INDEX | U::COPY_SRC);
+    let draw_args =
+        buffer("cardinal-tess adaptive draw args", DRAW_ARGS_BUFFER_SIZE, U::STORAGE | U::INDIRECT | U::COPY_SRC);
+    let status = buffer("cardinal-tess adaptive status", ADAPTIVE_STATUS_SIZE, U::STORAGE | U::COPY_SRC);
+    let dispatch_bytes = adaptive.chunks.len() as u64 * 12;
+    let dispatch_args = buffer("cardinal-tess adaptive dispatch args", dispatch_bytes, U::STORAGE | U::INDIRECT);
+    let stride = 16u64.next_multiple_of(uniform_align);
+    let uniforms = buffer("cardinal-tess adaptive output params", 3 * stride, U::UNIFORM | U::COPY_DST);
+    let draw = AdaptiveDrawParams {
+        segments: adaptive.segments,
+        curves: adaptive.curves,
+        capacity: dest.capacity,
+        chunks: adaptive.chunks.len() as u32,
+    };
+    queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&draw));
+    let float_offset = ((dest.offset - bind) / 4) as u32;
+    let points_target = AdaptiveTarget { float_offset, capacity: dest.capacity, _pad: [0; 2] };
+    queue.write_buffer(&uniforms, stride, bytemuck::bytes_of(&points_target));
+    let tangents_target = AdaptiveTarget { float_offset: 0, ..points_target };
+    queue.write_buffer(&uniforms, 2 * stride, bytemuck::bytes_of(&tangents_target));
+
+    let offsets = (buffers.segment_points.get(), 0, (u64::from(adaptive.segments) + 1) * 4);
+    let tables = buffers.tables.get();
+    let range = |r: &Range<u64>| (tables, r.start, r.end - r.start);
+    let status_entry = (&status, 0, ADAPTIVE_STATUS_SIZE);
+    let draw_entry = (&uniforms, 0, 16);
+    let finish_group = bind_group(
+        device,
+        "cardinal-tess adaptive finish",
+        &pipelines.draw_layout,
+        &[draw_entry, offsets, range(&adaptive.curve_table), status_entry, (&draw_args, 0, DRAW_ARGS_BUFFER_SIZE)],
+    );
+    let dispatch_group = bind_group(
+        device,
+        "cardinal-tess adaptive dispatch args",
+        &pipelines.draw_layout,
+        &[draw_entry, offsets, range(&adaptive.chunk_table), status_entry, (&dispatch_args, 0, dispatch_bytes.max(16))],
+    );
+    let count_group = bind_group(device, "cardinal-tess count", &pipelines.count_layout, &[offsets, status_entry]);
+    let mut evaluate_groups = vec![bind_group(
+        device,
+        "cardinal-tess evaluate",
+        &pipelines.target_layout,
+        &[offsets, (dest.buffer, bind, out_size), (&uniforms, stride, 16)],
+    )];
+    if let Some(t) = dest.tangents {
+        let size = capacity_bytes.max(4).min(t.size());
+        let entries = [offsets, (t, 0, size), (&uniforms, 2 * stride, 16)];
+        evaluate_groups.push(bind_group(device, "cardinal-tess evaluate tangents", &pipelines.target_layout, &entries));
+    }
+    let indices_group = bind_group(
+        device,
+        "cardinal-tess adaptive indices",
+        &pipelines.target_layout,
+        &[offsets, (&indices, 0, index_bytes.max(16).next_multiple_of(4)), (&uniforms, stride, 16)],
+    );
+    Ok(AdaptiveOutput {
+        capacity: dest.capacity,
+        indices,
+        draw_args,
+        status,
+        dispatch_args,
+        _uniforms: uniforms,
+        finish_group,
+        dispatch_group,
+        count_group,
+        evaluate_groups,
+        indices_group,
+    })
+}
+
+/// Records an adaptive batch's passes into `pass`: everything, or with `counts_only` the
+/// status clear and the count pass (for the headless tessellator, which reads the counts back).
+pub(crate) fn record(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipelines: &AdaptivePipelines,
+    adaptive: &AdaptiveBatch,
+    out: &AdaptiveOutput,
+    dims: Dims,
+    counts_only: bool,
+) {
+    pass.set_pipeline(&pipelines.clear_status);
+    pass.set_bind_group(0, &out.finish_group, &[]);
+    pass.dispatch_workgroups(1, 1, 1);
+    let per_chunk = |pass: &mut wgpu::ComputePass<'_>, indirect: Option<&wgpu::Buffer>| {
+        for (k, chunk) in adaptive.chunks.iter().enumerate() {
+            pass.set_bind_group(0, &chunk.inputs, &[]);
+            match indirect {
+                Some(args) => pass.dispatch_workgroups_indirect(args, 12 * k as u64),
+                None => pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]),
+            }
+        }
+    };
+    if adaptive.segments > 0 {
+        pass.set_pipeline(pipelines.count(dims));
+        pass.set_bind_group(1, &out.count_group, &[]);
+        per_chunk(pass, None);
+        if counts_only {
+            return;
+        }
+        pass.set_pipeline(&pipelines.reduce_tiles);
+        for (group, tiles) in &adaptive.scans {
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(*tiles, 1, 1);
+        }
+        pass.set_pipeline(&pipelines.scan_tile_sums);
+        pass.set_bind_group(0, &adaptive.scans[0].0, &[]);
+        pass.dispatch_workgroups(1, 1, 1);
+        pass.set_pipeline(&pipelines.add_tile_sums);
+        for (group, tiles) in &adaptive.scans {
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(*tiles, 1, 1);
+        }
+        pass.set_pipeline(&pipelines.dispatch_args);
+        pass.set_bind_group(0, &out.dispatch_group, &[]);
+        pass.dispatch_workgroups((adaptive.chunks.len() as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
+        for (tangents, group) in out.evaluate_groups.iter().enumerate() {
+            pass.set_pipeline(pipelines.evaluate(dims, tangents == 1));
+            pass.set_bind_group(1, group, &[]);
+            per_chunk(pass, Some(&out.dispatch_args));
+        }
+        pass.set_pipeline(&pipelines.indices);
+        pass.set_bind_group(1, &out.indices_group, &[]);
+        per_chunk(pass, None);
+    } else if counts_only {
+        return;
+    }
+    pass.set_pipeline(&pipelines.finish);
+    pass.set_bind_group(0, &out.finish_group, &[]);
+    pass.dispatch_workgroups(1, 1, 1);
+}
+
+/// A buffer kept by adaptive batches (segment point counts, then offsets).
+pub(crate) fn segment_points_buffer() -> GrowBuffer {
+    use wgpu::BufferUsages as U;
+    GrowBuffer::new("cardinal-tess segment points", U::STORAGE | U::COPY_SRC | U::COPY_DST)
+}
