@@ -360,6 +360,51 @@ fn separate_curves_stay_separate_strips_in_one_draw() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn an_adaptive_batch_draws_the_whole_curves_that_fit_from_gpu_written_indices() {
+    let (context, _guard) = context();
+    let (device, queue) = (context.device(), context.queue());
+    let tessellator = Tessellator::new(device).unwrap();
+    // Two rings and an arc far apart in a [-1, 1] view, counted, indexed and drawn by the GPU.
+    let mut batch = CurveBatch::new(Dims::D2);
+    let ring = |cx: f32, cy: f32| [[cx - 0.15, cy], [cx, cy + 0.15], [cx + 0.15, cy], [cx, cy - 0.15]];
+    batch.push_curve(&ring(-0.6, 0.6), Ends::Closed).unwrap();
+    batch.push_curve(&[[0.45f32, 0.5], [0.6, 0.7], [0.75, 0.5]], Ends::Reflect).unwrap();
+    batch.push_curve(&ring(0.6, -0.6), Ends::Closed).unwrap();
+    let options = TessellateOptions::DEFAULT.with_tolerance(1e-4);
+    let expected = cpu_points(&batch, &options);
+    let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+    let renderer = LineRenderer::new(device, Dims::D2, wgpu::TextureFormat::Rgba8Unorm).unwrap();
+    renderer.set_view(queue, [-1.0, -1.0], [1.0, 1.0], [0.0, 0.0, 0.0, 1.0]);
+    let size = 128u32;
+    let to_pixel = |p: &[f32]| ((p[0] + 1.0) / 2.0 * size as f32, (1.0 - p[1]) / 2.0 * size as f32);
+    // Room for the first two curves and half the third: the third is not drawn at all.
+    let fits_two = expected.curve_offsets()[2] + (expected.curve_offsets()[3] - expected.curve_offsets()[2]) / 2;
+    for (capacity, drawn) in [(expected.len(), 3), (fits_two, 2)] {
+        let output = tessellator.create_output_with_capacity(device, queue, &prepared, capacity).unwrap();
+        let image = render_frame(device, queue, &tessellator, &renderer, &prepared, &output, [size, size]).unwrap();
+        let status = tessellator.read_status(device, queue, &output).unwrap();
+        assert_eq!((status.needed_points as usize, status.drawn_curves), (expected.len(), drawn as u32));
+        for c in 0..3 {
+            let points = &expected.positions()[expected.curve_offsets()[c] * 2..expected.curve_offsets()[c + 1] * 2];
+            let lit = points.chunks(2).map(to_pixel).filter(|&(x, y)| {
+                (-1..=1).any(|dx| {
+                    (-1..=1).any(|dy| {
+                        image.pixel((x as i64 + dx) as u32, (y as i64 + dy) as u32).is_some_and(|p| p[0] < 128)
+                    })
+                })
+            });
+            let (lit, all) = (lit.count(), points.len() / 2);
+            if c < drawn {
+                assert_eq!(lit, all, "capacity {capacity}: curve {c} is drawn whole");
+            } else {
+                assert_eq!(lit, 0, "capacity {capacity}: curve {c} does not fit and is not drawn");
+            }
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn tangents_go_to_the_outputs_tangent_buffer_across_chunks() {
     let (context, _guard) = context();
     let (device, queue) = (context.device(), context.queue());

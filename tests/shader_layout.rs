@@ -2,10 +2,17 @@
 
 use cardinal_tess::gpu::preview::PREVIEW_SOURCE;
 use cardinal_tess::internals::gpu_types::{
+    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, RECORD_CLOSED, RECORD_CURVE_LAST,
+    RECORD_END_POINT, SCAN_TILE, ScanParams,
+};
+use cardinal_tess::internals::gpu_types::{
     BLOCK_POINTS, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params,
     SegmentRecord, WORKGROUP_SIZE,
 };
-use cardinal_tess::internals::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE};
+use cardinal_tess::internals::{
+    COUNT_SOURCE, DRAW_ARGS_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCALAR_STORES_SHADER_SOURCE,
+    SCAN_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE,
+};
 use wgpu::naga;
 
 fn parse(source: &str) -> naga::Module {
@@ -57,6 +64,63 @@ fn output_params_and_draw_counts_match_rust() {
     assert_eq!(size as usize, size_of::<DrawCounts>());
     assert_eq!(members[0], ("index_count".to_string(), std::mem::offset_of!(DrawCounts, index_count) as u32));
     assert_eq!(members[1], ("vertex_count".to_string(), std::mem::offset_of!(DrawCounts, vertex_count) as u32));
+}
+
+#[test]
+fn adaptive_shaders_validate_and_their_structs_match_rust() {
+    assert_eq!(validate(COUNT_SOURCE), ["count_samples"]);
+    assert_eq!(validate(EVALUATE_SOURCE), ["evaluate"]);
+    assert_eq!(validate(INDICES_SOURCE), ["write_indices"]);
+    assert_eq!(validate(DRAW_SOURCE), ["clear_status", "write_dispatch_args", "finish"]);
+    assert_eq!(validate(SCAN_SOURCE), ["reduce_tiles", "scan_tile_sums", "add_tile_sums"]);
+    // Each struct: its WGSL size and member offsets are Rust's, member by member in order.
+    let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
+        let (wgsl_size, members) = wgsl_layout(&parse(source), name);
+        assert_eq!(wgsl_size as usize, size, "{name}: size");
+        let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
+        assert_eq!(wgsl, offsets, "{name}: member offsets");
+    };
+    use std::mem::offset_of;
+    let p = [
+        offset_of!(AdaptiveParams, tension),
+        offset_of!(AdaptiveParams, alpha),
+        offset_of!(AdaptiveParams, scale),
+        offset_of!(AdaptiveParams, _pad),
+        offset_of!(AdaptiveParams, point_base),
+        offset_of!(AdaptiveParams, segment_base),
+        offset_of!(AdaptiveParams, records),
+        offset_of!(AdaptiveParams, groups_x),
+    ];
+    check(COUNT_SOURCE, "AdaptiveParams", size_of::<AdaptiveParams>(), &p);
+    let r = [
+        offset_of!(AdaptiveRecord, first_point),
+        offset_of!(AdaptiveRecord, index_base),
+        offset_of!(AdaptiveRecord, flags),
+        offset_of!(AdaptiveRecord, curve_first_segment),
+    ];
+    check(EVALUATE_SOURCE, "AdaptiveRecord", size_of::<AdaptiveRecord>(), &r);
+    let t = [offset_of!(AdaptiveTarget, float_offset), offset_of!(AdaptiveTarget, capacity), 8, 12];
+    check(EVALUATE_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
+    check(INDICES_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
+    let d = [
+        offset_of!(AdaptiveDrawParams, segments),
+        offset_of!(AdaptiveDrawParams, curves),
+        offset_of!(AdaptiveDrawParams, capacity),
+        offset_of!(AdaptiveDrawParams, chunks),
+    ];
+    check(DRAW_SOURCE, "DrawParams", size_of::<AdaptiveDrawParams>(), &d);
+    let s = [offset_of!(ScanParams, n), offset_of!(ScanParams, tile_base), 8, 12];
+    check(SCAN_SOURCE, "ScanParams", size_of::<ScanParams>(), &s);
+    // The constants the shaders spell out.
+    for (source, constant) in [
+        (COUNT_SOURCE, format!("const END_POINT: u32 = {RECORD_END_POINT}u;")),
+        (COUNT_SOURCE, format!("const CURVE_LAST: u32 = {RECORD_CURVE_LAST}u;")),
+        (COUNT_SOURCE, format!("const CLOSED: u32 = {RECORD_CLOSED}u;")),
+        (SCAN_SOURCE, format!("const TILE: u32 = {SCAN_TILE}u;")),
+        (EVALUATE_SOURCE, format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")),
+    ] {
+        assert!(source.contains(&constant), "{constant}");
+    }
 }
 
 #[test]

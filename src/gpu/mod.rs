@@ -3,7 +3,7 @@
 //! that runs a whole batch and reads it back.
 
 mod adaptive;
-mod adaptive_pipelines;
+pub(crate) mod adaptive_pipelines;
 pub(crate) mod chunks;
 mod context;
 pub(crate) mod errors;
