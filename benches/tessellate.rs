@@ -1,4 +1,5 @@
-//! GPU end to end against the CPU paths on the same 2D batch, at a few output sizes.
+//! GPU end to end against the CPU paths on the same 2D batch, at a few output sizes; and tolerance
+//! mode against uniform mode at the same bound on the CPU.
 //!
 //! `cargo bench --bench tessellate`. Without an adapter the GPU case is left out and says so.
 
@@ -44,5 +45,29 @@ fn tessellate(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tessellate);
+/// `cpu::tessellate` end to end (tolerance mode's counting included) in tolerance mode at T, and
+/// in uniform mode with S = the largest n_i, the one S that keeps the same bound; T is 1e-4 of
+/// the batch's extent (about 1e-4 of its diagonal). Throughput in each mode's own points.
+fn adaptive(c: &mut Criterion) {
+    let batch = batch(10_000);
+    let extent = batch.coords().iter().fold(0.0f32, |m, v| m.max(v.abs()));
+    let adaptive = TessellateOptions::DEFAULT.with_tolerance(1e-4 * extent);
+    let adaptive_points = cpu::tessellate(&batch, &adaptive).unwrap();
+    let uniform = TessellateOptions::DEFAULT.with_samples(adaptive_points.samples());
+    let uniform_points = cpu::tessellate(&batch, &uniform).unwrap().len() as u64;
+    let mut group = c.benchmark_group("adaptive_2d");
+    group.sample_size(20);
+    for (name, options, points) in [
+        ("cpu_tolerance_1t", adaptive, adaptive_points.len() as u64),
+        ("cpu_uniform_same_bound_1t", uniform, uniform_points),
+    ] {
+        group.throughput(Throughput::Elements(points));
+        group.bench_with_input(BenchmarkId::new(name, points), &batch, |b, batch| {
+            b.iter(|| cpu::tessellate(batch, &options).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, tessellate, adaptive);
 criterion_main!(benches);

@@ -205,16 +205,24 @@ fn demo_writes_the_svg_and_the_summary() {
     let o = run(&["demo", "-o", svg.to_str().unwrap()], "");
     assert!(o.status.success(), "{}", stderr(&o));
     let out = stdout(&o);
-    for part in ["2400 curves", "tessellated", "adapter:", "CPU time", "max error"] {
+    for part in ["2400 curves", "tessellated", "adapter:", "CPU time", "max error", "adaptive panel, tolerance"] {
         assert!(out.contains(part), "summary lacks {part:?}: {out}");
     }
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.trim_end().ends_with("</svg>"));
     assert_eq!(
         picture.matches("<polyline").count() + picture.matches("<polygon").count(),
-        2400 + 3 * 2,
-        "the sample batch and two figures in three parameterizations"
+        2400 + 3 * 2 + 2,
+        "the sample batch, two figures in three parameterizations, the adaptive and uniform meander"
     );
+    // The adaptive panel writes both counts, the same as the summary's.
+    let line = out.lines().find(|l| l.contains("adaptive panel")).unwrap();
+    let word_before = |marker: &str| line.split(marker).next().unwrap().rsplit(' ').next().unwrap().to_string();
+    let (adaptive, uniform) = (word_before(" points (n_i"), word_before(" uniform with S"));
+    let (a, u): (usize, usize) = (adaptive.parse().unwrap(), uniform.parse().unwrap());
+    assert!(a < u, "fewer points adaptive: {line}");
+    assert!(picture.contains(&format!(">{adaptive} points<")), "adaptive count in the panel");
+    assert!(picture.contains(&format!(">{uniform} points, S = ")), "uniform count in the panel");
 }
 
 #[test]
@@ -333,6 +341,14 @@ fn bench_writes_json_and_svg() {
     ] {
         assert_eq!(text.matches(&format!("\"{key}\": ")).count(), 4, "{key} in each of 2 sizes x 2 dims: {text}");
     }
+    // The adaptive section: counts at 3 tolerances on 2 batches, the demo batch's first timed.
+    assert!(out.contains("target: adaptive at least 2x fewer points than uniform on the demo batch"), "{out}");
+    for (key, rows) in
+        [("adaptive_points", 6), ("uniform_samples", 6), ("adaptive_cpu_1t_s", 1), ("uniform_cpu_all_s", 1)]
+    {
+        assert_eq!(text.matches(&format!("\"{key}\": ")).count(), rows, "{key}: {text}");
+    }
+    assert!(text.contains("\"adaptive_targets\": {\"points_ratio_target\": 2.0"), "{text}");
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.contains("fill all cores (limit)"));
     assert!(picture.matches("<polyline").count() >= 8, "a line per path and panel");
@@ -348,6 +364,9 @@ fn bench_compares_the_gpu() {
     assert!(out.contains("2D: the GPU end to end"), "{out}; {NO_ADAPTER_FIX}");
     let text = std::fs::read_to_string(&json).unwrap();
     assert!(!text.contains("null"), "GPU figures present: {text}");
+    assert!(out.contains("target: adaptive GPU kernel at least 0.5 of uniform's points/s"), "{out}");
+    assert_eq!(text.matches("\"adaptive_gpu_kernel_s\": ").count(), 1, "the demo batch's first row timed: {text}");
+    assert_eq!(text.matches("\"gpu_kernel_rate_ratio\": ").count(), 1, "{text}");
 }
 
 #[test]

@@ -1,5 +1,6 @@
 //! `cardinal-tess bench`: GPU against CPU on this machine, against the limit of filling the same
-//! bytes in host memory. Seconds per run are medians of several runs after a warm-up.
+//! bytes in host memory; then tolerance mode against uniform mode at the same bound (the
+//! `adaptive` module). Seconds per run are medians of several runs after a warm-up.
 
 use crate::cli::stdout::say;
 use std::io::Write;
@@ -11,6 +12,8 @@ use cardinal_tess::internals::StoreLimit;
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 
 use crate::cli::output_file;
+
+mod adaptive;
 
 /// Output points the matrix aims at (each case rounds to whole curves of 129 points).
 const SIZES: [usize; 6] = [1_000, 10_000, 100_000, 1_000_000, 4_000_000, 16_000_000];
@@ -312,8 +315,9 @@ pub fn run(args: Args) -> Result<(), String> {
             (None, None) => say!("{dims}D: no GPU adapter to compare")?,
         }
     }
+    let adaptive = adaptive::run(args.max_points, gpu.as_mut())?;
     if let Some(path) = &args.json {
-        output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, w))?;
+        output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, &adaptive, w))?;
         say!("wrote {}", path.display())?;
     }
     if let Some(path) = &args.svg {
@@ -323,14 +327,23 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// The JSON of a run: `{"adapter": .., "cores": .., "cases": [..]}`, through serde_json.
-fn write_json(adapter: &str, cores: usize, cases: &[Case], out: &mut dyn Write) -> std::io::Result<()> {
+/// The JSON of a run: `{"adapter": .., "cores": .., "cases": [..], "adaptive": [..],
+/// "adaptive_targets": {..}}`, through serde_json.
+fn write_json(
+    adapter: &str,
+    cores: usize,
+    cases: &[Case],
+    adaptive: &[adaptive::Row],
+    out: &mut dyn Write,
+) -> std::io::Result<()> {
     use serde::ser::{SerializeStruct, Serializer};
     let mut serializer = serde_json::Serializer::with_formatter(&mut *out, OneCasePerLine);
-    let mut report = serializer.serialize_struct("Report", 3)?;
+    let mut report = serializer.serialize_struct("Report", 5)?;
     report.serialize_field("adapter", adapter)?;
     report.serialize_field("cores", &cores)?;
     report.serialize_field("cases", cases)?;
+    report.serialize_field("adaptive", adaptive)?;
+    report.serialize_field("adaptive_targets", &adaptive::Targets::of(adaptive))?;
     report.end()?;
     writeln!(out)
 }

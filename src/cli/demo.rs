@@ -115,6 +115,28 @@ fn parameterization_batch() -> CurveBatch {
 /// 1000-unit panel.
 const DEMO_TOLERANCE: f32 = 0.1;
 
+/// The adaptive panel's tolerance: coarse enough that its samples can be told apart as dots.
+const PANEL_TOLERANCE: f32 = 0.5;
+/// The adaptive panel's colours: adaptive samples, uniform samples.
+const ADAPTIVE_COLORS: [&str; 2] = ["#ff7f0e", "#17becf"];
+
+/// The adaptive panel's curve, in a third column beside the end-mode panels: `row` 0 (on top)
+/// for adaptive sampling, 1 (below) for uniform. A meander of evenly spaced points (120 apart):
+/// along its straight runs the curve moves at an even speed (F'' near 0: one sample a segment
+/// keeps the bound); its U-turns (radius 120, a point every 60 degrees) need several.
+fn adaptive_figure(row: usize) -> CurveBatch {
+    #[rustfmt::skip]
+    const MEANDER: [[f32; 2]; 32] = [
+        [100.0, 110.0], [220.0, 110.0], [340.0, 110.0], [460.0, 110.0], [580.0, 110.0], [700.0, 110.0], [820.0, 110.0], [924.0, 170.0],
+        [924.0, 290.0], [820.0, 350.0], [700.0, 350.0], [580.0, 350.0], [460.0, 350.0], [340.0, 350.0], [220.0, 350.0], [116.0, 410.0],
+        [116.0, 530.0], [220.0, 590.0], [340.0, 590.0], [460.0, 590.0], [580.0, 590.0], [700.0, 590.0], [820.0, 590.0], [924.0, 650.0],
+        [924.0, 770.0], [820.0, 830.0], [700.0, 830.0], [580.0, 830.0], [460.0, 830.0], [340.0, 830.0], [220.0, 830.0], [100.0, 830.0],
+    ];
+    let (x, y) = (2.0 * (PANEL + GAP), -(row as f32) * (PANEL + GAP));
+    let placed: Vec<[f32; 2]> = MEANDER.iter().map(|p| [x + p[0], y + p[1]]).collect();
+    CurveBatch::from_curves([placed], Ends::Reflect).expect("valid figure")
+}
+
 /// Points of `batch` in tolerance mode at `tolerance`, and in uniform mode with the S that gives
 /// the same guarantee (the largest n_i).
 pub fn adaptive_points(batch: &CurveBatch, tolerance: f32) -> Result<(usize, usize), String> {
@@ -182,7 +204,35 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     check_error("parameterization", worst, figure_extent)?;
     say!("  uniform, centripetal and chordal curves through the same points: max error {worst:.3e} vs the reference")?;
 
+    // The adaptive panel: the same curve sampled at PANEL_TOLERANCE, and uniformly with the one S
+    // that guarantees the same bound (the largest n_i), on the same backend.
+    let tolerance = TessellateOptions::DEFAULT.with_tolerance(PANEL_TOLERANCE);
+    let adaptive_panel = runner.run(&adaptive_figure(0), &tolerance).map_err(|e| e.to_string())?;
+    let same_bound = TessellateOptions::DEFAULT.with_samples(adaptive_panel.samples());
+    let uniform_panel = runner.run(&adaptive_figure(1), &same_bound).map_err(|e| e.to_string())?;
+    let counts = adaptive_panel.segment_samples().unwrap_or_default();
+    let (least, most) = (counts.iter().min().copied().unwrap_or(1), adaptive_panel.samples());
+    say!(
+        "  adaptive panel, tolerance {PANEL_TOLERANCE}: {} points (n_i from {least} to {most}) vs {} uniform with \
+         S = {most} ({:.1}x fewer)",
+        adaptive_panel.len(),
+        uniform_panel.len(),
+        uniform_panel.len() as f64 / adaptive_panel.len() as f64
+    )?;
+
+    // Captions above each copy (as the end modes'), its count inside at the top (kept short: the
+    // view is fitted to the anchors, not the text's width).
     let mut labels = Vec::new();
+    let column = 2.0 * (PANEL + GAP);
+    let captions = [
+        (format!("adaptive, T = {PANEL_TOLERANCE}"), format!("{} points", adaptive_panel.len())),
+        ("uniform, same bound".to_string(), format!("{} points, S = {most}", uniform_panel.len())),
+    ];
+    for (row, ((caption, count), color)) in captions.into_iter().zip(ADAPTIVE_COLORS).enumerate() {
+        let y = -(row as f32) * (PANEL + GAP);
+        labels.push((format!(r#"<tspan fill="{color}">{caption}</tspan>"#), column, y + PANEL + 25.0));
+        labels.push((count, column + 60.0, y + 900.0));
+    }
     for (m, e) in Ends::ALL.iter().enumerate() {
         let (x, y) = ((m % 2) as f32 * (PANEL + GAP), -((m / 2) as f32) * (PANEL + GAP) + PANEL + 25.0);
         labels.push((e.name().to_string(), x, y));
@@ -191,7 +241,12 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     for (i, (_, name, color)) in PARAMS.iter().enumerate() {
         labels.push((format!(r#"<tspan fill="{color}">{name}</tspan>"#), i as f32 * 560.0, legend_y));
     }
-    let dots: Vec<[f32; 2]> = figure.coords().chunks(2).map(|p| [p[0], p[1]]).collect();
+    let mut dots: Vec<Dot> =
+        figure.coords().chunks(2).map(|p| Dot { at: [p[0], p[1]], color: "black", small: false }).collect();
+    // Every sample of the adaptive panel, as a small dot in its mode's colour.
+    for (panel, color) in [&adaptive_panel, &uniform_panel].into_iter().zip(ADAPTIVE_COLORS) {
+        dots.extend(panel.positions().chunks(2).map(|p| Dot { at: [p[0], p[1]], color, small: true }));
+    }
     let style = |c: usize| {
         let ends = batch.ends()[c];
         (COLORS[ends as usize], ends == Ends::Closed)
@@ -200,6 +255,10 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     let styles: Vec<_> = PARAMS.iter().map(|&(_, _, color)| move |_: usize| (color, false)).collect();
     let mut layers = vec![Layer { curves: &picture, style: &style }];
     layers.extend(compared.iter().zip(&styles).map(|(curves, style)| Layer { curves, style }));
+    let panel_styles: Vec<_> = ADAPTIVE_COLORS.iter().map(|&color| move |_: usize| (color, false)).collect();
+    layers.extend(
+        [&adaptive_panel, &uniform_panel].into_iter().zip(&panel_styles).map(|(curves, style)| Layer { curves, style }),
+    );
     output_file::write_atomically(svg_path, |w| draw(&layers, &labels, &dots, w))?;
     say!("  wrote {}", svg_path.display())?;
     Ok(())
@@ -212,12 +271,19 @@ struct Layer<'a> {
     style: &'a dyn Fn(usize) -> (&'static str, bool),
 }
 
-/// The picture, through the shared SVG writer: the layers, black dots at `dots` and text
-/// `labels` (markup, x, y) anchored at their baseline's start, in a view fitted to all of them.
-fn draw(layers: &[Layer<'_>], labels: &[(String, f32, f32)], dots: &[[f32; 2]], out: &mut dyn Write) -> io::Result<()> {
+/// A dot to draw: control points are the writer's dots, samples smaller ones (they sit close).
+struct Dot {
+    at: [f32; 2],
+    color: &'static str,
+    small: bool,
+}
+
+/// The picture, through the shared SVG writer: the layers, `dots` and text `labels` (markup, x,
+/// y) anchored at their baseline's start, in a view fitted to all of them.
+fn draw(layers: &[Layer<'_>], labels: &[(String, f32, f32)], dots: &[Dot], out: &mut dyn Write) -> io::Result<()> {
     let mut bounds = Bounds::default();
     layers.iter().for_each(|layer| bounds.add_coords(layer.curves.positions()));
-    dots.iter().for_each(|p| bounds.add(p[0], p[1]));
+    dots.iter().for_each(|d| bounds.add(d.at[0], d.at[1]));
     // Labels sit above their anchor: keep a text line's height above each in view.
     let line = (0.03 * bounds.extent()) as f32;
     for &(_, x, y) in labels {
@@ -234,8 +300,21 @@ fn draw(layers: &[Layer<'_>], labels: &[(String, f32, f32)], dots: &[[f32; 2]], 
             svg::polyline(out, coords, closed, Some(color))?;
         }
     }
-    for p in dots {
-        view.dot(out, p[0], p[1], "black")?;
+    // Half the writer's dot (0.004 of the view): samples a few stroke widths apart stay apart.
+    let small = (0.002 * bounds.extent() * 1.04) as f32;
+    for d in dots {
+        let [x, y] = d.at;
+        match d.small {
+            false => view.dot(out, x, y, d.color)?,
+            // + 0.0: no -0 in the file (as the writer's own dots).
+            true => writeln!(
+                out,
+                r#"<circle cx="{}" cy="{}" r="{small}" fill="{}" stroke="none"/>"#,
+                x + 0.0,
+                y + 0.0,
+                d.color
+            )?,
+        }
     }
     for (markup, x, y) in labels {
         view.text(out, *x, *y, markup)?;
@@ -257,4 +336,26 @@ fn check_error(what: &str, error: f64, extent: f32) -> Result<(), String> {
 
 fn ms(d: Duration) -> f64 {
     d.as_secs_f64() * 1e3
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The meander's runs need one sample a segment and its U-turns several, so adaptive emits
+    /// far fewer points than the uniform S = max n_i; both copies count alike.
+    #[test]
+    fn the_meander_is_sparse_on_its_runs_and_dense_in_its_bends() {
+        let options = TessellateOptions::DEFAULT.with_tolerance(PANEL_TOLERANCE);
+        let [top, below] = [0, 1].map(|row| cpu::tessellate(&adaptive_figure(row), &options).unwrap());
+        assert_eq!(top.segment_samples(), below.segment_samples(), "the copies differ only by a shift");
+        let n = top.segment_samples().unwrap();
+        assert!(n.iter().filter(|&&n| n == 1).count() >= n.len() / 2, "runs: one sample: {n:?}");
+        assert!(top.samples() >= 4, "bends: several: {n:?}");
+        let uniform = cpu::tessellate(&adaptive_figure(1), &TessellateOptions::DEFAULT.with_samples(top.samples()));
+        assert_eq!(uniform.unwrap().len(), n.len() * top.samples() as usize + 1);
+        assert!(3 * top.len() <= 2 * (n.len() * top.samples() as usize + 1), "at least 1.5x fewer points");
+        let (adaptive, uniform) = adaptive_points(&adaptive_figure(0), PANEL_TOLERANCE).unwrap();
+        assert_eq!((adaptive, uniform), (top.len(), n.len() * top.samples() as usize + 1));
+    }
 }
