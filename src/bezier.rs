@@ -55,7 +55,8 @@ impl Beziers {
 /// Converts every segment of `batch` (tension, alpha and end modes as for tessellation) to its
 /// cubic Bézier. Computed in f64 and rounded once; B0 and B3 are the control points bit for bit.
 pub fn to_bezier(batch: &CurveBatch, options: &TessellateOptions) -> Result<Beziers> {
-    let layout = Layout::new(batch, options)?;
+    // The Bézier form is per segment, whatever the sampling: spacing mode's too.
+    let layout = Layout::new(batch, &TessellateOptions { spacing: None, ..*options })?;
     let windows: Vec<f64> = layout::windows(batch);
     let dims = batch.dims();
     let controls = match dims {

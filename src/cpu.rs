@@ -14,7 +14,9 @@ use crate::layout::{self, Layout};
 use crate::output::{Tessellation, sample_u};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
+pub mod spacing;
 pub(crate) mod tolerance;
+pub use spacing::SpacingReal;
 pub use tolerance::{tolerance_samples, tolerance_scale};
 
 /// The float types the CPU paths run in: `f32` (fast path) and `f64` (reference).
@@ -264,6 +266,27 @@ pub fn sample_tangent<T: Real, const D: usize>(
     tangent
 }
 
+/// The point at any u in [0, 1] (spacing mode's inverted u): the control points themselves at
+/// u = 0 and u = 1 (bit for bit, as [`sample_point`] at j = 0 and j = S), else the basis.
+pub fn point_at<T: Real, const D: usize>(w: &Window<T, D>, t: &[[T; D]; 2], u: T, k: T, alpha: T) -> [T; D] {
+    if u == T::default() {
+        return w[1];
+    }
+    if u == T::from(1.0) {
+        return w[2];
+    }
+    let basis = if alpha == T::default() { cardinal_basis(u, k) } else { hermite_basis(u) };
+    weighted_inputs(&basis_inputs(w, t, alpha), basis)
+}
+
+/// dF/du at any u, zeros as +0 (as [`sample_tangent`]).
+pub fn tangent_at<T: Real, const D: usize>(w: &Window<T, D>, t: &[[T; D]; 2], u: T, k: T, alpha: T) -> [T; D] {
+    let basis = if alpha == T::default() { cardinal_basis_derivative(u, k) } else { hermite_basis_derivative(u) };
+    let mut tangent = weighted_inputs(&basis_inputs(w, t, alpha), basis);
+    unsigned_zeros(&mut tangent);
+    tangent
+}
+
 /// Every zero of `values` as +0: a zero tangent's sign is not kept by GPU compilers, so the
 /// shader writes +0 (on the bits) and so does the CPU. Mirrors `unsigned_zeros`.
 #[inline(always)]
@@ -366,7 +389,7 @@ impl<T: Real> Kernel<T> {
     /// The SIMD path when asked for and every segment has the same S (its weights are per S);
     /// tolerance mode's per-segment counts run the scalar mirror, which gives the same bits.
     fn new(options: &TessellateOptions, simd: bool) -> Self {
-        match simd && options.tolerance.is_none() {
+        match simd && options.tolerance.is_none() && options.spacing.is_none() {
             true => Kernel::Simd(SampleTable::new(options)),
             false => Kernel::Scalar,
         }
@@ -379,6 +402,8 @@ struct Job<'a, T> {
     records: &'a [SegmentRecord],
     /// Each record's samples in tolerance mode (beside `records`); None: `options.samples`.
     samples: Option<&'a [u32]>,
+    /// Spacing mode: the u of every output point (in place of j / n).
+    point_u: Option<&'a [T]>,
     options: &'a TessellateOptions,
     kernel: Kernel<T>,
     /// On all cores (read only with the `parallel` feature).
@@ -403,6 +428,19 @@ impl<T: Real + Send + Sync> Job<'_, T> {
             let count = record.count as usize;
             let start = (record.out_offset as usize - out_base) * D;
             let points = &mut out[start..start + count * D];
+            if let Some(us) = self.point_u {
+                let us = &us[record.out_offset as usize..record.out_offset as usize + count];
+                for (point, &u) in points.chunks_exact_mut(D).zip(us) {
+                    point.copy_from_slice(&point_at(&w, &t, u, k, alpha));
+                }
+                if let Some(tangents) = tangents_out.as_deref_mut() {
+                    let tangents = &mut tangents[start..start + count * D];
+                    for (tangent, &u) in tangents.chunks_exact_mut(D).zip(us) {
+                        tangent.copy_from_slice(&tangent_at(&w, &t, u, k, alpha));
+                    }
+                }
+                continue;
+            }
             match &self.kernel {
                 Kernel::Scalar => {
                     for (j, point) in points.chunks_exact_mut(D).enumerate() {
@@ -475,20 +513,23 @@ impl<T: Real + Send + Sync> Job<'_, T> {
 const SEGMENTS_PER_TASK: usize = 2048;
 
 /// A batch prepared for the CPU kernel: its layout and f32 windows, made once, so repeated
-/// evaluations (a benchmark, a frame loop) only compute.
+/// evaluations (a benchmark, a frame loop) only compute. In spacing mode the marks' u are part
+/// of the layout, made here too.
 #[derive(Clone, Debug)]
 pub struct Prepared {
     dims: Dims,
     options: TessellateOptions,
     layout: Layout,
     windows: Vec<f32>,
+    point_u: Option<Vec<f32>>,
 }
 
 impl Prepared {
     /// Lays out `batch` under `options` (validated here) and builds its windows.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
-        let layout = Layout::new(batch, options)?;
-        Ok(Prepared { dims: batch.dims(), options: *options, layout, windows: layout::windows(batch) })
+        let windows = layout::windows(batch);
+        let (layout, point_u) = cpu_layout::<f32>(batch, options, &windows)?;
+        Ok(Prepared { dims: batch.dims(), options: *options, layout, windows, point_u })
     }
 
     /// Components per point.
@@ -517,6 +558,7 @@ impl Prepared {
             windows: &self.windows,
             records: self.layout.segments(),
             samples: self.layout.segment_samples(),
+            point_u: self.point_u.as_deref(),
             options: &self.options,
             kernel: Kernel::new(&self.options, true),
             parallel,
@@ -526,30 +568,79 @@ impl Prepared {
     }
 }
 
+/// The layout of `batch` on the CPU in `T`: [`Layout::new`]'s in uniform and tolerance mode; in
+/// spacing mode the marks computed in `T` from `windows` (the batch's, in `T`), with every
+/// output point's u.
+fn cpu_layout<T: SpacingReal>(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    windows: &[T],
+) -> Result<(Layout, Option<Vec<T>>)> {
+    options.validate()?;
+    if options.spacing.is_none() {
+        return Ok((Layout::new(batch, options)?, None));
+    }
+    let (layout, u, _) = spacing::layout::<T>(batch, options, windows, None)?;
+    Ok((layout, Some(u)))
+}
+
 /// Tessellates `batch` in `T` precision (windows built in `T` too), with the scalar mirror or
 /// the SIMD path.
-fn tessellate_in<T: Real + Send + Sync>(
+fn tessellate_in<T: SpacingReal + Send + Sync>(
     batch: &CurveBatch,
     options: &TessellateOptions,
     simd: bool,
     parallel: bool,
 ) -> Result<Tessellation<T>> {
-    let layout = Layout::new(batch, options)?;
+    options.validate()?;
     let windows: Vec<T> = layout::windows(batch);
+    let (layout, point_u) = cpu_layout(batch, options, &windows)?;
+    Ok(evaluate(batch, options, layout, &windows, point_u, (simd, parallel)))
+}
+
+/// Evaluates every point of `layout` (at `point_u` in spacing mode) into a tessellation.
+fn evaluate<T: SpacingReal + Send + Sync>(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    layout: Layout,
+    windows: &[T],
+    point_u: Option<Vec<T>>,
+    (simd, parallel): (bool, bool),
+) -> Tessellation<T> {
     let len = layout.point_count() * batch.dims().count();
     let mut out = vec![T::default(); len];
     let mut tangents = options.tangents.then(|| vec![T::default(); len]);
-    let kernel = Kernel::new(options, simd);
     let job = Job {
-        windows: &windows,
+        windows,
         records: layout.segments(),
         samples: layout.segment_samples(),
+        point_u: point_u.as_deref(),
         options,
-        kernel,
+        kernel: Kernel::new(options, simd),
         parallel,
     };
     job.run_dims(batch.dims(), &mut out, tangents.as_deref_mut());
-    Ok(Tessellation::from_layout(batch.dims(), layout, out, tangents))
+    let reported = point_u.map(|us| us.into_iter().map(T::to_f32).collect());
+    Tessellation::from_layout(batch.dims(), layout, out, tangents).with_point_u(reported)
+}
+
+/// A piece of a long curve in spacing mode, for a caller that cuts curves (the CLI): as
+/// [`tessellate_parallel`], with the batch's first curve starting at arc length `start` (the
+/// `end` of the piece before it) instead of 0, and the arc length at the end of its last curve.
+/// Pieces so tessellated give the points of the whole curve, bit for bit.
+#[doc(hidden)]
+pub fn tessellate_spacing_piece(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    start: Option<spacing::TwoFloat>,
+) -> Result<(Tessellation<f32>, spacing::TwoFloat)> {
+    options.validate()?;
+    if options.spacing.is_none() {
+        return Err(Error::InvalidSpacing(f32::NAN));
+    }
+    let windows: Vec<f32> = layout::windows(batch);
+    let (layout, u, end) = spacing::layout::<f32>(batch, options, &windows, start)?;
+    Ok((evaluate(batch, options, layout, &windows, Some(u), (false, true)), end))
 }
 
 /// Tessellates on the CPU in f32 on one thread, with the GPU's output layout (the CPU side of

@@ -21,8 +21,27 @@ pub enum Error {
     /// The tolerance is NaN, infinite, zero or negative.
     #[error("tolerance {0} is not a finite number above 0")]
     InvalidTolerance(f32),
-    /// The GPU backend does not do this yet (the CPU paths in [`crate::cpu`] do). Nothing
-    /// returns it now that tolerance mode runs on the GPU; kept for callers that match it.
+    /// The spacing is NaN, infinite, zero or negative.
+    #[error("spacing {0} is not a finite number above 0")]
+    InvalidSpacing(f32),
+    /// Tolerance and spacing both set: each picks the points its own way.
+    #[error("tolerance and spacing are two ways to place the points: set one of them")]
+    ToleranceWithSpacing,
+    /// A curve would get more points at this spacing than
+    /// [`crate::cpu::spacing::MAX_SPACING_POINTS`] (or its arc length overflows f32).
+    #[error(
+        "curve {curve} needs more than {max} points at spacing {spacing} (use a larger spacing or split the curve)"
+    )]
+    TooManySpacingPoints {
+        /// Index of the curve in the batch.
+        curve: usize,
+        /// The spacing asked for.
+        spacing: f32,
+        /// The most points a curve may have.
+        max: u32,
+    },
+    /// The GPU backend does not do this yet (the CPU paths in [`crate::cpu`] do): equal
+    /// arc-length spacing, for now.
     #[error("the GPU backend does not support {0} yet (the CPU does)")]
     NotOnGpu(&'static str),
     /// `update_points` on a batch prepared in tolerance mode, whose per-segment sample counts

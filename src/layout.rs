@@ -22,8 +22,15 @@ pub struct Layout {
 impl Layout {
     /// The layout of `batch` sampled as `options` say (options are validated here): S samples
     /// per segment, or in tolerance mode each segment's own n_i.
+    ///
+    /// Spacing mode is refused with [`Error::NotOnGpu`]: its counts come from arc lengths in the
+    /// precision of the path that runs it ([`crate::cpu::spacing`] makes the CPU's), and the
+    /// GPU backends, which lay out through here, have no spacing kernel yet.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         options.validate()?;
+        if options.spacing.is_some() {
+            return Err(Error::NotOnGpu("equal arc-length spacing"));
+        }
         let (counts, clamped) = match options.tolerance {
             Some(t) => {
                 let (counts, clamped) = crate::cpu::tolerance::segment_counts(batch, options, t);
@@ -31,8 +38,19 @@ impl Layout {
             }
             None => (None, 0),
         };
+        Self::with_counts(batch, options.samples, counts, clamped)
+    }
+
+    /// The layout of `batch` with `samples` per segment, or each segment's own count from
+    /// `counts` (tolerance mode's n_i, spacing mode's marks; one per segment, curve after curve).
+    pub(crate) fn with_counts(
+        batch: &CurveBatch,
+        samples: u32,
+        counts: Option<Vec<u32>>,
+        clamped: usize,
+    ) -> Result<Self> {
         // Segment g (over the batch) emits n(g) samples, plus the end point of an open curve.
-        let n = |g: usize| counts.as_ref().map_or(options.samples, |c| c[g]);
+        let n = |g: usize| counts.as_ref().map_or(samples, |c| c[g]);
         // Counted in u64 and checked against the u32 indices the records hold.
         let (mut out, mut segs, mut window_points) = (0u64, 0usize, 0u64);
         for (c, &ends) in batch.ends().iter().enumerate() {
@@ -40,7 +58,7 @@ impl Layout {
             let k = ends.segments(points);
             out += match &counts {
                 Some(counts) => counts[segs..segs + k].iter().map(|&n| u64::from(n)).sum::<u64>(),
-                None => k as u64 * u64::from(options.samples),
+                None => k as u64 * u64::from(samples),
             } + u64::from(ends.is_open());
             segs += k;
             window_points += window_len(ends, points) as u64;
@@ -74,7 +92,7 @@ impl Layout {
             curve_out.push(first_out as usize);
             curve_segments.push(segments.len());
         }
-        let samples = counts.as_ref().map_or(options.samples, |c| c.iter().copied().max().unwrap_or(1));
+        let samples = counts.as_ref().map_or(samples, |c| c.iter().copied().max().unwrap_or(1).max(1));
         Ok(Layout {
             samples,
             segment_samples: counts,

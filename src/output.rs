@@ -11,7 +11,8 @@ pub struct PointInfo {
     /// Segment within the curve, counting from 0.
     pub segment: usize,
     /// The segment's own parameter, `j as f32 / n as f32` with n the segment's samples (S, or
-    /// n_i in tolerance mode); 1 for an open curve's last point.
+    /// n_i in tolerance mode), or in spacing mode the inverted arc-length parameter of the
+    /// point's mark; 1 for an open curve's last point.
     pub u: f32,
 }
 
@@ -28,8 +29,11 @@ pub struct Tessellation<T = f32> {
     curve_segments: Vec<usize>,
     /// The first output point of every segment (the layout's table, not `segment * S`).
     segment_out: Vec<u32>,
-    /// Tolerance mode: every segment's samples n_i (None: all have `samples`).
+    /// Tolerance mode: every segment's samples n_i; spacing mode: every segment's marks
+    /// (None: all have `samples`).
     segment_samples: Option<Vec<u32>>,
+    /// Spacing mode: the u of every point (not j / n).
+    point_u: Option<Vec<f32>>,
     clamped: usize,
 }
 
@@ -44,10 +48,24 @@ impl<T> Tessellation<T> {
             tangents,
             segment_out: layout.segments.iter().map(|r| r.out_offset).collect(),
             segment_samples: layout.segment_samples,
+            point_u: None,
             clamped: layout.clamped,
             curve_out: layout.curve_out,
             curve_segments: layout.curve_segments,
         }
+    }
+
+    /// The same with every point's u given (spacing mode), one per point.
+    pub(crate) fn with_point_u(mut self, point_u: Option<Vec<f32>>) -> Self {
+        debug_assert!(point_u.as_ref().is_none_or(|u| u.len() == self.len()));
+        self.point_u = point_u;
+        self
+    }
+
+    /// Spacing mode: the u of every output point, in order (None in the other modes, where
+    /// point `j` of a segment of n samples has u = j / n).
+    pub fn point_u(&self) -> Option<&[f32]> {
+        self.point_u.as_deref()
     }
 
     /// Components per point.
@@ -60,7 +78,8 @@ impl<T> Tessellation<T> {
         self.samples
     }
     /// Tolerance mode: the samples n_i of every segment, curve after curve (per curve:
-    /// [`Tessellation::curve_segment_samples`]); None in uniform mode, where every segment has
+    /// [`Tessellation::curve_segment_samples`]); spacing mode: the marks of every segment (whose
+    /// u are [`Tessellation::point_u`], not j / n); None in uniform mode, where every segment has
     /// [`Tessellation::samples`].
     pub fn segment_samples(&self) -> Option<&[u32]> {
         self.segment_samples.as_deref()
@@ -114,6 +133,9 @@ impl<T> Tessellation<T> {
             if let Some(tangents) = &mut self.tangents {
                 tangents.truncate(tangents.len() - d);
             }
+            if let Some(u) = &mut self.point_u {
+                u.pop();
+            }
         }
     }
 
@@ -153,7 +175,7 @@ impl<T> Tessellation<T> {
         }
         let curve = self.curve_out.partition_point(|&o| o <= i) - 1;
         let (segment, j, n) = self.segment_and_sample(curve, i - self.curve_out[curve]);
-        Some(PointInfo { curve, segment, u: sample_u(j, n) })
+        Some(PointInfo { curve, segment, u: self.u_of(i, j, n) })
     }
 
     /// The points of curve `c` with their segment and u, in order (none past the last curve).
@@ -166,8 +188,13 @@ impl<T> Tessellation<T> {
         let first = range.start;
         range.map(move |i| {
             let (segment, j, n) = self.segment_and_sample(c, i - first);
-            (segment, sample_u(j, n), &self.positions[i * d..(i + 1) * d])
+            (segment, self.u_of(i, j, n), &self.positions[i * d..(i + 1) * d])
         })
+    }
+
+    /// The u of output point `i`, sample j of n in its segment: its own in spacing mode.
+    fn u_of(&self, i: usize, j: u32, n: u32) -> f32 {
+        self.point_u.as_ref().map_or_else(|| sample_u(j, n), |u| u[i])
     }
 
     /// Segment, sample index j and the segment's samples n of the `local`-th point of curve `c`

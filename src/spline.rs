@@ -413,6 +413,14 @@ pub struct TessellateOptions {
     ///
     /// Default value: None (every segment has `samples`).
     pub tolerance: Option<f32>,
+    /// Equal arc-length spacing: when set, points every this much arc length along each curve
+    /// (in the curve's own units) from its first point, as [`crate::cpu::spacing`] computes them;
+    /// `samples` is not used. An open curve ends with its end point; a closed curve's last gap
+    /// (to its first point) is what remains, in (0, spacing]. CPU only for now: the GPU refuses
+    /// it with [`Error::NotOnGpu`].
+    ///
+    /// Default value: None.
+    pub spacing: Option<f32>,
 }
 
 /// Named parameterizations: the values of [`TessellateOptions::alpha`] they stand for.
@@ -452,7 +460,7 @@ impl FromStr for Parameterization {
 impl TessellateOptions {
     /// Catmull-Rom (k = 0.5), uniform, 16 samples per segment, no tangents.
     pub const DEFAULT: Self =
-        TessellateOptions { tension: 0.5, alpha: 0.0, samples: 16, tangents: false, tolerance: None };
+        TessellateOptions { tension: 0.5, alpha: 0.0, samples: 16, tangents: false, tolerance: None, spacing: None };
     /// The largest number of samples per segment.
     pub const MAX_SAMPLES: u32 = 65536;
 
@@ -481,13 +489,20 @@ impl TessellateOptions {
         self.tolerance = Some(t);
         self
     }
+    /// These options in spacing mode: points every `d` of arc length along each curve (`samples`
+    /// is then unused). `d` must be finite and positive, and tolerance mode off.
+    pub const fn with_spacing(mut self, d: f32) -> Self {
+        self.spacing = Some(d);
+        self
+    }
     /// These options with tangent output on or off.
     pub const fn with_tangents(mut self, tangents: bool) -> Self {
         self.tangents = tangents;
         self
     }
 
-    /// Checks the tension, alpha, the sample count and the tolerance.
+    /// Checks the tension, alpha, the sample count, the tolerance and the spacing (at most one
+    /// of the last two).
     pub fn validate(&self) -> Result<()> {
         if !(self.tension.is_finite() && (0.0..=1.0).contains(&self.tension)) {
             return Err(Error::InvalidTension(self.tension));
@@ -502,6 +517,14 @@ impl TessellateOptions {
             && !(t.is_finite() && t > 0.0)
         {
             return Err(Error::InvalidTolerance(t));
+        }
+        if let Some(d) = self.spacing {
+            if !(d.is_finite() && d > 0.0) {
+                return Err(Error::InvalidSpacing(d));
+            }
+            if self.tolerance.is_some() {
+                return Err(Error::ToleranceWithSpacing);
+            }
         }
         Ok(())
     }
