@@ -85,6 +85,11 @@ enum Command {
         /// polyline within this distance of the curve (in the curve's units).
         #[arg(long, conflicts_with = "samples", value_parser = parse_tolerance)]
         tolerance: Option<f32>,
+        /// Equal arc-length spacing instead of --samples: a point every this much arc length
+        /// along each curve from its first point (an open curve also ends with its end point).
+        /// CPU only for now: runs there with --backend auto, refused with --backend gpu.
+        #[arg(long, conflicts_with_all = ["samples", "tolerance"], value_parser = parse_spacing)]
+        spacing: Option<f32>,
         /// Also output dF/du (columns dx,dy[,dz[,dw]] after the position).
         #[arg(long)]
         tangents: bool,
@@ -150,6 +155,23 @@ fn parse_tolerance(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
+/// A spacing: a finite number above 0.
+fn parse_spacing(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    TessellateOptions::DEFAULT.with_spacing(v).validate().map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
+/// Where spacing mode runs: on the CPU, the only path for it until the GPU has one; a usage
+/// error (exit 2) when --backend asks for the GPU.
+fn spacing_backend(backend: Backend) -> Backend {
+    if backend == Backend::Gpu {
+        let message = "--spacing runs on the CPU only for now (no GPU path yet): use --backend auto or cpu";
+        Cli::command().error(clap::error::ErrorKind::ArgumentConflict, message).exit();
+    }
+    Backend::Cpu
+}
+
 /// An input format: any but SVG, which is written only.
 fn parse_input_format(text: &str) -> Result<Format, String> {
     match <Format as clap::ValueEnum>::from_str(text, true)? {
@@ -210,12 +232,15 @@ fn main() -> ExitCode {
             curve,
             samples,
             tolerance,
+            spacing,
             tangents,
             backend,
         } => {
             check_input_format(&input, from);
             let mut options = curve.options().with_samples(samples).with_tangents(tangents);
             options.tolerance = tolerance;
+            options.spacing = spacing;
+            let backend = if spacing.is_some() { spacing_backend(backend) } else { backend };
             let ends = curve.ends;
             let args = cli::tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
             cli::tessellate::run(args)

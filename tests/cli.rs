@@ -651,3 +651,83 @@ fn a_tiny_tolerance_clamps_and_says_so_once() {
     assert!(said.contains("clamped") && said.contains("3 segments"), "{said}");
     assert_eq!(stdout(&o).lines().count(), 1 + 3 * 65536 + 1);
 }
+
+/// The rows' segment and u (CSV, JSON, NPZ) in spacing mode are the library's per point, and a
+/// long curve cut into pieces (small chunks; a closed one through its scratch file) gives the
+/// same bytes as whole, tangents included.
+#[test]
+fn spacing_rows_carry_each_points_own_u_whole_or_cut() {
+    for ends in Ends::ALL {
+        let (csv, batch) = tolerance_input(ends);
+        let expected = cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_spacing(0.05)).unwrap();
+        let args = ["tessellate", "--spacing", "0.05", "--ends", ends.name(), "-q"];
+        let whole = run(&args, &csv);
+        assert!(whole.status.success(), "{}", stderr(&whole));
+        for (chunk, extra) in [("300", &[][..]), ("300", &["--tangents"]), ("5000", &["--tangents"])] {
+            let cut = run(&[&args[..], &["--chunk-bytes", chunk], extra].concat(), &csv);
+            let again = run(&[&args[..], extra].concat(), &csv);
+            assert!(cut.status.success(), "{}", stderr(&cut));
+            assert_eq!(stdout(&cut), stdout(&again), "{ends}: chunks of {chunk} bytes change nothing ({extra:?})");
+        }
+        let rows: Vec<Vec<String>> =
+            stdout(&whole).lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect();
+        assert_eq!(rows.len(), expected.len(), "{ends}");
+        for (i, row) in rows.iter().enumerate() {
+            let info = expected.point_info(i).unwrap();
+            assert_eq!(row[1].parse::<usize>().unwrap(), info.segment, "{ends} row {i}");
+            assert_eq!(row[2].parse::<f32>().unwrap(), info.u, "{ends} row {i}");
+            assert_eq!(row[3].parse::<f32>().unwrap(), expected.point(i).unwrap()[0], "{ends} row {i}");
+        }
+        for chunk in ["16777216", "300"] {
+            let o = run(&[&args[..], &["--to", "json", "--tangents", "--chunk-bytes", chunk]].concat(), &csv);
+            assert!(o.status.success(), "{}", stderr(&o));
+            let json: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            for (c, curve) in json.as_array().unwrap().iter().enumerate() {
+                let (segments, us): (Vec<usize>, Vec<f32>) = expected.curve_points(c).map(|(s, u, _)| (s, u)).unzip();
+                let got_s: Vec<usize> =
+                    curve["segment"].as_array().unwrap().iter().map(|v| v.as_u64().unwrap() as usize).collect();
+                let got_u: Vec<f32> =
+                    curve["u"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap() as f32).collect();
+                assert_eq!(curve["tangents"].as_array().unwrap().len(), us.len());
+                assert_eq!((got_s, got_u), (segments, us), "{ends}: JSON curve {c}, chunks of {chunk} bytes");
+            }
+        }
+        let dir = scratch("spacing-npz");
+        let path = dir.join("out.npz");
+        let o = run(&[&args[..], &["--chunk-bytes", "300", "-o", path.to_str().unwrap()]].concat(), &csv);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let mut archive = zip::ZipArchive::new(std::fs::File::open(&path).unwrap()).unwrap();
+        let mut array = |name: &str| {
+            let mut bytes = Vec::new();
+            std::io::Read::read_to_end(&mut archive.by_name(name).unwrap(), &mut bytes).unwrap();
+            let header = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+            bytes[10 + header..].chunks_exact(4).map(|b| [b[0], b[1], b[2], b[3]]).collect::<Vec<_>>()
+        };
+        let segments: Vec<i32> = array("segment.npy").into_iter().map(i32::from_le_bytes).collect();
+        let us: Vec<f32> = array("u.npy").into_iter().map(f32::from_le_bytes).collect();
+        let expected_s: Vec<i32> =
+            (0..expected.len()).map(|i| expected.point_info(i).unwrap().segment as i32).collect();
+        assert_eq!((segments, us), (expected_s, expected.point_u().unwrap().to_vec()), "{ends}: NPZ");
+        let _ = std::fs::remove_dir_all(dir);
+    }
+}
+
+#[test]
+fn spacing_usage_errors_are_exit_2_and_too_many_points_exit_1() {
+    for bad in ["0", "-1", "nan", "inf", "x"] {
+        let o = run(&["tessellate", "--spacing", bad], GOLDEN_CSV);
+        assert_eq!(o.status.code(), Some(2), "--spacing {bad}: {}", stderr(&o));
+    }
+    for other in [&["--samples", "4"][..], &["--tolerance", "0.1"], &["--backend", "gpu"]] {
+        let o = run(&[&["tessellate", "--spacing", "0.1"][..], other].concat(), GOLDEN_CSV);
+        assert_eq!(o.status.code(), Some(2), "{other:?}: {}", stderr(&o));
+    }
+    for backend in ["auto", "cpu"] {
+        let o = run(&["tessellate", "--spacing", "0.5", "--backend", backend], GOLDEN_CSV);
+        assert!(o.status.success(), "--backend {backend}: {}", stderr(&o));
+        assert!(stderr(&o).ends_with("on the CPU\n"), "{}", stderr(&o));
+    }
+    let o = run(&["tessellate", "--spacing", "1e-9"], GOLDEN_CSV);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("needs more than 16777216 points at spacing"), "{}", stderr(&o));
+}

@@ -1,7 +1,10 @@
 //! Choosing where to tessellate: `--backend auto|gpu|cpu`.
 
+use cardinal_tess::cpu::spacing::TwoFloat;
 use cardinal_tess::gpu::{GpuContext, GpuTessellator, Pending};
 use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
+
+use crate::cli::formats::InputChunk;
 
 /// Where to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -54,6 +57,28 @@ impl Runner {
     pub fn run(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Tessellation> {
         let started = self.start(batch, options)?;
         self.finish(started)
+    }
+
+    /// Starts a chunk of the stream. In spacing mode (on the CPU) a chunk whose first curve goes
+    /// on from the previous chunk starts that curve at `carry`, the arc length where the previous
+    /// piece ended, so that the marks carry on across pieces; `carry` is then set to where this
+    /// chunk's last curve ends if it goes on in the next chunk.
+    pub fn start_chunk(
+        &mut self,
+        chunk: &InputChunk,
+        options: &TessellateOptions,
+        carry: &mut Option<TwoFloat>,
+    ) -> cardinal_tess::Result<Started> {
+        match (&*self, options.spacing) {
+            (Runner::Cpu, Some(_)) => {
+                debug_assert!(chunk.continues.is_none() || carry.is_some(), "a piece follows its predecessor");
+                let start = if chunk.continues.is_some() { *carry } else { None };
+                let (t, end) = cpu::tessellate_spacing_piece(&chunk.batch, options, start)?;
+                *carry = chunk.continued.then_some(end);
+                Ok(Started::Done(t))
+            }
+            _ => self.start(&chunk.batch, options),
+        }
     }
 
     /// Starts `batch`: the GPU returns once the work is submitted, the CPU when it is done.

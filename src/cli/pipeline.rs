@@ -77,9 +77,11 @@ pub fn run(
         // A chunk on the GPU is finished (waited for, read back) only after the next one is
         // started, so that the GPU computes one while the host reads the other.
         let mut on_gpu: Option<(InputChunk, Started)> = None;
+        // Spacing mode: the arc length where the last chunk's cut curve stopped.
+        let mut carry = None;
         while let Some(input) = next_input() {
             let started = match input {
-                Ok(Some(chunk)) => match runner.start(&chunk.batch, &options) {
+                Ok(Some(chunk)) => match runner.start_chunk(&chunk, &options, &mut carry) {
                     Ok(started) => Ok(Some((chunk, started))),
                     Err(e) => Err(e.to_string()),
                 },

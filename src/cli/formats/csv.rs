@@ -347,7 +347,8 @@ impl crate::cli::formats::ChunkWriter for Writer<'_> {
             self.header(t.dims())?;
         }
         let samples = t.samples();
-        if self.u_text.len() != samples as usize + 1 {
+        // Only uniform rows use the table (the other modes' u are per segment or per point).
+        if t.segment_samples().is_none() && self.u_text.len() != samples as usize + 1 {
             let mut text = Text::default();
             self.u_text = (0..=samples)
                 .map(|j| {
@@ -394,7 +395,8 @@ fn write_rows(
         for i in start..end {
             buf.extend_from_slice(&id_text);
             if t.segment_samples().is_some() {
-                // Tolerance mode: each segment has its own n_i, so ask the tessellation.
+                // Tolerance mode (each segment has its own n_i) and spacing mode (each point its
+                // own u): ask the tessellation.
                 let info = t.point_info(i).expect("in range");
                 text.push_int(buf, info.segment as u64 + if c == 0 { base } else { 0 });
                 buf.push(b',');

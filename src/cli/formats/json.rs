@@ -397,8 +397,12 @@ struct OpenCurve {
     points: u64,
     segments: u64,
     tangents: Option<TempFile>,
-    /// Tolerance mode: every segment's samples so far (4 bytes a segment; empty in uniform mode).
+    /// Tolerance mode: every segment's samples so far (4 bytes a segment; empty in uniform
+    /// mode); spacing mode: every segment's marks.
     segment_samples: Vec<u32>,
+    /// Spacing mode: every point's u so far (4 bytes a point; a curve has at most
+    /// `MAX_SPACING_POINTS`).
+    u: Option<Vec<f32>>,
 }
 
 impl OpenCurve {
@@ -406,6 +410,12 @@ impl OpenCurve {
     /// each segment's own; an open curve's end point is its last segment's u = 1.
     fn samples(&self, uniform: Option<u32>) -> Box<dyn Iterator<Item = (u64, f32)> + '_> {
         let last = self.segments.saturating_sub(1);
+        if let Some(u) = &self.u {
+            // Spacing mode: each segment's marks, then the end point; the u are the points' own.
+            let inner = self.segment_samples.iter().enumerate();
+            let segments = inner.flat_map(|(g, &n)| std::iter::repeat_n(g as u64, n as usize));
+            return Box::new(segments.chain(std::iter::repeat(last)).zip(u.iter().copied()));
+        }
         match uniform {
             Some(s) => Box::new((0..self.points).map(move |p| {
                 let segment = (p / u64::from(s)).min(last);
@@ -456,6 +466,9 @@ impl ChunkWriter for Writer<'_> {
             curve.segments += t.segment_count(c).expect("in range") as u64;
             if let Some(n) = t.curve_segment_samples(c) {
                 curve.segment_samples.extend_from_slice(n);
+            }
+            if let Some(u) = t.point_u() {
+                curve.u.get_or_insert_with(Vec::new).extend_from_slice(&u[range.clone()]);
             }
             if !input.ends_here(c) {
                 self.open = Some(curve);
