@@ -9,7 +9,7 @@ use crate::spline::{CurveBatch, Ends, TessellateOptions};
 /// [`Layout::new`], so its tables always agree with the batch they were made from.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Layout {
-    /// S, or in tolerance mode the largest n_i.
+    /// S, or in tolerance mode the largest n_i (spacing mode: the most marks, at least 1).
     pub(crate) samples: u32,
     pub(crate) segment_samples: Option<Vec<u32>>,
     pub(crate) clamped: usize,

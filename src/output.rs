@@ -72,8 +72,8 @@ impl<T> Tessellation<T> {
     pub fn dims(&self) -> Dims {
         self.dims
     }
-    /// Samples per segment used: S, or in tolerance mode the largest n_i (see
-    /// [`Tessellation::segment_samples`]).
+    /// Samples per segment used: S, or in tolerance mode the largest n_i, in spacing mode the
+    /// most marks a segment holds (at least 1; see [`Tessellation::segment_samples`]).
     pub fn samples(&self) -> u32 {
         self.samples
     }

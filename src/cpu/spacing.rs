@@ -34,8 +34,10 @@
 //! by one when its total length is within that much of a multiple of D (the open curve's last
 //! gap is then about 0 on one side and about D on the other). tests/spacing.rs bounds both.
 //!
-//! The f32 path's u has 2^-24 resolution: gaps are within 1e-4 D while segments are shorter than
-//! about 500 D (longer ones need the f64 reference).
+//! Accuracy limits: the f32 path's u has 2^-24 resolution and its L_i about 1e-6 relative error,
+//! so gaps stay within 1e-4 D for segments up to roughly 100 D (tests/spacing.rs measures up to
+//! about 75 D); at most 128 panels leave about 1e-6 of L_i near a cusp (a kink in |F'|), on
+//! either path. Longer segments need a larger spacing, or more points in the curve.
 
 use super::{Real, Window, basis_inputs, cardinal_basis_derivative, hermite_basis_derivative, segment_tangents};
 use crate::error::{Error, Result};
@@ -171,7 +173,7 @@ impl TwoFloat {
     }
 
     /// `self - other` (the accurate double-f32 subtraction: both parts two-summed).
-    pub fn sub(self, other: TwoFloat) -> TwoFloat {
+    pub fn difference(self, other: TwoFloat) -> TwoFloat {
         let s = Self::two_sum(self.hi, -other.hi);
         let t = Self::two_sum(self.lo, -other.lo);
         let u = Self::quick_two_sum(s.hi, s.lo + t.hi);
@@ -212,16 +214,17 @@ impl LongSum<f32> for TwoFloat {
         TwoFloat::at_least(self, other)
     }
     fn minus(self, other: Self) -> f32 {
-        self.sub(other).to_f32()
+        self.difference(other).to_f32()
     }
     fn round(self) -> f32 {
         self.to_f32()
     }
 }
 
-/// The least m with m D >= s (s >= 0, s / D below [`MAX_SPACING_POINTS`]): an estimate
-/// ceil(s / D) in `T`, then moved by exact comparisons of [`LongSum::mark`] with s (at most a
-/// few steps: the estimate is off by at most 4 below 2^24).
+/// The least m with m D >= s (s >= 0, s / D below [`MAX_SPACING_POINTS`]): the estimate
+/// s / D in `T` truncated, then moved down while mark m - 1 is still >= s and up while mark m
+/// is below s, by exact comparisons of [`LongSum::mark`] with s (a few steps: the estimate's
+/// relative error is a few ulps, so below 2^24 it is off by a few units at most).
 pub fn first_mark<T: SpacingReal>(s: T::Long, d: f32) -> u32 {
     let estimate = s.round() / T::from(d);
     // Truncated toward 0 (and kept in 0..=2^24, NaN as 0), as a shader's u32() does.
@@ -317,7 +320,7 @@ impl<T: SpacingReal, const D: usize> SegmentArc<T, D> {
         length(&super::weighted_inputs(&self.inputs, basis))
     }
 
-    /// GL8 over [a, b], the nodes in the order of [`GAUSS_NODES`], - then + each.
+    /// GL8 over [a, b]: the nodes in the order of `GAUSS_NODES`, at - then + each.
     fn gauss(&self, a: T, b: T) -> T {
         let half = (b - a) * T::from(0.5);
         let mid = (a + b) * T::from(0.5);
@@ -346,7 +349,7 @@ impl<T: SpacingReal, const D: usize> SegmentArc<T, D> {
     /// Step 4: the u in [0, 1] at arc length `r` from the segment's start (0 for r <= 0).
     pub fn invert(&self, r: T) -> T {
         let zero = T::default();
-        if !(r > zero) {
+        if r <= zero {
             return zero;
         }
         // The panel holding r: the sums before it, added as in `sum_panels`.
@@ -425,7 +428,9 @@ pub fn curve_marks<T: SpacingReal, const D: usize>(
     let end = starts[segments];
     // Counted before any point is made: refused past the cap (or an overflowed length).
     let limit = T::from((MAX_SPACING_POINTS - 2) as f32);
-    if !(end.round() / T::from(d) < limit) {
+    // Written so that NaN (an overflowed length) is refused too.
+    let fits = end.round() / T::from(d) < limit;
+    if !fits {
         return Err(Error::TooManySpacingPoints { curve, spacing: d, max: MAX_SPACING_POINTS });
     }
     // Steps 3 and 4.
