@@ -70,7 +70,8 @@ pub trait SpacingReal: Real {
     fn from_f64(v: f64) -> Self;
     /// Rounded to f32 (the u that output reports).
     fn to_f32(self) -> f32;
-    /// `self` / `other` below this (f32 1e-6, f64 1e-12): the arc-length refinement stops.
+    /// The relative difference of two refinement levels at which a segment's arc length is
+    /// taken as converged: f32 1e-6, f64 1e-12 (see [`refine_tolerance`]).
     const REFINE: f64;
 }
 
