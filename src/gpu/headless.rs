@@ -92,8 +92,8 @@ impl GpuTessellator {
         let layout = match options.tolerance {
             // Counted on the GPU and read back (a few bytes a segment), then chunked as uniform mode.
             Some(_) if !batch.is_empty() => {
-                let counts = self.gpu_counts(batch, options)?;
-                Layout::with_counts(batch, options, Some(counts))?
+                let (counts, clamped) = self.gpu_counts(batch, options)?;
+                Layout::with_counts(batch, options.samples, Some(counts), clamped)?
             }
             _ => Layout::new(batch, options)?,
         };

@@ -36,6 +36,9 @@ impl Topology {
     /// Never in tolerance mode, whose counts need a new layout: see [`Topology::matches_layout`].
     /// An adaptive batch matches any tolerance, tension and alpha (its counts are made when recorded).
     pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
+        if options.spacing.is_some() {
+            return false;
+        }
         if self.adaptive {
             return options.tolerance.is_some()
                 && self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options });
