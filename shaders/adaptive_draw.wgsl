@@ -24,6 +24,8 @@ struct DrawParams {
 
 const WORKGROUP_SIZE: u32 = 64u;
 const MAX_GROUPS: u32 = 65535u;
+// Output points an evaluate workgroup covers (evaluate_points.wgsl: RUN points an invocation).
+const GROUP_POINTS: u32 = 1024u;
 
 @compute @workgroup_size(1)
 fn clear_status() {
@@ -38,7 +40,7 @@ fn write_dispatch_args(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let start = min(offsets[table[2u * c]], draw.capacity);
     let end = min(offsets[table[2u * c + 1u]], draw.capacity);
-    let groups = (end - start + WORKGROUP_SIZE - 1u) / WORKGROUP_SIZE;
+    let groups = (end - start + GROUP_POINTS - 1u) / GROUP_POINTS;
     let x = min(groups, MAX_GROUPS);
     args[3u * c] = x;
     args[3u * c + 1u] = select(1u, (groups + x - 1u) / max(x, 1u), x > 0u);

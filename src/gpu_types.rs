@@ -178,6 +178,11 @@ pub struct ScanParams {
     pub _pad: [u32; 2],
 }
 
+/// Output points one workgroup of the per-point kernels covers (`tessellate_variable`,
+/// `evaluate`): [`WORKGROUP_SIZE`] invocations of `RUN` points. Keep in sync with shaders/evaluate_points.wgsl
+/// and `GROUP_POINTS` in shaders/adaptive_draw.wgsl.
+pub const GROUP_POINTS: u32 = 1024;
+
 /// Counts a scan workgroup sums (a tile). Keep in sync with `TILE` in shaders/scan.wgsl.
 pub const SCAN_TILE: u32 = 1024;
 

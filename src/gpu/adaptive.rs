@@ -358,15 +358,10 @@ pub(crate) fn output(
         &[draw_entry, offsets, range(&adaptive.chunk_table), status_entry, (&dispatch_args, 0, dispatch_bytes.max(16))],
     );
     let count_group = bind_group(device, "cardinal-tess count", &pipelines.count_layout, &[offsets, status_entry]);
-    let mut evaluate_groups = vec![bind_group(
-        device,
-        "cardinal-tess evaluate",
-        &pipelines.target_layout,
-        &[offsets, (dest.buffer, bind, out_size), (&uniforms, stride, 16)],
-    )];
+    let entries = [offsets, (dest.buffer, bind, out_size), (&uniforms, stride, 16)];
+    let mut evaluate_groups = vec![bind_group(device, "cardinal-tess evaluate", &pipelines.target_layout, &entries)];
     if let Some(t) = dest.tangents {
-        let size = capacity_bytes.max(4).min(t.size());
-        let entries = [offsets, (t, 0, size), (&uniforms, 2 * stride, 16)];
+        let entries = [offsets, (t, 0, capacity_bytes.max(4).min(t.size())), (&uniforms, 2 * stride, 16)];
         evaluate_groups.push(bind_group(device, "cardinal-tess evaluate tangents", &pipelines.target_layout, &entries));
     }
     let indices_group = bind_group(

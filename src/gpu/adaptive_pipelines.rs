@@ -25,6 +25,10 @@ pub const EVALUATE_SOURCE: &str = concat!(
     "\n",
     include_str!("../../shaders/window_points.wgsl"),
     "\n",
+    include_str!("../../shaders/evaluate_points.wgsl"),
+    "\n",
+    include_str!("../../shaders/adaptive_stores.wgsl"),
+    "\n",
     include_str!("../../shaders/adaptive_eval.wgsl")
 );
 /// The line-strip indices pass.

@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, GROUP_POINTS, Params, SegmentRecord, WORKGROUP_SIZE};
 use crate::spline::TessellateOptions;
 
 /// The most workgroups of a dispatch in x (and in z).
@@ -58,7 +58,8 @@ pub struct Dispatch {
 }
 
 /// The records and blocks a slot covers: (record base, stride, count, block base, blocks); for
-/// [`Slot::Variable`] the count is of the chunk's `points`, one block.
+/// [`Slot::Variable`] the count is of invocations as if each took GROUP_POINTS / 64 of the chunk's
+/// `points`, one block.
 fn slot_shape(slot: Slot, records: u32, samples: u32, points: u32) -> (u32, u32, u32, u32, u32) {
     let whole = samples / BLOCK_POINTS;
     match slot {
@@ -66,7 +67,8 @@ fn slot_shape(slot: Slot, records: u32, samples: u32, points: u32) -> (u32, u32,
         Slot::EdgeRecords => (0, records.saturating_sub(1).max(1), records.min(2), 0, whole),
         Slot::WholeBlocks => (1, 1, records.saturating_sub(2), 0, whole),
         Slot::PartialBlocks => (0, 1, records, whole, u32::from(samples % BLOCK_POINTS != 0)),
-        Slot::Variable => (0, 1, points, 0, 1),
+        // Workgroups of GROUP_POINTS points: dispatched as if GROUP_POINTS / 64 per invocation.
+        Slot::Variable => (0, 1, points.div_ceil(GROUP_POINTS / WORKGROUP_SIZE), 0, 1),
     }
 }
 
@@ -74,8 +76,11 @@ impl Chunk {
     /// The uniform parameters of `slot` for this chunk under `options`.
     pub fn params(&self, options: &TessellateOptions, slot: Slot) -> Params {
         let records = self.segments.len() as u32;
-        let (record_base, record_stride, record_count, block_base, _) =
-            slot_shape(slot, records, options.samples, self.out.len() as u32);
+        let points = self.out.len() as u32;
+        let (record_base, record_stride, shape_count, block_base, _) =
+            slot_shape(slot, records, options.samples, points);
+        // The variable kernel reads the chunk's points where the others read their record count.
+        let record_count = if slot == Slot::Variable { points } else { shape_count };
         Params {
             tension: options.tension,
             samples: options.samples,
@@ -84,7 +89,7 @@ impl Chunk {
             point_base: self.points.start as u32,
             out_base: self.out.start as u32,
             chunk_records: records,
-            groups_x: dispatch_size(u64::from(record_count), 1)[0],
+            groups_x: dispatch_size(u64::from(shape_count), 1)[0],
             record_base,
             record_stride,
             record_count,

@@ -15,6 +15,8 @@ pub const SHADER_SOURCE: &str = concat!(
     "\n",
     include_str!("../../shaders/window_points.wgsl"),
     "\n",
+    include_str!("../../shaders/evaluate_points.wgsl"),
+    "\n",
     include_str!("../../shaders/tessellate_variable.wgsl")
 );
 /// The same with f32 stores, for outputs whose buffer ends inside their last 16-byte vector.
@@ -26,6 +28,8 @@ pub const SCALAR_STORES_SHADER_SOURCE: &str = concat!(
     include_str!("../../shaders/tessellate.wgsl"),
     "\n",
     include_str!("../../shaders/window_points.wgsl"),
+    "\n",
+    include_str!("../../shaders/evaluate_points.wgsl"),
     "\n",
     include_str!("../../shaders/tessellate_variable.wgsl")
 );

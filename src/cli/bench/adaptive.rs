@@ -127,8 +127,8 @@ struct Times {
 }
 
 /// The medians of one batch in one mode: the CPU and GPU kernels into a reused output from
-/// prepared inputs (as the main matrix), and the GPU end to end (tolerance mode's host counting
-/// included).
+/// prepared inputs (as the main matrix; on the GPU, tolerance mode's count, scan, evaluate and
+/// index passes of one record), and the GPU end to end (tolerance mode's counts read back).
 fn time_mode(batch: &CurveBatch, options: &TessellateOptions, gpu: Option<&mut Gpu>) -> Result<Times, String> {
     let err = |e: cardinal_tess::Error| e.to_string();
     let prepared = cpu::Prepared::new(batch, options).map_err(err)?;
@@ -139,8 +139,10 @@ fn time_mode(batch: &CurveBatch, options: &TessellateOptions, gpu: Option<&mut G
     let (mut gpu_kernel_s, mut gpu_end_to_end_s) = (None, None);
     if let Some(Gpu { context, headless, tessellator, .. }) = gpu {
         let (device, queue) = (context.device(), context.queue());
+        let points = prepared.point_count();
         let prepared = tessellator.prepare(device, queue, batch, options).map_err(err)?;
-        let output = tessellator.create_output(device, queue, &prepared).map_err(err)?;
+        // Adaptive batches count, scan and index on the GPU in the same pass (no readback).
+        let output = tessellator.create_output_with_capacity(device, queue, &prepared, points).map_err(err)?;
         let timer = KernelTimer::new(device);
         let record =
             |pass: &mut wgpu::ComputePass<'_>| tessellator.record_in_pass(pass, &prepared, &output).map_err(err);
