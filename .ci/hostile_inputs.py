@@ -1,6 +1,7 @@
 """Makes the hostile and extreme inputs of .ci/memory: `python3 hostile_inputs.py CASE OUT` writes
 one input file (`-` streams it to stdout). Needs numpy for the NPZ cases."""
 import struct
+import math
 import sys
 import zipfile
 
@@ -44,6 +45,15 @@ def point_bomb(out, points=20_000_000):
                 f.write(zeros[:n])
                 left -= n
         z.writestr("offsets.npy", _npy_int64([0, points]))
+
+
+def wavy_csv(out, points=1001):
+    """One wavy curve of a thousand segments: at a tolerance of 1e-30 every segment clamps to
+    65536 samples, 65 million points from a 20 KB input."""
+    with open(out, "w") as f:
+        f.write("curve,x,y\n")
+        for i in range(points):
+            f.write(f"0,{i * 0.01},{math.sin(i * 0.7)}\n")
 
 
 def _npy_int64(values):

@@ -14,8 +14,10 @@ use crate::layout::{self, Layout};
 use crate::output::{Tessellation, sample_u};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
+mod bounds;
 pub mod spacing;
 pub(crate) mod tolerance;
+pub use bounds::segment_point_bounds;
 pub use spacing::SpacingReal;
 pub use tolerance::{tolerance_samples, tolerance_scale};
 

@@ -8,6 +8,7 @@ use cardinal_tess::{Ends, TessellateOptions};
 use crate::cli;
 use crate::cli::backend::{Backend, Runner};
 use crate::cli::formats::chunk::BytesRead;
+use crate::cli::formats::resplit::OutputBounded;
 use crate::cli::formats::{self, ChunkBudget, Format, Source};
 use crate::cli::output_file::{self, Failed};
 use crate::cli::pipeline;
@@ -34,6 +35,11 @@ pub fn run(args: Args) -> Result<(), String> {
         ChunkBudget { output_bytes: args.chunk_bytes, samples: args.options.samples, tangents: args.options.tangents };
     let read = BytesRead::default();
     let reader = formats::open_reader(from, &source, args.ends, budget, &read)?;
+    // In tolerance and spacing modes the counts follow the points: chunks past about twice the
+    // budget (counted as 4D points, the largest) are cut again by their output.
+    let point_bytes = 16 * if args.options.tangents { 2 } else { 1 };
+    let max_points = args.chunk_bytes.saturating_mul(2) / point_bytes;
+    let reader = Box::new(OutputBounded::new(reader, args.options, max_points));
     let runner = Runner::open(args.backend, args.quiet)?;
     let backend = runner.describe();
     let mut progress = Progress::new(args.quiet, source.len());
@@ -47,6 +53,8 @@ pub fn run(args: Args) -> Result<(), String> {
     if let (Some(s), Some(t)) = (&summary, args.options.tolerance)
         && s.clamped > 0
     {
+        // 1e-30 as `1e-30`, not thirty decimal places.
+        let t = if (1e-4..1e6).contains(&t) { t.to_string() } else { format!("{t:e}") };
         eprintln!(
             "cardinal-tess: tolerance {t} needs more than {} samples on {}: clamped there, so those may stray further",
             TessellateOptions::MAX_SAMPLES,

@@ -41,7 +41,7 @@ impl InputChunk {
         InputChunk { batch, ids: Vec::new(), ends, continues: None, continued: false, drop_last_point: false }
     }
 
-    fn empty(dims: Dims, ends: Ends) -> Self {
+    pub fn empty(dims: Dims, ends: Ends) -> Self {
         InputChunk {
             batch: CurveBatch::new(dims),
             ids: Vec::new(),

@@ -7,6 +7,7 @@ pub mod csv;
 pub mod json;
 pub mod npy;
 pub mod npz;
+pub mod resplit;
 pub mod svg;
 pub mod text;
 pub mod zip_store;

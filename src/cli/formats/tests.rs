@@ -654,3 +654,57 @@ fn an_archive_of_many_entries_is_refused_before_its_directory_is_read() {
         }
     }
 }
+
+/// The chunks of `chunks` cut again by their output to at most `max_points` (tolerance mode).
+fn output_bounded(chunks: Vec<InputChunk>, options: &TessellateOptions, max_points: u64) -> Vec<InputChunk> {
+    struct Given(std::vec::IntoIter<InputChunk>);
+    impl ChunkReader for Given {
+        fn next_chunk(&mut self) -> Result<Option<InputChunk>, String> {
+            Ok(self.0.next())
+        }
+    }
+    let reader = super::resplit::OutputBounded::new(Box::new(Given(chunks.into_iter())), *options, max_points);
+    read_chunks(Box::new(reader)).unwrap()
+}
+
+#[test]
+fn chunks_past_their_output_budget_are_cut_again_and_write_the_same_bytes() {
+    // A fine tolerance: dozens of samples a segment, where the readers budget for 4.
+    let curves = wiggly(&[5, 300, 7, 131, 68, 4]);
+    let options = TessellateOptions::DEFAULT.with_tolerance(1e-4).with_tangents(true);
+    for ends in Ends::ALL {
+        let csv = |budget| {
+            let text = input_csv(&curves, 2).into_bytes();
+            read_chunks(Box::new(csv::Reader::new(Box::new(std::io::Cursor::new(text)), "t.csv", ends, budget)))
+                .unwrap()
+        };
+        let whole = csv(ChunkBudget::UNLIMITED);
+        // Whole curves, and pieces cut by the reader (PIECES), each cut again.
+        for (input, max) in [(csv(ChunkBudget::UNLIMITED), 500), (csv(ChunkBudget::UNLIMITED), 1), (csv(PIECES), 200)] {
+            let before = input.len();
+            let cut = output_bounded(input, &options, max);
+            assert!(cut.len() > before, "{ends}: {before} chunks cut into {}", cut.len());
+            assert!(cut.iter().any(|c| c.continues.is_some() && c.continued), "{ends}: a middle piece");
+            for chunk in &cut {
+                let t = cpu::tessellate(&chunk.batch, &options).unwrap();
+                // One segment alone may exceed the bound; more than one never does.
+                assert!(t.len() as u64 <= max + 1 || t.segment_samples().unwrap().len() == 1, "{ends}: {}", t.len());
+            }
+            for format in [Format::Csv, Format::Json, Format::Npz, Format::Svg] {
+                let options = options.with_tangents(format != Format::Svg);
+                let (expected, found) =
+                    (write_chunked(format, &whole, &options), write_chunked(format, &cut, &options));
+                assert!(expected == found, "{ends} {format:?} max {max}: the cut chunks' output differs");
+            }
+        }
+    }
+}
+
+#[test]
+fn uniform_chunks_are_never_cut_again() {
+    let curves = wiggly(&[5, 300]);
+    let text = input_csv(&curves, 2).into_bytes();
+    let reader = csv::Reader::new(Box::new(std::io::Cursor::new(text)), "t.csv", Ends::Clamp, ChunkBudget::UNLIMITED);
+    let chunks = read_chunks(Box::new(reader)).unwrap();
+    assert_eq!(output_bounded(chunks, &TessellateOptions::DEFAULT, 1).len(), 1);
+}
