@@ -1,50 +1,30 @@
-// Entry points of an adaptive batch's record that run on a few invocations: clearing the
-// status, sizing each chunk's indirect evaluate dispatch, and finally the status and the
-// indirect draw arguments, which cover only the whole curves that fit the capacity.
+// Entry points of an adaptive batch's record that run on one invocation: clearing the status,
+// and finally the status and the indirect draw arguments, which cover only the whole curves that
+// fit the capacity.
 
 struct DrawParams {
     segments: u32,
     curves: u32,
     // Output points the output holds.
     capacity: u32,
-    chunks: u32,
+    _pad0: u32,
 }
 
 @group(0) @binding(0) var<uniform> draw: DrawParams;
 // The batch's exclusive prefix sums of segment point counts, the total at [segments].
 @group(0) @binding(1) var<storage, read> offsets: array<u32>;
-// write_dispatch_args: per chunk its first segment and end segment. finish: per curve its end
-// segment and the index base of the curve after it (adaptive_common.wgsl's index_base).
+// Per curve its end segment and the index base of the curve after it (adaptive_common.wgsl's
+// index_base).
 @group(0) @binding(2) var<storage, read> table: array<u32>;
 // [0] points needed (saturated at 0xffffffff), [1] points drawn, [2] curves drawn, [3] segments
 // whose count was clamped. Keep in sync with `AdaptiveStatus` in src/gpu_types.rs.
 @group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 4>;
-// write_dispatch_args: (x, y, z) per chunk. finish: DrawIndexedIndirectArgs then DrawIndirectArgs.
+// DrawIndexedIndirectArgs then DrawIndirectArgs.
 @group(0) @binding(4) var<storage, read_write> args: array<u32>;
-
-const WORKGROUP_SIZE: u32 = 64u;
-const MAX_GROUPS: u32 = 65535u;
-// Output points an evaluate workgroup covers (evaluate_points.wgsl: RUN points an invocation).
-const GROUP_POINTS: u32 = 1024u;
 
 @compute @workgroup_size(1)
 fn clear_status() {
     atomicStore(&status[3], 0u);
-}
-
-@compute @workgroup_size(WORKGROUP_SIZE)
-fn write_dispatch_args(@builtin(global_invocation_id) id: vec3<u32>) {
-    let c = id.x;
-    if c >= draw.chunks {
-        return;
-    }
-    let start = min(offsets[table[2u * c]], draw.capacity);
-    let end = min(offsets[table[2u * c + 1u]], draw.capacity);
-    let groups = (end - start + GROUP_POINTS - 1u) / GROUP_POINTS;
-    let x = min(groups, MAX_GROUPS);
-    args[3u * c] = x;
-    args[3u * c + 1u] = select(1u, (groups + x - 1u) / max(x, 1u), x > 0u);
-    args[3u * c + 2u] = 1u;
 }
 
 @compute @workgroup_size(1)

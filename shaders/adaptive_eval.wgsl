@@ -1,7 +1,6 @@
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of an adaptive
-// batch, 64 output points per workgroup (evaluate_points.wgsl), after the scan has turned the counts into offsets.
-// The dispatch is indirect (adaptive_draw.wgsl writes its size): the chunk's points below the
-// output's capacity, so nothing is written past it.
+// batch, one segment per invocation (evaluate_points.wgsl), after the scan has turned the counts
+// into offsets: the points below the output's capacity, so nothing is written past it.
 
 // Where the output goes (owned by the output).
 struct AdaptiveTarget {
@@ -37,23 +36,11 @@ fn segment_window(r: u32) -> Window {
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
-fn evaluate(
-    @builtin(workgroup_id) group: vec3<u32>,
-    @builtin(num_workgroups) groups: vec3<u32>,
-    @builtin(local_invocation_index) local: u32,
-) {
-    let first = point_first(0u) + ((group.y * groups.x + group.x) * WORKGROUP_SIZE + local) * RUN;
-    let end = min(point_first(params.records), destination.capacity);
+fn evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
+    let i = record_index(group, local);
+    if i >= params.records {
+        return;
+    }
     let base = destination.float_offset;
-    evaluate_run(
-        first,
-        end,
-        params.records,
-        params.tension,
-        params.alpha,
-        base,
-        base,
-        !WRITE_TANGENTS,
-        WRITE_TANGENTS,
-    );
+    evaluate_segment(i, destination.capacity, params.tension, params.alpha, base, base, !WRITE_TANGENTS, WRITE_TANGENTS);
 }

@@ -1,7 +1,7 @@
 // Entry point: tessellate a chunk of segments in tolerance mode, where each segment has its own
 // sample count n_i, made on the host (the headless path, after reading the GPU's counts back).
 // Appended to tessellate.wgsl (its params, bindings and stores) and evaluate_points.wgsl, which
-// evaluates 64 output points per workgroup.
+// evaluates one segment per invocation.
 //
 // In these chunks a record's third u32 is n_i, not its point count: a segment's points run to
 // the next record's out_offset (the chunk's last, to params.record_count, the chunk's points),
@@ -25,13 +25,15 @@ fn segment_window(r: u32) -> Window {
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate_variable(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    // params.record_count holds the chunk's output points here.
-    let first = ((group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local) * RUN;
+    let r = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    if r >= params.chunk_records {
+        return;
+    }
     let tangents = (params.flags & FLAG_TANGENTS) != 0u;
-    evaluate_run(
-        first,
+    // params.record_count holds the chunk's output points here.
+    evaluate_segment(
+        r,
         params.record_count,
-        params.chunk_records,
         params.tension,
         params.alpha,
         output.float_offset,

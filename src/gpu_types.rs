@@ -162,8 +162,8 @@ pub struct AdaptiveDrawParams {
     pub curves: u32,
     /// Output points the output holds.
     pub capacity: u32,
-    /// Chunks of the batch.
-    pub chunks: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: u32,
 }
 
 /// The uniform of shaders/scan.wgsl (`ScanParams`).
@@ -177,11 +177,6 @@ pub struct ScanParams {
     /// Pads the uniform to 16 bytes.
     pub _pad: [u32; 2],
 }
-
-/// Output points one workgroup of the per-point kernels covers (`tessellate_variable`,
-/// `evaluate`): [`WORKGROUP_SIZE`] invocations of `RUN` points. Keep in sync with shaders/evaluate_points.wgsl
-/// and `GROUP_POINTS` in shaders/adaptive_draw.wgsl.
-pub const GROUP_POINTS: u32 = 1024;
 
 /// Counts a scan workgroup sums (a tile). Keep in sync with `TILE` in shaders/scan.wgsl.
 pub const SCAN_TILE: u32 = 1024;

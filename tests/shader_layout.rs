@@ -71,7 +71,7 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
     assert_eq!(validate(COUNT_SOURCE), ["count_samples"]);
     assert_eq!(validate(EVALUATE_SOURCE), ["evaluate"]);
     assert_eq!(validate(INDICES_SOURCE), ["write_indices"]);
-    assert_eq!(validate(DRAW_SOURCE), ["clear_status", "write_dispatch_args", "finish"]);
+    assert_eq!(validate(DRAW_SOURCE), ["clear_status", "finish"]);
     assert_eq!(validate(SCAN_SOURCE), ["reduce_tiles", "scan_tile_sums", "add_tile_sums"]);
     // Each struct: its WGSL size and member offsets are Rust's, member by member in order.
     let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
@@ -106,7 +106,7 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
         offset_of!(AdaptiveDrawParams, segments),
         offset_of!(AdaptiveDrawParams, curves),
         offset_of!(AdaptiveDrawParams, capacity),
-        offset_of!(AdaptiveDrawParams, chunks),
+        offset_of!(AdaptiveDrawParams, _pad),
     ];
     check(DRAW_SOURCE, "DrawParams", size_of::<AdaptiveDrawParams>(), &d);
     let s = [offset_of!(ScanParams, n), offset_of!(ScanParams, tile_base), 8, 12];

@@ -5,11 +5,9 @@
 //!    `tolerance_samples`), written as its point count into a batch-wide table;
 //! 2. the scan (shaders/scan.wgsl): reduce-then-scan of that table in place into exclusive
 //!    offsets, the total after them;
-//! 3. `write_dispatch_args`: each chunk's indirect `evaluate` dispatch, over its points below
-//!    the output's capacity;
-//! 4. `evaluate` per chunk (again into the tangents for batches with tangents), then
-//!    `write_indices` per chunk: the line strips of the points below the capacity;
-//! 5. `finish`: the status (points needed, points and curves drawn, segments clamped) and the
+//! 3. `evaluate` per chunk, a segment per invocation (again into the tangents for batches with
+//!    tangents), then `write_indices` per chunk: the points and line strips below the capacity;
+//! 4. `finish`: the status (points needed, points and curves drawn, segments clamped) and the
 //!    indirect draw arguments, which cover the whole curves that fit.
 //!
 //! Limits: the offsets (one u32 per segment, plus one) and the curve table (two per curve) are
@@ -46,9 +44,7 @@ pub(crate) struct AdaptiveBatch {
     pub end_points: Vec<bool>,
     /// The scan's dispatches: their bind group (params slot) and tiles.
     pub scans: Vec<(wgpu::BindGroup, u32)>,
-    /// Where the chunk table (two u32 per chunk) and the curve table (two per curve) are in the
-    /// tables buffer.
-    pub chunk_table: Range<u64>,
+    /// Where the curve table (two u32 per curve) is in the tables buffer.
     pub curve_table: Range<u64>,
 }
 
@@ -59,7 +55,7 @@ pub(crate) struct AdaptiveChunk {
     /// Window points it reads, and where they are in the points buffer.
     pub points: Range<usize>,
     pub point_bytes: Range<u64>,
-    /// Its per-record dispatches (count and indices).
+    /// Its per-record dispatches (count, evaluate and indices).
     pub groups: [u32; 3],
     /// Its parameters' place in the params buffer.
     pub params_offset: u64,
@@ -194,11 +190,7 @@ pub(crate) fn build(
             (segs, points, point_bytes, record_bytes)
         })
         .collect();
-    let chunk_table: Vec<u32> = placed.iter().flat_map(|(s, ..)| [s.start as u32, s.end as u32]).collect();
-    let chunk_table_bytes = 0..(chunk_table.len() as u64 * 4).max(4);
-    let curve_start = chunk_table_bytes.end.next_multiple_of(storage_align);
-    let curve_table_bytes = curve_start..curve_start + (curve_table.len() as u64 * 4).max(4);
-    check_binding("chunk table", chunk_table_bytes.end, max_binding)?;
+    let curve_table_bytes = 0..(curve_table.len() as u64 * 4).max(4);
 
     let params_stride = (size_of::<AdaptiveParams>() as u64).next_multiple_of(uniform_align);
     buffers.points.ensure(b.device, points_end, created)?;
@@ -209,8 +201,7 @@ pub(crate) fn build(
     buffers.tables.ensure(b.device, curve_table_bytes.end, created)?;
 
     let q = b.queue;
-    q.write_buffer(buffers.tables.get(), 0, bytemuck::cast_slice(&chunk_table));
-    q.write_buffer(buffers.tables.get(), curve_start, bytemuck::cast_slice(&curve_table));
+    q.write_buffer(buffers.tables.get(), 0, bytemuck::cast_slice(&curve_table));
     // The total entry of an empty batch (the scan writes it otherwise).
     q.write_buffer(buffers.segment_points.get(), u64::from(segments) * 4, &0u32.to_le_bytes());
     let chunks = placed
@@ -250,7 +241,6 @@ pub(crate) fn build(
         curves: batch.len() as u32,
         end_points: records.iter().map(|r| r.flags & RECORD_END_POINT != 0).collect(),
         scans,
-        chunk_table: chunk_table_bytes,
         curve_table: curve_table_bytes,
     })
 }
@@ -263,18 +253,16 @@ fn check_binding(what: &'static str, bytes: u64, max: u64) -> Result<()> {
 }
 
 /// An adaptive output's own buffers and bind groups: capacity, line-strip indices, indirect
-/// draw and dispatch arguments, and the status.
+/// draw arguments, and the status.
 #[derive(Debug)]
 pub(crate) struct AdaptiveOutput {
     pub capacity: u32,
     pub indices: wgpu::Buffer,
     pub draw_args: wgpu::Buffer,
     pub status: wgpu::Buffer,
-    dispatch_args: wgpu::Buffer,
     _uniforms: wgpu::Buffer,
     /// clear_status and finish.
     finish_group: wgpu::BindGroup,
-    dispatch_group: wgpu::BindGroup,
     count_group: wgpu::BindGroup,
     /// Points, then tangents when the batch has them.
     evaluate_groups: Vec<wgpu::BindGroup>,
@@ -323,16 +311,10 @@ pub(crate) fn output(
     let draw_args =
         buffer("cardinal-tess adaptive draw args", DRAW_ARGS_BUFFER_SIZE, U::STORAGE | U::INDIRECT | U::COPY_SRC);
     let status = buffer("cardinal-tess adaptive status", ADAPTIVE_STATUS_SIZE, U::STORAGE | U::COPY_SRC);
-    let dispatch_bytes = adaptive.chunks.len() as u64 * 12;
-    let dispatch_args = buffer("cardinal-tess adaptive dispatch args", dispatch_bytes, U::STORAGE | U::INDIRECT);
     let stride = 16u64.next_multiple_of(uniform_align);
     let uniforms = buffer("cardinal-tess adaptive output params", 3 * stride, U::UNIFORM | U::COPY_DST);
-    let draw = AdaptiveDrawParams {
-        segments: adaptive.segments,
-        curves: adaptive.curves,
-        capacity: dest.capacity,
-        chunks: adaptive.chunks.len() as u32,
-    };
+    let draw =
+        AdaptiveDrawParams { segments: adaptive.segments, curves: adaptive.curves, capacity: dest.capacity, _pad: 0 };
     queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&draw));
     let float_offset = ((dest.offset - bind) / 4) as u32;
     let points_target = AdaptiveTarget { float_offset, capacity: dest.capacity, _pad: [0; 2] };
@@ -350,12 +332,6 @@ pub(crate) fn output(
         "cardinal-tess adaptive finish",
         &pipelines.draw_layout,
         &[draw_entry, offsets, range(&adaptive.curve_table), status_entry, (&draw_args, 0, DRAW_ARGS_BUFFER_SIZE)],
-    );
-    let dispatch_group = bind_group(
-        device,
-        "cardinal-tess adaptive dispatch args",
-        &pipelines.draw_layout,
-        &[draw_entry, offsets, range(&adaptive.chunk_table), status_entry, (&dispatch_args, 0, dispatch_bytes.max(16))],
     );
     let count_group = bind_group(device, "cardinal-tess count", &pipelines.count_layout, &[offsets, status_entry]);
     let entries = [offsets, (dest.buffer, bind, out_size), (&uniforms, stride, 16)];
@@ -375,10 +351,8 @@ pub(crate) fn output(
         indices,
         draw_args,
         status,
-        dispatch_args,
         _uniforms: uniforms,
         finish_group,
-        dispatch_group,
         count_group,
         evaluate_groups,
         indices_group,
@@ -398,19 +372,16 @@ pub(crate) fn record(
     pass.set_pipeline(&pipelines.clear_status);
     pass.set_bind_group(0, &out.finish_group, &[]);
     pass.dispatch_workgroups(1, 1, 1);
-    let per_chunk = |pass: &mut wgpu::ComputePass<'_>, indirect: Option<&wgpu::Buffer>| {
-        for (k, chunk) in adaptive.chunks.iter().enumerate() {
+    let per_chunk = |pass: &mut wgpu::ComputePass<'_>| {
+        for chunk in &adaptive.chunks {
             pass.set_bind_group(0, &chunk.inputs, &[]);
-            match indirect {
-                Some(args) => pass.dispatch_workgroups_indirect(args, 12 * k as u64),
-                None => pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]),
-            }
+            pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]);
         }
     };
     if adaptive.segments > 0 {
         pass.set_pipeline(pipelines.count(dims));
         pass.set_bind_group(1, &out.count_group, &[]);
-        per_chunk(pass, None);
+        per_chunk(pass);
         if counts_only {
             return;
         }
@@ -427,17 +398,14 @@ pub(crate) fn record(
             pass.set_bind_group(0, group, &[]);
             pass.dispatch_workgroups(*tiles, 1, 1);
         }
-        pass.set_pipeline(&pipelines.dispatch_args);
-        pass.set_bind_group(0, &out.dispatch_group, &[]);
-        pass.dispatch_workgroups((adaptive.chunks.len() as u32).div_ceil(WORKGROUP_SIZE), 1, 1);
         for (tangents, group) in out.evaluate_groups.iter().enumerate() {
             pass.set_pipeline(pipelines.evaluate(dims, tangents == 1));
             pass.set_bind_group(1, group, &[]);
-            per_chunk(pass, Some(&out.dispatch_args));
+            per_chunk(pass);
         }
         pass.set_pipeline(&pipelines.indices);
         pass.set_bind_group(1, &out.indices_group, &[]);
-        per_chunk(pass, None);
+        per_chunk(pass);
     } else if counts_only {
         return;
     }

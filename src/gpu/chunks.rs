@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, GROUP_POINTS, Params, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SegmentRecord, WORKGROUP_SIZE};
 use crate::spline::TessellateOptions;
 
 /// The most workgroups of a dispatch in x (and in z).
@@ -58,17 +58,16 @@ pub struct Dispatch {
 }
 
 /// The records and blocks a slot covers: (record base, stride, count, block base, blocks); for
-/// [`Slot::Variable`] the count is of invocations as if each took GROUP_POINTS / 64 of the chunk's
-/// `points`, one block.
-fn slot_shape(slot: Slot, records: u32, samples: u32, points: u32) -> (u32, u32, u32, u32, u32) {
+/// [`Slot::Variable`] the count is of the chunk's records, one block.
+fn slot_shape(slot: Slot, records: u32, samples: u32) -> (u32, u32, u32, u32, u32) {
     let whole = samples / BLOCK_POINTS;
     match slot {
         Slot::AllPointByPoint => (0, 1, records, 0, samples.div_ceil(BLOCK_POINTS).max(1)),
         Slot::EdgeRecords => (0, records.saturating_sub(1).max(1), records.min(2), 0, whole),
         Slot::WholeBlocks => (1, 1, records.saturating_sub(2), 0, whole),
         Slot::PartialBlocks => (0, 1, records, whole, u32::from(samples % BLOCK_POINTS != 0)),
-        // Workgroups of GROUP_POINTS points: dispatched as if GROUP_POINTS / 64 per invocation.
-        Slot::Variable => (0, 1, points.div_ceil(GROUP_POINTS / WORKGROUP_SIZE), 0, 1),
+        // One record per invocation (evaluate_points.wgsl).
+        Slot::Variable => (0, 1, records, 0, 1),
     }
 }
 
@@ -77,8 +76,7 @@ impl Chunk {
     pub fn params(&self, options: &TessellateOptions, slot: Slot) -> Params {
         let records = self.segments.len() as u32;
         let points = self.out.len() as u32;
-        let (record_base, record_stride, shape_count, block_base, _) =
-            slot_shape(slot, records, options.samples, points);
+        let (record_base, record_stride, shape_count, block_base, _) = slot_shape(slot, records, options.samples);
         // The variable kernel reads the chunk's points where the others read their record count.
         let record_count = if slot == Slot::Variable { points } else { shape_count };
         Params {
@@ -104,9 +102,9 @@ impl Chunk {
     /// allows (`whole_allowed`) and S holds a whole block, the rest point by point; empty ones left
     /// out (`None`).
     pub fn dispatches(&self, samples: u32, whole_allowed: bool, variable: bool) -> [Option<Dispatch>; 3] {
-        let (records, points) = (self.segments.len() as u32, self.out.len() as u32);
+        let records = self.segments.len() as u32;
         let dispatch = |slot: Slot, whole: bool| {
-            let (_, _, count, _, blocks) = slot_shape(slot, records, samples, points);
+            let (_, _, count, _, blocks) = slot_shape(slot, records, samples);
             let [x, _, z] = dispatch_size(u64::from(count), 1);
             (count > 0 && blocks > 0).then_some(Dispatch { slot, whole, groups: [x, blocks, z] })
         };
