@@ -87,7 +87,7 @@ enum Command {
         tolerance: Option<f32>,
         /// Equal arc-length spacing instead of --samples: a point every this much arc length
         /// along each curve from its first point (an open curve also ends with its end point).
-        /// CPU only for now: runs there with --backend auto, refused with --backend gpu.
+        /// Runs on the GPU or the CPU like the other modes (counts may differ by one, see README).
         #[arg(long, conflicts_with_all = ["samples", "tolerance"], value_parser = parse_spacing)]
         spacing: Option<f32>,
         /// Also output dF/du (columns dx,dy[,dz[,dw]] after the position).
@@ -162,16 +162,6 @@ fn parse_spacing(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
-/// Where spacing mode runs: on the CPU, the only path for it until the GPU has one; a usage
-/// error (exit 2) when --backend asks for the GPU.
-fn spacing_backend(backend: Backend) -> Backend {
-    if backend == Backend::Gpu {
-        let message = "--spacing runs on the CPU only for now (no GPU path yet): use --backend auto or cpu";
-        Cli::command().error(clap::error::ErrorKind::ArgumentConflict, message).exit();
-    }
-    Backend::Cpu
-}
-
 /// An input format: any but SVG, which is written only.
 fn parse_input_format(text: &str) -> Result<Format, String> {
     match <Format as clap::ValueEnum>::from_str(text, true)? {
@@ -240,7 +230,6 @@ fn main() -> ExitCode {
             let mut options = curve.options().with_samples(samples).with_tangents(tangents);
             options.tolerance = tolerance;
             options.spacing = spacing;
-            let backend = if spacing.is_some() { spacing_backend(backend) } else { backend };
             let ends = curve.ends;
             let args = cli::tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
             cli::tessellate::run(args)

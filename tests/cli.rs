@@ -731,22 +731,51 @@ fn spacing_rows_carry_each_points_own_u_whole_or_cut() {
     }
 }
 
+/// `--spacing` on the GPU (and auto): the CPU's rows within f32 noise, whole or cut into pieces
+/// (which give the same bytes), and the same refusal of too many points.
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn spacing_runs_on_the_gpu_whole_or_cut() {
+    let (csv, _) = tolerance_input(Ends::Closed);
+    let args = ["tessellate", "--spacing", "0.05", "--ends", "closed", "--tangents", "-q"];
+    let on_cpu = run(&[&args[..], &["--backend", "cpu"]].concat(), &csv);
+    let rows = |o: &Output| -> Vec<Vec<f64>> {
+        stdout(o).lines().skip(1).map(|l| l.split(',').map(|v| v.parse().unwrap()).collect()).collect()
+    };
+    for backend in ["gpu", "auto"] {
+        let whole = run(&[&args[..], &["--backend", backend]].concat(), &csv);
+        assert!(whole.status.success(), "{}", stderr(&whole));
+        let cut = run(&[&args[..], &["--backend", backend, "--chunk-bytes", "300"]].concat(), &csv);
+        assert_eq!(stdout(&cut), stdout(&whole), "--backend {backend}: pieces change nothing");
+        let (got, expected) = (rows(&whole), rows(&on_cpu));
+        // At most a point per curve apart where f32 rounding differs (README); here none.
+        assert!(got.len().abs_diff(expected.len()) <= 3, "--backend {backend}");
+        if got.len() == expected.len() {
+            for (a, b) in got.iter().zip(&expected) {
+                assert_eq!(a[..2], b[..2], "curve and segment");
+                assert!(a[2..].iter().zip(&b[2..]).all(|(x, y)| (x - y).abs() <= 1e-4), "{a:?} vs {b:?}");
+            }
+        }
+    }
+    let o = run(&["tessellate", "--spacing", "1e-9", "--backend", "gpu"], GOLDEN_CSV);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("needs more than 16777216 points at spacing"), "{}", stderr(&o));
+}
+
 #[test]
 fn spacing_usage_errors_are_exit_2_and_too_many_points_exit_1() {
     for bad in ["0", "-1", "nan", "inf", "x"] {
         let o = run(&["tessellate", "--spacing", bad], GOLDEN_CSV);
         assert_eq!(o.status.code(), Some(2), "--spacing {bad}: {}", stderr(&o));
     }
-    for other in [&["--samples", "4"][..], &["--tolerance", "0.1"], &["--backend", "gpu"]] {
+    for other in [&["--samples", "4"][..], &["--tolerance", "0.1"]] {
         let o = run(&[&["tessellate", "--spacing", "0.1"][..], other].concat(), GOLDEN_CSV);
         assert_eq!(o.status.code(), Some(2), "{other:?}: {}", stderr(&o));
     }
-    for backend in ["auto", "cpu"] {
-        let o = run(&["tessellate", "--spacing", "0.5", "--backend", backend], GOLDEN_CSV);
-        assert!(o.status.success(), "--backend {backend}: {}", stderr(&o));
-        assert!(stderr(&o).ends_with("on the CPU\n"), "{}", stderr(&o));
-    }
-    let o = run(&["tessellate", "--spacing", "1e-9"], GOLDEN_CSV);
+    let o = run(&["tessellate", "--spacing", "0.5", "--backend", "cpu"], GOLDEN_CSV);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).ends_with("on the CPU\n"), "{}", stderr(&o));
+    let o = run(&["tessellate", "--spacing", "1e-9", "--backend", "cpu"], GOLDEN_CSV);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("needs more than 16777216 points at spacing"), "{}", stderr(&o));
 }

@@ -59,9 +59,9 @@ impl Runner {
         self.finish(started)
     }
 
-    /// Starts a chunk of the stream. In spacing mode (on the CPU) a chunk whose first curve goes
-    /// on from the previous chunk starts that curve at `carry`, the arc length where the previous
-    /// piece ended, so that the marks carry on across pieces; `carry` is then set to where this
+    /// Starts a chunk of the stream. In spacing mode a chunk whose first curve goes on from the
+    /// previous chunk starts that curve at `carry`, the arc length where the previous piece
+    /// ended, so that the marks carry on across pieces; `carry` is then set to where this
     /// chunk's last curve ends if it goes on in the next chunk.
     pub fn start_chunk(
         &mut self,
@@ -69,16 +69,23 @@ impl Runner {
         options: &TessellateOptions,
         carry: &mut Option<TwoFloat>,
     ) -> cardinal_tess::Result<Started> {
-        match (&*self, options.spacing) {
-            (Runner::Cpu, Some(_)) => {
-                debug_assert!(chunk.continues.is_none() || carry.is_some(), "a piece follows its predecessor");
-                let start = if chunk.continues.is_some() { *carry } else { None };
-                let (t, end) = cpu::tessellate_spacing_piece(&chunk.batch, options, start)?;
-                *carry = chunk.continued.then_some(end);
-                Ok(Started::Done(t))
-            }
-            _ => self.start(&chunk.batch, options),
+        if options.spacing.is_none() {
+            return self.start(&chunk.batch, options);
         }
+        debug_assert!(chunk.continues.is_none() || carry.is_some(), "a piece follows its predecessor");
+        let start = if chunk.continues.is_some() { *carry } else { None };
+        let (started, end) = match self {
+            Runner::Cpu => {
+                let (t, end) = cpu::tessellate_spacing_piece(&chunk.batch, options, start)?;
+                (Started::Done(t), end)
+            }
+            Runner::Gpu(gpu) => {
+                let (pending, end) = gpu.start_spacing_piece(&chunk.batch, options, start)?;
+                (Started::Gpu(Box::new(pending)), end)
+            }
+        };
+        *carry = chunk.continued.then_some(end);
+        Ok(started)
     }
 
     /// Starts `batch`: the GPU returns once the work is submitted, the CPU when it is done.

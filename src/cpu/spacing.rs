@@ -56,10 +56,10 @@ pub const MAX_PANELS: usize = 128;
 pub const MAX_STEPS: u32 = 60;
 
 /// The 8-point Gauss-Legendre nodes on [-1, 1] (the positive half; the rest are their negatives).
-const GAUSS_NODES: [f64; 4] =
+pub(crate) const GAUSS_NODES: [f64; 4] =
     [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
 /// Their weights.
-const GAUSS_WEIGHTS: [f64; 4] =
+pub(crate) const GAUSS_WEIGHTS: [f64; 4] =
     [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
 
 /// The float types spacing runs in, with the long sum each uses for prefix sums.
@@ -395,6 +395,34 @@ impl<T: SpacingReal, const D: usize> SegmentArc<T, D> {
     }
 }
 
+/// Steps 2 and 3 for one curve from its segments' arc lengths L_i (step 1's, from the CPU or the
+/// GPU): every start_i and the curve's end (`starts`, one more than the lengths), and
+/// `first_mark` of each (so segment i has `firsts[i + 1] - firsts[i]` marks). A curve whose
+/// marks would pass [`MAX_SPACING_POINTS`] (or whose length overflowed) is refused before
+/// anything is made; `curve` names it.
+pub(crate) fn prefix_marks<T: SpacingReal>(
+    lengths: impl ExactSizeIterator<Item = T>,
+    start: T::Long,
+    d: f32,
+    curve: usize,
+) -> Result<(Vec<T::Long>, Vec<u32>)> {
+    let mut starts = Vec::with_capacity(lengths.len() + 1);
+    starts.push(start);
+    for (i, length) in lengths.enumerate() {
+        starts.push(starts[i].add(length));
+    }
+    let end = starts[starts.len() - 1];
+    // Counted before any point is made: refused past the cap (or an overflowed length).
+    let limit = T::from((MAX_SPACING_POINTS - 2) as f32);
+    // Written so that NaN (an overflowed length) is refused too.
+    let fits = end.round() / T::from(d) < limit;
+    if !fits {
+        return Err(Error::TooManySpacingPoints { curve, spacing: d, max: MAX_SPACING_POINTS });
+    }
+    let firsts = starts.iter().map(|&s| first_mark::<T>(s, d)).collect();
+    Ok((starts, firsts))
+}
+
 /// One curve's spacing: the marks of each segment and every output point's u (its end point's,
 /// u = 1, after the last segment's when `open`), and the curve's arc length at its end.
 pub struct CurveMarks<T: SpacingReal> {
@@ -420,22 +448,10 @@ pub fn curve_marks<T: SpacingReal, const D: usize>(
         let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| window[(i + r) * D + c]));
         SegmentArc::<T, D>::new(&w, k, alpha)
     };
-    // Steps 1 and 2: every start_i, then the curve's end.
-    let mut starts = Vec::with_capacity(segments + 1);
-    starts.push(start);
-    for i in 0..segments {
-        starts.push(starts[i].add(arc(i).length()));
-    }
+    // Steps 1 to 3.
+    let (starts, firsts) = prefix_marks::<T>((0..segments).map(|i| arc(i).length()), start, d, curve)?;
     let end = starts[segments];
-    // Counted before any point is made: refused past the cap (or an overflowed length).
-    let limit = T::from((MAX_SPACING_POINTS - 2) as f32);
-    // Written so that NaN (an overflowed length) is refused too.
-    let fits = end.round() / T::from(d) < limit;
-    if !fits {
-        return Err(Error::TooManySpacingPoints { curve, spacing: d, max: MAX_SPACING_POINTS });
-    }
-    // Steps 3 and 4.
-    let firsts: Vec<u32> = starts.iter().map(|&s| first_mark::<T>(s, d)).collect();
+    // Step 4.
     let mut counts = Vec::with_capacity(segments);
     let mut u = Vec::with_capacity((firsts[segments] - firsts[0]) as usize + usize::from(open));
     for i in 0..segments {
@@ -490,6 +506,47 @@ fn layout_in<T: SpacingReal, const D: usize>(
     }
     let layout = Layout::with_counts(batch, 1, Some(counts), 0)?;
     Ok((layout, u, end))
+}
+
+/// Where one segment's marks start, for a GPU pass that inverts them: start_i and its first mark.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SegmentStart {
+    /// start_i, the curve's arc length at the segment's start.
+    pub start: TwoFloat,
+    /// The index of its first mark (mark m is at m D); it holds `marks` from there.
+    pub first_mark: u32,
+    /// Its marks (its output points, less an open curve's end point).
+    pub marks: u32,
+}
+
+/// Steps 2 and 3 of `batch` (f32, two-float sums) from every segment's L_i (`lengths`, curve
+/// after curve, as step 1 made them elsewhere: on the GPU): the spacing-mode layout, each
+/// segment's [`SegmentStart`], and the arc length at the end of the last curve. The first curve
+/// starts at `start` (a piece of a longer curve), the others at 0: as [`layout`] does.
+pub(crate) fn layout_from_lengths(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    lengths: &[f32],
+    start: Option<TwoFloat>,
+) -> Result<(Layout, Vec<SegmentStart>, TwoFloat)> {
+    let d = options.spacing.expect("spacing mode");
+    let (mut counts, mut segments, mut end) = (Vec::new(), Vec::with_capacity(lengths.len()), TwoFloat::ZERO);
+    let mut first = 0;
+    for (c, &ends) in batch.ends().iter().enumerate() {
+        let k = ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]);
+        let from = if c == 0 { start.unwrap_or(TwoFloat::ZERO) } else { TwoFloat::ZERO };
+        let own = &lengths[first..first + k];
+        let (starts, firsts) = prefix_marks::<f32>(own.iter().copied(), from, d, c)?;
+        for i in 0..k {
+            let marks = firsts[i + 1] - firsts[i];
+            counts.push(marks);
+            segments.push(SegmentStart { start: starts[i], first_mark: firsts[i], marks });
+        }
+        end = starts[k];
+        first += k;
+    }
+    let layout = Layout::with_counts(batch, 1, Some(counts), 0)?;
+    Ok((layout, segments, end))
 }
 
 #[cfg(test)]

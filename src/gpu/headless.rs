@@ -1,11 +1,13 @@
 //! Tessellating a whole batch on the GPU and reading it back, chunk by chunk: a client of the
 //! [`Tessellator`] engine (upload, record, copy out, submit) with buffers kept between calls.
 
+use crate::cpu::spacing::TwoFloat;
 use crate::error::{Error, Result};
 use crate::gpu::context::GpuContext;
 use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::prepared::PreparedBatch;
 use crate::gpu::readback::map_and_wait;
+use crate::gpu::spacing::SpacingEngine;
 use crate::gpu::tessellator::{Target, Tessellator, Upload};
 use crate::layout::Layout;
 use crate::output::Tessellation;
@@ -18,6 +20,10 @@ use crate::spline::{CurveBatch, Dims, TessellateOptions};
 /// next one runs. [`start`](Self::start) and [`finish`](Self::finish) split one batch's work in
 /// two, so that a stream of batches keeps the GPU busy: start the next batch (its upload and
 /// dispatch) before finishing the previous one (waiting for it and copying its points out).
+///
+/// Spacing mode runs its own two passes ([`crate::gpu`]'s `spacing` module: arc lengths, then
+/// every point's u and position, with the host's two-float prefix sums between them), chunked
+/// the same way; its `start` returns with every chunk read back.
 ///
 /// GPU memory: the batch's inputs (window points and records, a fraction of its output) plus
 /// readback buffers of about a chunk each (grown a quarter past the largest chunk and kept): two
@@ -32,6 +38,10 @@ pub struct GpuTessellator {
     counting: PreparedBatch,
     /// Readback buffers not in use, kept for the next chunks (at most [`POOL`]).
     pool: Vec<Readback>,
+    /// Spacing mode's passes, compiled with its first batch.
+    spacing: Option<SpacingEngine>,
+    /// The cap of [`GpuTessellator::with_max_chunk_bytes`] (`u64::MAX`: the device's limits).
+    max_chunk_bytes: u64,
 }
 
 /// Readback buffer sets kept between calls: one being read back while the next is computed.
@@ -45,6 +55,8 @@ pub struct Pending {
     layout: Layout,
     positions: Vec<f32>,
     tangents: Option<Vec<f32>>,
+    /// Spacing mode: every point's u.
+    point_u: Option<Vec<f32>>,
     in_flight: Option<InFlight>,
 }
 
@@ -62,7 +74,15 @@ impl GpuTessellator {
         context.check()?;
         let engine = Tessellator::new(context.device())?;
         let (prepared, counting) = (engine.empty_batch(), engine.empty_batch());
-        Ok(GpuTessellator { context: context.clone(), engine, prepared, counting, pool: Vec::new() })
+        Ok(GpuTessellator {
+            context: context.clone(),
+            engine,
+            prepared,
+            counting,
+            pool: Vec::new(),
+            spacing: None,
+            max_chunk_bytes: u64::MAX,
+        })
     }
 
     /// Caps each chunk's bindings (output, window points, tables) at about `bytes`, below the
@@ -71,6 +91,9 @@ impl GpuTessellator {
         self.engine = self.engine.with_max_chunk_bytes(bytes);
         self.prepared = self.engine.empty_batch();
         self.counting = self.engine.empty_batch();
+        self.max_chunk_bytes = bytes.max(4);
+        // Made again with the next batch, for the new cap.
+        self.spacing = None;
         self
     }
 
@@ -89,6 +112,9 @@ impl GpuTessellator {
     /// before the last are read back here, each while the next one runs.
     pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Pending> {
         options.validate()?;
+        if options.spacing.is_some() {
+            return self.start_spacing_piece(batch, options, None).map(|(pending, _)| pending);
+        }
         let layout = match options.tolerance {
             // Counted on the GPU and read back (a few bytes a segment), then chunked as uniform mode.
             Some(_) if !batch.is_empty() => {
@@ -119,7 +145,46 @@ impl GpuTessellator {
             self.context.check()?;
             result?;
         }
-        Ok(Pending { dims, layout, positions, tangents, in_flight })
+        Ok(Pending { dims, layout, positions, tangents, point_u: None, in_flight })
+    }
+
+    /// Spacing mode for a piece of a long curve, for a caller that cuts curves (the CLI): as
+    /// [`start`](Self::start), with the batch's first curve starting at arc length `start` (the
+    /// end of the piece before it) instead of 0; also returns the arc length at the end of its
+    /// last curve. As `cpu::tessellate_spacing_piece` on the CPU.
+    #[doc(hidden)]
+    pub fn start_spacing_piece(
+        &mut self,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        start: Option<TwoFloat>,
+    ) -> Result<(Pending, TwoFloat)> {
+        options.validate()?;
+        if options.spacing.is_none() {
+            return Err(Error::InvalidSpacing(f32::NAN));
+        }
+        self.context.check()?;
+        let (device, queue) = (self.context.device().clone(), self.context.queue().clone());
+        let cap = self.max_chunk_bytes;
+        if self.spacing.is_none() {
+            // Kept only once it compiled.
+            let engine = scoped(&device, Probe::Always, || Ok(SpacingEngine::new(&device, cap)));
+            self.context.check()?;
+            self.spacing = Some(engine?);
+        }
+        let engine = self.spacing.as_mut().expect("made above");
+        let spaced = scoped(&device, Probe::Always, || engine.run(&device, &queue, batch, options, start));
+        self.context.check()?;
+        let spaced = spaced?;
+        let pending = Pending {
+            dims: batch.dims(),
+            layout: spaced.layout,
+            positions: spaced.positions,
+            tangents: spaced.tangents,
+            point_u: Some(spaced.u),
+            in_flight: None,
+        };
+        Ok((pending, spaced.end))
     }
 
     /// Tolerance mode's n_i of every segment of `batch` and the number clamped, from the GPU's
@@ -144,7 +209,8 @@ impl GpuTessellator {
             self.context.check()?;
             result?;
         }
-        Ok(Tessellation::from_layout(pending.dims, pending.layout, pending.positions, pending.tangents))
+        let tessellation = Tessellation::from_layout(pending.dims, pending.layout, pending.positions, pending.tangents);
+        Ok(tessellation.with_point_u(pending.point_u))
     }
 
     /// Records chunk `index` of the prepared batch into a free readback set, copies it out and

@@ -15,6 +15,8 @@ mod prepared;
 pub mod preview;
 mod readback;
 pub mod requirements;
+pub(crate) mod spacing;
+mod spacing_plan;
 pub(crate) mod store_limit;
 mod tessellator;
 

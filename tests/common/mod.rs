@@ -1,6 +1,8 @@
 //! Shared by the integration tests: one GPU device per test binary, and GPU-vs-CPU comparison.
 #![allow(dead_code)]
 
+pub mod spacing;
+
 use std::cell::RefCell;
 use std::sync::{Mutex, MutexGuard, OnceLock};
 
