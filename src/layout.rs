@@ -24,8 +24,9 @@ impl Layout {
     /// per segment, or in tolerance mode each segment's own n_i.
     ///
     /// Spacing mode is refused with [`Error::NotOnGpu`]: its counts come from arc lengths in the
-    /// precision of the path that runs it ([`crate::cpu::spacing`] makes the CPU's), and the
-    /// GPU backends, which lay out through here, have no spacing kernel yet.
+    /// precision of the path that runs it ([`crate::cpu::spacing`] makes the CPU's, and from the
+    /// GPU's arc lengths the headless path's), and the embedding engine, which lays out through
+    /// here, has no spacing path.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         options.validate()?;
         if options.spacing.is_some() {

@@ -49,9 +49,9 @@
 //! its end point, so it gives segments * S + 1 points and a closed one segments * S. In
 //! tolerance mode ([`TessellateOptions::with_tolerance`]; on the GPU too, counted on the host)
 //! each segment has its own n_i in place of S, the fewest that keep the polyline within the
-//! tolerance of the curve. In spacing mode ([`TessellateOptions::with_spacing`]; CPU only for
-//! now) a curve gets a point every D of arc length instead, each with its own u
-//! ([`cpu::spacing`]).
+//! tolerance of the curve. In spacing mode ([`TessellateOptions::with_spacing`]; on the CPU and
+//! the headless [`gpu::GpuTessellator`], not the embedding engine) a curve gets a point every D
+//! of arc length instead, each with its own u ([`cpu::spacing`]).
 //!
 //! ## Example
 //!

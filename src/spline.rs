@@ -416,8 +416,10 @@ pub struct TessellateOptions {
     /// Equal arc-length spacing: when set, points every this much arc length along each curve
     /// (in the curve's own units) from its first point, as [`crate::cpu::spacing`] computes them;
     /// `samples` is not used. An open curve ends with its end point; a closed curve's last gap
-    /// (to its first point) is what remains, in (0, spacing]. CPU only for now: the GPU refuses
-    /// it with [`Error::NotOnGpu`].
+    /// (to its first point) is what remains, in (0, spacing]. On the CPU and the headless
+    /// [`crate::gpu::GpuTessellator`] (whose counts may differ from the CPU's by one per curve
+    /// where f32 rounding decides, see [`crate::cpu::spacing`]); the embedding
+    /// [`crate::gpu::Tessellator`] refuses it with [`Error::NotOnGpu`].
     ///
     /// Default value: None.
     pub spacing: Option<f32>,

@@ -208,3 +208,48 @@ fn the_embedding_engine_still_refuses_spacing() {
         engine.prepare(context.device(), context.queue(), &batch, &TessellateOptions::DEFAULT.with_spacing(0.5));
     assert_eq!(error.unwrap_err(), Error::NotOnGpu("equal arc-length spacing"));
 }
+
+/// Where the counts can differ: lines whose segments are whole multiples of D (and some with a
+/// wiggle that lengthens them by about an ulp), so that marks fall within rounding of segment
+/// boundaries and curve lengths within rounding of multiples of D, where the GPU's sqrt, fused
+/// multiply-adds and division may move L_i by an ulp. The bound holds on both comparisons: the
+/// GPU against the CPU's f32, and the CPU's f32 against its f64 reference (per curve at most a
+/// point apart, each segment boundary at most a mark, the points within noise where the counts
+/// agree).
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn counts_on_boundaries_differ_by_at_most_one_per_curve() {
+    let mut gpu = common::gpu();
+    let spacing = 0.25f32;
+    let (mut gpu_differ, mut f64_differ, mut curves) = (0, 0, 0);
+    for dims in [2usize, 3, 4] {
+        let mut batch = CurveBatch::new(Dims::from_count(dims).unwrap());
+        for c in 0..120usize {
+            let step = (1 + c % 4) as f32 * spacing;
+            let wiggle = [0.0, 1e-5, 3e-5, 1e-4, 3e-4][c % 5];
+            let origin = (c * 3) as f32;
+            let n = 3 + c % 9;
+            let coords: Vec<f32> = (0..n)
+                .flat_map(|i| {
+                    let mut p = vec![0.0f32; dims];
+                    p[0] = origin + step * i as f32;
+                    p[dims - 1] += wiggle * (i % 2) as f32;
+                    p
+                })
+                .collect();
+            batch.push_curve_flat(&coords, [Ends::Reflect, Ends::Clamp][c % 2]).unwrap();
+        }
+        for tension in [0.5, 0.0] {
+            let options = TessellateOptions::DEFAULT.with_tension(tension).with_spacing(spacing);
+            let on_gpu = gpu.tessellate(&batch, &options).unwrap();
+            let on_cpu = cpu::tessellate(&batch, &options).unwrap();
+            let reference = cpu::reference(&batch, &options).unwrap();
+            gpu_differ += assert_paths_agree(&batch, &on_gpu, &on_cpu, f64::from(spacing));
+            f64_differ += assert_paths_agree(&batch, &on_cpu, &reference, f64::from(spacing));
+            curves += batch.len();
+        }
+    }
+    eprintln!(
+        "of {curves} curves on boundaries: GPU vs CPU f32 {gpu_differ} differ by a point, f32 vs f64 {f64_differ}"
+    );
+}

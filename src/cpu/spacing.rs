@@ -27,12 +27,20 @@
 //!    speed at control points); at most [`MAX_STEPS`] steps, stopping when a step moves u by at
 //!    most `T::EPSILON` or the bracket is that narrow.
 //!
+//! The GPU (src/gpu/spacing.rs, shaders/spacing.wgsl) runs steps 1 and 4 in kernels that
+//! mirror these functions op for op, and steps 2 and 3 on the host with these very functions
+//! (`prefix_marks`, via `layout_from_lengths`) from its L_i, so its prefix sums and marks
+//! are the CPU's given the same L_i.
+//!
 //! Where f32 can differ (the GPU from this f32 path, or the f32 path from the f64 one): L_i by
-//! a few ulps (sqrt, fused multiply-adds, a parallel scan's order of the prefix sums), so a mark
-//! within a few ulps of L_i of a segment boundary can move to the adjacent segment (one count
-//! down, the next one up, the same point within rounding), and a curve's total count can differ
-//! by one when its total length is within that much of a multiple of D (the open curve's last
-//! gap is then about 0 on one side and about D on the other). tests/spacing.rs bounds both.
+//! a few ulps (the GPU's sqrt and division need not be correctly rounded, and its compiler may
+//! fuse multiply-adds; the f64 path rounds differently), so a mark within a few ulps of L_i of a
+//! segment boundary can move to the adjacent segment (one count down, the next one up, the same
+//! point within rounding), and a curve's total count can differ by one when its total length is
+//! within that much of a multiple of D (the open curve's last gap is then about 0 on one side
+//! and about D on the other). The two-float sums themselves are exact on both (the shader keeps
+//! them from being reassociated or fused). tests/spacing.rs (f32 against f64) and
+//! tests/gpu_spacing.rs (GPU against f32) bound both.
 //!
 //! Accuracy limits: the f32 path's u has 2^-24 resolution and its L_i about 1e-6 relative error,
 //! so gaps stay within 1e-4 D for segments up to roughly 100 D (tests/spacing.rs measures up to
@@ -575,6 +583,37 @@ mod tests {
         }
         let got = f64::from(long.hi) + f64::from(long.lo);
         assert!((got - exact).abs() <= exact * 1e-12, "{got} vs {exact}");
+    }
+
+    #[test]
+    fn the_layout_from_lengths_is_the_cpus_given_its_lengths() {
+        use crate::spline::Ends;
+        let mut batch = CurveBatch::new(Dims::D2);
+        for (c, ends) in Ends::ALL.into_iter().enumerate() {
+            let coords: Vec<f32> = (0..2 * (5 + c)).map(|v| (v as f32 * 0.71 + c as f32).sin() * 4.0).collect();
+            batch.push_curve_flat(&coords, ends).unwrap();
+        }
+        let options = TessellateOptions::DEFAULT.with_alpha(0.5).with_spacing(0.3);
+        let windows: Vec<f32> = crate::layout::windows(&batch);
+        let starts = crate::layout::window_starts(batch.offsets(), batch.ends());
+        let mut lengths = Vec::new();
+        for (c, &ends) in batch.ends().iter().enumerate() {
+            for i in 0..ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]) {
+                let first = (starts[c] + i) * 2;
+                let w: Window<f32, 2> = std::array::from_fn(|r| std::array::from_fn(|k| windows[first + r * 2 + k]));
+                lengths.push(SegmentArc::<f32, 2>::new(&w, 0.5, 0.5).length());
+            }
+        }
+        let start = Some(TwoFloat { hi: 0.1, lo: 0.0 });
+        let (expected, _, end) = layout::<f32>(&batch, &options, &windows, start).unwrap();
+        let (got, segments, got_end) = layout_from_lengths(&batch, &options, &lengths, start).unwrap();
+        assert_eq!((got, got_end), (expected.clone(), end));
+        let marks: Vec<u32> = segments.iter().map(|s| s.marks).collect();
+        assert_eq!(Some(&marks[..]), expected.segment_samples());
+        // Each segment's first mark follows the one before's.
+        for w in segments.windows(2) {
+            assert!(w[1].first_mark == w[0].first_mark + w[0].marks || w[1].first_mark == 0);
+        }
     }
 
     #[test]

@@ -216,6 +216,11 @@ impl SpacingEngine {
     ) -> Result<(Vec<f32>, Vec<u32>)> {
         let d = batch.dims().count();
         let starts = window_starts(batch.offsets(), batch.ends());
+        // The records hold u32 window indices (the layout refuses the same batch later).
+        let window_points = *starts.last().unwrap_or(&0) as u64;
+        if window_points > u64::from(u32::MAX) {
+            return Err(Error::BatchTooLarge { points: window_points, max: u64::from(u32::MAX) });
+        }
         let mut first_points = Vec::new();
         for (c, &ends) in batch.ends().iter().enumerate() {
             let k = ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]);

@@ -182,7 +182,8 @@ impl Tessellator {
         PreparedBatch::empty(self.id, next_id())
     }
 
-    /// Uploads `batch` into new buffers for recording.
+    /// Uploads `batch` into new buffers for recording. Spacing mode is refused with
+    /// [`Error::NotOnGpu`] (the headless [`crate::gpu::GpuTessellator`] runs it).
     pub fn prepare(
         &self,
         device: &wgpu::Device,
