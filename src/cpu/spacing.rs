@@ -27,12 +27,20 @@
 //!    speed at control points); at most [`MAX_STEPS`] steps, stopping when a step moves u by at
 //!    most `T::EPSILON` or the bracket is that narrow.
 //!
+//! The GPU (src/gpu/spacing.rs, shaders/spacing.wgsl) runs steps 1 and 4 in kernels that
+//! mirror these functions op for op, and steps 2 and 3 on the host with these very functions
+//! (`prefix_marks`, via `layout_from_lengths`) from its L_i, so its prefix sums and marks
+//! are the CPU's given the same L_i.
+//!
 //! Where f32 can differ (the GPU from this f32 path, or the f32 path from the f64 one): L_i by
-//! a few ulps (sqrt, fused multiply-adds, a parallel scan's order of the prefix sums), so a mark
-//! within a few ulps of L_i of a segment boundary can move to the adjacent segment (one count
-//! down, the next one up, the same point within rounding), and a curve's total count can differ
-//! by one when its total length is within that much of a multiple of D (the open curve's last
-//! gap is then about 0 on one side and about D on the other). tests/spacing.rs bounds both.
+//! a few ulps (the GPU's sqrt and division need not be correctly rounded, and its compiler may
+//! fuse multiply-adds; the f64 path rounds differently), so a mark within a few ulps of L_i of a
+//! segment boundary can move to the adjacent segment (one count down, the next one up, the same
+//! point within rounding), and a curve's total count can differ by one when its total length is
+//! within that much of a multiple of D (the open curve's last gap is then about 0 on one side
+//! and about D on the other). The two-float sums themselves are exact on both (the shader keeps
+//! them from being reassociated or fused). tests/spacing.rs (f32 against f64) and
+//! tests/gpu_spacing.rs (GPU against f32) bound both.
 //!
 //! Accuracy limits: the f32 path's u has 2^-24 resolution and its L_i about 1e-6 relative error,
 //! so gaps stay within 1e-4 D for segments up to roughly 100 D (tests/spacing.rs measures up to
@@ -56,10 +64,10 @@ pub const MAX_PANELS: usize = 128;
 pub const MAX_STEPS: u32 = 60;
 
 /// The 8-point Gauss-Legendre nodes on [-1, 1] (the positive half; the rest are their negatives).
-const GAUSS_NODES: [f64; 4] =
+pub(crate) const GAUSS_NODES: [f64; 4] =
     [0.183_434_642_495_649_8, 0.525_532_409_916_329, 0.796_666_477_413_626_7, 0.960_289_856_497_536_3];
 /// Their weights.
-const GAUSS_WEIGHTS: [f64; 4] =
+pub(crate) const GAUSS_WEIGHTS: [f64; 4] =
     [0.362_683_783_378_362, 0.313_706_645_877_887_3, 0.222_381_034_453_374_5, 0.101_228_536_290_376_3];
 
 /// The float types spacing runs in, with the long sum each uses for prefix sums.
@@ -395,6 +403,34 @@ impl<T: SpacingReal, const D: usize> SegmentArc<T, D> {
     }
 }
 
+/// Steps 2 and 3 for one curve from its segments' arc lengths L_i (step 1's, from the CPU or the
+/// GPU): every start_i and the curve's end (`starts`, one more than the lengths), and
+/// `first_mark` of each (so segment i has `firsts[i + 1] - firsts[i]` marks). A curve whose
+/// marks would pass [`MAX_SPACING_POINTS`] (or whose length overflowed) is refused before
+/// anything is made; `curve` names it.
+pub(crate) fn prefix_marks<T: SpacingReal>(
+    lengths: impl ExactSizeIterator<Item = T>,
+    start: T::Long,
+    d: f32,
+    curve: usize,
+) -> Result<(Vec<T::Long>, Vec<u32>)> {
+    let mut starts = Vec::with_capacity(lengths.len() + 1);
+    starts.push(start);
+    for (i, length) in lengths.enumerate() {
+        starts.push(starts[i].add(length));
+    }
+    let end = starts[starts.len() - 1];
+    // Counted before any point is made: refused past the cap (or an overflowed length).
+    let limit = T::from((MAX_SPACING_POINTS - 2) as f32);
+    // Written so that NaN (an overflowed length) is refused too.
+    let fits = end.round() / T::from(d) < limit;
+    if !fits {
+        return Err(Error::TooManySpacingPoints { curve, spacing: d, max: MAX_SPACING_POINTS });
+    }
+    let firsts = starts.iter().map(|&s| first_mark::<T>(s, d)).collect();
+    Ok((starts, firsts))
+}
+
 /// One curve's spacing: the marks of each segment and every output point's u (its end point's,
 /// u = 1, after the last segment's when `open`), and the curve's arc length at its end.
 pub struct CurveMarks<T: SpacingReal> {
@@ -420,22 +456,10 @@ pub fn curve_marks<T: SpacingReal, const D: usize>(
         let w: Window<T, D> = std::array::from_fn(|r| std::array::from_fn(|c| window[(i + r) * D + c]));
         SegmentArc::<T, D>::new(&w, k, alpha)
     };
-    // Steps 1 and 2: every start_i, then the curve's end.
-    let mut starts = Vec::with_capacity(segments + 1);
-    starts.push(start);
-    for i in 0..segments {
-        starts.push(starts[i].add(arc(i).length()));
-    }
+    // Steps 1 to 3.
+    let (starts, firsts) = prefix_marks::<T>((0..segments).map(|i| arc(i).length()), start, d, curve)?;
     let end = starts[segments];
-    // Counted before any point is made: refused past the cap (or an overflowed length).
-    let limit = T::from((MAX_SPACING_POINTS - 2) as f32);
-    // Written so that NaN (an overflowed length) is refused too.
-    let fits = end.round() / T::from(d) < limit;
-    if !fits {
-        return Err(Error::TooManySpacingPoints { curve, spacing: d, max: MAX_SPACING_POINTS });
-    }
-    // Steps 3 and 4.
-    let firsts: Vec<u32> = starts.iter().map(|&s| first_mark::<T>(s, d)).collect();
+    // Step 4.
     let mut counts = Vec::with_capacity(segments);
     let mut u = Vec::with_capacity((firsts[segments] - firsts[0]) as usize + usize::from(open));
     for i in 0..segments {
@@ -492,6 +516,47 @@ fn layout_in<T: SpacingReal, const D: usize>(
     Ok((layout, u, end))
 }
 
+/// Where one segment's marks start, for a GPU pass that inverts them: start_i and its first mark.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct SegmentStart {
+    /// start_i, the curve's arc length at the segment's start.
+    pub start: TwoFloat,
+    /// The index of its first mark (mark m is at m D); it holds `marks` from there.
+    pub first_mark: u32,
+    /// Its marks (its output points, less an open curve's end point).
+    pub marks: u32,
+}
+
+/// Steps 2 and 3 of `batch` (f32, two-float sums) from every segment's L_i (`lengths`, curve
+/// after curve, as step 1 made them elsewhere: on the GPU): the spacing-mode layout, each
+/// segment's [`SegmentStart`], and the arc length at the end of the last curve. The first curve
+/// starts at `start` (a piece of a longer curve), the others at 0: as [`layout`] does.
+pub(crate) fn layout_from_lengths(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    lengths: &[f32],
+    start: Option<TwoFloat>,
+) -> Result<(Layout, Vec<SegmentStart>, TwoFloat)> {
+    let d = options.spacing.expect("spacing mode");
+    let (mut counts, mut segments, mut end) = (Vec::new(), Vec::with_capacity(lengths.len()), TwoFloat::ZERO);
+    let mut first = 0;
+    for (c, &ends) in batch.ends().iter().enumerate() {
+        let k = ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]);
+        let from = if c == 0 { start.unwrap_or(TwoFloat::ZERO) } else { TwoFloat::ZERO };
+        let own = &lengths[first..first + k];
+        let (starts, firsts) = prefix_marks::<f32>(own.iter().copied(), from, d, c)?;
+        for i in 0..k {
+            let marks = firsts[i + 1] - firsts[i];
+            counts.push(marks);
+            segments.push(SegmentStart { start: starts[i], first_mark: firsts[i], marks });
+        }
+        end = starts[k];
+        first += k;
+    }
+    let layout = Layout::with_counts(batch, 1, Some(counts), 0)?;
+    Ok((layout, segments, end))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -518,6 +583,37 @@ mod tests {
         }
         let got = f64::from(long.hi) + f64::from(long.lo);
         assert!((got - exact).abs() <= exact * 1e-12, "{got} vs {exact}");
+    }
+
+    #[test]
+    fn the_layout_from_lengths_is_the_cpus_given_its_lengths() {
+        use crate::spline::Ends;
+        let mut batch = CurveBatch::new(Dims::D2);
+        for (c, ends) in Ends::ALL.into_iter().enumerate() {
+            let coords: Vec<f32> = (0..2 * (5 + c)).map(|v| (v as f32 * 0.71 + c as f32).sin() * 4.0).collect();
+            batch.push_curve_flat(&coords, ends).unwrap();
+        }
+        let options = TessellateOptions::DEFAULT.with_alpha(0.5).with_spacing(0.3);
+        let windows: Vec<f32> = crate::layout::windows(&batch);
+        let starts = crate::layout::window_starts(batch.offsets(), batch.ends());
+        let mut lengths = Vec::new();
+        for (c, &ends) in batch.ends().iter().enumerate() {
+            for i in 0..ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]) {
+                let first = (starts[c] + i) * 2;
+                let w: Window<f32, 2> = std::array::from_fn(|r| std::array::from_fn(|k| windows[first + r * 2 + k]));
+                lengths.push(SegmentArc::<f32, 2>::new(&w, 0.5, 0.5).length());
+            }
+        }
+        let start = Some(TwoFloat { hi: 0.1, lo: 0.0 });
+        let (expected, _, end) = layout::<f32>(&batch, &options, &windows, start).unwrap();
+        let (got, segments, got_end) = layout_from_lengths(&batch, &options, &lengths, start).unwrap();
+        assert_eq!((got, got_end), (expected.clone(), end));
+        let marks: Vec<u32> = segments.iter().map(|s| s.marks).collect();
+        assert_eq!(Some(&marks[..]), expected.segment_samples());
+        // Each segment's first mark follows the one before's.
+        for w in segments.windows(2) {
+            assert!(w[1].first_mark == w[0].first_mark + w[0].marks || w[1].first_mark == 0);
+        }
     }
 
     #[test]
