@@ -55,6 +55,7 @@ def tessellate(
     tangents: bool = False,
     backend: Backend = "auto",
     tolerance: Optional[float] = None,
+    spacing: Optional[float] = None,
 ) -> Tessellation:
     """Tessellates Cardinal splines: S samples per segment, u = j / S for j = 0..S-1, and an
     open curve's end point; the endpoints equal the control points bit for bit.
@@ -74,6 +75,9 @@ def tessellate(
     tolerance: instead of samples (giving both is a ValueError), each segment gets its own count
         n_i = ceil(sqrt(max|F''| / (8 T))), clamped to 65536, so that the polyline strays at most
         T from the curve; rows then have u = j / n_i. Runs on either backend.
+    spacing: instead of samples or tolerance, a point every D of arc length along each curve from
+        its first point (an open curve also ends with its end point, its last gap in (0, D]); u is
+        each point's own inverted arc-length parameter. Runs on either backend.
 
     The GIL is released while computing. Raises ValueError with the library's message naming
     the curve and point (NaN, |coordinate| > 1e30, too few points, bad offsets, shape, tension

@@ -13,6 +13,9 @@ pub fn to_py(error: Error) -> PyErr {
         | Error::InvalidAlpha(_)
         | Error::InvalidSamples(_)
         | Error::InvalidTolerance(_)
+        | Error::InvalidSpacing(_)
+        | Error::ToleranceWithSpacing
+        | Error::TooManySpacingPoints { .. }
         | Error::CoordinateCountChanged { .. }
         | Error::UnsupportedDimension(_)
         | Error::DimensionMismatch { .. }

@@ -45,6 +45,8 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// tangents: also output dF/du. backend: "auto", "gpu" or "cpu".
 /// tolerance: instead of samples, each segment's own count n_i, so that the polyline strays at
 ///     most this far from the curve (u = j / n_i); on either backend.
+/// spacing: instead of samples, a point every D of arc length from each curve's first point
+///     (an open curve also ends with its end point); u is each point's own; on either backend.
 ///
 /// Returns a Tessellation with the NPZ output's arrays: points (float32 (M, D)), offsets
 /// (int64), curve (int64), segment (int32), u (float32) and tangents (float32 (M, D) or None).
@@ -52,9 +54,9 @@ fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
 /// dtype), RuntimeError when the GPU is missing (backend="gpu") or fails. The GIL is released
 /// while computing.
 #[pyfunction]
-#[pyo3(signature = (points, offsets=None, *, tension=0.5, samples=None, ends="reflect", alpha=0.0, param=None, tangents=false, backend="auto", tolerance=None),
+#[pyo3(signature = (points, offsets=None, *, tension=0.5, samples=None, ends="reflect", alpha=0.0, param=None, tangents=false, backend="auto", tolerance=None, spacing=None),
     // samples is taken as any object (to word a bad one as the library does); its default is 16.
-    text_signature = "(points, offsets=None, *, tension=0.5, samples=16, ends='reflect', alpha=0.0, param=None, tangents=False, backend='auto', tolerance=None)")]
+    text_signature = "(points, offsets=None, *, tension=0.5, samples=16, ends='reflect', alpha=0.0, param=None, tangents=False, backend='auto', tolerance=None, spacing=None)")]
 #[allow(clippy::too_many_arguments)] // Python's keyword arguments
 fn tessellate(
     py: Python<'_>,
@@ -68,16 +70,18 @@ fn tessellate(
     tangents: bool,
     backend: &str,
     tolerance: Option<f64>,
+    spacing: Option<f64>,
 ) -> PyResult<PyTessellation> {
     let backend = Backend::parse(backend)?;
     let ends = options::ends(ends)?;
-    if tolerance.is_some() && samples.is_some() {
+    let modes = [samples.is_some(), tolerance.is_some(), spacing.is_some()];
+    if modes.iter().filter(|&&m| m).count() > 1 {
         return Err(value_error(
-            "samples and tolerance are exclusive: give one (tolerance chooses each segment's samples)",
+            "samples, tolerance and spacing are exclusive: give one (tolerance and spacing choose each segment's samples)",
         ));
     }
     let samples = samples.map(options::samples).transpose()?.unwrap_or(16);
-    let options = options::build(tension, options::alpha(alpha, param)?, samples, tangents, tolerance)?;
+    let options = options::build(tension, options::alpha(alpha, param)?, samples, tangents, (tolerance, spacing))?;
     let mut flat = input::read(points, offsets)?;
     let (parts, ran) = py.detach(|| {
         guarded(|| {
@@ -114,7 +118,7 @@ fn bezier<'py>(
         return Err(value_error("bezier has no GPU path: use backend=\"auto\" or \"cpu\""));
     }
     let ends = options::ends(ends)?;
-    let options = options::build(tension, options::alpha(alpha, param)?, 1, false, None)?;
+    let options = options::build(tension, options::alpha(alpha, param)?, 1, false, (None, None))?;
     let mut flat = input::read(points, offsets)?;
     let (controls, segments) = py.detach(|| {
         guarded(|| {

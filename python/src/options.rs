@@ -60,13 +60,14 @@ pub fn samples(value: &Bound<'_, PyAny>) -> PyResult<u32> {
     }
 }
 
-/// Options with every field set and validated (tension, alpha, samples and tolerance in range).
+/// Options with every field set and validated (tension, alpha, samples, tolerance and spacing in
+/// range).
 pub fn build(
     tension: f64,
     alpha: f32,
     samples: u32,
     tangents: bool,
-    tolerance: Option<f64>,
+    (tolerance, spacing): (Option<f64>, Option<f64>),
 ) -> PyResult<TessellateOptions> {
     let mut options = TessellateOptions::DEFAULT
         .with_tension(tension as f32)
@@ -75,6 +76,9 @@ pub fn build(
         .with_tangents(tangents);
     if let Some(t) = tolerance {
         options = options.with_tolerance(t as f32);
+    }
+    if let Some(d) = spacing {
+        options = options.with_spacing(d as f32);
     }
     // An f64 beyond f32's range rounds to infinity, which validate refuses as it should.
     options.validate().map_err(to_py)?;
