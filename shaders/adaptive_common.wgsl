@@ -30,6 +30,16 @@ struct AdaptiveRecord {
     curve_first_segment: u32,
 }
 
+// Where the output goes (owned by the output).
+struct AdaptiveTarget {
+    // f32 index in the binding of the batch's output point 0.
+    float_offset: u32,
+    // Output points the output holds.
+    capacity: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
 // The segment emits its curve's end point after its samples (the last segment of an open curve).
 const END_POINT: u32 = 1u;
 // The last segment of its curve.

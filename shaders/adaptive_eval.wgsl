@@ -2,15 +2,6 @@
 // batch, one segment per invocation (evaluate_points.wgsl), after the scan has turned the counts
 // into offsets: the points below the output's capacity, so nothing is written past it.
 
-// Where the output goes (owned by the output).
-struct AdaptiveTarget {
-    // f32 index in the binding of the batch's output point 0.
-    float_offset: u32,
-    // Output points the output holds.
-    capacity: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
 
 // The batch's exclusive prefix sums of segment point counts, the total at [segments].
 @group(1) @binding(0) var<storage, read> offsets: array<u32>;

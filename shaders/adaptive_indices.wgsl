@@ -2,12 +2,6 @@
 // invocation: its points below the capacity, and after a curve that fits whole its closing
 // index (closed curves) and the restart.
 
-struct AdaptiveTarget {
-    float_offset: u32,
-    capacity: u32,
-    _pad0: u32,
-    _pad1: u32,
-}
 
 @group(1) @binding(0) var<storage, read> offsets: array<u32>;
 @group(1) @binding(1) var<storage, read_write> indices: array<u32>;

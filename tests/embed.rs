@@ -316,6 +316,17 @@ fn rendered_curve_lights_pixels_on_it_and_not_far_from_it() {
     assert!(lit_count > 300, "the curves are drawn ({lit_count} pixels lit)");
 }
 
+/// A closed ring in the top left corner of a [-1, 1] view, an open arc in the top right and a
+/// closed ring in the bottom right.
+fn corner_curves() -> CurveBatch {
+    let mut batch = CurveBatch::new(Dims::D2);
+    let ring = |cx: f32, cy: f32| [[cx - 0.15, cy], [cx, cy + 0.15], [cx + 0.15, cy], [cx, cy - 0.15]];
+    batch.push_curve(&ring(-0.6, 0.6), Ends::Closed).unwrap();
+    batch.push_curve(&[[0.45f32, 0.5], [0.6, 0.7], [0.75, 0.5]], Ends::Reflect).unwrap();
+    batch.push_curve(&ring(0.6, -0.6), Ends::Closed).unwrap();
+    batch
+}
+
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn separate_curves_stay_separate_strips_in_one_draw() {
@@ -324,11 +335,7 @@ fn separate_curves_stay_separate_strips_in_one_draw() {
     let tessellator = Tessellator::new(device).unwrap();
     // Three small curves in three corners of a [-1, 1] view, none near the origin or each other:
     // a strip restart that does not work joins them (or runs to (0, 0), as on GL without it).
-    let mut batch = CurveBatch::new(Dims::D2);
-    let ring = |cx: f32, cy: f32| [[cx - 0.15, cy], [cx, cy + 0.15], [cx + 0.15, cy], [cx, cy - 0.15]];
-    batch.push_curve(&ring(-0.6, 0.6), Ends::Closed).unwrap();
-    batch.push_curve(&[[0.45f32, 0.5], [0.6, 0.7], [0.75, 0.5]], Ends::Reflect).unwrap();
-    batch.push_curve(&ring(0.6, -0.6), Ends::Closed).unwrap();
+    let batch = corner_curves();
     let options = TessellateOptions::DEFAULT.with_samples(32);
     let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
     let output = tessellator.create_output(device, queue, &prepared).unwrap();
@@ -365,11 +372,7 @@ fn an_adaptive_batch_draws_the_whole_curves_that_fit_from_gpu_written_indices() 
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     // Two rings and an arc far apart in a [-1, 1] view, counted, indexed and drawn by the GPU.
-    let mut batch = CurveBatch::new(Dims::D2);
-    let ring = |cx: f32, cy: f32| [[cx - 0.15, cy], [cx, cy + 0.15], [cx + 0.15, cy], [cx, cy - 0.15]];
-    batch.push_curve(&ring(-0.6, 0.6), Ends::Closed).unwrap();
-    batch.push_curve(&[[0.45f32, 0.5], [0.6, 0.7], [0.75, 0.5]], Ends::Reflect).unwrap();
-    batch.push_curve(&ring(0.6, -0.6), Ends::Closed).unwrap();
+    let batch = corner_curves();
     let options = TessellateOptions::DEFAULT.with_tolerance(1e-4);
     let expected = cpu_points(&batch, &options);
     let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();

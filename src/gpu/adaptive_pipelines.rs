@@ -7,41 +7,31 @@ use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, entry};
 use crate::spline::Dims;
 
-/// The count pass: cardinal math, the shared records, window points, then the count.
-pub const COUNT_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_common.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_count.wgsl")
-);
+/// An adaptive pass's WGSL: cardinal math, the shared records and window points, then `$pass`.
+macro_rules! adaptive_source {
+    ($($pass:literal),+) => {
+        concat!(
+            include_str!("../../shaders/cardinal.wgsl"),
+            "\n",
+            include_str!("../../shaders/adaptive_common.wgsl"),
+            "\n",
+            include_str!("../../shaders/window_points.wgsl"),
+            $("\n", include_str!($pass)),+
+        )
+    };
+}
+
+/// The count pass.
+pub const COUNT_SOURCE: &str = adaptive_source!("../../shaders/adaptive_count.wgsl");
 /// The evaluate pass (points or tangents).
-pub const EVALUATE_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_common.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/evaluate_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_stores.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_eval.wgsl")
+pub const EVALUATE_SOURCE: &str = adaptive_source!(
+    "../../shaders/evaluate_points.wgsl",
+    "../../shaders/adaptive_stores.wgsl",
+    "../../shaders/adaptive_eval.wgsl"
 );
 /// The line-strip indices pass.
-pub const INDICES_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_common.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/adaptive_indices.wgsl")
-);
-/// Status, dispatch and draw arguments.
+pub const INDICES_SOURCE: &str = adaptive_source!("../../shaders/adaptive_indices.wgsl");
+/// The status and the draw arguments.
 pub const DRAW_SOURCE: &str = include_str!("../../shaders/adaptive_draw.wgsl");
 /// The prefix scan.
 pub const SCAN_SOURCE: &str = include_str!("../../shaders/scan.wgsl");

@@ -203,8 +203,8 @@ impl Tessellator {
     /// device this same-topology path does nothing and reports nothing (WebGPU raises no error
     /// for it, and it makes no GPU object that would reveal the loss): the device's lost callback
     /// says so; every call that makes GPU objects returns [`Error::DeviceLost`]. In tolerance mode
-    /// the per-segment counts follow the points, so every update lays the batch out again on the
-    /// host; the topology is the same when every count is.
+    /// the topology is the curves' alone, as in uniform mode: each record counts the samples on
+    /// the GPU (see [`Tessellator::create_output_with_capacity`]).
     pub fn update(
         &self,
         device: &wgpu::Device,
