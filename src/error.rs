@@ -63,6 +63,18 @@ pub enum Error {
         /// The binding limit.
         max: u64,
     },
+    /// A stroke width that is NaN, infinite, zero or negative.
+    #[error("stroke width {0} is not a finite number above 0")]
+    InvalidStrokeWidth(f32),
+    /// A stroke tolerance that is NaN, infinite, zero or negative.
+    #[error("stroke tolerance {0} is not a finite number above 0")]
+    InvalidStrokeTolerance(f32),
+    /// A miter limit that is NaN, infinite or below 1.
+    #[error("miter limit {0} is not a finite number of at least 1")]
+    InvalidMiterLimit(f32),
+    /// Strokes are drawn in the plane: the batch has 3D or 4D points.
+    #[error("strokes are 2D: the curves have {0}-component points (use x, y only)")]
+    StrokeNeeds2d(usize),
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

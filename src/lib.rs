@@ -116,6 +116,7 @@ pub(crate) mod gpu_types;
 pub(crate) mod layout;
 pub mod output;
 pub mod spline;
+pub mod stroke;
 
 /// Internals for this crate's tests and benches (shader sources, the byte layouts shared with
 /// WGSL, chunk planning, the CPU's scalar mirror): not a stable API.
