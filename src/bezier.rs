@@ -44,6 +44,17 @@ impl Beziers {
     pub fn into_parts(self) -> (Vec<f32>, Vec<usize>) {
         (self.controls, self.curve_segments)
     }
+    /// Moves every control point of a 2D set through `f` (an affine map keeps each segment
+    /// exact: a cubic Bézier's image is the Bézier of the mapped points); nothing for 3D or 4D.
+    pub fn map_2d(&mut self, f: impl Fn([f32; 2]) -> [f32; 2]) {
+        if self.dims == Dims::D2 {
+            for p in self.controls.chunks_exact_mut(2) {
+                let [x, y] = f([p[0], p[1]]);
+                p[0] = x;
+                p[1] = y;
+            }
+        }
+    }
     /// B0..B3 of segment `s` (counted over all curves), or `None` past the last.
     pub fn segment(&self, s: usize) -> Option<[&[f32]; 4]> {
         let d = self.dims.count();

@@ -123,6 +123,54 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Backend::Auto, hide_possible_values = true)]
         backend: Backend,
     },
+    /// Draw curves as antialiased strokes (4x MSAA, on the GPU) into a PNG.
+    ///
+    /// The data point (x, y) lands at pixel ((x - x0) / (x1 - x0) * W, (y1 - y) / (y1 - y0) * H)
+    /// for --view x0,y0,x1,y1 and --size WxH (y up; pixel (i, j) covers [i, i+1) x [j, j+1)).
+    /// The input streams like tessellate's; 2D curves only.
+    Render {
+        /// Input file; `-` or nothing reads stdin.
+        input: Option<PathBuf>,
+        /// The PNG to write (written whole or not at all).
+        #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
+        output: PathBuf,
+        /// Input format (instead of the input's extension): csv, json or npz.
+        #[arg(long, value_enum, value_parser = parse_input_format)]
+        from: Option<Format>,
+        /// Stroke width in pixels.
+        #[arg(long, default_value_t = 2.0, value_parser = cli::render::parse_pixels)]
+        width: f32,
+        /// Image size WxH in pixels (default: 1024 wide, the height fitted to the view's aspect).
+        #[arg(long, value_parser = cli::render::parse_size)]
+        size: Option<[u32; 2]>,
+        /// The data rectangle shown, X0,Y0,X1,Y1 (default: every curve's bounds plus a margin,
+        /// widened to the image's aspect).
+        #[arg(long, value_parser = cli::render::parse_view, allow_hyphen_values = true)]
+        view: Option<[f64; 4]>,
+        /// How pieces meet where the tangent jumps: miter, bevel or round.
+        #[arg(long, default_value = "round")]
+        join: cardinal_tess::stroke::LineJoin,
+        /// Both ends of open curves: butt, square or round.
+        #[arg(long, default_value = "round")]
+        cap: cardinal_tess::stroke::LineCap,
+        /// The longest miter as a ratio to the width (at least 1).
+        #[arg(long, default_value_t = 4.0, value_parser = cli::render::parse_miter_limit)]
+        miter_limit: f32,
+        /// How far the stroke's outline may stray from the true one, in pixels.
+        #[arg(long, default_value_t = 0.1, value_parser = cli::render::parse_pixels)]
+        tolerance: f32,
+        /// Stroke colour, CSS hex (#rrggbb, #rgb or #rrggbbaa).
+        #[arg(long, default_value = "#000000", value_parser = cli::render::parse_color)]
+        color: [f32; 4],
+        /// Background colour, CSS hex.
+        #[arg(long, default_value = "#ffffff", value_parser = cli::render::parse_color)]
+        background: [f32; 4],
+        /// No summary on stderr: only errors.
+        #[arg(short, long)]
+        quiet: bool,
+        #[command(flatten)]
+        curve: CurveArgs,
+    },
     /// List the GPU adapters, the one chosen and its limits.
     Info,
     /// Benchmark the GPU against the CPU and the memory-fill limit on this machine.
@@ -250,6 +298,42 @@ fn main() -> ExitCode {
             let to = bezier_output(&output, to, backend);
             let (ends, options) = (curve.ends, curve.options());
             cli::bezier::run(cli::bezier::Args { input, from, output, to, ends, options, quiet })
+        }
+        Command::Render {
+            input,
+            output,
+            from,
+            width,
+            size,
+            view,
+            join,
+            cap,
+            miter_limit,
+            tolerance,
+            color,
+            background,
+            quiet,
+            curve,
+        } => {
+            check_input_format(&input, from);
+            let (options, ends) = (curve.options(), curve.ends);
+            cli::render::run(cli::render::Args {
+                input,
+                output,
+                from,
+                options,
+                ends,
+                width,
+                size,
+                view,
+                join,
+                cap,
+                miter_limit,
+                tolerance,
+                color,
+                background,
+                quiet,
+            })
         }
         Command::Info => cli::info::run(),
         Command::Bench { json, svg, max_points } => cli::bench::run(cli::bench::Args { json, svg, max_points }),

@@ -9,6 +9,7 @@ pub mod info;
 pub mod output_file;
 pub mod pipeline;
 pub mod progress;
+pub mod render;
 pub mod stdout;
 pub mod svg;
 pub mod tessellate;

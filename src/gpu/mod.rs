@@ -16,6 +16,7 @@ pub mod preview;
 mod readback;
 pub mod requirements;
 pub(crate) mod store_limit;
+pub mod stroke_draw;
 mod tessellator;
 
 pub use crate::gpu_types::{
@@ -25,6 +26,7 @@ pub use context::{GpuContext, adapter_candidates, create_instance, preferred_bac
 pub use headless::{GpuTessellator, Pending};
 pub use output::GpuOutput;
 pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
+pub use stroke_draw::{StrokeCanvas, StrokeRenderer, stroke_vertex_buffer_layout};
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
 };

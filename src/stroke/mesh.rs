@@ -101,7 +101,7 @@ pub enum RunStart {
 }
 
 /// How a run of segments ends.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum RunEnd {
     /// With the end cap of the options.
     Cap,
@@ -109,6 +109,19 @@ pub enum RunEnd {
     Open,
     /// The run is a closed curve (use with [`RunStart::Closed`]).
     Closed,
+    /// Nothing at the end but a join to this direction (`None`: none) when it differs: the last
+    /// piece of a closed curve cut into pieces, joined to its first piece's start direction.
+    Join(Option<[f32; 2]>),
+}
+
+/// The tangent directions a run starts and ends with (`None` for a run of points only): what a
+/// following piece's [`RunStart::After`] and a closed curve's [`RunEnd::Join`] take.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RunDirections {
+    /// At its first point.
+    pub first: Option<[f32; 2]>,
+    /// At its last point.
+    pub last: Option<[f32; 2]>,
 }
 
 /// The deepest halving of a step to bound the tangent's turn on it (2^-14 of the step): deeper
@@ -225,8 +238,7 @@ impl Stroker {
 
     /// Appends the stroke of one run of consecutive Bézier segments (each B0..B3, the next
     /// starting where one ends) to `mesh`; `first_segment` numbers its first segment and `curve`
-    /// its curve in the vertices. Returns the tangent direction at its end, for a following
-    /// piece's [`RunStart::After`].
+    /// its curve in the vertices. Returns its tangent directions at both ends.
     pub fn add_run(
         &mut self,
         mesh: &mut StrokeMesh,
@@ -235,7 +247,7 @@ impl Stroker {
         curve: u32,
         start: RunStart,
         end: RunEnd,
-    ) -> Option<[f32; 2]> {
+    ) -> RunDirections {
         let mut first: Option<Pair> = None;
         let mut last: Option<Pair> = None;
         let mut last_cubic = None;
@@ -275,7 +287,7 @@ impl Stroker {
                 self.cap(mesh, at, Vec2::X, self.start_cap, curve, segment, 0.0);
                 self.cap(mesh, at, -Vec2::X, self.end_cap, curve, segment, 0.0);
             }
-            return None;
+            return RunDirections::default();
         };
         let cubic = last_cubic.expect("a segment was stroked");
         match end {
@@ -296,14 +308,17 @@ impl Stroker {
             }
             RunEnd::Closed => self.join(mesh, last.point, last.dir, first.dir, curve, cubic.segment, 1.0),
             RunEnd::Cap => self.cap(mesh, last.point, last.dir, self.end_cap, curve, cubic.segment, 1.0),
-            RunEnd::Open => {}
+            RunEnd::Join(Some(to)) if !self.continues(last.dir, Vec2::from_array(to)) => {
+                self.join(mesh, last.point, last.dir, Vec2::from_array(to), curve, cubic.segment, 1.0)
+            }
+            RunEnd::Open | RunEnd::Join(_) => {}
         }
         if start == RunStart::Cap {
             let segment =
                 first_segment + segments.iter().position(|p| !Cubic::new(p, 0).is_point()).unwrap_or(0) as u32;
             self.cap(mesh, first.point, -first.dir, self.start_cap, curve, segment, 0.0);
         }
-        Some(last.dir.to_array())
+        RunDirections { first: Some(first.dir.to_array()), last: Some(last.dir.to_array()) }
     }
 
     /// Whether going from direction `a` to `b` needs no join: within the tolerance's share.

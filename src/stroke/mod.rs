@@ -35,7 +35,7 @@
 
 mod mesh;
 
-pub use mesh::{RunEnd, RunStart, StrokeMesh, StrokeVertex, Stroker, stroke_beziers, tessellate};
+pub use mesh::{RunDirections, RunEnd, RunStart, StrokeMesh, StrokeVertex, Stroker, stroke_beziers, tessellate};
 
 use crate::error::{Error, Result};
 

@@ -1,0 +1,309 @@
+//! `cardinal-tess render`: curves in (CSV, JSON, NPZ), an antialiased PNG out. The input
+//! streams chunk by chunk (long curves in pieces, joined across the cuts): each chunk is
+//! converted exactly to Béziers, mapped to pixels, stroked on the CPU and drawn on the GPU
+//! through a render pipeline with 4x MSAA into one target, so memory stays bounded. Without
+//! --view the input is read twice (the first time for its bounds); stdin is then spooled to an
+//! unnamed scratch file.
+
+use std::io::{Seek, Write};
+use std::path::{Path, PathBuf};
+
+use cardinal_tess::bezier::to_bezier;
+use cardinal_tess::gpu::{GpuContext, StrokeCanvas};
+use cardinal_tess::stroke::{LineCap, LineJoin, RunEnd, RunStart, StrokeMesh, StrokeOptions, Stroker};
+use cardinal_tess::{Dims, Ends, TessellateOptions};
+
+use crate::cli;
+use crate::cli::formats::chunk::BytesRead;
+use crate::cli::formats::{self, ChunkBudget, ChunkReader, Format, Source};
+use crate::cli::output_file;
+
+pub struct Args {
+    pub input: Option<PathBuf>,
+    pub output: PathBuf,
+    pub from: Option<Format>,
+    pub options: TessellateOptions,
+    pub ends: Ends,
+    pub width: f32,
+    pub size: Option<[u32; 2]>,
+    pub view: Option<[f64; 4]>,
+    pub join: LineJoin,
+    pub cap: LineCap,
+    pub miter_limit: f32,
+    pub tolerance: f32,
+    pub color: [f32; 4],
+    pub background: [f32; 4],
+    pub quiet: bool,
+}
+
+/// The widest side `--size` takes (and so the default width's cap); the pixel count is also
+/// capped by [`StrokeCanvas::MAX_PIXELS`].
+pub const MAX_SIDE: u32 = 16384;
+/// The image width without --size.
+const DEFAULT_WIDTH: u32 = 1024;
+
+/// `WxH`, each side 1..=16384 and at most 2^25 pixels in all.
+pub fn parse_size(text: &str) -> Result<[u32; 2], String> {
+    let bad = || format!("`{text}` is not a size WxH (such as 1024x768)");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (u32, u32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
+    if !(1..=MAX_SIDE).contains(&w) || !(1..=MAX_SIDE).contains(&h) {
+        return Err(format!("size {w}x{h}: each side must be 1..={MAX_SIDE} pixels"));
+    }
+    if u64::from(w) * u64::from(h) > StrokeCanvas::MAX_PIXELS {
+        return Err(format!("size {w}x{h} is more than {} pixels", StrokeCanvas::MAX_PIXELS));
+    }
+    Ok([w, h])
+}
+
+/// `X0,Y0,X1,Y1`, finite, with x1 > x0 and y1 > y0.
+pub fn parse_view(text: &str) -> Result<[f64; 4], String> {
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| v.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("`{text}` is not a view X0,Y0,X1,Y1 of four finite numbers"))?;
+    let [x0, y0, x1, y1] = values[..] else {
+        return Err(format!("`{text}` is not a view X0,Y0,X1,Y1 of four finite numbers"));
+    };
+    if !(x1 > x0 && y1 > y0) || !((x1 - x0).is_finite() && (y1 - y0).is_finite()) {
+        return Err(format!("view {text}: x1 must exceed x0 and y1 exceed y0"));
+    }
+    Ok([x0, y0, x1, y1])
+}
+
+/// A CSS hex colour: `#rgb`, `#rrggbb` or `#rrggbbaa` (the `#` optional), as RGBA in 0..=1.
+pub fn parse_color(text: &str) -> Result<[f32; 4], String> {
+    let bad = || format!("`{text}` is not a colour #rrggbb (CSS hex, such as #1f77b4)");
+    let hex = text.strip_prefix('#').unwrap_or(text);
+    if !hex.bytes().all(|b| b.is_ascii_hexdigit()) {
+        return Err(bad());
+    }
+    let digit = |i: usize| u8::from_str_radix(&hex[i..i + 1], 16).map_err(|_| bad());
+    let byte = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).map_err(|_| bad());
+    let rgba = match hex.len() {
+        3 => [digit(0)? * 17, digit(1)? * 17, digit(2)? * 17, 255],
+        6 => [byte(0)?, byte(2)?, byte(4)?, 255],
+        8 => [byte(0)?, byte(2)?, byte(4)?, byte(6)?],
+        _ => return Err(bad()),
+    };
+    Ok(rgba.map(|v| f32::from(v) / 255.0))
+}
+
+/// A stroke width or tolerance in pixels: finite, above 0.
+pub fn parse_pixels(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    if !(v.is_finite() && v > 0.0) {
+        return Err(format!("{text} is not a finite number of pixels above 0"));
+    }
+    Ok(v)
+}
+
+/// A miter limit: finite, at least 1.
+pub fn parse_miter_limit(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    StrokeOptions::DEFAULT.with_miter_limit(v).validate().map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
+/// Input chunks of about this many output bytes: small, since each chunk's mesh is made whole.
+const CHUNK_BYTES: u64 = 4 << 20;
+
+fn open(from: Format, source: &Source, ends: Ends, read: &BytesRead) -> Result<Box<dyn ChunkReader>, String> {
+    let budget = ChunkBudget { output_bytes: CHUNK_BYTES, samples: 16, tangents: false };
+    formats::open_reader(from, source, ends, budget, read)
+}
+
+fn check_2d(dims: Dims, source: &Source) -> Result<(), String> {
+    if dims != Dims::D2 {
+        return Err(format!(
+            "{}: render draws 2D curves, but the input has {}-component points",
+            source.name,
+            dims.count()
+        ));
+    }
+    Ok(())
+}
+
+/// The bounds (x0, y0, x1, y1) of every curve: of its Bézier control points, which hold it.
+fn bounds(mut reader: Box<dyn ChunkReader>, args: &Args, source: &Source) -> Result<Option<[f64; 4]>, String> {
+    let mut b: Option<[f64; 4]> = None;
+    while let Some(chunk) = reader.next_chunk()? {
+        check_2d(chunk.batch.dims(), source)?;
+        let beziers = to_bezier(&chunk.batch, &args.options).map_err(|e| e.to_string())?;
+        for s in 0..beziers.len() {
+            for p in beziers.segment(s).expect("in range") {
+                let (x, y) = (f64::from(p[0]), f64::from(p[1]));
+                let r = b.get_or_insert([x, y, x, y]);
+                *r = [r[0].min(x), r[1].min(y), r[2].max(x), r[3].max(y)];
+            }
+        }
+        // A curve of one point still has its point.
+        for p in chunk.batch.coords().chunks_exact(2) {
+            let (x, y) = (f64::from(p[0]), f64::from(p[1]));
+            let r = b.get_or_insert([x, y, x, y]);
+            *r = [r[0].min(x), r[1].min(y), r[2].max(x), r[3].max(y)];
+        }
+    }
+    Ok(b)
+}
+
+/// The view and the image size: the flags, else the bounds plus a 5% margin (and the stroke's
+/// half width), widened to the image's aspect; the height fits the view's aspect without --size.
+fn frame(args: &Args, bounds: Option<[f64; 4]>) -> Result<([f64; 4], [u32; 2]), String> {
+    if let Some(view) = args.view {
+        let size = args.size.unwrap_or_else(|| {
+            let h = (f64::from(DEFAULT_WIDTH) * (view[3] - view[1]) / (view[2] - view[0])).round();
+            [DEFAULT_WIDTH, h.clamp(1.0, f64::from(MAX_SIDE)) as u32]
+        });
+        return Ok((view, size));
+    }
+    let [x0, y0, x1, y1] = bounds.unwrap_or([-1.0, -1.0, 1.0, 1.0]);
+    let extent = (x1 - x0).max(y1 - y0);
+    let extent = if extent > 0.0 { extent } else { 2.0 * x0.abs().max(y0.abs()).max(1.0) };
+    let margin = 0.05 * extent;
+    let (mut w, mut h) = ((x1 - x0) + 2.0 * margin, (y1 - y0) + 2.0 * margin);
+    let size = match args.size {
+        Some(size) => size,
+        None => {
+            let height = (f64::from(DEFAULT_WIDTH) * h / w).round().clamp(1.0, f64::from(MAX_SIDE));
+            [DEFAULT_WIDTH, height as u32]
+        }
+    };
+    // The stroke's half width in pixels, as data units, on top of the margin.
+    let pad = f64::from(args.width) * 0.5 * (w / f64::from(size[0])).max(h / f64::from(size[1]));
+    w += 2.0 * pad;
+    h += 2.0 * pad;
+    // Widen one side to the image's aspect, centred.
+    let aspect = f64::from(size[0]) / f64::from(size[1]);
+    if w / h < aspect { w = h * aspect } else { h = w / aspect }
+    let (cx, cy) = ((x0 + x1) * 0.5, (y0 + y1) * 0.5);
+    let view = [cx - w * 0.5, cy - h * 0.5, cx + w * 0.5, cy + h * 0.5];
+    if !view.iter().all(|v| v.is_finite()) || !(view[2] > view[0] && view[3] > view[1]) {
+        return Err("the curves' bounds give no view: pass --view".to_string());
+    }
+    Ok((view, size))
+}
+
+/// Copies stdin to an unnamed scratch file, for the second reading.
+fn spool_stdin() -> Result<std::fs::File, String> {
+    let dir = std::env::temp_dir();
+    let path = dir.join(format!("cardinal-tess-render-{}.tmp", std::process::id()));
+    let mut file = std::fs::OpenOptions::new()
+        .read(true)
+        .write(true)
+        .create_new(true)
+        .open(&path)
+        .map_err(|e| format!("cannot make a scratch file in {}: {e}", dir.display()))?;
+    let _ = std::fs::remove_file(&path);
+    std::io::copy(&mut std::io::stdin().lock(), &mut file).map_err(|e| format!("cannot read stdin: {e}"))?;
+    file.flush().and_then(|_| file.rewind()).map_err(|e| format!("cannot spool stdin: {e}"))?;
+    Ok(file)
+}
+
+pub fn run(args: Args) -> Result<(), String> {
+    let stroke = StrokeOptions::DEFAULT
+        .with_width(args.width)
+        .with_join(args.join)
+        .with_caps(args.cap)
+        .with_miter_limit(args.miter_limit)
+        .with_tolerance(args.tolerance);
+    stroke.validate().map_err(|e| e.to_string())?;
+    let mut source = Source::new(args.input.as_deref());
+    let from = Format::choose(args.from, source.path.as_deref());
+    // Without --view, stdin is read twice from a spooled copy (at /dev/fd/N).
+    let spooled = match (&args.view, &source.path) {
+        (None, None) => Some(spool_stdin()?),
+        _ => None,
+    };
+    if let Some(file) = &spooled {
+        use std::os::fd::AsRawFd;
+        let name = source.name.clone();
+        source = Source::new(Some(Path::new(&format!("/dev/fd/{}", file.as_raw_fd()))));
+        source.name = name;
+    }
+    let read = BytesRead::default();
+    let b = match args.view {
+        Some(_) => None,
+        None => bounds(open(from, &source, args.ends, &read)?, &args, &source)?,
+    };
+    if let Some(file) = &spooled {
+        let mut file = file;
+        file.rewind().map_err(|e| format!("cannot reread stdin's copy: {e}"))?;
+    }
+    let (view, size) = frame(&args, b)?;
+    let context = GpuContext::new().map_err(|e| format!("render draws on the GPU: {e}"))?;
+    let (device, queue) = (context.device(), context.queue());
+    let mut canvas = StrokeCanvas::new(device, queue, size, args.background, args.color).map_err(|e| match e {
+        cardinal_tess::Error::ImageSize { width, height, max } => format!(
+            "a {width}x{height} image is larger than this GPU draws in one piece ({max} pixels a side, {} pixels in all): pass a smaller --size",
+            StrokeCanvas::MAX_PIXELS
+        ),
+        e => e.to_string(),
+    })?;
+    let mut reader = open(from, &source, args.ends, &read)?;
+    let (sx, sy) = (f64::from(size[0]) / (view[2] - view[0]), f64::from(size[1]) / (view[3] - view[1]));
+    let to_pixels = |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy) as f32];
+    let mut stroker = Stroker::new(&stroke).map_err(|e| e.to_string())?;
+    let mut mesh = StrokeMesh::new();
+    let mut segments: Vec<[[f32; 2]; 4]> = Vec::new();
+    // The cut curve going on: its last piece's end direction and its first piece's start.
+    let (mut carried, mut first_dir) = (None, None);
+    let (mut curves, mut triangles) = (0u64, 0u64);
+    while let Some(chunk) = reader.next_chunk()? {
+        check_2d(chunk.batch.dims(), &source)?;
+        let mut beziers = to_bezier(&chunk.batch, &args.options).map_err(|e| e.to_string())?;
+        beziers.map_2d(to_pixels);
+        mesh.clear();
+        let offsets = beziers.curve_segments().to_vec();
+        let closed = chunk.ends == Ends::Closed;
+        for c in 0..chunk.batch.len() {
+            segments.clear();
+            for s in offsets[c]..offsets[c + 1] {
+                let b = beziers.segment(s).expect("in range");
+                segments.push(std::array::from_fn(|i| [b[i][0], b[i][1]]));
+            }
+            let (starts, ends_here) = (chunk.starts(c), chunk.ends_here(c));
+            let (start, end) = match (starts, ends_here, closed) {
+                (true, true, true) => (RunStart::Closed, RunEnd::Closed),
+                (true, true, false) => (RunStart::Cap, RunEnd::Cap),
+                (true, false, true) => (RunStart::After(None), RunEnd::Open),
+                (true, false, false) => (RunStart::Cap, RunEnd::Open),
+                (false, false, _) => (RunStart::After(carried), RunEnd::Open),
+                (false, true, true) => (RunStart::After(carried), RunEnd::Join(first_dir)),
+                (false, true, false) => (RunStart::After(carried), RunEnd::Cap),
+            };
+            let dirs = stroker.add_run(&mut mesh, &segments, offsets[c] as u32, c as u32, start, end);
+            if starts {
+                first_dir = dirs.first;
+            }
+            carried = dirs.last.or(carried);
+            curves += u64::from(ends_here);
+        }
+        triangles += mesh.triangle_count() as u64;
+        canvas.draw(device, queue, &mesh).map_err(|e| e.to_string())?;
+    }
+    let image = canvas.finish(device, queue).map_err(|e| e.to_string())?;
+    output_file::write_atomically(&args.output, |w| {
+        let mut encoder = png::Encoder::new(w, image.width, image.height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        writer.write_image_data(&image.rgba).map_err(std::io::Error::other)?;
+        writer.finish().map_err(std::io::Error::other)
+    })?;
+    if !args.quiet {
+        let info = context.adapter_info();
+        eprintln!(
+            "cardinal-tess: {} -> {} ({}x{}, {} triangles) on the GPU {} ({:?})",
+            cli::count(curves, "curve"),
+            args.output.display(),
+            size[0],
+            size[1],
+            triangles,
+            info.name,
+            info.backend
+        );
+    }
+    Ok(())
+}

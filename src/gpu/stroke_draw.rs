@@ -1,0 +1,299 @@
+//! Drawing stroke meshes ([`crate::stroke::StrokeMesh`]) through a real render pipeline: the
+//! vertex layout for a caller's own pipeline, a flat-colour [`StrokeRenderer`], and a headless
+//! [`StrokeCanvas`] with 4x MSAA that takes meshes chunk after chunk and reads back an image
+//! (what `cardinal-tess render` draws with).
+
+use crate::error::{Error, Result};
+use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::preview::{Image, read_buffer};
+use crate::stroke::{StrokeMesh, StrokeVertex};
+
+/// The stroke shader (flat colour; coverage from the triangles and MSAA).
+pub const STROKE_DRAW_SOURCE: &str = include_str!("../../shaders/stroke_draw.wgsl");
+
+/// The sample count the canvas renders with.
+pub const STROKE_SAMPLES: u32 = 4;
+
+const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
+    0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Uint32, 4 => Uint32
+];
+
+/// The vertex buffer layout of a [`StrokeVertex`] buffer: location 0 the position (`vec2<f32>`),
+/// 1 the signed distance across (`f32`), 2 u (`f32`), 3 the segment (`u32`), 4 the curve (`u32`);
+/// a shader takes the locations it uses. Draw as a triangle list with `u32` indices.
+pub fn stroke_vertex_buffer_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<StrokeVertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &STROKE_ATTRIBUTES,
+    }
+}
+
+/// The view uniform. Keep in sync with `View` in shaders/stroke_draw.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+struct StrokeView {
+    scale: [f32; 2],
+    offset: [f32; 2],
+    color: [f32; 4],
+}
+
+/// Draws stroke meshes in one flat colour into targets of one format and sample count.
+#[derive(Debug)]
+pub struct StrokeRenderer {
+    pipeline: wgpu::RenderPipeline,
+    view: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+}
+
+impl StrokeRenderer {
+    /// A renderer into `format` targets with `sample_count` samples a pixel.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Result<Self> {
+        scoped(device, Probe::Always, || {
+            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("cardinal-tess stroke shader"),
+                source: wgpu::ShaderSource::Wgsl(STROKE_DRAW_SOURCE.into()),
+            });
+            let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("cardinal-tess stroke bind group layout"),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                }],
+            });
+            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("cardinal-tess stroke layout"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+            let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                label: Some("cardinal-tess stroke pipeline"),
+                layout: Some(&pipeline_layout),
+                vertex: wgpu::VertexState {
+                    module: &module,
+                    entry_point: Some("vs_main"),
+                    compilation_options: Default::default(),
+                    buffers: &[Some(stroke_vertex_buffer_layout())],
+                },
+                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, ..Default::default() },
+                depth_stencil: None,
+                multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
+                fragment: Some(wgpu::FragmentState {
+                    module: &module,
+                    entry_point: Some("fs_main"),
+                    compilation_options: Default::default(),
+                    targets: &[Some(format.into())],
+                }),
+                multiview_mask: None,
+                cache: None,
+            });
+            let view = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cardinal-tess stroke view"),
+                size: size_of::<StrokeView>() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("cardinal-tess stroke bind group"),
+                layout: &layout,
+                entries: &[wgpu::BindGroupEntry { binding: 0, resource: view.as_entire_binding() }],
+            });
+            Ok(StrokeRenderer { pipeline, view, bind_group })
+        })
+    }
+
+    /// Maps positions to clip space as `ndc = position * scale + offset`, and sets the colour
+    /// (RGBA in 0..=1, written to the target as it is).
+    pub fn set_view(&self, queue: &wgpu::Queue, scale: [f32; 2], offset: [f32; 2], color: [f32; 4]) {
+        queue.write_buffer(&self.view, 0, bytemuck::bytes_of(&StrokeView { scale, offset, color }));
+    }
+
+    /// Draws `index_count` indices of a mesh uploaded to `vertices` and `indices`.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, vertices: &wgpu::Buffer, indices: &wgpu::Buffer, index_count: u32) {
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..index_count, 0, 0..1);
+    }
+}
+
+/// A headless RGBA8 image drawn with 4x MSAA, mesh after mesh: meshes are in pixel
+/// coordinates (x right, y down, pixel (i, j) covering [i, i+1) x [j, j+1)).
+#[derive(Debug)]
+pub struct StrokeCanvas {
+    width: u32,
+    height: u32,
+    msaa: wgpu::Texture,
+    resolved: wgpu::Texture,
+    renderer: StrokeRenderer,
+    vertices: Option<wgpu::Buffer>,
+    indices: Option<wgpu::Buffer>,
+    background: wgpu::Color,
+    cleared: bool,
+}
+
+impl StrokeCanvas {
+    /// The largest image the canvas makes, in pixels (its MSAA target then takes 512 MiB).
+    pub const MAX_PIXELS: u64 = 1 << 25;
+
+    /// A `width` x `height` canvas of `background`, strokes in `color` (RGBA in 0..=1); refuses
+    /// sizes past the device's texture limit or [`StrokeCanvas::MAX_PIXELS`].
+    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, size: [u32; 2], background: [f32; 4], color: [f32; 4]) -> Result<Self> {
+        let [width, height] = size;
+        let max = device.limits().max_texture_dimension_2d;
+        if !(1..=max).contains(&width) || !(1..=max).contains(&height) || u64::from(width) * u64::from(height) > Self::MAX_PIXELS {
+            return Err(Error::ImageSize { width, height, max });
+        }
+        let format = wgpu::TextureFormat::Rgba8Unorm;
+        let renderer = StrokeRenderer::new(device, format, STROKE_SAMPLES)?;
+        renderer.set_view(queue, [2.0 / width as f32, -2.0 / height as f32], [-1.0, 1.0], color);
+        let (msaa, resolved) = scoped(device, Probe::Always, || {
+            let texture = |label, samples, usage| {
+                device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                })
+            };
+            let msaa = texture("cardinal-tess stroke msaa target", STROKE_SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT);
+            let resolved = texture(
+                "cardinal-tess stroke resolved target",
+                1,
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            );
+            Ok((msaa, resolved))
+        })?;
+        let [r, g, b, a] = background.map(f64::from);
+        Ok(StrokeCanvas {
+            width,
+            height,
+            msaa,
+            resolved,
+            renderer,
+            vertices: None,
+            indices: None,
+            background: wgpu::Color { r, g, b, a },
+            cleared: false,
+        })
+    }
+
+    /// The load operation of the next pass: clear the first time, keep afterwards.
+    fn load(&mut self) -> wgpu::LoadOp<wgpu::Color> {
+        if std::mem::replace(&mut self.cleared, true) { wgpu::LoadOp::Load } else { wgpu::LoadOp::Clear(self.background) }
+    }
+
+    /// Uploads `mesh` (into buffers kept and grown as needed) and draws it; submits.
+    pub fn draw(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, mesh: &StrokeMesh) -> Result<()> {
+        if mesh.indices.is_empty() {
+            return Ok(());
+        }
+        let vertex_bytes: &[u8] = bytemuck::cast_slice(&mesh.vertices);
+        let index_bytes: &[u8] = bytemuck::cast_slice(&mesh.indices);
+        let max = device.limits().max_buffer_size;
+        for needed in [vertex_bytes.len() as u64, index_bytes.len() as u64] {
+            if needed > max {
+                return Err(Error::BufferTooLarge { needed, max });
+            }
+        }
+        let load = self.load();
+        scoped(device, Probe::Always, || {
+            let grow = |slot: &mut Option<wgpu::Buffer>, bytes: &[u8], usage, label| {
+                if slot.as_ref().is_none_or(|b| b.size() < bytes.len() as u64) {
+                    let size = (bytes.len() as u64).next_power_of_two().min(max).max(bytes.len() as u64);
+                    *slot = Some(device.create_buffer(&wgpu::BufferDescriptor {
+                        label: Some(label),
+                        size,
+                        usage: usage | wgpu::BufferUsages::COPY_DST,
+                        mapped_at_creation: false,
+                    }));
+                }
+                let buffer = slot.as_ref().expect("made above");
+                queue.write_buffer(buffer, 0, bytes);
+                buffer.clone()
+            };
+            let vertices = grow(&mut self.vertices, vertex_bytes, wgpu::BufferUsages::VERTEX, "cardinal-tess stroke vertices");
+            let indices = grow(&mut self.indices, index_bytes, wgpu::BufferUsages::INDEX, "cardinal-tess stroke indices");
+            let view = self.msaa.create_view(&Default::default());
+            let mut encoder = device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess stroke encoder") });
+            {
+                let mut pass = begin_pass(&mut encoder, &view, None, load);
+                self.renderer.draw(&mut pass, &vertices, &indices, mesh.indices.len() as u32);
+            }
+            queue.submit([encoder.finish()]);
+            Ok(())
+        })
+    }
+
+    /// Resolves the samples and reads the image back.
+    pub fn finish(mut self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Image> {
+        let (width, height) = (self.width, self.height);
+        let bytes_per_row = (width * 4).next_multiple_of(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT);
+        let load = self.load();
+        let readback = scoped(device, Probe::Always, || {
+            let readback = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("cardinal-tess stroke readback"),
+                size: u64::from(bytes_per_row) * u64::from(height),
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let (view, resolved) = (self.msaa.create_view(&Default::default()), self.resolved.create_view(&Default::default()));
+            let mut encoder = device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess stroke resolve") });
+            drop(begin_pass(&mut encoder, &view, Some(&resolved), load));
+            encoder.copy_texture_to_buffer(
+                self.resolved.as_image_copy(),
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &readback,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(bytes_per_row),
+                        rows_per_image: Some(height),
+                    },
+                },
+                wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
+            );
+            queue.submit([encoder.finish()]);
+            Ok(readback)
+        })?;
+        let bytes = read_buffer(device, &readback)?;
+        let mut rgba = Vec::with_capacity(width as usize * height as usize * 4);
+        for row in bytes.chunks_exact(bytes_per_row as usize) {
+            rgba.extend_from_slice(&row[..(width * 4) as usize]);
+        }
+        Ok(Image { width, height, rgba })
+    }
+}
+
+fn begin_pass<'e>(
+    encoder: &'e mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    resolve_target: Option<&wgpu::TextureView>,
+    load: wgpu::LoadOp<wgpu::Color>,
+) -> wgpu::RenderPass<'e> {
+    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("cardinal-tess stroke pass"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view,
+            depth_slice: None,
+            resolve_target,
+            ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes: None,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    })
+}
