@@ -176,7 +176,11 @@ fn frame(args: &Args, bounds: Option<[f64; 4]>) -> Result<([f64; 4], [u32; 2]), 
     h += 2.0 * pad;
     // Widen one side to the image's aspect, centred.
     let aspect = f64::from(size[0]) / f64::from(size[1]);
-    if w / h < aspect { w = h * aspect } else { h = w / aspect }
+    if w / h < aspect {
+        w = h * aspect
+    } else {
+        h = w / aspect
+    }
     let (cx, cy) = ((x0 + x1) * 0.5, (y0 + y1) * 0.5);
     let view = [cx - w * 0.5, cy - h * 0.5, cx + w * 0.5, cy + h * 0.5];
     if !view.iter().all(|v| v.is_finite()) || !(view[2] > view[0] && view[3] > view[1]) {
@@ -243,7 +247,8 @@ pub fn run(args: Args) -> Result<(), String> {
     })?;
     let mut reader = open(from, &source, args.ends, &read)?;
     let (sx, sy) = (f64::from(size[0]) / (view[2] - view[0]), f64::from(size[1]) / (view[3] - view[1]));
-    let to_pixels = |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy) as f32];
+    let to_pixels =
+        |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy) as f32];
     let mut stroker = Stroker::new(&stroke).map_err(|e| e.to_string())?;
     let mut mesh = StrokeMesh::new();
     let mut segments: Vec<[[f32; 2]; 4]> = Vec::new();

@@ -81,7 +81,10 @@ impl StrokeRenderer {
                     compilation_options: Default::default(),
                     buffers: &[Some(stroke_vertex_buffer_layout())],
                 },
-                primitive: wgpu::PrimitiveState { topology: wgpu::PrimitiveTopology::TriangleList, ..Default::default() },
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    ..Default::default()
+                },
                 depth_stencil: None,
                 multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
                 fragment: Some(wgpu::FragmentState {
@@ -115,7 +118,13 @@ impl StrokeRenderer {
     }
 
     /// Draws `index_count` indices of a mesh uploaded to `vertices` and `indices`.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, vertices: &wgpu::Buffer, indices: &wgpu::Buffer, index_count: u32) {
+    pub fn draw(
+        &self,
+        pass: &mut wgpu::RenderPass<'_>,
+        vertices: &wgpu::Buffer,
+        indices: &wgpu::Buffer,
+        index_count: u32,
+    ) {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, vertices.slice(..));
@@ -145,10 +154,19 @@ impl StrokeCanvas {
 
     /// A `width` x `height` canvas of `background`, strokes in `color` (RGBA in 0..=1); refuses
     /// sizes past the device's texture limit or [`StrokeCanvas::MAX_PIXELS`].
-    pub fn new(device: &wgpu::Device, queue: &wgpu::Queue, size: [u32; 2], background: [f32; 4], color: [f32; 4]) -> Result<Self> {
+    pub fn new(
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        size: [u32; 2],
+        background: [f32; 4],
+        color: [f32; 4],
+    ) -> Result<Self> {
         let [width, height] = size;
         let max = device.limits().max_texture_dimension_2d;
-        if !(1..=max).contains(&width) || !(1..=max).contains(&height) || u64::from(width) * u64::from(height) > Self::MAX_PIXELS {
+        if !(1..=max).contains(&width)
+            || !(1..=max).contains(&height)
+            || u64::from(width) * u64::from(height) > Self::MAX_PIXELS
+        {
             return Err(Error::ImageSize { width, height, max });
         }
         let format = wgpu::TextureFormat::Rgba8Unorm;
@@ -167,7 +185,8 @@ impl StrokeCanvas {
                     view_formats: &[],
                 })
             };
-            let msaa = texture("cardinal-tess stroke msaa target", STROKE_SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT);
+            let msaa =
+                texture("cardinal-tess stroke msaa target", STROKE_SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT);
             let resolved = texture(
                 "cardinal-tess stroke resolved target",
                 1,
@@ -191,7 +210,11 @@ impl StrokeCanvas {
 
     /// The load operation of the next pass: clear the first time, keep afterwards.
     fn load(&mut self) -> wgpu::LoadOp<wgpu::Color> {
-        if std::mem::replace(&mut self.cleared, true) { wgpu::LoadOp::Load } else { wgpu::LoadOp::Clear(self.background) }
+        if std::mem::replace(&mut self.cleared, true) {
+            wgpu::LoadOp::Load
+        } else {
+            wgpu::LoadOp::Clear(self.background)
+        }
     }
 
     /// Uploads `mesh` (into buffers kept and grown as needed) and draws it; submits.
@@ -223,11 +246,14 @@ impl StrokeCanvas {
                 queue.write_buffer(buffer, 0, bytes);
                 buffer.clone()
             };
-            let vertices = grow(&mut self.vertices, vertex_bytes, wgpu::BufferUsages::VERTEX, "cardinal-tess stroke vertices");
-            let indices = grow(&mut self.indices, index_bytes, wgpu::BufferUsages::INDEX, "cardinal-tess stroke indices");
+            let vertices =
+                grow(&mut self.vertices, vertex_bytes, wgpu::BufferUsages::VERTEX, "cardinal-tess stroke vertices");
+            let indices =
+                grow(&mut self.indices, index_bytes, wgpu::BufferUsages::INDEX, "cardinal-tess stroke indices");
             let view = self.msaa.create_view(&Default::default());
-            let mut encoder = device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess stroke encoder") });
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("cardinal-tess stroke encoder"),
+            });
             {
                 let mut pass = begin_pass(&mut encoder, &view, None, load);
                 self.renderer.draw(&mut pass, &vertices, &indices, mesh.indices.len() as u32);
@@ -249,9 +275,11 @@ impl StrokeCanvas {
                 usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
-            let (view, resolved) = (self.msaa.create_view(&Default::default()), self.resolved.create_view(&Default::default()));
-            let mut encoder = device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess stroke resolve") });
+            let (view, resolved) =
+                (self.msaa.create_view(&Default::default()), self.resolved.create_view(&Default::default()));
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("cardinal-tess stroke resolve"),
+            });
             drop(begin_pass(&mut encoder, &view, Some(&resolved), load));
             encoder.copy_texture_to_buffer(
                 self.resolved.as_image_copy(),

@@ -156,7 +156,8 @@ struct Pair {
     dir: Vec2,
 }
 
-/// A segment as the polynomial a + b u + c u^2 + d u^3.
+/// A segment: its control points' differences (for tangents, accurate however short the segment
+/// is beside its coordinates) and the polynomial a + b u + c u^2 + d u^3 (for points).
 #[derive(Clone, Copy, Debug)]
 struct Cubic {
     a: Vec2,
@@ -164,6 +165,11 @@ struct Cubic {
     c: Vec2,
     d: Vec2,
     end: Vec2,
+    /// B1 - B0, B2 - B1, B3 - B2.
+    deltas: [Vec2; 3],
+    /// B1 - B0, B2 - B0, B3 - B0 and B3 - B2, B3 - B1, B3 - B0: the end tangents' fallbacks.
+    starts: [Vec2; 3],
+    ends: [Vec2; 3],
     segment: u32,
 }
 
@@ -176,6 +182,9 @@ impl Cubic {
             c: 3.0 * (p2 - 2.0 * p1 + p0),
             d: p3 - 3.0 * p2 + 3.0 * p1 - p0,
             end: p3,
+            deltas: [p1 - p0, p2 - p1, p3 - p2],
+            starts: [p1 - p0, p2 - p0, p3 - p0],
+            ends: [p3 - p2, p3 - p1, p3 - p0],
             segment,
         }
     }
@@ -185,26 +194,33 @@ impl Cubic {
         }
         self.a + u * (self.b + u * (self.c + u * self.d))
     }
-    fn velocity(&self, u: f32) -> Vec2 {
-        self.b + u * (2.0 * self.c + 3.0 * u * self.d)
-    }
-    /// The unit tangent direction at u; at a zero-speed point the one-sided limit (u = 0: the
-    /// direction it leaves in; u = 1: the one it arrives in; inside, that of F'').
+    /// The unit tangent direction at u. At the ends the first control point that differs from
+    /// the end one gives it exactly (so a zero-speed end, B1 = B0 as tension 0 makes, takes the
+    /// direction it leaves or arrives in); inside, F' from the differences, or where F' vanishes
+    /// (a cusp) that of F''.
     fn direction(&self, u: f32) -> Option<Vec2> {
-        let v = self.velocity(u);
-        let scale = self.b.length_squared().max(self.c.length_squared()).max(self.d.length_squared());
-        if v.length_squared() > scale * 1e-12 {
-            return Some(v.normalize());
+        let pick = |candidates: &[Vec2; 3]| candidates.iter().find(|v| **v != Vec2::ZERO).map(|v| v.normalize());
+        if u <= 0.0 {
+            return pick(&self.starts);
         }
-        let second = 2.0 * self.c + 6.0 * u * self.d;
-        let second = if u >= 1.0 { -second } else { second };
+        if u >= 1.0 {
+            return pick(&self.ends);
+        }
+        let [d0, d1, d2] = self.deltas;
+        let v = 1.0 - u;
+        let velocity = (v * v) * d0 + (2.0 * u * v) * d1 + (u * u) * d2;
+        let scale = d0.length_squared().max(d1.length_squared()).max(d2.length_squared());
+        if velocity.length_squared() > scale * 1e-12 {
+            return Some(velocity.normalize());
+        }
+        let second = v * (d1 - d0) + u * (d2 - d1);
         if second.length_squared() > scale * 1e-12 {
             return Some(second.normalize());
         }
-        (self.d.length_squared() > 0.0).then(|| self.d.normalize())
+        pick(&self.starts)
     }
     fn is_point(&self) -> bool {
-        self.b == Vec2::ZERO && self.c == Vec2::ZERO && self.d == Vec2::ZERO
+        self.starts[2] == Vec2::ZERO && self.deltas[0] == Vec2::ZERO && self.deltas[2] == Vec2::ZERO
     }
 }
 
