@@ -1,0 +1,240 @@
+//! Stroke meshes on the CPU against lyon_tessellation's `StrokeTessellator` (the data of
+//! ANCHORS: 1000 Catmull-Rom curves of 9 points from a 2D random walk with N(0, 10) steps,
+//! converted exactly to 8000 cubic Béziers), round joins and caps, u32 indices, reused buffers,
+//! paths built once, one thread, at equal width and tolerance. Before timing it prints each
+//! side's vertex count and its worst coverage error on a grid: the largest | d - w / 2 | over
+//! grid points whose coverage disagrees with their distance d to the true curve (at most the
+//! tolerance means the stroke is the pen's region to within it).
+//!
+//! `cargo bench --bench stroke`
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use lyon_tessellation as lyon;
+use lyon_tessellation::math::point;
+use lyon_tessellation::path::Path;
+
+use cardinal_tess::bezier::{Beziers, to_bezier};
+use cardinal_tess::stroke::{LineCap, LineJoin, StrokeMesh, StrokeOptions, stroke_beziers};
+use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
+
+const CURVES: usize = 1000;
+const POINTS: usize = 9;
+
+/// The random walk of ANCHORS (a fixed-seed xorshift and Box-Muller).
+fn walk() -> CurveBatch {
+    let mut state = 0x9e3779b97f4a7c15u64;
+    let mut uniform = || {
+        state ^= state << 13;
+        state ^= state >> 7;
+        state ^= state << 17;
+        ((state >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+    };
+    let mut normal = || (-2.0 * uniform().ln()).sqrt() * (std::f64::consts::TAU * uniform()).cos();
+    let curves: Vec<Vec<[f32; 2]>> = (0..CURVES)
+        .map(|_| {
+            let mut p = [0.0f64; 2];
+            (0..POINTS)
+                .map(|_| {
+                    p = [p[0] + 10.0 * normal(), p[1] + 10.0 * normal()];
+                    [p[0] as f32, p[1] as f32]
+                })
+                .collect()
+        })
+        .collect();
+    CurveBatch::from_curves(&curves, Ends::Reflect).unwrap()
+}
+
+fn lyon_path(beziers: &Beziers, curves: std::ops::Range<usize>) -> Path {
+    let mut builder = Path::builder();
+    let offsets = beziers.curve_segments();
+    for c in curves {
+        for s in offsets[c]..offsets[c + 1] {
+            let b = beziers.segment(s).unwrap();
+            if s == offsets[c] {
+                builder.begin(point(b[0][0], b[0][1]));
+            }
+            builder.cubic_bezier_to(point(b[1][0], b[1][1]), point(b[2][0], b[2][1]), point(b[3][0], b[3][1]));
+        }
+        builder.end(false);
+    }
+    builder.build()
+}
+
+fn lyon_options(w: f32, t: f32) -> lyon::StrokeOptions {
+    lyon::StrokeOptions::tolerance(t)
+        .with_line_width(w)
+        .with_line_join(lyon::LineJoin::Round)
+        .with_line_cap(lyon::LineCap::Round)
+}
+
+fn lyon_stroke(
+    tess: &mut lyon::StrokeTessellator,
+    path: &Path,
+    o: &lyon::StrokeOptions,
+    out: &mut lyon::VertexBuffers<[f32; 2], u32>,
+) {
+    out.vertices.clear();
+    out.indices.clear();
+    tess.tessellate_path(path, o, &mut lyon::BuffersBuilder::new(out, |v: lyon::StrokeVertex| v.position().to_array()))
+        .unwrap();
+}
+
+/// The worst | d - h | over grid points (step 0.1) where the triangles' coverage disagrees with
+/// d <= h, d the distance to the curves (Béziers sampled 256 times each, in f64).
+fn coverage_error(
+    beziers: &Beziers,
+    curves: std::ops::Range<usize>,
+    h: f64,
+    positions: &[[f32; 2]],
+    indices: &[u32],
+) -> f64 {
+    let step = 0.1;
+    let mut pieces = Vec::new();
+    let offsets = beziers.curve_segments();
+    for c in curves {
+        for s in offsets[c]..offsets[c + 1] {
+            let b = beziers.segment(s).unwrap().map(|p| [f64::from(p[0]), f64::from(p[1])]);
+            let at = |u: f64| {
+                let v = 1.0 - u;
+                [0, 1].map(|k| {
+                    v * v * v * b[0][k] + 3.0 * v * v * u * b[1][k] + 3.0 * v * u * u * b[2][k] + u * u * u * b[3][k]
+                })
+            };
+            for i in 0..256 {
+                pieces.push([at(f64::from(i) / 256.0), at(f64::from(i + 1) / 256.0)]);
+            }
+        }
+    }
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in pieces.iter().flatten() {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k] - h - 1.0);
+            hi[k] = hi[k].max(p[k] + h + 1.0);
+        }
+    }
+    let (nx, ny) = (((hi[0] - lo[0]) / step) as usize + 1, ((hi[1] - lo[1]) / step) as usize + 1);
+    let cell = h + 1.0;
+    let mut buckets: std::collections::HashMap<(i64, i64), Vec<usize>> = Default::default();
+    for (i, [a, b]) in pieces.iter().enumerate() {
+        buckets
+            .entry((((a[0] + b[0]) / 2.0 / cell).floor() as i64, ((a[1] + b[1]) / 2.0 / cell).floor() as i64))
+            .or_default()
+            .push(i);
+    }
+    let mut covered = vec![false; nx * ny];
+    for t in indices.chunks_exact(3) {
+        let v = [t[0], t[1], t[2]].map(|i| positions[i as usize].map(f64::from));
+        let edge =
+            |a: [f64; 2], b: [f64; 2], p: [f64; 2]| (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+        let area = edge(v[0], v[1], v[2]);
+        if area == 0.0 {
+            continue;
+        }
+        let (mut tl, mut th) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &v {
+            for k in 0..2 {
+                tl[k] = tl[k].min(p[k]);
+                th[k] = th[k].max(p[k]);
+            }
+        }
+        let i0 = ((tl[0] - lo[0]) / step).floor().max(0.0) as usize;
+        let i1 = (((th[0] - lo[0]) / step).ceil() as usize).min(nx - 1);
+        let j0 = ((tl[1] - lo[1]) / step).floor().max(0.0) as usize;
+        let j1 = (((th[1] - lo[1]) / step).ceil() as usize).min(ny - 1);
+        for j in j0..=j1 {
+            for i in i0..=i1 {
+                let p = [lo[0] + i as f64 * step, lo[1] + j as f64 * step];
+                let s = area.signum();
+                if s * edge(v[0], v[1], p) >= 0.0 && s * edge(v[1], v[2], p) >= 0.0 && s * edge(v[2], v[0], p) >= 0.0 {
+                    covered[j * nx + i] = true;
+                }
+            }
+        }
+    }
+    let mut worst = 0.0f64;
+    for j in 0..ny {
+        for i in 0..nx {
+            let p = [lo[0] + i as f64 * step, lo[1] + j as f64 * step];
+            let (cx, cy) = ((p[0] / cell).floor() as i64, (p[1] / cell).floor() as i64);
+            let mut d = f64::INFINITY;
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    for &k in buckets.get(&(cx + dx, cy + dy)).into_iter().flatten() {
+                        let [a, b] = pieces[k];
+                        let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+                        let len2 = ab[0] * ab[0] + ab[1] * ab[1];
+                        let t = if len2 > 0.0 { ((ap[0] * ab[0] + ap[1] * ab[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+                        d = d.min((a[0] + t * ab[0] - p[0]).hypot(a[1] + t * ab[1] - p[1]));
+                    }
+                }
+            }
+            if covered[j * nx + i] != (d <= h) && d.is_finite() {
+                worst = worst.max((d - h).abs());
+            }
+        }
+    }
+    worst
+}
+
+fn strokes(c: &mut Criterion) {
+    let batch = walk();
+    let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).unwrap();
+    let closed = vec![false; CURVES];
+    let path = lyon_path(&beziers, 0..CURVES);
+    let mut tess = lyon::StrokeTessellator::new();
+    let mut lyon_out = lyon::VertexBuffers::new();
+    let mut mesh = StrokeMesh::new();
+    let mut group = c.benchmark_group("stroke");
+    group
+        .sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(2))
+        .warm_up_time(std::time::Duration::from_millis(500));
+    for (w, t) in [(2.0f32, 0.1f32), (8.0, 0.1), (2.0, 0.01), (8.0, 0.01)] {
+        let ours =
+            StrokeOptions::DEFAULT.with_width(w).with_tolerance(t).with_join(LineJoin::Round).with_caps(LineCap::Round);
+        let theirs = lyon_options(w, t);
+        mesh.clear();
+        stroke_beziers(&beziers, &closed, &ours, &mut mesh).unwrap();
+        lyon_stroke(&mut tess, &path, &theirs, &mut lyon_out);
+        // Accuracy on the first 10 curves.
+        let few = 0..10;
+        let mut few_mesh = StrokeMesh::new();
+        let few_beziers = to_bezier(
+            &CurveBatch::from_flat(
+                cardinal_tess::Dims::D2,
+                batch.coords()[..10 * POINTS * 2].to_vec(),
+                (0..=10).map(|c| c * POINTS).collect(),
+                Ends::Reflect,
+            )
+            .unwrap(),
+            &TessellateOptions::DEFAULT,
+        )
+        .unwrap();
+        stroke_beziers(&few_beziers, &closed[..10], &ours, &mut few_mesh).unwrap();
+        let positions: Vec<[f32; 2]> = few_mesh.vertices.iter().map(|v| v.position).collect();
+        let ours_error = coverage_error(&few_beziers, few.clone(), f64::from(w) / 2.0, &positions, &few_mesh.indices);
+        let mut few_lyon = lyon::VertexBuffers::new();
+        lyon_stroke(&mut tess, &lyon_path(&few_beziers, few.clone()), &theirs, &mut few_lyon);
+        let lyon_error = coverage_error(&few_beziers, few, f64::from(w) / 2.0, &few_lyon.vertices, &few_lyon.indices);
+        println!(
+            "stroke w {w} T {t}: cardinal-tess {} vertices (worst coverage error {ours_error:.4}), lyon {} vertices (worst coverage error {lyon_error:.4})",
+            mesh.vertices.len(),
+            lyon_out.vertices.len()
+        );
+        group.throughput(Throughput::Elements(mesh.vertices.len() as u64));
+        group.bench_function(format!("cardinal_tess_cpu_1t_w{w}_t{t}"), |b| {
+            b.iter(|| {
+                mesh.clear();
+                stroke_beziers(&beziers, &closed, &ours, &mut mesh).unwrap();
+            })
+        });
+        group.throughput(Throughput::Elements(lyon_out.vertices.len() as u64));
+        group.bench_function(format!("lyon_1t_w{w}_t{t}"), |b| {
+            b.iter(|| lyon_stroke(&mut tess, &path, &theirs, &mut lyon_out))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, strokes);
+criterion_main!(benches);
