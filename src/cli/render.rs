@@ -66,7 +66,7 @@ pub fn parse_view(text: &str) -> Result<[f64; 4], String> {
     let [x0, y0, x1, y1] = values[..] else {
         return Err(format!("`{text}` is not a view X0,Y0,X1,Y1 of four finite numbers"));
     };
-    if !(x1 > x0 && y1 > y0) || !((x1 - x0).is_finite() && (y1 - y0).is_finite()) {
+    if !(x1 > x0 && y1 > y0 && (x1 - x0).is_finite() && (y1 - y0).is_finite()) {
         return Err(format!("view {text}: x1 must exceed x0 and y1 exceed y0"));
     }
     Ok([x0, y0, x1, y1])
@@ -183,7 +183,7 @@ fn frame(args: &Args, bounds: Option<[f64; 4]>) -> Result<([f64; 4], [u32; 2]), 
     }
     let (cx, cy) = ((x0 + x1) * 0.5, (y0 + y1) * 0.5);
     let view = [cx - w * 0.5, cy - h * 0.5, cx + w * 0.5, cy + h * 0.5];
-    if !view.iter().all(|v| v.is_finite()) || !(view[2] > view[0] && view[3] > view[1]) {
+    if !(view.iter().all(|v| v.is_finite()) && view[2] > view[0] && view[3] > view[1]) {
         return Err("the curves' bounds give no view: pass --view".to_string());
     }
     Ok((view, size))
