@@ -106,6 +106,9 @@ pub fn parse_miter_limit(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
+/// A mesh is drawn (and emptied) once it holds this many vertices.
+const MESH_VERTICES: usize = 1 << 20;
+
 /// Input chunks of about this many output bytes: small, since each chunk's mesh is made whole.
 const CHUNK_BYTES: u64 = 4 << 20;
 
@@ -284,6 +287,12 @@ pub fn run(args: Args) -> Result<(), String> {
             }
             carried = dirs.last.or(carried);
             curves += u64::from(ends_here);
+            // Drawn in parts of about 24 MiB of vertices, whatever the chunk holds.
+            if mesh.vertices.len() >= MESH_VERTICES {
+                triangles += mesh.triangle_count() as u64;
+                canvas.draw(device, queue, &mesh).map_err(|e| e.to_string())?;
+                mesh.clear();
+            }
         }
         triangles += mesh.triangle_count() as u64;
         canvas.draw(device, queue, &mesh).map_err(|e| e.to_string())?;
