@@ -19,8 +19,9 @@ struct ScanParams {
     _pad1: u32,
 }
 
-const SCAN_THREADS: u32 = 256u;
-const PER_THREAD: u32 = 4u;
+// 64 invocations (the engine's required workgroup size) of 16 counts: a tile of 1024.
+const SCAN_THREADS: u32 = 64u;
+const PER_THREAD: u32 = 16u;
 const TILE: u32 = 1024u;
 
 @group(0) @binding(0) var<uniform> scan: ScanParams;
