@@ -1,6 +1,7 @@
 // Tolerance mode with the sample counts made on the GPU (the embedding engine's adaptive
 // batches): the parameters and segment records the count, evaluate and index passes share.
-// Appended to cardinal.wgsl. Structs are kept in sync with src/gpu_types.rs.
+// Appended to cardinal.wgsl and adaptive_records.wgsl. Structs are kept in sync with
+// src/gpu_types.rs.
 
 struct AdaptiveParams {
     tension: f32,
@@ -17,25 +18,6 @@ struct AdaptiveParams {
     // Workgroups in x of the per-record dispatches (count, indices).
     groups_x: u32,
 }
-
-struct AdaptiveRecord {
-    // Index of the segment's first window point P_{i-1} (it reads four).
-    first_point: u32,
-    // Added to an output point's index to place it in the line-strip indices: its curve's index
-    // plus the closed curves before it (one restart each, one closing index each).
-    index_base: u32,
-    // END_POINT, CURVE_LAST, CLOSED.
-    flags: u32,
-    // The batch's index of the first segment of the segment's curve.
-    curve_first_segment: u32,
-}
-
-// The segment emits its curve's end point after its samples (the last segment of an open curve).
-const END_POINT: u32 = 1u;
-// The last segment of its curve.
-const CURVE_LAST: u32 = 2u;
-// Its curve is closed.
-const CLOSED: u32 = 4u;
 
 // Components per point (2, 3 or 4), set when the pipeline is created.
 override DIMS: u32 = 2u;

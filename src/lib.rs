@@ -123,6 +123,9 @@ pub mod spline;
 pub mod internals {
     pub use crate::cpu::scalar_tessellate;
     pub use crate::gpu::adaptive_pipelines::{COUNT_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCAN_SOURCE};
+    pub use crate::gpu::adaptive_spacing::{
+        LENGTHS_SOURCE, MARK_BLOCK, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS,
+    };
     pub use crate::gpu::chunks::{Chunk, dispatch_size, plan_chunks};
     pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};

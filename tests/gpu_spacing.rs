@@ -199,14 +199,17 @@ fn edge_cases_match_the_cpu() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn the_embedding_engine_still_refuses_spacing() {
+fn the_embedding_engine_prepares_spacing_as_an_adaptive_batch() {
+    // Its counts are made on the GPU at each record (tests/gpu_spacing_embedded.rs), so its
+    // outputs need a capacity.
     let gpu = common::gpu();
     let context = gpu.context();
     let engine = Tessellator::new(context.device()).unwrap();
     let batch = CurveBatch::from_curves([&common::GOLDEN_POINTS], Ends::Reflect).unwrap();
-    let error =
-        engine.prepare(context.device(), context.queue(), &batch, &TessellateOptions::DEFAULT.with_spacing(0.5));
-    assert_eq!(error.unwrap_err(), Error::NotOnGpu("equal arc-length spacing"));
+    let options = TessellateOptions::DEFAULT.with_spacing(0.5);
+    let prepared = engine.prepare(context.device(), context.queue(), &batch, &options).unwrap();
+    assert!(prepared.is_adaptive());
+    assert_eq!(engine.create_output(context.device(), context.queue(), &prepared).err(), Some(Error::CapacityNeeded));
 }
 
 /// Where the counts can differ: lines whose segments are whole multiples of D (and some with a

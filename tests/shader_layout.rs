@@ -13,6 +13,7 @@ use cardinal_tess::internals::{
     COUNT_SOURCE, DRAW_ARGS_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCALAR_STORES_SHADER_SOURCE,
     SCAN_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE,
 };
+use cardinal_tess::internals::{LENGTHS_SOURCE, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS};
 use wgpu::naga;
 
 fn parse(source: &str) -> naga::Module {
@@ -121,6 +122,23 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
     ] {
         assert!(source.contains(&constant), "{constant}");
     }
+}
+
+#[test]
+fn embedded_spacing_shaders_validate_and_share_the_headless_params() {
+    assert_eq!(validate(LENGTHS_SOURCE), ["segment_lengths"]);
+    assert_eq!(validate(MARKS_SOURCE), ["spacing_totals", "spacing_marks"]);
+    assert_eq!(validate(SPACING_EVALUATE_SOURCE), ["spacing_evaluate"]);
+    // One SpacingParams (shaders/spacing_common.wgsl) in all three, as in the headless passes.
+    let (size, members) = wgsl_layout(&parse(MARKS_SOURCE), "SpacingParams");
+    for source in [LENGTHS_SOURCE, SPACING_EVALUATE_SOURCE] {
+        assert_eq!(wgsl_layout(&parse(source), "SpacingParams"), (size, members.clone()));
+    }
+    assert_eq!(size, 96);
+    let (_, record) = wgsl_layout(&parse(SPACING_EVALUATE_SOURCE), "AdaptiveRecord");
+    assert_eq!(record.len(), size_of::<AdaptiveRecord>() / 4);
+    assert!(MARKS_SOURCE.contains(&format!("const SPACING_WORDS: u32 = {SPACING_WORDS}u;")));
+    assert!(SPACING_EVALUATE_SOURCE.contains(&format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")));
 }
 
 #[test]

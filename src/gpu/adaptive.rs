@@ -10,6 +10,8 @@
 //! 4. `finish`: the status (points needed, points and curves drawn, segments clamped) and the
 //!    indirect draw arguments, which cover the whole curves that fit.
 //!
+//! Spacing mode replaces step 1 by its arc-length and per-curve passes (`gpu::adaptive_spacing`).
+//!
 //! Limits: the offsets (one u32 per segment, plus one) and the curve table (two per curve) are
 //! bound whole, as are the output and its indices, so each must fit one storage binding
 //! (128 MiB at wgpu's default limits: 33 million segments, 16 million 2D points); window points
@@ -20,10 +22,12 @@ use std::ops::Range;
 
 use crate::error::{Error, Result};
 use crate::gpu::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::adaptive_spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingPipelines};
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::grow_buffer::GrowBuffer;
 use crate::gpu::pipeline::bind_group;
 use crate::gpu::prepared::BatchBuffers;
+use crate::gpu::spacing::SpacingParams;
 use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE,
     RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, ScanParams, WORKGROUP_SIZE,
@@ -46,6 +50,8 @@ pub(crate) struct AdaptiveBatch {
     pub scans: Vec<(wgpu::BindGroup, u32)>,
     /// Where the curve table (two u32 per curve) is in the tables buffer.
     pub curve_table: Range<u64>,
+    /// Spacing mode's side (its counts come from arc lengths).
+    pub spacing: Option<SpacingBatch>,
 }
 
 /// A run of whole segments whose window points and records each fit one binding.
@@ -60,6 +66,8 @@ pub(crate) struct AdaptiveChunk {
     /// Its parameters' place in the params buffer.
     pub params_offset: u64,
     pub inputs: wgpu::BindGroup,
+    /// Spacing mode: where its `SpacingParams` are in the params buffer, and its inputs with them.
+    pub spacing_inputs: Option<(u64, wgpu::BindGroup)>,
 }
 
 impl AdaptiveChunk {
@@ -150,6 +158,8 @@ pub(crate) struct Build<'a> {
     pub pipelines: &'a AdaptivePipelines,
     /// Each chunk's bindings at most this many bytes.
     pub cap: u64,
+    /// Spacing mode (else tolerance mode).
+    pub spacing: bool,
 }
 
 /// Plans the chunks of `batch`, sizes and fills the buffers (records, tables), and binds its
@@ -168,7 +178,13 @@ pub(crate) fn build(
     let (records, curve_table) = adaptive_records(batch)?;
     let segments = records.len() as u32;
     let offsets_bytes = (u64::from(segments) + 1) * 4;
-    check_binding("segment offsets", offsets_bytes, max_binding)?;
+    // Spacing mode keeps each segment's spacing data after the offsets, all bound whole.
+    let (info_offset, carry_offset, data_bytes) = match b.spacing {
+        true => spacing::data_layout(segments, batch.len() as u32, storage_align),
+        false => (offsets_bytes, offsets_bytes, offsets_bytes),
+    };
+    let blocks = if b.spacing { spacing::mark_blocks(&curve_table) } else { 0 };
+    check_binding("segment offsets", data_bytes, max_binding)?;
     check_binding("curve table", curve_table.len() as u64 * 4, max_binding)?;
     let cap = b.cap.min(max_binding - storage_align);
     let runs = plan(&records, d, cap);
@@ -192,11 +208,17 @@ pub(crate) fn build(
         .collect();
     let curve_table_bytes = 0..(curve_table.len() as u64 * 4).max(4);
 
-    let params_stride = (size_of::<AdaptiveParams>() as u64).next_multiple_of(uniform_align);
+    // Slots fit the largest uniform they hold (spacing mode's).
+    let slot = if b.spacing { size_of::<SpacingParams>() } else { size_of::<AdaptiveParams>() };
+    let params_stride = (slot as u64).next_multiple_of(uniform_align);
     buffers.points.ensure(b.device, points_end, created)?;
     buffers.records.ensure(b.device, records_end, created)?;
-    buffers.params.ensure(b.device, (placed.len() + scan_count) as u64 * params_stride, created)?;
-    buffers.segment_points.ensure(b.device, offsets_bytes, created)?;
+    // Per chunk its slot (and in spacing mode a second), per scan dispatch one, then in spacing
+    // mode one per block of spacing_marks.
+    let spacing_slots = if b.spacing { placed.len() + blocks } else { 0 };
+    let params_slots = placed.len() + scan_count + spacing_slots;
+    buffers.params.ensure(b.device, params_slots as u64 * params_stride, created)?;
+    buffers.segment_points.ensure(b.device, data_bytes, created)?;
     buffers.tile_sums.ensure(b.device, u64::from(tiles.max(1)) * 4, created)?;
     buffers.tables.ensure(b.device, curve_table_bytes.end, created)?;
 
@@ -204,6 +226,7 @@ pub(crate) fn build(
     q.write_buffer(buffers.tables.get(), 0, bytemuck::cast_slice(&curve_table));
     // The total entry of an empty batch (the scan writes it otherwise).
     q.write_buffer(buffers.segment_points.get(), u64::from(segments) * 4, &0u32.to_le_bytes());
+    let placed_len = placed.len();
     let chunks = placed
         .into_iter()
         .enumerate()
@@ -216,8 +239,14 @@ pub(crate) fn build(
                 (buffers.records.get(), record_bytes.start, record_bytes.end - record_bytes.start),
             ];
             let inputs = bind_group(b.device, "cardinal-tess adaptive inputs", b.inputs_layout, &entries);
+            let spacing_inputs = b.spacing.then(|| {
+                let offset = (placed_len + scan_count + i) as u64 * params_stride;
+                let entries =
+                    [(buffers.params.get(), offset, size_of::<SpacingParams>() as u64), entries[1], entries[2]];
+                (offset, bind_group(b.device, "cardinal-tess spacing inputs", b.inputs_layout, &entries))
+            });
             let groups = dispatch_size(segs.len() as u64, 1);
-            AdaptiveChunk { segments: segs, points, point_bytes, groups, params_offset, inputs }
+            AdaptiveChunk { segments: segs, points, point_bytes, groups, params_offset, inputs, spacing_inputs }
         })
         .collect::<Vec<_>>();
     let scans = (0..scan_count)
@@ -242,6 +271,13 @@ pub(crate) fn build(
         end_points: records.iter().map(|r| r.flags & RECORD_END_POINT != 0).collect(),
         scans,
         curve_table: curve_table_bytes,
+        spacing: b.spacing.then(|| SpacingBatch {
+            info_base: (info_offset / 4) as u32,
+            carry_base: (carry_offset / 4) as u32,
+            data_bytes,
+            block_params: (params_slots - blocks..params_slots).map(|k| k as u64 * params_stride).collect(),
+            marks_groups: spacing::marks_groups(batch.len() as u32),
+        }),
     })
 }
 
@@ -267,6 +303,8 @@ pub(crate) struct AdaptiveOutput {
     /// Points, then tangents when the batch has them.
     evaluate_groups: Vec<wgpu::BindGroup>,
     indices_group: wgpu::BindGroup,
+    /// Spacing mode's passes.
+    spacing: Option<SpacingOutput>,
 }
 
 /// Where an adaptive output writes: a buffer from a byte offset for `capacity` points, and
@@ -278,11 +316,14 @@ pub(crate) struct AdaptiveDestination<'a> {
     pub tangents: Option<&'a wgpu::Buffer>,
 }
 
-/// Makes the buffers and bind groups of an output of `adaptive` into `dest`.
+/// Makes the buffers and bind groups of an output of `adaptive` into `dest` (`spacing_pipelines`
+/// are given for a spacing batch).
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn output(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     pipelines: &AdaptivePipelines,
+    spacing_pipelines: Option<&SpacingPipelines>,
     buffers: &BatchBuffers,
     adaptive: &AdaptiveBatch,
     dims: Dims,
@@ -346,6 +387,39 @@ pub(crate) fn output(
         &pipelines.target_layout,
         &[offsets, (&indices, 0, index_bytes.max(16).next_multiple_of(4)), (&uniforms, stride, 16)],
     );
+    let spacing = match (&adaptive.spacing, spacing_pipelines) {
+        (Some(s), Some(sp)) => {
+            let data = (buffers.segment_points.get(), 0, s.data_bytes);
+            let lengths_group =
+                bind_group(device, "cardinal-tess spacing lengths", &pipelines.count_layout, &[data, status_entry]);
+            let marks_groups = s
+                .block_params
+                .iter()
+                .map(|&offset| {
+                    let params = (buffers.params.get(), offset, size_of::<SpacingParams>() as u64);
+                    let entries = [params, range(&adaptive.curve_table), data, status_entry];
+                    bind_group(device, "cardinal-tess spacing marks", &sp.marks_layout, &entries)
+                })
+                .collect();
+            let mut evaluate_groups = Vec::new();
+            let targets = [
+                Some((dest.buffer, bind, out_size, stride)),
+                dest.tangents.map(|t| (t, 0, capacity_bytes.max(4).min(t.size()), 2 * stride)),
+            ];
+            for (buffer, at, size, uniform) in targets.into_iter().flatten() {
+                let entries = [data, (buffer, at, size), (&uniforms, uniform, 16)];
+                evaluate_groups.push(bind_group(
+                    device,
+                    "cardinal-tess spacing evaluate",
+                    &pipelines.target_layout,
+                    &entries,
+                ));
+            }
+            Some(SpacingOutput { lengths_group, marks_groups, evaluate_groups })
+        }
+        (None, _) => None,
+        (Some(_), None) => return Err(Error::OutputMismatch("spacing pipelines missing")),
+    };
     Ok(AdaptiveOutput {
         capacity: dest.capacity,
         indices,
@@ -356,6 +430,7 @@ pub(crate) fn output(
         count_group,
         evaluate_groups,
         indices_group,
+        spacing,
     })
 }
 
@@ -364,6 +439,7 @@ pub(crate) fn output(
 pub(crate) fn record(
     pass: &mut wgpu::ComputePass<'_>,
     pipelines: &AdaptivePipelines,
+    spacing_pipelines: Option<&SpacingPipelines>,
     adaptive: &AdaptiveBatch,
     out: &AdaptiveOutput,
     dims: Dims,
@@ -378,10 +454,35 @@ pub(crate) fn record(
             pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]);
         }
     };
+    // Spacing mode's own count and evaluate passes (its output has them when its batch does).
+    let spacing = out.spacing.as_ref().zip(spacing_pipelines).zip(adaptive.spacing.as_ref());
+    let spacing_chunks = |pass: &mut wgpu::ComputePass<'_>| {
+        for chunk in &adaptive.chunks {
+            if let Some((_, inputs)) = &chunk.spacing_inputs {
+                pass.set_bind_group(0, inputs, &[]);
+                pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]);
+            }
+        }
+    };
     if adaptive.segments > 0 {
-        pass.set_pipeline(pipelines.count(dims));
-        pass.set_bind_group(1, &out.count_group, &[]);
-        per_chunk(pass);
+        if let Some(((so, sp), sb)) = spacing {
+            pass.set_pipeline(sp.lengths(dims));
+            pass.set_bind_group(1, &so.lengths_group, &[]);
+            spacing_chunks(pass);
+            // Block after block, every curve's totals, then its marks (see adaptive_spacing).
+            let [x, y, z] = sb.marks_groups;
+            for pipeline in [&sp.totals, &sp.marks] {
+                pass.set_pipeline(pipeline);
+                for group in &so.marks_groups {
+                    pass.set_bind_group(0, group, &[]);
+                    pass.dispatch_workgroups(x, y, z);
+                }
+            }
+        } else {
+            pass.set_pipeline(pipelines.count(dims));
+            pass.set_bind_group(1, &out.count_group, &[]);
+            per_chunk(pass);
+        }
         if counts_only {
             return;
         }
@@ -398,10 +499,18 @@ pub(crate) fn record(
             pass.set_bind_group(0, group, &[]);
             pass.dispatch_workgroups(*tiles, 1, 1);
         }
-        for (tangents, group) in out.evaluate_groups.iter().enumerate() {
-            pass.set_pipeline(pipelines.evaluate(dims, tangents == 1));
-            pass.set_bind_group(1, group, &[]);
-            per_chunk(pass);
+        if let Some(((so, sp), _)) = spacing {
+            for (tangents, group) in so.evaluate_groups.iter().enumerate() {
+                pass.set_pipeline(sp.evaluate(dims, tangents == 1));
+                pass.set_bind_group(1, group, &[]);
+                spacing_chunks(pass);
+            }
+        } else {
+            for (tangents, group) in out.evaluate_groups.iter().enumerate() {
+                pass.set_pipeline(pipelines.evaluate(dims, tangents == 1));
+                pass.set_bind_group(1, group, &[]);
+                per_chunk(pass);
+            }
         }
         pass.set_pipeline(&pipelines.indices);
         pass.set_bind_group(1, &out.indices_group, &[]);

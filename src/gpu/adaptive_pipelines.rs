@@ -11,6 +11,8 @@ use crate::spline::Dims;
 pub const COUNT_SOURCE: &str = concat!(
     include_str!("../../shaders/cardinal.wgsl"),
     "\n",
+    include_str!("../../shaders/adaptive_records.wgsl"),
+    "\n",
     include_str!("../../shaders/adaptive_common.wgsl"),
     "\n",
     include_str!("../../shaders/window_points.wgsl"),
@@ -20,6 +22,8 @@ pub const COUNT_SOURCE: &str = concat!(
 /// The evaluate pass (points or tangents).
 pub const EVALUATE_SOURCE: &str = concat!(
     include_str!("../../shaders/cardinal.wgsl"),
+    "\n",
+    include_str!("../../shaders/adaptive_records.wgsl"),
     "\n",
     include_str!("../../shaders/adaptive_common.wgsl"),
     "\n",
@@ -34,6 +38,8 @@ pub const EVALUATE_SOURCE: &str = concat!(
 /// The line-strip indices pass.
 pub const INDICES_SOURCE: &str = concat!(
     include_str!("../../shaders/cardinal.wgsl"),
+    "\n",
+    include_str!("../../shaders/adaptive_records.wgsl"),
     "\n",
     include_str!("../../shaders/adaptive_common.wgsl"),
     "\n",

@@ -4,6 +4,7 @@
 
 mod adaptive;
 pub(crate) mod adaptive_pipelines;
+pub(crate) mod adaptive_spacing;
 pub(crate) mod chunks;
 mod context;
 pub(crate) mod errors;

@@ -29,21 +29,28 @@ pub(crate) struct Topology {
     /// Tolerance mode with the counts made on the GPU at each record (an adaptive batch): the
     /// topology is the curves' alone, as in uniform mode.
     pub adaptive: bool,
+    /// An adaptive batch in spacing mode (its counts from arc lengths): it matches spacing
+    /// options only, as a tolerance-mode one matches tolerance options only.
+    pub spacing: bool,
 }
 
 impl Topology {
     /// Whether `batch` with `options` has this topology (compared in place, no allocation).
-    /// Never in tolerance mode, whose counts need a new layout: see [`Topology::matches_layout`].
-    /// An adaptive batch matches any tolerance, tension and alpha (its counts are made when recorded).
+    /// Never in host-counted tolerance mode, whose counts need a new layout: see
+    /// [`Topology::matches_layout`]. An adaptive batch matches any tolerance (or, prepared in
+    /// spacing mode, any spacing), tension and alpha: its counts are made when recorded.
     pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
-        if options.spacing.is_some() {
-            return false;
-        }
         if self.adaptive {
-            return options.tolerance.is_some()
-                && self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options });
+            let same_mode = match self.spacing {
+                true => options.spacing.is_some(),
+                false => options.tolerance.is_some(),
+            };
+            return same_mode && self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options });
         }
-        options.tolerance.is_none() && self.segment_samples.is_none() && self.same_shape(batch, options)
+        options.tolerance.is_none()
+            && options.spacing.is_none()
+            && self.segment_samples.is_none()
+            && self.same_shape(batch, options)
     }
 
     /// Whether `batch` with `options`, laid out as `layout`, has this topology (in tolerance mode
@@ -81,6 +88,7 @@ impl Topology {
             window_starts: crate::layout::window_starts(batch.offsets(), batch.ends()),
             segment_samples: layout.and_then(|l| l.segment_samples()).map(<[u32]>::to_vec),
             adaptive: layout.is_none(),
+            spacing: layout.is_none() && options.spacing.is_some(),
         }
     }
 }

@@ -31,6 +31,10 @@ use crate::spline::{CurveBatch, Dims, TessellateOptions};
 pub const SPACING_SOURCE: &str = concat!(
     include_str!("../../shaders/cardinal.wgsl"),
     "\n",
+    include_str!("../../shaders/spacing_common.wgsl"),
+    "\n",
+    include_str!("../../shaders/spacing_arc.wgsl"),
+    "\n",
     include_str!("../../shaders/spacing.wgsl"),
     "\n",
     include_str!("../../shaders/window_points.wgsl")
@@ -61,7 +65,10 @@ pub struct SpacingParams {
     pub zero: u32,
     pub max_panels: u32,
     pub max_steps: u32,
-    pub _pad: [u32; 3],
+    /// The embedding engine's passes: the u32 word of segment 0's spacing data in their
+    /// segment-data binding (see `gpu::adaptive_spacing`); 0 here.
+    pub info_base: u32,
+    pub _pad: [u32; 2],
 }
 
 /// The points of a batch in spacing mode, as read back.
@@ -402,8 +409,9 @@ impl SpacingEngine {
     }
 }
 
-/// Both passes' parameters from `options`, for `count` invocations.
-fn base_params(options: &TessellateOptions, count: u32) -> SpacingParams {
+/// Both passes' parameters from `options`, for `count` invocations (the embedding engine's
+/// spacing passes start from them too).
+pub(crate) fn base_params(options: &TessellateOptions, count: u32) -> SpacingParams {
     SpacingParams {
         nodes: GAUSS_NODES.map(|x| x as f32),
         weights: GAUSS_WEIGHTS.map(|w| w as f32),
@@ -464,6 +472,7 @@ mod tests {
             std::mem::offset_of!(SpacingParams, zero),
             std::mem::offset_of!(SpacingParams, max_panels),
             std::mem::offset_of!(SpacingParams, max_steps),
+            std::mem::offset_of!(SpacingParams, info_base),
         ];
         assert_eq!(offsets[..expected.len()], expected.map(|o| o as u32));
     }

@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use crate::error::{Error, Result};
 use crate::gpu::adaptive::{self, AdaptiveDestination};
 use crate::gpu::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::adaptive_spacing::SpacingPipelines;
 use crate::gpu::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::errors::{Probe, scoped};
 pub(crate) use crate::gpu::output::GpuOutput;
@@ -116,8 +117,10 @@ fn next_id() -> u64 {
 pub struct Tessellator {
     id: u64,
     pipelines: TessellatePipelines,
-    /// Tolerance mode's passes, compiled with the first batch prepared in it.
+    /// Tolerance mode's passes, compiled with the first batch prepared in it (or in spacing mode).
     adaptive: OnceLock<AdaptivePipelines>,
+    /// Spacing mode's own passes, compiled with the first batch prepared in it.
+    spacing: OnceLock<SpacingPipelines>,
     max_chunk_bytes: u64,
 }
 
@@ -165,7 +168,13 @@ impl Tessellator {
         // wgpu's GL backend never turns primitive restart on; draw_line_strips needs it.
         crate::gpu::context::enable_strip_restart(device);
         let pipelines = TessellatePipelines::new(device)?;
-        Ok(Tessellator { id: next_id(), pipelines, adaptive: OnceLock::new(), max_chunk_bytes: u64::MAX })
+        Ok(Tessellator {
+            id: next_id(),
+            pipelines,
+            adaptive: OnceLock::new(),
+            spacing: OnceLock::new(),
+            max_chunk_bytes: u64::MAX,
+        })
     }
 
     /// Caps each chunk's bindings (its output, window points and records) at about `bytes`,
@@ -220,14 +229,15 @@ impl Tessellator {
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
         }
-        if options.tolerance.is_some() {
+        if options.tolerance.is_some() || options.spacing.is_some() {
             return self.upload_adaptive(device, queue, prepared, batch, options);
         }
         let layout = Layout::new(batch, options)?;
         self.upload(device, queue, prepared, &Upload { batch, options, layout: &layout, drawable: true })
     }
 
-    /// Uploads a new topology in tolerance mode with GPU-made counts (see `gpu::adaptive`).
+    /// Uploads a new topology in tolerance or spacing mode with GPU-made counts (see
+    /// `gpu::adaptive` and `gpu::adaptive_spacing`).
     fn upload_adaptive(
         &self,
         device: &wgpu::Device,
@@ -245,7 +255,11 @@ impl Tessellator {
                 inputs_layout: &self.pipelines.inputs_layout,
                 pipelines: self.adaptive_pipelines(device)?,
                 cap: self.max_chunk_bytes,
+                spacing: options.spacing.is_some(),
             };
+            if options.spacing.is_some() {
+                self.spacing_pipelines(device)?;
+            }
             let gpu = adaptive::build(&build, &mut prepared.buffers, &mut prepared.buffers_created, batch)?;
             let ready = Ready {
                 topology: Topology::of(batch, options, None),
@@ -269,6 +283,16 @@ impl Tessellator {
             let _ = self.adaptive.set(pipelines);
         }
         Ok(self.adaptive.get().expect("set above"))
+    }
+
+    /// Spacing mode's own pipelines, compiled on first use.
+    fn spacing_pipelines(&self, device: &wgpu::Device) -> Result<&SpacingPipelines> {
+        if self.spacing.get().is_none() {
+            let adaptive = self.adaptive_pipelines(device)?;
+            let pipelines = SpacingPipelines::new(device, &self.pipelines.inputs_layout, adaptive)?;
+            let _ = self.spacing.set(pipelines);
+        }
+        Ok(self.spacing.get().expect("set above"))
     }
 
     /// Moves the points of `prepared` in place, the per-frame path for moving curves: `coords`
@@ -547,7 +571,11 @@ impl Tessellator {
             });
             let dest = AdaptiveDestination { buffer, offset, capacity, tangents: tangent_buffer.as_ref() };
             let pipelines = self.adaptive_pipelines(device)?;
-            let out = adaptive::output(device, queue, pipelines, &prepared.buffers, gpu, dims, &dest)?;
+            let spacing = match gpu.spacing {
+                Some(_) => Some(self.spacing_pipelines(device)?),
+                None => None,
+            };
+            let out = adaptive::output(device, queue, pipelines, spacing, &prepared.buffers, gpu, dims, &dest)?;
             let params = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output params"),
                 size: 16,
@@ -585,7 +613,9 @@ impl Tessellator {
             return Err(Error::ForeignTessellator);
         }
         let Some(status) = output.status_buffer() else {
-            return Err(Error::OutputMismatch("only outputs of batches prepared in tolerance mode have a status"));
+            return Err(Error::OutputMismatch(
+                "only outputs of batches prepared in tolerance or spacing mode have a status",
+            ));
         };
         let bytes = read_buffer(device, queue, status, ADAPTIVE_STATUS_SIZE)?;
         Ok(*bytemuck::from_bytes(&bytes))
@@ -600,7 +630,7 @@ impl Tessellator {
         queue: &wgpu::Queue,
         prepared: &PreparedBatch,
     ) -> Result<(Vec<u32>, usize)> {
-        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()) else {
+        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()).filter(|a| a.spacing.is_none()) else {
             return Err(Error::OutputMismatch("the batch was not prepared in tolerance mode"));
         };
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -615,7 +645,7 @@ impl Tessellator {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             let pipelines = self.adaptive.get().expect("compiled by the output");
-            adaptive::record(&mut pass, pipelines, gpu, out, prepared.dims(), true);
+            adaptive::record(&mut pass, pipelines, None, gpu, out, prepared.dims(), true);
         }
         queue.submit([encoder.finish()]);
         let segments = u64::from(gpu.segments);
@@ -759,7 +789,7 @@ impl Tessellator {
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
         if let (Some(gpu), Some(out), Some(pipelines)) = (&ready.adaptive, &output.adaptive, self.adaptive.get()) {
-            adaptive::record(pass, pipelines, gpu, out, ready.topology.dims, false);
+            adaptive::record(pass, pipelines, self.spacing.get(), gpu, out, ready.topology.dims, false);
             return;
         }
         let (dims, samples, variable) = (ready.topology.dims, ready.topology.samples, ready.topology.variable());
@@ -848,6 +878,9 @@ fn write_chunk_points(
         }
         layout::fill_windows(coords, d, curves, c.chunk.points.clone(), &mut windows[..len]);
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
+    }
+    if let (Some(adaptive), Some(options)) = (&ready.adaptive, options) {
+        crate::gpu::adaptive_spacing::write_params(queue, buffers, adaptive, options);
     }
     for c in ready.adaptive.iter().flat_map(|a| &a.chunks) {
         if let Some(options) = options {

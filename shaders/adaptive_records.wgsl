@@ -1,0 +1,21 @@
+// The segment records of an adaptive batch (tolerance or spacing mode in the embedding engine),
+// shared by their passes. Kept in sync with `AdaptiveRecord` in src/gpu_types.rs.
+
+struct AdaptiveRecord {
+    // Index of the segment's first window point P_{i-1} (it reads four).
+    first_point: u32,
+    // Added to an output point's index to place it in the line-strip indices: its curve's index
+    // plus the closed curves before it (one restart each, one closing index each).
+    index_base: u32,
+    // END_POINT, CURVE_LAST, CLOSED.
+    flags: u32,
+    // The batch's index of the first segment of the segment's curve.
+    curve_first_segment: u32,
+}
+
+// The segment emits its curve's end point after its samples (the last segment of an open curve).
+const END_POINT: u32 = 1u;
+// The last segment of its curve.
+const CURVE_LAST: u32 = 2u;
+// Its curve is closed.
+const CLOSED: u32 = 4u;

@@ -1,0 +1,84 @@
+// Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of a spacing batch,
+// one segment per invocation after the scan: its marks in order, each inverted to u exactly as
+// the headless `spacing_points` does (r = m D - start_i in two-float, guarded Newton/bisection),
+// then its open curve's end point (u = 1); the points below the output's capacity only. Stored
+// as bits, as the headless pass does, so no store can flush or canonicalize them. A segment of
+// many marks is one invocation's loop.
+
+struct AdaptiveTarget {
+    float_offset: u32,
+    capacity: u32,
+    _pad0: u32,
+    _pad1: u32,
+}
+
+// The batch's exclusive prefix sums of segment point counts (the total at [segments]), then from
+// params.info_base each segment's spacing data.
+@group(1) @binding(0) var<storage, read> segment_data: array<u32>;
+@group(1) @binding(1) var<storage, read_write> out_words: array<u32>;
+@group(1) @binding(2) var<uniform> destination: AdaptiveTarget;
+
+// This pipeline writes dF/du instead of F (the same pass bound to the tangents buffer).
+override WRITE_TANGENTS: bool = false;
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
+    let i = record_index(group, local);
+    if i >= params.count {
+        return;
+    }
+    let s = params.out_base + i;
+    let r = records[i];
+    let first = segment_data[s];
+    let next = segment_data[s + 1u];
+    let stop = min(next, destination.capacity);
+    if first >= stop {
+        return;
+    }
+    let w = load_window(r.first_point - params.point_base);
+    let q = basis_inputs(w, tangents_of(w), params.alpha);
+    let relative = relative_inputs(q, w.p1);
+    let at = spacing_word(s);
+    let start = TwoFloat(bitcast<f32>(segment_data[at]), bitcast<f32>(segment_data[at + 1u]));
+    let first_mark = segment_data[at + 2u];
+    let log2 = segment_data[at + 3u];
+    // A curve written empty (spacing_marks) has no end point either.
+    let marks = next - first - select(0u, 1u, (r.flags & END_POINT) != 0u && next > first);
+    for (var p = first; p < stop; p++) {
+        let j = p - first;
+        // Past the segment's marks: an open curve's end point, u = 1.
+        var u = 1.0;
+        if j < marks {
+            let x = difference(mark(first_mark + j, params.spacing), start);
+            u = invert(relative, log2, x.hi + x.lo);
+        }
+        var v: vec4<f32>;
+        if WRITE_TANGENTS {
+            // Mirrors `tangent_at`.
+            var derivative: vec4<f32>;
+            if params.alpha == 0.0 {
+                derivative = cardinal_basis_derivative(u, params.tension);
+            } else {
+                derivative = hermite_basis_derivative(u);
+            }
+            v = unsigned_zeros(weighted(q.p0, q.p1, q.p2, q.p3, derivative));
+        } else {
+            // The control points themselves at u = 0 and 1 (bit for bit). Mirrors `point_at`.
+            var basis: vec4<f32>;
+            if params.alpha == 0.0 {
+                basis = cardinal_basis(u, params.tension);
+            } else {
+                basis = hermite_basis(u);
+            }
+            v = weighted(q.p0, q.p1, q.p2, q.p3, basis);
+            if u == 0.0 {
+                v = w.p1;
+            } else if u == 1.0 {
+                v = w.p2;
+            }
+        }
+        for (var k = 0u; k < DIMS; k++) {
+            out_words[destination.float_offset + p * DIMS + k] = bitcast<u32>(v[k]);
+        }
+    }
+}

@@ -1,0 +1,271 @@
+//! Spacing mode in the embedding engine: an adaptive batch (see `gpu::adaptive`) whose counts
+//! come from arc lengths, all on the GPU with nothing read back. Its record replaces tolerance
+//! mode's count pass by two:
+//!
+//! 1. `segment_lengths` per chunk (shaders/spacing_lengths.wgsl): each segment's L_i and the
+//!    log2 of its panels, by the functions the headless pass runs (shaders/spacing_arc.wgsl);
+//! 2. `spacing_totals`, then `spacing_marks`, one invocation per curve (shaders/spacing_marks.wgsl):
+//!    the curve's L_i summed in order in two-float and `first_mark` of each start, as the CPU's
+//!    `prefix_marks`, so the counts are the CPU's and the headless path's given the same L_i.
+//!    It writes each segment's point count (the scan's input) and its start_i and first mark.
+//!    A curve is walked sequentially, in blocks of [`MARK_BLOCK`] segments (one dispatch each,
+//!    the sums carried between them): lavapipe ends an invocation after 65535 loop iterations.
+//!    So a record has twice as many of these dispatches as its longest curve has blocks, and a
+//!    long curve's sums are one invocation's sequential work. A curve past
+//!    [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS) (or whose length
+//!    overflowed), which the CPU refuses with `Error::TooManySpacingPoints`, gets no points and
+//!    is counted in the status's `clamped_segments`.
+//!
+//! then the scan, and `spacing_evaluate` per chunk (shaders/spacing_evaluate.wgsl: a segment per
+//! invocation, its marks inverted in order as the headless `spacing_points` does), then tolerance
+//! mode's own indices and finish passes.
+//!
+//! The segment data (each segment's point count, then offsets after the scan, the total; from an
+//! aligned word `info_base` [`SPACING_WORDS`] words per segment; then 4 words per curve carried
+//! between blocks) lives in the batch's `segment_points` buffer, bound whole by these passes,
+//! which keeps each within 4 storage buffers per stage (window points, records, segment data,
+//! output); so it must fit one storage binding (20 bytes a segment and 16 a curve: 6.7 million
+//! segments at 128 MiB).
+//!
+//! Also a segment's marks are one invocation's loop in `spacing_evaluate`, each mark an
+//! inversion (a panel search and Newton steps): on lavapipe, whose invocations stop after 65535
+//! loop iterations, a segment of very many marks may be cut short there (a spacing far below
+//! the segments' lengths); on other GPUs a segment of very many marks is one slow invocation.
+
+use crate::error::Result;
+use crate::gpu::adaptive::{AdaptiveBatch, AdaptiveChunk};
+use crate::gpu::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::chunks::dispatch_size;
+use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, entry};
+use crate::gpu::prepared::BatchBuffers;
+use crate::gpu::spacing::{SpacingParams, base_params};
+use crate::spline::{Dims, TessellateOptions};
+
+/// u32 words of spacing data per segment: L_i (then start_i's hi), start_i's lo, first mark,
+/// log2 of its panels. Keep in sync with `SPACING_WORDS` in shaders/spacing_common.wgsl.
+pub const SPACING_WORDS: u64 = 4;
+
+/// Segments of a curve one `spacing_totals` or `spacing_marks` invocation walks (a block): about
+/// 5 loop iterations each, well within lavapipe's 65535 per invocation.
+pub const MARK_BLOCK: u32 = 4096;
+
+macro_rules! spacing_source {
+    ($($file:literal),*) => {
+        concat!(
+            include_str!("../../shaders/cardinal.wgsl"), "\n",
+            include_str!("../../shaders/spacing_common.wgsl"), "\n",
+            include_str!("../../shaders/spacing_arc.wgsl"), "\n",
+            include_str!("../../shaders/adaptive_records.wgsl"), "\n",
+            include_str!("../../shaders/window_points.wgsl"), "\n",
+            include_str!("../../shaders/spacing_embedded.wgsl")
+            $(, "\n", include_str!(concat!("../../shaders/", $file)))*
+        )
+    };
+}
+
+/// The arc-length pass.
+pub const LENGTHS_SOURCE: &str = spacing_source!("spacing_lengths.wgsl");
+/// The per-curve prefix sums and marks.
+pub const MARKS_SOURCE: &str =
+    concat!(include_str!("../../shaders/spacing_common.wgsl"), "\n", include_str!("../../shaders/spacing_marks.wgsl"));
+/// The evaluate pass (points or tangents).
+pub const SPACING_EVALUATE_SOURCE: &str = spacing_source!("spacing_evaluate.wgsl");
+
+/// The pipelines of spacing batches, compiled with the first one a tessellator prepares. The
+/// chunk passes' group 0 is the engine's inputs layout (with a [`SpacingParams`] uniform);
+/// `segment_lengths` takes the count layout as group 1, `spacing_evaluate` the target layout.
+#[derive(Debug)]
+pub struct SpacingPipelines {
+    /// Group 0 of `spacing_totals` and `spacing_marks`: params, curve table, segment data, status.
+    pub marks_layout: wgpu::BindGroupLayout,
+    lengths: [wgpu::ComputePipeline; 3],
+    pub totals: wgpu::ComputePipeline,
+    pub marks: wgpu::ComputePipeline,
+    /// Per output (points, tangents), per dimension.
+    evaluate: [[wgpu::ComputePipeline; 3]; 2],
+}
+
+impl SpacingPipelines {
+    /// Compiles them on `device`; `inputs_layout` is the engine's group 0 layout.
+    pub fn new(
+        device: &wgpu::Device,
+        inputs_layout: &wgpu::BindGroupLayout,
+        adaptive: &AdaptivePipelines,
+    ) -> Result<Self> {
+        scoped(device, Probe::Always, || {
+            let marks_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("cardinal-tess spacing marks layout"),
+                entries: &[entry(0, UNIFORM), entry(1, READ), entry(2, READ_WRITE), entry(3, READ_WRITE)],
+            });
+            let module = |label, source: &'static str| {
+                device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(label),
+                    source: wgpu::ShaderSource::Wgsl(source.into()),
+                })
+            };
+            let layout = |groups: &[Option<&wgpu::BindGroupLayout>]| {
+                device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                    label: Some("cardinal-tess spacing layout"),
+                    bind_group_layouts: groups,
+                    immediate_size: 0,
+                })
+            };
+            let pipeline = |layout: &wgpu::PipelineLayout,
+                            module: &wgpu::ShaderModule,
+                            entry_point: &str,
+                            constants: &[(&str, f64)]| {
+                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(&format!("cardinal-tess {entry_point}")),
+                    layout: Some(layout),
+                    module,
+                    entry_point: Some(entry_point),
+                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
+                    cache: None,
+                })
+            };
+            let all_dims = [Dims::D2, Dims::D3, Dims::D4];
+            let dims = |d: Dims| d.count() as f64;
+            let lengths_module = module("cardinal-tess spacing lengths shader", LENGTHS_SOURCE);
+            let lengths_layout = layout(&[Some(inputs_layout), Some(&adaptive.count_layout)]);
+            let lengths =
+                all_dims.map(|d| pipeline(&lengths_layout, &lengths_module, "segment_lengths", &[("DIMS", dims(d))]));
+            let marks_module = module("cardinal-tess spacing marks shader", MARKS_SOURCE);
+            let marks_pipeline_layout = layout(&[Some(&marks_layout)]);
+            let totals = pipeline(&marks_pipeline_layout, &marks_module, "spacing_totals", &[]);
+            let marks = pipeline(&marks_pipeline_layout, &marks_module, "spacing_marks", &[]);
+            let evaluate_module = module("cardinal-tess spacing evaluate shader", SPACING_EVALUATE_SOURCE);
+            let evaluate_layout = layout(&[Some(inputs_layout), Some(&adaptive.target_layout)]);
+            let evaluate = [false, true].map(|tangents| {
+                all_dims.map(|d| {
+                    let constants = [("DIMS", dims(d)), ("WRITE_TANGENTS", f64::from(u8::from(tangents)))];
+                    pipeline(&evaluate_layout, &evaluate_module, "spacing_evaluate", &constants)
+                })
+            });
+            Ok(SpacingPipelines { marks_layout, lengths, totals, marks, evaluate })
+        })
+    }
+
+    /// The arc-length pass for `dims`-component points.
+    pub fn lengths(&self, dims: Dims) -> &wgpu::ComputePipeline {
+        &self.lengths[dims.count() - 2]
+    }
+
+    /// The evaluate pass writing points, or with `tangents` dF/du.
+    pub fn evaluate(&self, dims: Dims, tangents: bool) -> &wgpu::ComputePipeline {
+        &self.evaluate[usize::from(tangents)][dims.count() - 2]
+    }
+}
+
+/// The batch-wide side of a spacing batch.
+#[derive(Debug)]
+pub(crate) struct SpacingBatch {
+    /// The word of segment 0's spacing data in the segment data.
+    pub info_base: u32,
+    /// The word of curve 0's carry in the segment data.
+    pub carry_base: u32,
+    /// Bytes of the segment data (bound whole).
+    pub data_bytes: u64,
+    /// Where each block's parameters (of `spacing_totals` and `spacing_marks`) are in the params
+    /// buffer: as many as the longest curve has blocks of [`MARK_BLOCK`] segments.
+    pub block_params: Vec<u64>,
+    /// Their workgroups (over the curves).
+    pub marks_groups: [u32; 3],
+}
+
+/// Where the spacing data of `segments` segments and the carry of `curves` curves start (bytes),
+/// and the segment data's whole size.
+pub(crate) fn data_layout(segments: u32, curves: u32, storage_align: u64) -> (u64, u64, u64) {
+    let info = ((u64::from(segments) + 1) * 4).next_multiple_of(storage_align.max(16));
+    let carry = info + u64::from(segments) * SPACING_WORDS * 4;
+    (info, carry, carry + u64::from(curves) * 16)
+}
+
+/// Blocks of [`MARK_BLOCK`] segments of the longest curve in a curve table (per curve its end
+/// segment, then an index base), at least one.
+pub(crate) fn mark_blocks(curve_table: &[u32]) -> usize {
+    let (mut longest, mut first) = (0, 0);
+    for pair in curve_table.chunks_exact(2) {
+        longest = longest.max(pair[0] - first);
+        first = pair[0];
+    }
+    longest.div_ceil(MARK_BLOCK).max(1) as usize
+}
+
+/// A chunk's parameters for the chunk passes under `options` (spacing mode).
+pub(crate) fn chunk_params(chunk: &AdaptiveChunk, info_base: u32, options: &TessellateOptions) -> SpacingParams {
+    let records = chunk.segments.len() as u32;
+    SpacingParams {
+        groups_x: chunk.groups[0],
+        point_base: chunk.points.start as u32,
+        out_base: chunk.segments.start as u32,
+        info_base,
+        ..base_params(options, records)
+    }
+}
+
+/// Block `block`'s parameters of `spacing_totals` and `spacing_marks` under `options`.
+fn block_params(
+    adaptive: &AdaptiveBatch,
+    spacing: &SpacingBatch,
+    block: usize,
+    options: &TessellateOptions,
+) -> SpacingParams {
+    SpacingParams {
+        groups_x: spacing.marks_groups[0],
+        info_base: spacing.info_base,
+        point_base: spacing.carry_base,
+        out_base: block as u32 * MARK_BLOCK,
+        record_count: MARK_BLOCK,
+        ..base_params(options, adaptive.curves)
+    }
+}
+
+/// Writes every spacing parameter of `adaptive` under `options` (an update: D, tension, alpha).
+pub(crate) fn write_params(
+    queue: &wgpu::Queue,
+    buffers: &BatchBuffers,
+    adaptive: &AdaptiveBatch,
+    options: &TessellateOptions,
+) {
+    let Some(spacing) = &adaptive.spacing else { return };
+    let params = buffers.params.get();
+    for c in &adaptive.chunks {
+        if let Some((offset, _)) = &c.spacing_inputs {
+            queue.write_buffer(params, *offset, bytemuck::bytes_of(&chunk_params(c, spacing.info_base, options)));
+        }
+    }
+    for (block, &offset) in spacing.block_params.iter().enumerate() {
+        queue.write_buffer(params, offset, bytemuck::bytes_of(&block_params(adaptive, spacing, block, options)));
+    }
+}
+
+/// The workgroups of `spacing_totals` and `spacing_marks` over `curves`.
+pub(crate) fn marks_groups(curves: u32) -> [u32; 3] {
+    dispatch_size(u64::from(curves), 1)
+}
+
+/// A spacing output's own bind groups.
+#[derive(Debug)]
+pub(crate) struct SpacingOutput {
+    /// Group 1 of `segment_lengths`: the segment data and the status.
+    pub lengths_group: wgpu::BindGroup,
+    /// Group 0 of `spacing_totals` and `spacing_marks`, per block.
+    pub marks_groups: Vec<wgpu::BindGroup>,
+    /// Group 1 of `spacing_evaluate`: points, then tangents when the batch has them.
+    pub evaluate_groups: Vec<wgpu::BindGroup>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_cover_the_longest_curve() {
+        assert_eq!(mark_blocks(&[]), 1);
+        assert_eq!(mark_blocks(&[3, 1, 3 + MARK_BLOCK, 2]), 1);
+        assert_eq!(mark_blocks(&[3, 1, 4 + MARK_BLOCK, 2, 5 + MARK_BLOCK, 3]), 2);
+        let (info, carry, end) = data_layout(10, 2, 256);
+        assert_eq!((info, carry, end), (256, 256 + 160, 256 + 160 + 32));
+    }
+}
