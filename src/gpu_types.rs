@@ -193,7 +193,10 @@ pub struct AdaptiveStatus {
     pub drawn_points: u32,
     /// Curves the draw arguments cover (the first ones, in order).
     pub drawn_curves: u32,
-    /// Segments whose count was clamped to `TessellateOptions::MAX_SAMPLES`.
+    /// Tolerance mode: segments whose count was clamped to `TessellateOptions::MAX_SAMPLES`.
+    /// Spacing mode: curves written with no points, as they would pass
+    /// [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS) (which the CPU refuses
+    /// with `Error::TooManySpacingPoints`).
     pub clamped_segments: u32,
 }
 

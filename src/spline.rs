@@ -418,8 +418,9 @@ pub struct TessellateOptions {
     /// `samples` is not used. An open curve ends with its end point; a closed curve's last gap
     /// (to its first point) is what remains, in (0, spacing]. On the CPU and the headless
     /// [`crate::gpu::GpuTessellator`] (whose counts may differ from the CPU's by one per curve
-    /// where f32 rounding decides, see [`crate::cpu::spacing`]); the embedding
-    /// [`crate::gpu::Tessellator`] refuses it with [`Error::NotOnGpu`].
+    /// where f32 rounding decides, see [`crate::cpu::spacing`]), and in the embedding
+    /// [`crate::gpu::Tessellator`], whose records make the counts on the GPU with nothing read
+    /// back and give the headless path's points bit for bit.
     ///
     /// Default value: None.
     pub spacing: Option<f32>,

@@ -350,15 +350,16 @@ fn a_curve_of_100000_spacings_keeps_every_gap_embedded() {
     for ends in [Ends::Reflect, Ends::Closed] {
         let batch = CurveBatch::from_curves([&points], ends).unwrap();
         let options = TessellateOptions::DEFAULT.with_spacing(LONG_RING_SPACING);
-        let started = std::time::Instant::now();
+        // Both timed warm (pipelines compiled, buffers grown): the headless path with its
+        // readbacks, the embedded one as a record and its status read back.
         let expected = headless.tessellate(&batch, &options).unwrap();
+        let started = std::time::Instant::now();
+        headless.tessellate(&batch, &options).unwrap();
         let headless_time = started.elapsed();
         let (device, queue) = (context.device(), context.queue());
         let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
         let output = tessellator.create_output_with_capacity(device, queue, &prepared, expected.len()).unwrap();
         let got = record_and_read(&tessellator, &context, &prepared, &output);
-        eprintln!("{ends}: status {:?}, expected {}", got.status, expected.len());
-        // Timed warm: a record and its status read back.
         let started = std::time::Instant::now();
         let mut encoder = device.create_command_encoder(&Default::default());
         tessellator.record(&mut encoder, &prepared, &output).unwrap();

@@ -210,8 +210,8 @@ impl PreparedBatch {
     pub fn options(&self) -> TessellateOptions {
         self.options
     }
-    /// Whether the batch was prepared in tolerance mode, with its sample counts made on the GPU
-    /// by each record: its outputs have a capacity ([`Tessellator::create_output_with_capacity`](crate::gpu::Tessellator::create_output_with_capacity)),
+    /// Whether the batch was prepared in tolerance or spacing mode, with its counts made on the
+    /// GPU by each record: its outputs have a capacity ([`Tessellator::create_output_with_capacity`](crate::gpu::Tessellator::create_output_with_capacity)),
     /// and hold their own line-strip indices, indirect arguments and status.
     pub fn is_adaptive(&self) -> bool {
         self.ready().is_some_and(|r| r.adaptive.is_some())

@@ -191,8 +191,15 @@ impl Tessellator {
         PreparedBatch::empty(self.id, next_id())
     }
 
-    /// Uploads `batch` into new buffers for recording. Spacing mode is refused with
-    /// [`Error::NotOnGpu`] (the headless [`crate::gpu::GpuTessellator`] runs it).
+    /// Uploads `batch` into new buffers for recording. In tolerance and spacing mode the batch
+    /// is adaptive ([`PreparedBatch::is_adaptive`]): each record makes its counts on the GPU
+    /// (spacing: every segment's arc length, each curve's two-float sums and marks, as the CPU's
+    /// and the headless [`crate::gpu::GpuTessellator`]'s, whose points it gives bit for bit),
+    /// scans them and writes the points that fit the output's capacity, with nothing read back.
+    /// In spacing mode a curve past [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS)
+    /// points, which the CPU refuses, is drawn empty and counted in the status's
+    /// `clamped_segments`; a segment's marks are one invocation's loop (lavapipe ends an invocation
+    /// after 65535 loop iterations: there a segment of many thousand marks is cut short).
     pub fn prepare(
         &self,
         device: &wgpu::Device,
@@ -211,9 +218,10 @@ impl Tessellator {
     /// for `prepared` stay valid. A new topology invalidates them (make them again). On a lost
     /// device this same-topology path does nothing and reports nothing (WebGPU raises no error
     /// for it, and it makes no GPU object that would reveal the loss): the device's lost callback
-    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`]. In tolerance mode
-    /// the per-segment counts follow the points, so every update lays the batch out again on the
-    /// host; the topology is the same when every count is.
+    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`]. In tolerance and
+    /// spacing mode the counts are made on the GPU by each record, so the topology is the curves'
+    /// alone: a new tolerance (or spacing D), tension or alpha only writes parameters. A batch
+    /// prepared in one mode (uniform, tolerance, spacing) never shares a topology with another.
     pub fn update(
         &self,
         device: &wgpu::Device,
@@ -303,8 +311,8 @@ impl Tessellator {
     /// (`Queue::write_buffer_with`), with no heap allocation in this crate and no GPU buffer made.
     /// Tension, alpha and samples stay as prepared (change them with [`Tessellator::update`]).
     /// Outputs made for `prepared` stay valid. The same lost-device rule as `update` applies.
-    /// A batch prepared in tolerance mode moves too: each record counts its samples again on
-    /// the GPU.
+    /// A batch prepared in tolerance or spacing mode moves too: each record counts its samples
+    /// (or its arc lengths and marks) again on the GPU.
     pub fn update_points(
         &self,
         device: &wgpu::Device,
@@ -445,7 +453,7 @@ impl Tessellator {
     }
 
     /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points. A batch
-    /// prepared in tolerance mode needs a capacity: [`Tessellator::create_output_with_capacity`]
+    /// prepared in tolerance or spacing mode needs a capacity: [`Tessellator::create_output_with_capacity`]
     /// (else [`Error::CapacityNeeded`]).
     pub fn create_output(
         &self,
@@ -461,7 +469,8 @@ impl Tessellator {
 
     /// A new output buffer (STORAGE | VERTEX | COPY_SRC) of `points` points. A uniform-mode
     /// batch needs at least its [`PreparedBatch::point_count`] ([`Error::OutputTooSmall`]
-    /// otherwise). A batch prepared in tolerance mode finds its count on the GPU at each record:
+    /// otherwise). A batch prepared in tolerance or spacing mode finds its count on the GPU at
+    /// each record:
     /// the record writes no point past the capacity, its draw arguments cover the whole curves
     /// that fit, and the output's [status](GpuOutput::status_buffer) says how many points the
     /// batch needed, so an output grown to that draws everything. The output, its tangents and
@@ -500,8 +509,8 @@ impl Tessellator {
     /// STORAGE usage and capacity. Draw from it with VERTEX usage too. The kernel writes whole
     /// 16-byte vectors (of the points' own bytes only): where the buffer ends inside the last
     /// vector the points touch, that last chunk falls back to slower f32 stores, so leave up to
-    /// 12 bytes of room past the points for full speed. For a batch prepared in tolerance mode
-    /// the capacity is every whole point from `offset` to the buffer's end (see
+    /// 12 bytes of room past the points for full speed. For a batch prepared in tolerance or
+    /// spacing mode the capacity is every whole point from `offset` to the buffer's end (see
     /// [`Tessellator::create_output_with_capacity`]).
     pub fn output_in(
         &self,
