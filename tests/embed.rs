@@ -640,4 +640,29 @@ fn a_device_without_compute_is_refused_naming_the_limit() {
     let output = tessellator.create_output(&device, &queue, &prepared).unwrap();
     let points = record_and_read(&device, &queue, &tessellator, &prepared, &output);
     assert_points_match(bytemuck::cast_slice(&points).to_vec(), &batch, &TessellateOptions::DEFAULT);
+    // Tolerance and spacing mode's passes fit those storage and uniform limits too (4 and 2 a
+    // stage): a record with tangents validates and counts what the CPU does. Not the workgroup
+    // limits: the scan (shaders/scan.wgsl) runs 256 invocations a workgroup, past the 64 of
+    // required_limits(), so that device gets them raised (a known gap in the requirements).
+    let limits = wgpu::Limits {
+        max_compute_workgroup_size_x: 256,
+        max_compute_invocations_per_workgroup: 256,
+        ..required_limits()
+    };
+    let (device, queue) = pollster::block_on(
+        adapter.request_device(&wgpu::DeviceDescriptor { required_limits: limits, ..Default::default() }),
+    )
+    .unwrap();
+    let tessellator = Tessellator::new(&device).unwrap();
+    for options in [TessellateOptions::DEFAULT.with_tolerance(0.01), TessellateOptions::DEFAULT.with_spacing(0.2)] {
+        let options = options.with_tangents(true);
+        let prepared = tessellator.prepare(&device, &queue, &batch, &options).unwrap();
+        let output = tessellator.create_output_with_capacity(&device, &queue, &prepared, 100_000).unwrap();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        tessellator.record(&mut encoder, &prepared, &output).unwrap();
+        queue.submit([encoder.finish()]);
+        let status = tessellator.read_status(&device, &queue, &output).unwrap();
+        let expected = cardinal_tess::cpu::tessellate(&batch, &options).unwrap().len() as u32;
+        assert!(status.needed_points.abs_diff(expected) <= batch.len() as u32, "{options:?}: {status:?} vs {expected}");
+    }
 }
