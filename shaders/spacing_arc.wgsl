@@ -99,14 +99,21 @@ fn segment_arc(q: Window) -> vec2<f32> {
     return vec2<f32>();
 }
 
-// The u in [0, 1] at arc length r from the segment's start. Mirrors `SegmentArc::invert`.
-fn invert(q: Window, log2: u32, r: f32) -> f32 {
-    if r <= 0.0 {
-        return 0.0;
-    }
+// Where invert's panel search stands: panel p, the sum of the panels before it (added left to
+// right), and panel p's own GL8 sum.
+struct PanelSearch {
+    p: u32,
+    before: f32,
+    sum: f32,
+}
+
+// The panel holding r > 0: the search of `SegmentArc::invert`, from `resume` (panel 0 with nothing
+// before it, or where the search for a smaller r stopped: every panel it passed is passed for
+// this r too, with the same sums, so the result is the same as from panel 0).
+fn find_panel(q: Window, log2: u32, r: f32, resume: PanelSearch) -> PanelSearch {
     let panels = 1u << log2;
-    var before = 0.0;
-    var p = 0u;
+    var before = resume.before;
+    var p = resume.p;
     var sum = 0.0;
     loop {
         if p >= panels {
@@ -120,6 +127,22 @@ fn invert(q: Window, log2: u32, r: f32) -> f32 {
         before = before + sum;
         p += 1u;
     }
+    return PanelSearch(p, before, sum);
+}
+
+// The u in [0, 1] at arc length r from the segment's start. Mirrors `SegmentArc::invert`.
+fn invert(q: Window, log2: u32, r: f32) -> f32 {
+    if r <= 0.0 {
+        return 0.0;
+    }
+    return invert_in(q, log2, r, find_panel(q, log2, r, PanelSearch(0u, 0.0, 0.0)));
+}
+
+// The rest of `invert` for r > 0 in the panel `found` (from find_panel): guarded Newton steps.
+fn invert_in(q: Window, log2: u32, r: f32, found: PanelSearch) -> f32 {
+    let p = found.p;
+    let before = found.before;
+    let sum = found.sum;
     let ab = panel(p, log2);
     var lo = ab.x;
     var hi = ab.y;

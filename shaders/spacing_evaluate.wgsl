@@ -1,6 +1,7 @@
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of a spacing batch,
 // one segment per invocation after the scan: its marks in order, each inverted to u exactly as
-// the headless `spacing_points` does (r = m D - start_i in two-float, guarded Newton/bisection),
+// the headless `spacing_points` does (r = m D - start_i in two-float, the same panel, guarded
+// Newton/bisection; the panel search goes on from the last mark's),
 // then its open curve's end point (u = 1); the points below the output's capacity only. Stored
 // as bits, as the headless pass does, so no store can flush or canonicalize them. A segment of
 // many marks is one invocation's loop.
@@ -44,13 +45,27 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
     let log2 = segment_data[at + 3u];
     // A curve written empty (spacing_marks) has no end point either.
     let marks = next - first - select(0u, 1u, (r.flags & END_POINT) != 0u && next > first);
+    // The marks in order: each one's panel search goes on from the last one's (its r is no
+    // smaller), which gives the same panel as a search from panel 0 (find_panel) at a fraction of
+    // the work; a smaller r (never expected) starts from panel 0 again.
+    var search = PanelSearch(0u, 0.0, 0.0);
+    var last = 0.0;
     for (var p = first; p < stop; p++) {
         let j = p - first;
         // Past the segment's marks: an open curve's end point, u = 1.
         var u = 1.0;
         if j < marks {
             let x = difference(mark(first_mark + j, params.spacing), start);
-            u = invert(relative, log2, x.hi + x.lo);
+            let r = x.hi + x.lo;
+            u = 0.0;
+            if r > 0.0 {
+                if r < last {
+                    search = PanelSearch(0u, 0.0, 0.0);
+                }
+                search = find_panel(relative, log2, r, search);
+                u = invert_in(relative, log2, r, search);
+                last = r;
+            }
         }
         var v: vec4<f32>;
         if WRITE_TANGENTS {
