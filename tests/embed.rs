@@ -643,4 +643,18 @@ fn a_device_without_compute_is_refused_naming_the_limit() {
     let output = tessellator.create_output(&device, &queue, &prepared).unwrap();
     let points = record_and_read(&device, &queue, &tessellator, &prepared, &output);
     assert_points_match(bytemuck::cast_slice(&points).to_vec(), &batch, &TessellateOptions::DEFAULT);
+    // Tolerance and spacing mode's passes fit those limits too (4 storage and 2 uniform buffers
+    // a stage, 64-invocation workgroups): a record with tangents validates and counts what the
+    // CPU does.
+    for options in [TessellateOptions::DEFAULT.with_tolerance(0.01), TessellateOptions::DEFAULT.with_spacing(0.2)] {
+        let options = options.with_tangents(true);
+        let prepared = tessellator.prepare(&device, &queue, &batch, &options).unwrap();
+        let output = tessellator.create_output_with_capacity(&device, &queue, &prepared, 100_000).unwrap();
+        let mut encoder = device.create_command_encoder(&Default::default());
+        tessellator.record(&mut encoder, &prepared, &output).unwrap();
+        queue.submit([encoder.finish()]);
+        let status = tessellator.read_status(&device, &queue, &output).unwrap();
+        let expected = cardinal_tess::cpu::tessellate(&batch, &options).unwrap().len() as u32;
+        assert!(status.needed_points.abs_diff(expected) <= batch.len() as u32, "{options:?}: {status:?} vs {expected}");
+    }
 }

@@ -13,6 +13,8 @@ macro_rules! adaptive_source {
         concat!(
             include_str!("../../shaders/cardinal.wgsl"),
             "\n",
+            include_str!("../../shaders/adaptive_records.wgsl"),
+            "\n",
             include_str!("../../shaders/adaptive_common.wgsl"),
             "\n",
             include_str!("../../shaders/window_points.wgsl"),

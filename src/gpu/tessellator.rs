@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use crate::error::{Error, Result};
 use crate::gpu::adaptive::{self, AdaptiveDestination};
 use crate::gpu::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::adaptive_spacing::SpacingPipelines;
 use crate::gpu::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::errors::{Probe, scoped};
 pub(crate) use crate::gpu::output::GpuOutput;
@@ -116,8 +117,10 @@ fn next_id() -> u64 {
 pub struct Tessellator {
     id: u64,
     pipelines: TessellatePipelines,
-    /// Tolerance mode's passes, compiled with the first batch prepared in it.
+    /// Tolerance mode's passes, compiled with the first batch prepared in it (or in spacing mode).
     adaptive: OnceLock<AdaptivePipelines>,
+    /// Spacing mode's own passes, compiled with the first batch prepared in it.
+    spacing: OnceLock<SpacingPipelines>,
     max_chunk_bytes: u64,
 }
 
@@ -165,7 +168,13 @@ impl Tessellator {
         // wgpu's GL backend never turns primitive restart on; draw_line_strips needs it.
         crate::gpu::context::enable_strip_restart(device);
         let pipelines = TessellatePipelines::new(device)?;
-        Ok(Tessellator { id: next_id(), pipelines, adaptive: OnceLock::new(), max_chunk_bytes: u64::MAX })
+        Ok(Tessellator {
+            id: next_id(),
+            pipelines,
+            adaptive: OnceLock::new(),
+            spacing: OnceLock::new(),
+            max_chunk_bytes: u64::MAX,
+        })
     }
 
     /// Caps each chunk's bindings (its output, window points and records) at about `bytes`,
@@ -182,8 +191,15 @@ impl Tessellator {
         PreparedBatch::empty(self.id, next_id())
     }
 
-    /// Uploads `batch` into new buffers for recording. Spacing mode is refused with
-    /// [`Error::NotOnGpu`] (the headless [`crate::gpu::GpuTessellator`] runs it).
+    /// Uploads `batch` into new buffers for recording. In tolerance and spacing mode the batch
+    /// is adaptive ([`PreparedBatch::is_adaptive`]): each record makes its counts on the GPU
+    /// (spacing: every segment's arc length, each curve's two-float sums and marks, as the CPU's
+    /// and the headless [`crate::gpu::GpuTessellator`]'s, whose points it gives bit for bit),
+    /// scans them and writes the points that fit the output's capacity, with nothing read back.
+    /// In spacing mode a curve past [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS)
+    /// points, which the CPU refuses, is drawn empty and counted in the status's
+    /// `clamped_segments`; a segment's marks are one invocation's loop (lavapipe ends an invocation
+    /// after 65535 loop iterations: there a segment of many thousand marks is cut short).
     pub fn prepare(
         &self,
         device: &wgpu::Device,
@@ -202,9 +218,10 @@ impl Tessellator {
     /// for `prepared` stay valid. A new topology invalidates them (make them again). On a lost
     /// device this same-topology path does nothing and reports nothing (WebGPU raises no error
     /// for it, and it makes no GPU object that would reveal the loss): the device's lost callback
-    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`]. In tolerance mode
-    /// the topology is the curves' alone, as in uniform mode: each record counts the samples on
-    /// the GPU (see [`Tessellator::create_output_with_capacity`]).
+    /// says so; every call that makes GPU objects returns [`Error::DeviceLost`]. In tolerance and
+    /// spacing mode the counts are made on the GPU by each record, so the topology is the curves'
+    /// alone: a new tolerance (or spacing D), tension or alpha only writes parameters. A batch
+    /// prepared in one mode (uniform, tolerance, spacing) never shares a topology with another.
     pub fn update(
         &self,
         device: &wgpu::Device,
@@ -220,14 +237,15 @@ impl Tessellator {
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
         }
-        if options.tolerance.is_some() {
+        if options.tolerance.is_some() || options.spacing.is_some() {
             return self.upload_adaptive(device, queue, prepared, batch, options);
         }
         let layout = Layout::new(batch, options)?;
         self.upload(device, queue, prepared, &Upload { batch, options, layout: &layout, drawable: true })
     }
 
-    /// Uploads a new topology in tolerance mode with GPU-made counts (see `gpu::adaptive`).
+    /// Uploads a new topology in tolerance or spacing mode with GPU-made counts (see
+    /// `gpu::adaptive` and `gpu::adaptive_spacing`).
     fn upload_adaptive(
         &self,
         device: &wgpu::Device,
@@ -245,7 +263,11 @@ impl Tessellator {
                 inputs_layout: &self.pipelines.inputs_layout,
                 pipelines: self.adaptive_pipelines(device)?,
                 cap: self.max_chunk_bytes,
+                spacing: options.spacing.is_some(),
             };
+            if options.spacing.is_some() {
+                self.spacing_pipelines(device)?;
+            }
             let gpu = adaptive::build(&build, &mut prepared.buffers, &mut prepared.buffers_created, batch)?;
             let ready = Ready {
                 topology: Topology::of(batch, options, None),
@@ -271,6 +293,16 @@ impl Tessellator {
         Ok(self.adaptive.get().expect("set above"))
     }
 
+    /// Spacing mode's own pipelines, compiled on first use.
+    fn spacing_pipelines(&self, device: &wgpu::Device) -> Result<&SpacingPipelines> {
+        if self.spacing.get().is_none() {
+            let adaptive = self.adaptive_pipelines(device)?;
+            let pipelines = SpacingPipelines::new(device, &self.pipelines.inputs_layout, adaptive)?;
+            let _ = self.spacing.set(pipelines);
+        }
+        Ok(self.spacing.get().expect("set above"))
+    }
+
     /// Moves the points of `prepared` in place, the per-frame path for moving curves: `coords`
     /// are the batch's coordinates in its order (curve after curve, `dims` per point, as many as
     /// it holds), so its topology stays. They are checked as a batch's are (finite, within
@@ -279,8 +311,8 @@ impl Tessellator {
     /// (`Queue::write_buffer_with`), with no heap allocation in this crate and no GPU buffer made.
     /// Tension, alpha and samples stay as prepared (change them with [`Tessellator::update`]).
     /// Outputs made for `prepared` stay valid. The same lost-device rule as `update` applies.
-    /// A batch prepared in tolerance mode moves too: each record counts its samples again on
-    /// the GPU.
+    /// A batch prepared in tolerance or spacing mode moves too: each record counts its samples
+    /// (or its arc lengths and marks) again on the GPU.
     pub fn update_points(
         &self,
         device: &wgpu::Device,
@@ -421,7 +453,7 @@ impl Tessellator {
     }
 
     /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points. A batch
-    /// prepared in tolerance mode needs a capacity: [`Tessellator::create_output_with_capacity`]
+    /// prepared in tolerance or spacing mode needs a capacity: [`Tessellator::create_output_with_capacity`]
     /// (else [`Error::CapacityNeeded`]).
     pub fn create_output(
         &self,
@@ -437,7 +469,8 @@ impl Tessellator {
 
     /// A new output buffer (STORAGE | VERTEX | COPY_SRC) of `points` points. A uniform-mode
     /// batch needs at least its [`PreparedBatch::point_count`] ([`Error::OutputTooSmall`]
-    /// otherwise). A batch prepared in tolerance mode finds its count on the GPU at each record:
+    /// otherwise). A batch prepared in tolerance or spacing mode finds its count on the GPU at
+    /// each record:
     /// the record writes no point past the capacity, its draw arguments cover the whole curves
     /// that fit, and the output's [status](GpuOutput::status_buffer) says how many points the
     /// batch needed, so an output grown to that draws everything. The output, its tangents and
@@ -476,8 +509,8 @@ impl Tessellator {
     /// STORAGE usage and capacity. Draw from it with VERTEX usage too. The kernel writes whole
     /// 16-byte vectors (of the points' own bytes only): where the buffer ends inside the last
     /// vector the points touch, that last chunk falls back to slower f32 stores, so leave up to
-    /// 12 bytes of room past the points for full speed. For a batch prepared in tolerance mode
-    /// the capacity is every whole point from `offset` to the buffer's end (see
+    /// 12 bytes of room past the points for full speed. For a batch prepared in tolerance or
+    /// spacing mode the capacity is every whole point from `offset` to the buffer's end (see
     /// [`Tessellator::create_output_with_capacity`]).
     pub fn output_in(
         &self,
@@ -547,7 +580,11 @@ impl Tessellator {
             });
             let dest = AdaptiveDestination { buffer, offset, capacity, tangents: tangent_buffer.as_ref() };
             let pipelines = self.adaptive_pipelines(device)?;
-            let out = adaptive::output(device, queue, pipelines, &prepared.buffers, gpu, dims, &dest)?;
+            let spacing = match gpu.spacing {
+                Some(_) => Some(self.spacing_pipelines(device)?),
+                None => None,
+            };
+            let out = adaptive::output(device, queue, pipelines, spacing, &prepared.buffers, gpu, dims, &dest)?;
             let params = device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess output params"),
                 size: 16,
@@ -585,7 +622,9 @@ impl Tessellator {
             return Err(Error::ForeignTessellator);
         }
         let Some(status) = output.status_buffer() else {
-            return Err(Error::OutputMismatch("only outputs of batches prepared in tolerance mode have a status"));
+            return Err(Error::OutputMismatch(
+                "only outputs of batches prepared in tolerance or spacing mode have a status",
+            ));
         };
         let bytes = read_buffer(device, queue, status, ADAPTIVE_STATUS_SIZE)?;
         Ok(*bytemuck::from_bytes(&bytes))
@@ -600,7 +639,7 @@ impl Tessellator {
         queue: &wgpu::Queue,
         prepared: &PreparedBatch,
     ) -> Result<(Vec<u32>, usize)> {
-        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()) else {
+        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()).filter(|a| a.spacing.is_none()) else {
             return Err(Error::OutputMismatch("the batch was not prepared in tolerance mode"));
         };
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
@@ -615,7 +654,7 @@ impl Tessellator {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             let pipelines = self.adaptive.get().expect("compiled by the output");
-            adaptive::record(&mut pass, pipelines, gpu, out, prepared.dims(), true);
+            adaptive::record(&mut pass, pipelines, None, gpu, out, prepared.dims(), true);
         }
         queue.submit([encoder.finish()]);
         let segments = u64::from(gpu.segments);
@@ -759,7 +798,7 @@ impl Tessellator {
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
         if let (Some(gpu), Some(out), Some(pipelines)) = (&ready.adaptive, &output.adaptive, self.adaptive.get()) {
-            adaptive::record(pass, pipelines, gpu, out, ready.topology.dims, false);
+            adaptive::record(pass, pipelines, self.spacing.get(), gpu, out, ready.topology.dims, false);
             return;
         }
         let (dims, samples, variable) = (ready.topology.dims, ready.topology.samples, ready.topology.variable());
@@ -848,6 +887,9 @@ fn write_chunk_points(
         }
         layout::fill_windows(coords, d, curves, c.chunk.points.clone(), &mut windows[..len]);
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
+    }
+    if let (Some(adaptive), Some(options)) = (&ready.adaptive, options) {
+        crate::gpu::adaptive_spacing::write_params(queue, buffers, adaptive, options);
     }
     for c in ready.adaptive.iter().flat_map(|a| &a.chunks) {
         if let Some(options) = options {
