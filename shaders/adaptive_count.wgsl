@@ -3,8 +3,9 @@
 // src/cpu/tolerance.rs operation for operation (see its comment on why the counts agree).
 
 @group(1) @binding(0) var<storage, read_write> segment_points: array<u32>;
-// [0] points needed, [1] points drawn, [2] curves drawn, [3] segments clamped (adaptive_draw.wgsl).
-@group(1) @binding(1) var<storage, read_write> status: array<atomic<u32>, 4>;
+// [0] points needed, [1] points drawn, [2] curves drawn, [3] segments clamped, [4] the most points
+// a segment emits (adaptive_draw.wgsl).
+@group(1) @binding(1) var<storage, read_write> status: array<atomic<u32>, 8>;
 
 const MAX_SAMPLES: u32 = 65536u;
 
@@ -74,7 +75,9 @@ fn count_samples(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
     }
     let r = records[i];
     let n = tolerance_samples(record_window(r));
-    segment_points[params.segment_base + i] = n.x + select(0u, 1u, (r.flags & END_POINT) != 0u);
+    let points = n.x + select(0u, 1u, (r.flags & END_POINT) != 0u);
+    segment_points[params.segment_base + i] = points;
+    atomicMax(&status[4], points);
     if n.y != 0u {
         atomicAdd(&status[3], 1u);
     }

@@ -1,30 +1,51 @@
-// Entry points of an adaptive batch's record that run on one invocation: clearing the status,
-// and finally the status and the indirect draw arguments, which cover only the whole curves that
-// fit the capacity.
+// Entry points of an adaptive batch's record that run on few invocations: clearing the status,
+// sizing the per-segment passes' indirect dispatches (blocks of SEGMENT_BLOCK points, by the
+// largest segment), and finally the status and the indirect draw arguments, which cover only the
+// whole curves that fit the capacity.
 
 struct DrawParams {
     segments: u32,
     curves: u32,
     // Output points the output holds.
     capacity: u32,
-    _pad0: u32,
+    chunks: u32,
 }
 
 @group(0) @binding(0) var<uniform> draw: DrawParams;
 // The batch's exclusive prefix sums of segment point counts, the total at [segments].
 @group(0) @binding(1) var<storage, read> offsets: array<u32>;
-// Per curve its end segment and the index base of the curve after it (adaptive_common.wgsl's
-// index_base).
+// finish: per curve its end segment and the index base of the curve after it (adaptive_common.wgsl's
+// index_base). write_dispatch_args: per chunk its per-record workgroups in x and z.
 @group(0) @binding(2) var<storage, read> table: array<u32>;
 // [0] points needed (saturated at 0xffffffff), [1] points drawn, [2] curves drawn, [3] segments
-// whose count was clamped. Keep in sync with `AdaptiveStatus` in src/gpu_types.rs.
-@group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 4>;
-// DrawIndexedIndirectArgs then DrawIndirectArgs.
+// whose count was clamped (`AdaptiveStatus` in src/gpu_types.rs, the public part); [4] the most
+// points a segment emits.
+@group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 8>;
+// finish: DrawIndexedIndirectArgs then DrawIndirectArgs. write_dispatch_args: (x, y, z) per chunk.
 @group(0) @binding(4) var<storage, read_write> args: array<u32>;
+
+// Points per invocation of the per-segment passes: lavapipe ends an invocation after 65535 loop
+// iterations, and a segment emits up to 65537 points. Keep in sync with src/gpu_types.rs.
+const SEGMENT_BLOCK: u32 = 4096u;
 
 @compute @workgroup_size(1)
 fn clear_status() {
     atomicStore(&status[3], 0u);
+    atomicStore(&status[4], 0u);
+}
+
+// Chunk c's evaluate and indices dispatch: its records in x and z, the blocks of its largest
+// segment's points in y.
+@compute @workgroup_size(64)
+fn write_dispatch_args(@builtin(global_invocation_id) id: vec3<u32>) {
+    let c = id.x;
+    if c >= draw.chunks {
+        return;
+    }
+    let blocks = max((atomicLoad(&status[4]) + SEGMENT_BLOCK - 1u) / SEGMENT_BLOCK, 1u);
+    args[3u * c] = table[2u * c];
+    args[3u * c + 1u] = blocks;
+    args[3u * c + 2u] = table[2u * c + 1u];
 }
 
 @compute @workgroup_size(1)

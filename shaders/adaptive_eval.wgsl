@@ -33,5 +33,16 @@ fn evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
         return;
     }
     let base = destination.float_offset;
-    evaluate_segment(i, destination.capacity, params.tension, params.alpha, base, base, !WRITE_TANGENTS, WRITE_TANGENTS);
+    // The dispatch's y is the block of the segment's points (adaptive_draw.wgsl sizes it).
+    evaluate_segment(
+        i,
+        group.y,
+        destination.capacity,
+        params.tension,
+        params.alpha,
+        base,
+        base,
+        !WRITE_TANGENTS,
+        WRITE_TANGENTS,
+    );
 }

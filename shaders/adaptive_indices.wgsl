@@ -1,6 +1,6 @@
-// Entry point: the line-strip indices of a chunk of an adaptive batch, one segment per
-// invocation: its points below the capacity, and after a curve that fits whole its closing
-// index (closed curves) and the restart.
+// Entry point: the line-strip indices of a chunk of an adaptive batch, one block of a segment's
+// points per invocation (the dispatch's y, as evaluate's): its points below the capacity, and
+// (block 0) after a curve that fits whole its closing index (closed curves) and the restart.
 
 
 @group(1) @binding(0) var<storage, read> offsets: array<u32>;
@@ -8,6 +8,8 @@
 @group(1) @binding(2) var<uniform> destination: AdaptiveTarget;
 
 const PRIMITIVE_RESTART: u32 = 0xffffffffu;
+// Points per invocation, as evaluate's (lavapipe's loop limit; see evaluate_points.wgsl).
+const SEGMENT_BLOCK: u32 = 4096u;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn write_indices(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
@@ -18,11 +20,12 @@ fn write_indices(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
     let s = params.segment_base + i;
     let r = records[i];
     let end = offsets[s + 1u];
-    let stop = min(end, destination.capacity);
-    for (var q = offsets[s]; q < stop; q++) {
+    let first = offsets[s] + group.y * SEGMENT_BLOCK;
+    let stop = min(min(end, destination.capacity), first + SEGMENT_BLOCK);
+    for (var q = first; q < stop; q++) {
         indices[q + r.index_base] = q;
     }
-    if (r.flags & CURVE_LAST) != 0u && end <= destination.capacity {
+    if group.y == 0u && (r.flags & CURVE_LAST) != 0u && end <= destination.capacity {
         var k = end + r.index_base;
         if (r.flags & CLOSED) != 0u {
             indices[k] = offsets[r.curve_first_segment];

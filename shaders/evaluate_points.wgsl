@@ -1,7 +1,7 @@
 // The evaluation shared by the kernels whose segments have their own sample counts (tolerance
 // mode: tessellate_variable with host-made offsets, evaluate with GPU-made ones): one
-// invocation per segment loads it once (window, tangents, basis inputs) and writes its points
-// in order, float by float. Measured on lavapipe (8.8 M points of random walks, n_i up to 23):
+// invocation per segment (per block of SEGMENT_BLOCK of its points) loads it once (window,
+// tangents, basis inputs) and writes its points in order, float by float. Measured on lavapipe (8.8 M points of random walks, n_i up to 23):
 // twice the points per second of runs of 16 points per invocation found by binary search (whose
 // runs cross segments at different points, so every invocation waited on every segment load),
 // and four times one point per invocation; workgroup-shared records (barriers) and 16-byte
@@ -31,13 +31,29 @@ fn load_record(r: u32, k: f32, alpha: f32) -> Loaded {
     return Loaded(basis_inputs(w, t, alpha), w.p1, w.p2, point_first(r), point_first(r + 1u), point_samples(r));
 }
 
-// Every point of record r below `end`, with tension k and exponent alpha: its positions from
-// binding float `point_base + index * DIMS` when `points`, its tangents from
+// Points per invocation: a segment of more (up to 65537) takes several, one per block, because
+// lavapipe ends an invocation after 65535 loop iterations in all. Keep in sync with
+// SEGMENT_BLOCK in src/gpu_types.rs and shaders/adaptive_draw.wgsl.
+const SEGMENT_BLOCK: u32 = 4096u;
+
+// Block `block` of record r's points below `end`, with tension k and exponent alpha: its
+// positions from binding float `point_base + index * DIMS` when `points`, its tangents from
 // `tangent_base + index * DIMS` when `tangents`.
-fn evaluate_segment(r: u32, end: u32, k: f32, alpha: f32, point_base: u32, tangent_base: u32, points: bool, tangents: bool) {
+fn evaluate_segment(
+    r: u32,
+    block: u32,
+    end: u32,
+    k: f32,
+    alpha: f32,
+    point_base: u32,
+    tangent_base: u32,
+    points: bool,
+    tangents: bool,
+) {
     let s = load_record(r, k, alpha);
-    let stop = min(s.next, end);
-    for (var p = s.start; p < stop; p++) {
+    let first = s.start + block * SEGMENT_BLOCK;
+    let stop = min(min(s.next, end), first + SEGMENT_BLOCK);
+    for (var p = first; p < stop; p++) {
         let j = p - s.start;
         if points {
             let v = sample_point_from(s.q, s.p1, s.p2, j, s.samples, k, alpha);

@@ -26,7 +26,7 @@ const WORKGROUP_SIZE: u32 = 64u;
 // each curve's carry: the total (spacing_totals), then start, mark and whether it fits.
 @group(0) @binding(2) var<storage, read_write> segment_data: array<u32>;
 // [3]: spacing mode's curves written empty (adaptive_draw.wgsl).
-@group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 4>;
+@group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 8>;
 
 // A curve's block: its segments (empty past the curve's end), the curve's end segment, whether
 // it is open, and the word of its carry.
@@ -122,7 +122,10 @@ fn spacing_marks(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
         segment_data[at] = bitcast<u32>(start.hi);
         segment_data[at + 1u] = bitcast<u32>(start.lo);
         segment_data[at + 2u] = m;
-        segment_data[s] = next_mark - m + select(0u, 1u, b.open && s + 1u == b.end);
+        let points = next_mark - m + select(0u, 1u, b.open && s + 1u == b.end);
+        segment_data[s] = points;
+        // The evaluate and index passes split a segment's points in blocks by the largest.
+        atomicMax(&status[4], points);
         start = next;
         m = next_mark;
     }

@@ -31,8 +31,10 @@ fn tessellate_variable(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_i
     }
     let tangents = (params.flags & FLAG_TANGENTS) != 0u;
     // params.record_count holds the chunk's output points here.
+    // The dispatch's y is the block of the segment's points (the largest n_i sizes it).
     evaluate_segment(
         r,
+        group.y,
         params.record_count,
         params.tension,
         params.alpha,

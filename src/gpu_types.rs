@@ -162,9 +162,19 @@ pub struct AdaptiveDrawParams {
     pub curves: u32,
     /// Output points the output holds.
     pub capacity: u32,
-    /// Pads the uniform to 16 bytes.
-    pub _pad: u32,
+    /// Chunks of the batch.
+    pub chunks: u32,
 }
+
+/// Points one invocation of the per-segment passes (`evaluate`, `write_indices`,
+/// `tessellate_variable`) takes: a segment of more (up to 65537) takes several, one per block,
+/// because lavapipe ends an invocation after 65535 loop iterations in all. Keep in sync with
+/// `SEGMENT_BLOCK` in shaders/evaluate_points.wgsl and shaders/adaptive_draw.wgsl.
+pub const SEGMENT_BLOCK: u32 = 4096;
+
+/// Bytes of an adaptive output's status buffer on the GPU: the public [`AdaptiveStatus`], then
+/// the largest point count of a segment (which sizes the per-segment passes' blocks) and padding.
+pub const STATUS_BUFFER_SIZE: u64 = 32;
 
 /// The uniform of shaders/scan.wgsl (`ScanParams`).
 #[repr(C)]
@@ -182,7 +192,8 @@ pub struct ScanParams {
 pub const SCAN_TILE: u32 = 1024;
 
 /// What an adaptive output's record found, as the GPU writes it to the output's
-/// [status buffer](crate::gpu::GpuOutput::status_buffer) (16 bytes, four `u32` in this order).
+/// [status buffer](crate::gpu::GpuOutput::status_buffer) (its first 16 bytes, four `u32` in this
+/// order; the buffer holds private words after them).
 /// Keep in sync with shaders/adaptive_draw.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]

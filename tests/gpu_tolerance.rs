@@ -475,3 +475,27 @@ fn one_sample_segments_fill_whole_workgroups_with_records() {
         assert_same(&got, &expected, &batch, &options, &format!("cap {cap}"));
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn clamped_segments_of_65536_samples_are_whole_on_the_gpu() {
+    // lavapipe ends an invocation after 65535 loop iterations, so a segment of 65537 points is
+    // evaluated and indexed in blocks; every point must still come out (headless and embedded).
+    let shared = gpu();
+    let context = shared.context().clone();
+    for ends in [Ends::Clamp, Ends::Closed] {
+        let mut batch = CurveBatch::new(Dims::D2);
+        batch.push_curve(&[[0.0f32, 0.0], [1.0, 1.0], [2.0, 0.0], [3.0, 1.0]], ends).unwrap();
+        batch.push_curve(&[[0.0f32, 5.0], [1.0, 5.5], [2.0, 5.0]], ends).unwrap();
+        let options = TessellateOptions::DEFAULT.with_tolerance(1e-30).with_tangents(true);
+        let expected = cpu::tessellate(&batch, &options).unwrap();
+        assert!(expected.clamped_segments() > 0 && expected.len() > 4 * 65536, "{ends}: {}", expected.len());
+        let mut headless = GpuTessellator::new(&context).unwrap();
+        assert_same(&headless.tessellate(&batch, &options).unwrap(), &expected, &batch, &options, &format!("{ends}"));
+        let tessellator = Tessellator::new(context.device()).unwrap();
+        let got = embedded(&tessellator, &context, &batch, &options, expected.len());
+        assert_same_points(&got.positions, got.tangents.as_deref(), &expected, &batch, &options, &format!("{ends}"));
+        assert_eq!(got.indices, expected_indices(&expected, &batch, batch.len()), "{ends}: indices");
+        assert_eq!(got.status.clamped_segments as usize, expected.clamped_segments(), "{ends}: clamped");
+    }
+}

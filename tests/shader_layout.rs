@@ -3,7 +3,7 @@
 use cardinal_tess::gpu::preview::PREVIEW_SOURCE;
 use cardinal_tess::internals::gpu_types::{
     AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, RECORD_CLOSED, RECORD_CURVE_LAST,
-    RECORD_END_POINT, SCAN_TILE, ScanParams,
+    RECORD_END_POINT, SCAN_TILE, SEGMENT_BLOCK, ScanParams,
 };
 use cardinal_tess::internals::gpu_types::{
     BLOCK_POINTS, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params,
@@ -72,7 +72,7 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
     assert_eq!(validate(COUNT_SOURCE), ["count_samples"]);
     assert_eq!(validate(EVALUATE_SOURCE), ["evaluate"]);
     assert_eq!(validate(INDICES_SOURCE), ["write_indices"]);
-    assert_eq!(validate(DRAW_SOURCE), ["clear_status", "finish"]);
+    assert_eq!(validate(DRAW_SOURCE), ["clear_status", "write_dispatch_args", "finish"]);
     assert_eq!(validate(SCAN_SOURCE), ["reduce_tiles", "scan_tile_sums", "add_tile_sums"]);
     // Each struct: its WGSL size and member offsets are Rust's, member by member in order.
     let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
@@ -107,7 +107,7 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
         offset_of!(AdaptiveDrawParams, segments),
         offset_of!(AdaptiveDrawParams, curves),
         offset_of!(AdaptiveDrawParams, capacity),
-        offset_of!(AdaptiveDrawParams, _pad),
+        offset_of!(AdaptiveDrawParams, chunks),
     ];
     check(DRAW_SOURCE, "DrawParams", size_of::<AdaptiveDrawParams>(), &d);
     let s = [offset_of!(ScanParams, n), offset_of!(ScanParams, tile_base), 8, 12];
@@ -119,6 +119,10 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
         (COUNT_SOURCE, format!("const CLOSED: u32 = {RECORD_CLOSED}u;")),
         (SCAN_SOURCE, format!("const TILE: u32 = {SCAN_TILE}u;")),
         (EVALUATE_SOURCE, format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")),
+        (EVALUATE_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
+        (DRAW_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
+        (INDICES_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
+        (SHADER_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
     ] {
         assert!(source.contains(&constant), "{constant}");
     }

@@ -29,8 +29,8 @@ use crate::gpu::pipeline::bind_group;
 use crate::gpu::prepared::BatchBuffers;
 use crate::gpu::spacing::SpacingParams;
 use crate::gpu_types::{
-    ADAPTIVE_STATUS_SIZE, AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE,
-    RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, ScanParams, WORKGROUP_SIZE,
+    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, RECORD_CLOSED,
+    RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams, WORKGROUP_SIZE,
 };
 use crate::layout::window_len;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
@@ -50,6 +50,8 @@ pub(crate) struct AdaptiveBatch {
     pub scans: Vec<(wgpu::BindGroup, u32)>,
     /// Where the curve table (two u32 per curve) is in the tables buffer.
     pub curve_table: Range<u64>,
+    /// Where the chunks' per-record workgroups (x and z, two u32 per chunk) are in it.
+    pub chunk_groups: Range<u64>,
     /// Spacing mode's side (its counts come from arc lengths).
     pub spacing: Option<SpacingBatch>,
 }
@@ -207,6 +209,12 @@ pub(crate) fn build(
         })
         .collect();
     let curve_table_bytes = 0..(curve_table.len() as u64 * 4).max(4);
+    // Per chunk its per-record workgroups in x and z, for the blocked passes' indirect dispatch.
+    let chunk_groups: Vec<u32> =
+        placed.iter().flat_map(|(segs, ..)| dispatch_size(segs.len() as u64, 1)).collect::<Vec<_>>();
+    let chunk_groups: Vec<u32> = chunk_groups.chunks(3).flat_map(|g| [g[0], g[2]]).collect();
+    let groups_start = curve_table_bytes.end.next_multiple_of(storage_align);
+    let chunk_groups_bytes = groups_start..groups_start + (chunk_groups.len() as u64 * 4).max(4);
 
     // Slots fit the largest uniform they hold (spacing mode's).
     let slot = if b.spacing { size_of::<SpacingParams>() } else { size_of::<AdaptiveParams>() };
@@ -220,10 +228,11 @@ pub(crate) fn build(
     buffers.params.ensure(b.device, params_slots as u64 * params_stride, created)?;
     buffers.segment_points.ensure(b.device, data_bytes, created)?;
     buffers.tile_sums.ensure(b.device, u64::from(tiles.max(1)) * 4, created)?;
-    buffers.tables.ensure(b.device, curve_table_bytes.end, created)?;
+    buffers.tables.ensure(b.device, chunk_groups_bytes.end, created)?;
 
     let q = b.queue;
     q.write_buffer(buffers.tables.get(), 0, bytemuck::cast_slice(&curve_table));
+    q.write_buffer(buffers.tables.get(), groups_start, bytemuck::cast_slice(&chunk_groups));
     // The total entry of an empty batch (the scan writes it otherwise).
     q.write_buffer(buffers.segment_points.get(), u64::from(segments) * 4, &0u32.to_le_bytes());
     let placed_len = placed.len();
@@ -271,6 +280,7 @@ pub(crate) fn build(
         end_points: records.iter().map(|r| r.flags & RECORD_END_POINT != 0).collect(),
         scans,
         curve_table: curve_table_bytes,
+        chunk_groups: chunk_groups_bytes,
         spacing: b.spacing.then(|| SpacingBatch {
             info_base: (info_offset / 4) as u32,
             carry_base: (carry_offset / 4) as u32,
@@ -299,6 +309,10 @@ pub(crate) struct AdaptiveOutput {
     _uniforms: wgpu::Buffer,
     /// clear_status and finish.
     finish_group: wgpu::BindGroup,
+    /// The blocked per-segment passes' dispatches, (x, y, z) per chunk, written by
+    /// write_dispatch_args from the largest segment.
+    dispatch_args: wgpu::Buffer,
+    dispatch_group: wgpu::BindGroup,
     count_group: wgpu::BindGroup,
     /// Points, then tangents when the batch has them.
     evaluate_groups: Vec<wgpu::BindGroup>,
@@ -351,11 +365,17 @@ pub(crate) fn output(
     let indices = buffer("cardinal-tess adaptive indices", index_bytes, U::STORAGE | U::INDEX | U::COPY_SRC);
     let draw_args =
         buffer("cardinal-tess adaptive draw args", DRAW_ARGS_BUFFER_SIZE, U::STORAGE | U::INDIRECT | U::COPY_SRC);
-    let status = buffer("cardinal-tess adaptive status", ADAPTIVE_STATUS_SIZE, U::STORAGE | U::COPY_SRC);
+    let status = buffer("cardinal-tess adaptive status", STATUS_BUFFER_SIZE, U::STORAGE | U::COPY_SRC);
+    let dispatch_bytes = (adaptive.chunks.len() as u64 * 12).max(16);
+    let dispatch_args = buffer("cardinal-tess adaptive dispatch args", dispatch_bytes, U::STORAGE | U::INDIRECT);
     let stride = 16u64.next_multiple_of(uniform_align);
     let uniforms = buffer("cardinal-tess adaptive output params", 3 * stride, U::UNIFORM | U::COPY_DST);
-    let draw =
-        AdaptiveDrawParams { segments: adaptive.segments, curves: adaptive.curves, capacity: dest.capacity, _pad: 0 };
+    let draw = AdaptiveDrawParams {
+        segments: adaptive.segments,
+        curves: adaptive.curves,
+        capacity: dest.capacity,
+        chunks: adaptive.chunks.len() as u32,
+    };
     queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&draw));
     let float_offset = ((dest.offset - bind) / 4) as u32;
     let points_target = AdaptiveTarget { float_offset, capacity: dest.capacity, _pad: [0; 2] };
@@ -366,13 +386,19 @@ pub(crate) fn output(
     let offsets = (buffers.segment_points.get(), 0, (u64::from(adaptive.segments) + 1) * 4);
     let tables = buffers.tables.get();
     let range = |r: &Range<u64>| (tables, r.start, r.end - r.start);
-    let status_entry = (&status, 0, ADAPTIVE_STATUS_SIZE);
+    let status_entry = (&status, 0, STATUS_BUFFER_SIZE);
     let draw_entry = (&uniforms, 0, 16);
     let finish_group = bind_group(
         device,
         "cardinal-tess adaptive finish",
         &pipelines.draw_layout,
         &[draw_entry, offsets, range(&adaptive.curve_table), status_entry, (&draw_args, 0, DRAW_ARGS_BUFFER_SIZE)],
+    );
+    let dispatch_group = bind_group(
+        device,
+        "cardinal-tess adaptive dispatch args",
+        &pipelines.draw_layout,
+        &[draw_entry, offsets, range(&adaptive.chunk_groups), status_entry, (&dispatch_args, 0, dispatch_bytes)],
     );
     let count_group = bind_group(device, "cardinal-tess count", &pipelines.count_layout, &[offsets, status_entry]);
     let entries = [offsets, (dest.buffer, bind, out_size), (&uniforms, stride, 16)];
@@ -427,6 +453,8 @@ pub(crate) fn output(
         status,
         _uniforms: uniforms,
         finish_group,
+        dispatch_args,
+        dispatch_group,
         count_group,
         evaluate_groups,
         indices_group,
@@ -499,6 +527,16 @@ pub(crate) fn record(
             pass.set_bind_group(0, group, &[]);
             pass.dispatch_workgroups(*tiles, 1, 1);
         }
+        // The blocked passes' dispatches, from the largest segment's points (status[4]).
+        pass.set_pipeline(&pipelines.dispatch_args);
+        pass.set_bind_group(0, &out.dispatch_group, &[]);
+        pass.dispatch_workgroups((adaptive.chunks.len() as u32).div_ceil(64), 1, 1);
+        let blocked = |pass: &mut wgpu::ComputePass<'_>| {
+            for (k, chunk) in adaptive.chunks.iter().enumerate() {
+                pass.set_bind_group(0, &chunk.inputs, &[]);
+                pass.dispatch_workgroups_indirect(&out.dispatch_args, 12 * k as u64);
+            }
+        };
         if let Some(((so, sp), _)) = spacing {
             for (tangents, group) in so.evaluate_groups.iter().enumerate() {
                 pass.set_pipeline(sp.evaluate(dims, tangents == 1));
@@ -509,12 +547,12 @@ pub(crate) fn record(
             for (tangents, group) in out.evaluate_groups.iter().enumerate() {
                 pass.set_pipeline(pipelines.evaluate(dims, tangents == 1));
                 pass.set_bind_group(1, group, &[]);
-                per_chunk(pass);
+                blocked(pass);
             }
         }
         pass.set_pipeline(&pipelines.indices);
         pass.set_bind_group(1, &out.indices_group, &[]);
-        per_chunk(pass);
+        blocked(pass);
     } else if counts_only {
         return;
     }

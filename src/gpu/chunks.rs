@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SEGMENT_BLOCK, SegmentRecord, WORKGROUP_SIZE};
 use crate::spline::TessellateOptions;
 
 /// The most workgroups of a dispatch in x (and in z).
@@ -66,8 +66,9 @@ fn slot_shape(slot: Slot, records: u32, samples: u32) -> (u32, u32, u32, u32, u3
         Slot::EdgeRecords => (0, records.saturating_sub(1).max(1), records.min(2), 0, whole),
         Slot::WholeBlocks => (1, 1, records.saturating_sub(2), 0, whole),
         Slot::PartialBlocks => (0, 1, records, whole, u32::from(samples % BLOCK_POINTS != 0)),
-        // One record per invocation (evaluate_points.wgsl).
-        Slot::Variable => (0, 1, records, 0, 1),
+        // One record per invocation, and in y the blocks of the largest segment's points
+        // (`samples` is the largest n_i here; evaluate_points.wgsl).
+        Slot::Variable => (0, 1, records, 0, (samples + 1).div_ceil(SEGMENT_BLOCK)),
     }
 }
 

@@ -81,7 +81,12 @@ impl Topology {
     pub fn of(batch: &CurveBatch, options: &TessellateOptions, layout: Option<&Layout>) -> Self {
         Topology {
             dims: batch.dims(),
-            samples: options.samples,
+            // Host-counted tolerance mode: the largest n_i, which sizes the variable kernel's
+            // blocks (its `matches_layout` ignores the options' S).
+            samples: match layout {
+                Some(l) if l.segment_samples().is_some() => l.samples(),
+                _ => options.samples,
+            },
             tangents: options.tangents,
             offsets: batch.offsets().to_vec(),
             ends: batch.ends().to_vec(),
