@@ -26,7 +26,7 @@ struct DrawParams {
 
 // Points per invocation of the per-segment passes: lavapipe ends an invocation after 65535 loop
 // iterations, and a segment emits up to 65537 points. Keep in sync with src/gpu_types.rs.
-const SEGMENT_BLOCK: u32 = 4096u;
+const SEGMENT_BLOCK: u32 = 512u;
 
 @compute @workgroup_size(1)
 fn clear_status() {

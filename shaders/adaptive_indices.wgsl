@@ -9,7 +9,7 @@
 
 const PRIMITIVE_RESTART: u32 = 0xffffffffu;
 // Points per invocation, as evaluate's (lavapipe's loop limit; see evaluate_points.wgsl).
-const SEGMENT_BLOCK: u32 = 4096u;
+const SEGMENT_BLOCK: u32 = 512u;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn write_indices(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {

@@ -31,10 +31,10 @@ fn load_record(r: u32, k: f32, alpha: f32) -> Loaded {
     return Loaded(basis_inputs(w, t, alpha), w.p1, w.p2, point_first(r), point_first(r + 1u), point_samples(r));
 }
 
-// Points per invocation: a segment of more (up to 65537) takes several, one per block, because
-// lavapipe ends an invocation after 65535 loop iterations in all. Keep in sync with
-// SEGMENT_BLOCK in src/gpu_types.rs and shaders/adaptive_draw.wgsl.
-const SEGMENT_BLOCK: u32 = 4096u;
+// Points per invocation: a segment of more (up to 65537) takes several, one per block (the
+// dispatch's y), because lavapipe ends an invocation after 65535 loop iterations in all. Keep in
+// sync with SEGMENT_BLOCK in src/gpu_types.rs.
+const SEGMENT_BLOCK: u32 = 512u;
 
 // Block `block` of record r's points below `end`, with tension k and exponent alpha: its
 // positions from binding float `point_base + index * DIMS` when `points`, its tangents from

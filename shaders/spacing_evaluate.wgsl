@@ -15,6 +15,9 @@
 // This pipeline writes dF/du instead of F (the same pass bound to the tangents buffer).
 override WRITE_TANGENTS: bool = false;
 
+// Keep in sync with SEGMENT_BLOCK in src/gpu_types.rs.
+const SEGMENT_BLOCK: u32 = 512u;
+
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
     let i = record_index(group, local);
@@ -25,8 +28,11 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
     let r = records[i];
     let first = segment_data[s];
     let next = segment_data[s + 1u];
-    let stop = min(next, destination.capacity);
-    if first >= stop {
+    // The dispatch's y is the block of SEGMENT_BLOCK marks this invocation takes (lavapipe ends
+    // an invocation after 65535 loop iterations, and a mark's inversion takes up to about 70).
+    let block_first = first + group.y * SEGMENT_BLOCK;
+    let stop = min(min(next, destination.capacity), block_first + SEGMENT_BLOCK);
+    if block_first >= stop {
         return;
     }
     let w = load_window(r.first_point - params.point_base);
@@ -43,7 +49,7 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
     // the work; a smaller r (never expected) starts from panel 0 again.
     var search = PanelSearch(0u, 0.0, 0.0);
     var last = 0.0;
-    for (var p = first; p < stop; p++) {
+    for (var p = block_first; p < stop; p++) {
         let j = p - first;
         // Past the segment's marks: an open curve's end point, u = 1.
         var u = 1.0;

@@ -166,11 +166,13 @@ pub struct AdaptiveDrawParams {
     pub chunks: u32,
 }
 
-/// Points one invocation of the per-segment passes (`evaluate`, `write_indices`,
-/// `tessellate_variable`) takes: a segment of more (up to 65537) takes several, one per block,
-/// because lavapipe ends an invocation after 65535 loop iterations in all. Keep in sync with
-/// `SEGMENT_BLOCK` in shaders/evaluate_points.wgsl and shaders/adaptive_draw.wgsl.
-pub const SEGMENT_BLOCK: u32 = 4096;
+/// Points one invocation of the per-segment passes (`evaluate`, `spacing_evaluate`,
+/// `write_indices`, `tessellate_variable`) takes: a segment of more (up to 65537 in tolerance
+/// mode, 2^24 in spacing mode) takes several, one per block, because lavapipe ends an invocation
+/// after 65535 loop iterations in all (a spacing mark costs up to about 70 in its inversion).
+/// Keep in sync with `SEGMENT_BLOCK` in shaders/evaluate_points.wgsl, adaptive_draw.wgsl,
+/// adaptive_indices.wgsl and spacing_evaluate.wgsl.
+pub const SEGMENT_BLOCK: u32 = 512;
 
 /// Bytes of an adaptive output's status buffer on the GPU: the public [`AdaptiveStatus`], then
 /// the largest point count of a segment (which sizes the per-segment passes' blocks) and padding.

@@ -405,3 +405,26 @@ fn counts_on_boundaries_are_the_headless_paths() {
         }
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_segment_of_30000_marks_is_whole_embedded() {
+    // lavapipe ends an invocation after 65535 loop iterations: a segment's marks are inverted in
+    // blocks (the dispatch's y), or the later marks of a long one were never written.
+    let mut headless = common::gpu();
+    let context = headless.context().clone();
+    let tessellator = Tessellator::new(context.device()).unwrap();
+    for ends in [Ends::Clamp, Ends::Closed] {
+        let mut batch = CurveBatch::new(Dims::D2);
+        batch.push_curve(&[[0.0f32, 0.0], [3.0, 0.4], [6.0, 0.0]], ends).unwrap();
+        let options = TessellateOptions::DEFAULT.with_spacing(1e-4).with_tangents(true);
+        let expected = headless.tessellate(&batch, &options).unwrap();
+        assert!(expected.len() > 60_000, "{ends}: {} points", expected.len());
+        let got = embedded(&tessellator, &context, &batch, &options, expected.len());
+        assert_embedded_is(&got, &expected, &batch, &format!("{ends}"));
+        // And the CPU's within the documented bound (D here is too small beside the coordinates
+        // for f32 to hold every gap to 1e-4 D: the bit-for-bit match above is the point).
+        let on_cpu = cpu::tessellate(&batch, &options).unwrap();
+        assert_paths_agree(&batch, &expected, &on_cpu, 1e-4);
+    }
+}

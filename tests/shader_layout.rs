@@ -143,6 +143,7 @@ fn embedded_spacing_shaders_validate_and_share_the_headless_params() {
     assert_eq!(record.len(), size_of::<AdaptiveRecord>() / 4);
     assert!(MARKS_SOURCE.contains(&format!("const SPACING_WORDS: u32 = {SPACING_WORDS}u;")));
     assert!(SPACING_EVALUATE_SOURCE.contains(&format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")));
+    assert!(SPACING_EVALUATE_SOURCE.contains(&format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")));
 }
 
 #[test]

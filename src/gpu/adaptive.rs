@@ -541,7 +541,12 @@ pub(crate) fn record(
             for (tangents, group) in so.evaluate_groups.iter().enumerate() {
                 pass.set_pipeline(sp.evaluate(dims, tangents == 1));
                 pass.set_bind_group(1, group, &[]);
-                spacing_chunks(pass);
+                for (k, chunk) in adaptive.chunks.iter().enumerate() {
+                    if let Some((_, inputs)) = &chunk.spacing_inputs {
+                        pass.set_bind_group(0, inputs, &[]);
+                        pass.dispatch_workgroups_indirect(&out.dispatch_args, 12 * k as u64);
+                    }
+                }
             }
         } else {
             for (tangents, group) in out.evaluate_groups.iter().enumerate() {
