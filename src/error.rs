@@ -75,6 +75,19 @@ pub enum Error {
     /// Strokes are drawn in the plane: the batch has 3D or 4D points.
     #[error("strokes are 2D: the curves have {0}-component points (use x, y only)")]
     StrokeNeeds2d(usize),
+    /// A GPU stroke mesh part (its segments, offsets, vertices or indices) past one storage
+    /// binding, or a batch with more segments than one scan takes.
+    #[error(
+        "the GPU stroke's {what} take {bytes} bytes, past the device's storage binding limit of {max} bytes; split the batch"
+    )]
+    StrokeTooLarge {
+        /// What did not fit.
+        what: &'static str,
+        /// Bytes it needs.
+        bytes: u64,
+        /// The limit.
+        max: u64,
+    },
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

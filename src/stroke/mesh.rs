@@ -252,6 +252,12 @@ impl Stroker {
         })
     }
 
+    /// The f32 constants the GPU stroke pass (src/gpu/stroke_mesh.rs) mirrors, so its counts
+    /// are these: h, Wang's scale, cos of the half turn, the round step, the join sine.
+    pub(crate) fn constants(&self) -> [f32; 5] {
+        [self.h, self.wang_scale, self.cos_half_turn, self.round_step, self.join_sine]
+    }
+
     /// Appends the stroke of one run of consecutive Bézier segments (each B0..B3, the next
     /// starting where one ends) to `mesh`; `first_segment` numbers its first segment and `curve`
     /// its curve in the vertices. Returns its tangent directions at both ends.
