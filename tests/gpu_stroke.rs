@@ -105,3 +105,196 @@ fn gpu_mesh_equals_the_cpu_mesh() {
         }
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_small_output_holds_whole_curves_and_reports_the_need() {
+    let batch = &batches()[0];
+    let options = TessellateOptions::DEFAULT;
+    let stroke = strokes()[0];
+    let cpu = stroke::tessellate(batch, &options, &stroke).unwrap();
+    let half = (cpu.vertices.len() / 2) as u32;
+    let (gpu, status) = gpu_mesh(batch, &options, &stroke, Some((half, cpu.indices.len() as u32)));
+    assert_eq!(status.vertices_needed as usize, cpu.vertices.len());
+    assert_eq!(status.indices_needed as usize, cpu.indices.len());
+    assert!(status.curves_drawn > 0 && (status.curves_drawn as usize) < batch.len(), "{status:?}");
+    // The drawn part is the CPU mesh of the first curves_drawn curves, whole.
+    let drawn = cpu.vertices.iter().take_while(|v| v.curve < status.curves_drawn).count();
+    assert_eq!(status.vertices_drawn as usize, drawn);
+    assert!(drawn as u32 <= half);
+    let prefix = StrokeMesh {
+        vertices: cpu.vertices[..drawn].to_vec(),
+        indices: cpu.indices[..status.indices_drawn as usize].to_vec(),
+    };
+    assert!(prefix.indices.iter().all(|&i| (i as usize) < drawn));
+    assert_same(&gpu, &prefix, "the drawn curves");
+    // No room for the first curve: nothing drawn, the need still told.
+    let (gpu, status) = gpu_mesh(batch, &options, &stroke, Some((4, 6)));
+    assert_eq!((status.curves_drawn, status.indices_drawn, gpu.vertices.len()), (0, 0, 0));
+    assert_eq!(status.vertices_needed as usize, cpu.vertices.len());
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn an_empty_batch_draws_nothing() {
+    let batch = CurveBatch::new(cardinal_tess::Dims::D2);
+    let (gpu, status) = gpu_mesh(&batch, &TessellateOptions::DEFAULT, &strokes()[0], Some((16, 16)));
+    assert_eq!((gpu.vertices.len(), status), (0, StrokeStatus::default()));
+}
+
+const SIZE: u32 = 256;
+
+/// The caller's pipeline of examples/stroke_aa.wgsl drawing `draw` into a SIZE x SIZE target;
+/// the red channel's coverage per pixel.
+fn render(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    view: [f32; 12],
+    draw: impl FnOnce(&mut wgpu::RenderPass<'_>),
+) -> Vec<u8> {
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: None,
+        source: wgpu::ShaderSource::Wgsl(include_str!("../examples/stroke_aa.wgsl").into()),
+    });
+    let format = wgpu::TextureFormat::Rgba8Unorm;
+    let max = wgpu::BlendComponent {
+        src_factor: wgpu::BlendFactor::One,
+        dst_factor: wgpu::BlendFactor::One,
+        operation: wgpu::BlendOperation::Max,
+    };
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: None,
+        layout: None,
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(cardinal_tess::gpu::stroke_vertex_buffer_layout())],
+        },
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend: Some(wgpu::BlendState { color: max, alpha: max }),
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        primitive: Default::default(),
+        depth_stencil: None,
+        multisample: Default::default(),
+        multiview_mask: None,
+        cache: None,
+    });
+    use wgpu::util::DeviceExt;
+    let uniform = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: None,
+        contents: bytemuck::cast_slice(&view),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() }],
+    });
+    let texture = device.create_texture(&wgpu::TextureDescriptor {
+        label: None,
+        size: wgpu::Extent3d { width: SIZE, height: SIZE, depth_or_array_layers: 1 },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let target = texture.create_view(&Default::default());
+    let readback = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: u64::from(SIZE * SIZE * 4),
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: None,
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &target,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &group, &[]);
+        draw(&mut pass);
+    }
+    encoder.copy_texture_to_buffer(
+        texture.as_image_copy(),
+        wgpu::TexelCopyBufferInfo {
+            buffer: &readback,
+            layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(SIZE * 4), rows_per_image: None },
+        },
+        texture.size(),
+    );
+    queue.submit([encoder.finish()]);
+    let slice = readback.slice(..);
+    slice.map_async(wgpu::MapMode::Read, |r| r.unwrap());
+    device.poll(wgpu::PollType::wait_indefinitely()).unwrap();
+    let data = slice.get_mapped_range().unwrap();
+    data.chunks_exact(4).map(|p| p[0]).collect()
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn drawn_with_a_callers_pipeline_it_covers_what_the_cpu_mesh_does() {
+    let batch = CurveBatch::from_curves((0..4).map(|s| walk(s, 10, 8.0)), Ends::Clamp).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    // The view: data [-40, 40]^2 onto SIZE pixels; a 3-pixel pen stroked 1 pixel wider.
+    let pixels = SIZE as f32 / 80.0;
+    let pen = 3.0 / pixels;
+    let stroke = strokes()[0].with_width(pen + 1.0 / pixels).with_tolerance(0.1 / pixels);
+    let view = [1.0 / 40.0, 1.0 / 40.0, 0.0, 0.0, 1.0, 1.0, 1.0, 1.0, pen * 0.5, pixels, 0.0, 0.0];
+    let cpu = stroke::tessellate(&batch, &options, &stroke).unwrap();
+
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let stroker = GpuStroker::new(device).unwrap();
+    let output = GpuStrokeMesh::new(device, cpu.vertices.len() as u32, cpu.indices.len() as u32).unwrap();
+    let prepared = stroker.prepare_batch(device, queue, &batch, &options, &stroke, &output).unwrap();
+    // Recorded into the caller's encoder, then drawn from the same buffers.
+    let mut encoder = device.create_command_encoder(&Default::default());
+    prepared.record(&mut encoder);
+    queue.submit([encoder.finish()]);
+    let from_gpu = render(device, queue, view, |pass| output.draw(pass, 0));
+
+    use wgpu::util::DeviceExt;
+    let init = |contents: &[u8], usage| {
+        device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: None, contents, usage })
+    };
+    let vertices = init(bytemuck::cast_slice(&cpu.vertices), wgpu::BufferUsages::VERTEX);
+    let indices = init(bytemuck::cast_slice(&cpu.indices), wgpu::BufferUsages::INDEX);
+    let from_cpu = render(device, queue, view, |pass| {
+        pass.set_vertex_buffer(0, vertices.slice(..));
+        pass.set_index_buffer(indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed(0..cpu.indices.len() as u32, 0, 0..1);
+    });
+
+    let total = |image: &[u8]| image.iter().map(|&c| f64::from(c) / 255.0).sum::<f64>();
+    let (g, c) = (total(&from_gpu), total(&from_cpu));
+    assert!(c > 1000.0, "the CPU mesh covers {c} pixels");
+    assert!((g - c).abs() <= 0.002 * c, "coverage: GPU mesh {g} pixels, CPU mesh {c}");
+    let worst = from_gpu.iter().zip(&from_cpu).map(|(&a, &b)| a.abs_diff(b)).max().unwrap();
+    assert!(worst <= 8, "a pixel differs by {worst}/255");
+    // Antialiased: edge pixels are partly covered.
+    let partial = from_gpu.iter().filter(|&&c| c > 20 && c < 235).count();
+    assert!(partial > 200, "{partial} partly covered pixels");
+}
