@@ -1,6 +1,7 @@
 //! Cost per frame for embedders: `record` of a prepared batch (host time, heap allocations),
 //! `update_points` (moving points in place) and `update` when only point positions change
-//! (host time, heap allocations, GPU buffers created).
+//! (host time, heap allocations, GPU buffers created); and the stroke mesh's `record`
+//! (gpu::PreparedStroke) of the same batch, beside the points'.
 //!
 //! Targets: `record` under 10 microseconds with zero heap allocations; `update_points` with no
 //! heap allocation made by this crate (what it costs is wgpu's: the same calls made bare are
@@ -13,7 +14,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
-use cardinal_tess::gpu::{GpuContext, Tessellator};
+use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, GpuStroker, Tessellator};
+use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeOptions};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
 /// Counts every allocation (and reallocation) made through the global allocator.
@@ -68,11 +70,30 @@ fn frame(c: &mut Criterion) {
     let mut prepared = tessellator.prepare(device, queue, &first, &options).unwrap();
     let output = tessellator.create_output(device, queue, &prepared).unwrap();
 
+    // The same batch stroked (round joins and caps), its output sized from the CPU mesh.
+    let stroke_options = StrokeOptions::DEFAULT
+        .with_width(0.2)
+        .with_join(LineJoin::Round)
+        .with_caps(LineCap::Round)
+        .with_tolerance(0.01);
+    let cpu_mesh = stroke::tessellate(&first, &options, &stroke_options).unwrap();
+    let stroker = GpuStroker::new(device).unwrap();
+    let stroke_mesh =
+        GpuStrokeMesh::new(device, cpu_mesh.vertices.len() as u32, cpu_mesh.indices.len() as u32).unwrap();
+    let stroke = stroker.prepare_batch(device, queue, &first, &options, &stroke_options, &stroke_mesh).unwrap();
+
     let mut group = c.benchmark_group("frame");
     group.bench_function("record", |b| {
         b.iter_batched_ref(
             || device.create_command_encoder(&Default::default()),
             |encoder| tessellator.record(encoder, &prepared, &output).unwrap(),
+            BatchSize::SmallInput,
+        )
+    });
+    group.bench_function("record_stroke", |b| {
+        b.iter_batched_ref(
+            || device.create_command_encoder(&Default::default()),
+            |encoder| stroke.record(encoder),
             BatchSize::SmallInput,
         )
     });
@@ -108,6 +129,13 @@ fn frame(c: &mut Criterion) {
         allocations_during(|| tessellator.record_in_pass(&mut pass, &prepared, &output).unwrap())
     };
     let empty_pass_allocations = allocations_during(|| drop(encoder.begin_compute_pass(&Default::default())));
+    stroke.record(&mut encoder);
+    let stroke_allocations = allocations_during(|| stroke.record(&mut encoder));
+    let stroke_in_pass_allocations = {
+        let mut pass = encoder.begin_compute_pass(&Default::default());
+        stroke.record_in_pass(&mut pass);
+        allocations_during(|| stroke.record_in_pass(&mut pass))
+    };
     drop(encoder);
     let buffers_before = prepared.buffers_created();
     let update_allocations =
@@ -146,6 +174,13 @@ fn frame(c: &mut Criterion) {
         prepared.chunk_count(),
         points_allocations.saturating_sub(wgpu_allocations),
         prepared.buffers_created() - buffers_before
+    );
+    println!(
+        "frame: the stroke of the same batch, {} vertices and {} triangles ({} segments); its record: \
+         {stroke_allocations} heap allocations (record_in_pass into an open pass: {stroke_in_pass_allocations})",
+        cpu_mesh.vertices.len(),
+        cpu_mesh.triangle_count(),
+        stroke.segment_count()
     );
 }
 

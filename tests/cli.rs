@@ -349,6 +349,12 @@ fn bench_writes_json_and_svg() {
         assert_eq!(text.matches(&format!("\"{key}\": ")).count(), rows, "{key}: {text}");
     }
     assert!(text.contains("\"adaptive_targets\": {\"points_ratio_target\": 2.0"), "{text}");
+    // The stroke section: its first batch timed (the larger are over --max-points).
+    assert!(
+        out.contains("strokes: random walks") && text.contains("\"strokes\": [") && text.contains("{\"curves\": 100, "),
+        "{text}"
+    );
+    assert_eq!(text.matches("\"stroke_cpu_1t_s\": ").count(), 1, "{text}");
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.contains("fill all cores (limit)"));
     assert!(picture.matches("<polyline").count() >= 8, "a line per path and panel");

@@ -1,6 +1,7 @@
 //! `cardinal-tess bench`: GPU against CPU on this machine, against the limit of filling the same
 //! bytes in host memory; then tolerance mode against uniform mode at the same bound (the
-//! `adaptive` module). Seconds per run are medians of several runs after a warm-up.
+//! `adaptive` module); then stroke mesh vertices/s on the GPU and the CPU (the `stroke` module).
+//! Seconds per run are medians of several runs after a warm-up.
 
 use crate::cli::stdout::say;
 use std::io::Write;
@@ -14,6 +15,7 @@ use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 use crate::cli::output_file;
 
 mod adaptive;
+mod stroke;
 
 /// Output points the matrix aims at (each case rounds to whole curves of 129 points).
 const SIZES: [usize; 6] = [1_000, 10_000, 100_000, 1_000_000, 4_000_000, 16_000_000];
@@ -316,8 +318,9 @@ pub fn run(args: Args) -> Result<(), String> {
         }
     }
     let adaptive = adaptive::run(args.max_points, gpu.as_mut())?;
+    let strokes = stroke::run(args.max_points, gpu.as_mut())?;
     if let Some(path) = &args.json {
-        output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, &adaptive, w))?;
+        output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, &adaptive, &strokes, w))?;
         say!("wrote {}", path.display())?;
     }
     if let Some(path) = &args.svg {
@@ -328,22 +331,24 @@ pub fn run(args: Args) -> Result<(), String> {
 }
 
 /// The JSON of a run: `{"adapter": .., "cores": .., "cases": [..], "adaptive": [..],
-/// "adaptive_targets": {..}}`, through serde_json.
+/// "adaptive_targets": {..}, "strokes": [..]}`, through serde_json.
 fn write_json(
     adapter: &str,
     cores: usize,
     cases: &[Case],
     adaptive: &[adaptive::Row],
+    strokes: &[stroke::Row],
     out: &mut dyn Write,
 ) -> std::io::Result<()> {
     use serde::ser::{SerializeStruct, Serializer};
     let mut serializer = serde_json::Serializer::with_formatter(&mut *out, OneCasePerLine);
-    let mut report = serializer.serialize_struct("Report", 5)?;
+    let mut report = serializer.serialize_struct("Report", 6)?;
     report.serialize_field("adapter", adapter)?;
     report.serialize_field("cores", &cores)?;
     report.serialize_field("cases", cases)?;
     report.serialize_field("adaptive", adaptive)?;
     report.serialize_field("adaptive_targets", &adaptive::Targets::of(adaptive))?;
+    report.serialize_field("strokes", strokes)?;
     report.end()?;
     writeln!(out)
 }

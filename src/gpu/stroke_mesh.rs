@@ -348,6 +348,12 @@ impl PreparedStroke {
             label: Some("cardinal-tess stroke"),
             timestamp_writes: None,
         });
+        self.record_in_pass(&mut pass);
+    }
+
+    /// Records the stroke's dispatches into a compute pass the caller has open (sharing it
+    /// with other work); it leaves the pass's pipeline and bind group 0 changed.
+    pub fn record_in_pass(&self, pass: &mut wgpu::ComputePass<'_>) {
         let [count, reduce, scan_sums, add, write, finish] = &self.pipelines;
         if self.segments > 0 {
             let [x, _, z] = self.groups;

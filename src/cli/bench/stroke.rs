@@ -1,0 +1,106 @@
+//! The stroke section of `cardinal-tess bench` (issue 13): stroke mesh vertices per second on the
+//! GPU (gpu::GpuStroker's record: count, scan, write, finish) and the CPU (stroke::stroke_beziers,
+//! one thread), both from the same Béziers into a reused output. lyon's StrokeTessellator, a
+//! dev-dependency only, is compared in `cargo bench --bench stroke`.
+
+use cardinal_tess::bezier::to_bezier;
+use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker};
+use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
+use cardinal_tess::{Dims, TessellateOptions};
+
+use super::adaptive::random_walks;
+use super::{Gpu, KernelTimer, median, timed};
+use crate::cli::stdout::say;
+
+/// Random-walk batches (curves of WALK_POINTS points); the first is always timed, the rest when
+/// their mesh's vertices fit `--max-points` (the quick CI run stays quick).
+const CURVES: [usize; 3] = [100, 1000, 10_000];
+const WALK_POINTS: usize = 32;
+const SEED: u64 = 0x2545_f491_4f6c_dd1d;
+const STROKE: StrokeOptions =
+    StrokeOptions::DEFAULT.with_width(1.0).with_join(LineJoin::Round).with_caps(LineCap::Round).with_tolerance(0.05);
+
+/// One timed batch.
+pub(super) struct Row {
+    curves: usize,
+    vertices: usize,
+    triangles: usize,
+    gpu_kernel_s: Option<f64>,
+    cpu_1t_s: f64,
+}
+
+impl serde::Serialize for Row {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut row = serializer.serialize_struct("StrokeRow", 5)?;
+        row.serialize_field("curves", &self.curves)?;
+        row.serialize_field("vertices", &self.vertices)?;
+        row.serialize_field("triangles", &self.triangles)?;
+        row.serialize_field("stroke_gpu_kernel_s", &self.gpu_kernel_s)?;
+        row.serialize_field("stroke_cpu_1t_s", &self.cpu_1t_s)?;
+        row.end()
+    }
+}
+
+fn rate(vertices: usize, seconds: Option<f64>) -> String {
+    seconds.map_or("-".to_string(), |s| format!("{:.1}", vertices as f64 / s / 1e6))
+}
+
+/// Runs the section; returns its rows for the JSON.
+pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Row>, String> {
+    let err = |e: cardinal_tess::Error| e.to_string();
+    say!(
+        "strokes: random walks of {WALK_POINTS} points, width 1, round joins and caps, tolerance 0.05; M vertices/s \
+         of the mesh from the same Béziers (GPU: the stroke record's compute pass; CPU: stroke_beziers, 1 thread)"
+    )?;
+    say!("{:>7} {:>10} {:>10} {:>12} {:>12}", "curves", "vertices", "triangles", "GPU kernel", "CPU 1 thread")?;
+    let mut rows = Vec::new();
+    for (i, curves) in CURVES.into_iter().enumerate() {
+        let batch = random_walks(Dims::D2, curves, WALK_POINTS, SEED);
+        let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).map_err(err)?;
+        let closed = vec![false; batch.len()];
+        let mut mesh = StrokeMesh::new();
+        stroke::stroke_beziers(&beziers, &closed, &STROKE, &mut mesh).map_err(err)?;
+        let (vertices, indices) = (mesh.vertices.len(), mesh.indices.len());
+        if i > 0 && vertices > max_points {
+            say!("{curves:>7} {vertices:>10} not timed (vertices over --max-points), nor the larger")?;
+            break;
+        }
+        let cpu_1t_s = median(|| {
+            Ok(timed(|| {
+                mesh.clear();
+                stroke::stroke_beziers(&beziers, &closed, &STROKE, &mut mesh)
+            }))
+        })?;
+        let mut gpu_kernel_s = None;
+        if let Some(Gpu { context, .. }) = gpu.as_deref_mut() {
+            let (device, queue) = (context.device(), context.queue());
+            let stroker = GpuStroker::new(device).map_err(err)?;
+            let output = GpuStrokeMesh::new(device, vertices as u32, indices as u32).map_err(err)?;
+            let prepared = stroker.prepare(device, queue, &beziers, &closed, &STROKE, &output).map_err(err)?;
+            let timer = KernelTimer::new(device);
+            gpu_kernel_s = Some(median(|| {
+                timer.measure(context, |pass| {
+                    prepared.record_in_pass(pass);
+                    Ok(())
+                })
+            })?);
+            // The mesh it made is the CPU's size (a cheap check that the timed work is the real one).
+            let status = output.read_status(device, queue).map_err(err)?;
+            if status.vertices_needed as usize != vertices {
+                return Err(format!("the GPU stroke made {} vertices, the CPU {vertices}", status.vertices_needed));
+            }
+        }
+        let row = Row { curves, vertices, triangles: indices / 3, gpu_kernel_s, cpu_1t_s };
+        say!(
+            "{:>7} {:>10} {:>10} {:>12} {:>12}",
+            row.curves,
+            row.vertices,
+            row.triangles,
+            rate(vertices, row.gpu_kernel_s),
+            rate(vertices, Some(row.cpu_1t_s))
+        )?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
