@@ -56,6 +56,22 @@ def wavy_csv(out, points=1001):
             f.write(f"0,{i * 0.01},{math.sin(i * 0.7)}\n")
 
 
+def walks_csv(out, curves=10_000, points=64):
+    """Random walks like examples/make_curves.rs (a start within 50 of the origin, steps of up to 2
+    each way plus a drift of 1 along x), seeded: what `render` drew in 518 MiB before its draws
+    were bounded."""
+    import random
+    rng = random.Random(13)
+    with open(out, "w") as f:
+        f.write("curve,x,y\n")
+        for c in range(curves):
+            x, y = 100 * (rng.random() - 0.5), 100 * (rng.random() - 0.5)
+            for _ in range(points):
+                f.write(f"{c},{x:.6g},{y:.6g}\n")
+                x += 4 * (rng.random() - 0.5) + 1
+                y += 4 * (rng.random() - 0.5)
+
+
 def _npy_int64(values):
     import io
     import numpy as np

@@ -107,7 +107,7 @@ pub fn parse_miter_limit(text: &str) -> Result<f32, String> {
 }
 
 /// A mesh is drawn (and emptied) once it holds this many vertices.
-const MESH_VERTICES: usize = 1 << 20;
+const MESH_VERTICES: usize = 1 << 18;
 
 /// Input chunks of about this many output bytes: small, since each chunk's mesh is made whole.
 const CHUNK_BYTES: u64 = 4 << 20;
@@ -287,7 +287,8 @@ pub fn run(args: Args) -> Result<(), String> {
             }
             carried = dirs.last.or(carried);
             curves += u64::from(ends_here);
-            // Drawn in parts of about 24 MiB of vertices, whatever the chunk holds.
+            // Drawn in parts of about 6 MiB of vertices, whatever the chunk holds: with one draw in
+            // flight at a time (StrokeCanvas::draw waits for the last), that bounds the mesh's memory.
             if mesh.vertices.len() >= MESH_VERTICES {
                 triangles += mesh.triangle_count() as u64;
                 canvas.draw(device, queue, &mesh).map_err(|e| e.to_string())?;

@@ -146,6 +146,9 @@ pub struct StrokeCanvas {
     indices: Option<wgpu::Buffer>,
     background: wgpu::Color,
     cleared: bool,
+    /// The last draw's submission: the next waits for it, so one mesh's upload (its staging
+    /// copy) is in flight at a time, however fast the caller makes meshes.
+    in_flight: Option<wgpu::SubmissionIndex>,
 }
 
 impl StrokeCanvas {
@@ -205,6 +208,7 @@ impl StrokeCanvas {
             indices: None,
             background: wgpu::Color { r, g, b, a },
             cleared: false,
+            in_flight: None,
         })
     }
 
@@ -217,7 +221,8 @@ impl StrokeCanvas {
         }
     }
 
-    /// Uploads `mesh` (into buffers kept and grown as needed) and draws it; submits.
+    /// Uploads `mesh` (into buffers kept and grown as needed) and draws it; submits. Waits first
+    /// for the previous draw to finish, so at most one mesh's upload is queued at a time.
     pub fn draw(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, mesh: &StrokeMesh) -> Result<()> {
         if mesh.indices.is_empty() {
             return Ok(());
@@ -230,8 +235,13 @@ impl StrokeCanvas {
                 return Err(Error::BufferTooLarge { needed, max });
             }
         }
+        if let Some(submission_index) = self.in_flight.take() {
+            device
+                .poll(wgpu::PollType::Wait { submission_index: Some(submission_index), timeout: None })
+                .map_err(|e| Error::DeviceLost(e.to_string()))?;
+        }
         let load = self.load();
-        scoped(device, Probe::Always, || {
+        let in_flight = scoped(device, Probe::Always, || {
             let grow = |slot: &mut Option<wgpu::Buffer>, bytes: &[u8], usage, label| {
                 if slot.as_ref().is_none_or(|b| b.size() < bytes.len() as u64) {
                     let size = (bytes.len() as u64).next_power_of_two().min(max).max(bytes.len() as u64);
@@ -258,9 +268,10 @@ impl StrokeCanvas {
                 let mut pass = begin_pass(&mut encoder, &view, None, load);
                 self.renderer.draw(&mut pass, &vertices, &indices, mesh.indices.len() as u32);
             }
-            queue.submit([encoder.finish()]);
-            Ok(())
-        })
+            Ok(queue.submit([encoder.finish()]))
+        })?;
+        self.in_flight = Some(in_flight);
+        Ok(())
     }
 
     /// Resolves the samples and reads the image back.
