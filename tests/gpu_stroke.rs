@@ -298,3 +298,22 @@ fn drawn_with_a_callers_pipeline_it_covers_what_the_cpu_mesh_does() {
     let partial = from_gpu.iter().filter(|&&c| c > 20 && c < 235).count();
     assert!(partial > 200, "{partial} partly covered pixels");
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn bad_input_is_a_clear_error() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let stroker = GpuStroker::new(device).unwrap();
+    let output = GpuStrokeMesh::new(device, 16, 16).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    let flat = CurveBatch::from_curves([[[0.0f32, 0.0, 0.0], [1.0, 1.0, 1.0]]], Ends::Clamp).unwrap();
+    let err = stroker.prepare_batch(device, queue, &flat, &options, &strokes()[0], &output).unwrap_err();
+    assert_eq!(err, cardinal_tess::Error::StrokeNeeds2d(3));
+    let batch = &batches()[0];
+    let zero_width = StrokeOptions::DEFAULT.with_width(0.0);
+    let err = stroker.prepare_batch(device, queue, batch, &options, &zero_width, &output).unwrap_err();
+    assert_eq!(err, cardinal_tess::Error::InvalidStrokeWidth(0.0));
+    let err = GpuStrokeMesh::new(device, u32::MAX, 16).unwrap_err();
+    assert!(err.to_string().contains("storage binding limit"), "{err}");
+}
