@@ -53,8 +53,8 @@ const WORKGROUP_SIZE: u32 = 64u;
 @group(0) @binding(1) var<storage, read> segments: array<Segment>;
 // Vertex counts then offsets at [0, segments]; index ones at index_table + [0, segments].
 @group(0) @binding(2) var<storage, read_write> offsets: array<u32>;
-// StrokeVertex: x, y, distance, u (f32 bits), segment, curve.
-@group(0) @binding(3) var<storage, read_write> vertices: array<u32>;
+// StrokeVertex as three vec2<u32>: (x, y) and (distance, u) as f32 bits, (segment, curve).
+@group(0) @binding(3) var<storage, read_write> vertices: array<vec2<u32>>;
 @group(0) @binding(4) var<storage, read_write> indices: array<u32>;
 // finish_stroke only: [0, 5) DrawIndexedIndirectArgs, [8, 16) the status.
 @group(0) @binding(5) var<storage, read_write> draw: array<u32>;
@@ -71,13 +71,11 @@ var<private> curve_id: u32;
 fn push_vertex(p: vec2<f32>, distance: f32, u: f32) -> u32 {
     let index = v_cursor;
     if writing && index < v_end {
-        let o = index * 6u;
-        vertices[o] = bitcast<u32>(p.x);
-        vertices[o + 1u] = bitcast<u32>(p.y);
-        vertices[o + 2u] = bitcast<u32>(distance);
-        vertices[o + 3u] = bitcast<u32>(u);
-        vertices[o + 4u] = seg_id;
-        vertices[o + 5u] = curve_id;
+        // Three 8-byte stores: fewer and wider than six 4-byte ones.
+        let o = index * 3u;
+        vertices[o] = bitcast<vec2<u32>>(p);
+        vertices[o + 1u] = bitcast<vec2<u32>>(vec2<f32>(distance, u));
+        vertices[o + 2u] = vec2<u32>(seg_id, curve_id);
     }
     v_cursor = index + 1u;
     return index;
