@@ -5,7 +5,8 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::preview::{Image, read_buffer};
+use crate::gpu::preview::Image;
+use crate::gpu::readback::map_and_wait;
 use crate::stroke::{StrokeMesh, StrokeVertex};
 
 /// The stroke shader (flat colour; coverage from the triangles and MSAA).
@@ -307,11 +308,17 @@ impl StrokeCanvas {
             queue.submit([encoder.finish()]);
             Ok(readback)
         })?;
-        let bytes = read_buffer(device, &readback)?;
+        // Rows copied straight out of the mapping: no whole-image copy between.
+        let slice = readback.slice(..);
+        map_and_wait(device, &slice)?;
         let mut rgba = Vec::with_capacity(width as usize * height as usize * 4);
-        for row in bytes.chunks_exact(bytes_per_row as usize) {
-            rgba.extend_from_slice(&row[..(width * 4) as usize]);
+        {
+            let bytes = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?;
+            for row in bytes.chunks_exact(bytes_per_row as usize) {
+                rgba.extend_from_slice(&row[..(width * 4) as usize]);
+            }
         }
+        readback.unmap();
         Ok(Image { width, height, rgba })
     }
 }
