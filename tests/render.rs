@@ -255,3 +255,40 @@ fn bad_data_exits_1_and_leaves_no_png() {
         }
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_large_image_is_drawn_in_bands_without_seams() {
+    let _gpu = common::gpu();
+    let dir = folder("bands");
+    let out = dir.join("bands.png");
+    // 16384 x 300 pixels, one data unit a pixel: bands of 256 rows (2^22 pixels), so the input
+    // (stdin, spooled) is read twice. The horizontal line at y = 44 lands at pixel row 256, its
+    // 2-pixel stroke on rows 255 and 256, one either side of the bands' edge; the vertical line
+    // at x = 101 covers columns 100 and 101 through both bands.
+    let lines = b"curve,x,y\n0,0,44\n0,16384,44\n1,101,-10\n1,101,310\n";
+    let args = [
+        "-",
+        "-o",
+        out.to_str().unwrap(),
+        "--view",
+        "0,0,16384,300",
+        "--size",
+        "16384x300",
+        "--width",
+        "2",
+        "--cap",
+        "butt",
+    ];
+    ok(render(lines, &args));
+    let image = read_png(&out);
+    assert_eq!((image.0, image.1), (16384, 300));
+    for y in 0..300 {
+        assert_eq!(pixel(&image, 5000, y)[0] == 0, y == 255 || y == 256, "row {y}");
+        for x in [99, 100, 101, 102] {
+            let dark = x == 100 || x == 101 || y == 255 || y == 256;
+            assert_eq!(pixel(&image, x, y)[0] == 0, dark, "pixel ({x}, {y})");
+        }
+    }
+    only(&dir, &["bands.png"]);
+}

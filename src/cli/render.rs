@@ -1,14 +1,16 @@
 //! `cardinal-tess render`: curves in (CSV, JSON, NPZ), an antialiased PNG out. The input
 //! streams chunk by chunk (long curves in pieces, joined across the cuts): each chunk is
 //! converted exactly to Béziers, mapped to pixels, stroked on the CPU and drawn on the GPU
-//! through a render pipeline with 4x MSAA into one target, so memory stays bounded. Without
-//! --view the input is read twice (the first time for its bounds); stdin is then spooled to an
-//! unnamed scratch file.
+//! through a render pipeline with 4x MSAA, one mesh upload in flight at a time, so memory stays
+//! bounded. Images past `BAND_PIXELS` are drawn in bands of whole rows, each with its own MSAA
+//! target, re-reading the input per band. Without --view the input is also read once for its
+//! bounds; stdin read more than once is spooled to an unnamed scratch file.
 
 use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
 use cardinal_tess::bezier::to_bezier;
+use cardinal_tess::gpu::preview::Image;
 use cardinal_tess::gpu::{GpuContext, StrokeCanvas};
 use cardinal_tess::stroke::{LineCap, LineJoin, RunEnd, RunStart, StrokeMesh, StrokeOptions, Stroker};
 use cardinal_tess::{Dims, Ends, TessellateOptions};
@@ -208,6 +210,16 @@ fn spool_stdin() -> Result<std::fs::File, String> {
     Ok(file)
 }
 
+/// Pixels of one band at most: the image is drawn in bands of whole rows, each through its own
+/// 4x MSAA target (64 MiB at this size), so memory stays bounded however large the image; an
+/// image of more than one band re-reads the input per band.
+const BAND_PIXELS: u64 = 1 << 22;
+
+/// Rows per band of an image of `size`.
+fn band_rows(size: [u32; 2]) -> u32 {
+    (BAND_PIXELS / u64::from(size[0])).clamp(1, u64::from(size[1])) as u32
+}
+
 pub fn run(args: Args) -> Result<(), String> {
     let stroke = StrokeOptions::DEFAULT
         .with_width(args.width)
@@ -218,9 +230,15 @@ pub fn run(args: Args) -> Result<(), String> {
     stroke.validate().map_err(|e| e.to_string())?;
     let mut source = Source::new(args.input.as_deref());
     let from = Format::choose(args.from, source.path.as_deref());
-    // Without --view, stdin is read twice from a spooled copy (at /dev/fd/N).
-    let spooled = match (&args.view, &source.path) {
-        (None, None) => Some(spool_stdin()?),
+    // With --view the frame is known before reading; without, the bounds come first.
+    let early = match args.view {
+        Some(_) => Some(frame(&args, None)?),
+        None => None,
+    };
+    let rereads = early.is_none_or(|(_, size)| band_rows(size) < size[1]);
+    // Read more than once (bounds, bands), stdin is spooled to a scratch file (at /dev/fd/N).
+    let spooled = match (rereads, &source.path) {
+        (true, None) => Some(spool_stdin()?),
         _ => None,
     };
     if let Some(file) = &spooled {
@@ -230,36 +248,98 @@ pub fn run(args: Args) -> Result<(), String> {
         source.name = name;
     }
     let read = BytesRead::default();
-    let b = match args.view {
-        Some(_) => None,
-        None => bounds(open(from, &source, args.ends, &read)?, &args, &source)?,
+    let (view, size) = match early {
+        Some(frame) => frame,
+        None => {
+            let b = bounds(open(from, &source, args.ends, &read)?, &args, &source)?;
+            frame(&args, b)?
+        }
     };
-    if let Some(file) = &spooled {
-        let mut file = file;
-        file.rewind().map_err(|e| format!("cannot reread stdin's copy: {e}"))?;
-    }
-    let (view, size) = frame(&args, b)?;
     let context = GpuContext::new().map_err(|e| format!("render draws on the GPU: {e}"))?;
     let (device, queue) = (context.device(), context.queue());
-    let mut canvas = StrokeCanvas::new(device, queue, size, args.background, args.color).map_err(|e| match e {
-        cardinal_tess::Error::ImageSize { width, height, max } => format!(
-            "a {width}x{height} image is larger than this GPU draws in one piece ({max} pixels a side, {} pixels in all): pass a smaller --size",
-            StrokeCanvas::MAX_PIXELS
-        ),
-        e => e.to_string(),
+    let rows = band_rows(size);
+    let mut rgba = Vec::new();
+    let (mut curves, mut triangles) = (0u64, 0u64);
+    for top in (0..size[1]).step_by(rows as usize) {
+        if let Some(file) = &spooled {
+            let mut file = file;
+            file.rewind().map_err(|e| format!("cannot reread stdin's copy: {e}"))?;
+        }
+        let band = [size[0], rows.min(size[1] - top)];
+        let mut canvas = StrokeCanvas::new(device, queue, band, args.background, args.color).map_err(|e| match e {
+            cardinal_tess::Error::ImageSize { max, .. } => format!(
+                "a {}x{} image is larger than this GPU draws in one piece ({max} pixels a side, {} pixels in all): pass a smaller --size",
+                size[0],
+                size[1],
+                StrokeCanvas::MAX_PIXELS
+            ),
+            e => e.to_string(),
+        })?;
+        let reader = open(from, &source, args.ends, &read)?;
+        let (c, t) = draw_band(reader, &args, &source, &stroke, (view, size, top), &context, &mut canvas)?;
+        // Every band draws every curve: count them once.
+        if top == 0 {
+            (curves, triangles) = (c, t);
+        }
+        let pixels = canvas.finish(device, queue).map_err(|e| e.to_string())?.rgba;
+        if top == 0 {
+            // The first band's rows moved, not copied (the only band of most images).
+            rgba = pixels;
+            rgba.reserve_exact(size[0] as usize * size[1] as usize * 4 - rgba.len());
+        } else {
+            rgba.extend_from_slice(&pixels);
+        }
+    }
+    let image = Image { width: size[0], height: size[1], rgba };
+    output_file::write_atomically(&args.output, |w| {
+        let mut encoder = png::Encoder::new(w, image.width, image.height);
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
+        writer.write_image_data(&image.rgba).map_err(std::io::Error::other)?;
+        writer.finish().map_err(std::io::Error::other)
     })?;
-    let mut reader = open(from, &source, args.ends, &read)?;
+    if !args.quiet {
+        let info = context.adapter_info();
+        eprintln!(
+            "cardinal-tess: {} -> {} ({}x{}, {} triangles) on the GPU {} ({:?})",
+            cli::count(curves, "curve"),
+            args.output.display(),
+            size[0],
+            size[1],
+            triangles,
+            info.name,
+            info.backend
+        );
+    }
+    Ok(())
+}
+
+/// Streams `reader`'s curves through the stroker into `canvas`, the band of the `(view, size,
+/// top)` frame from row `top`; returns the curves and triangles drawn.
+fn draw_band(
+    mut reader: Box<dyn ChunkReader>,
+    args: &Args,
+    source: &Source,
+    stroke: &StrokeOptions,
+    (view, size, top): ([f64; 4], [u32; 2], u32),
+    context: &GpuContext,
+    canvas: &mut StrokeCanvas,
+) -> Result<(u64, u64), String> {
+    let (device, queue) = (context.device(), context.queue());
     let (sx, sy) = (f64::from(size[0]) / (view[2] - view[0]), f64::from(size[1]) / (view[3] - view[1]));
+    // Pixels of the band: rows from `top`, shifted in f64 (exact for whole rows) before rounding.
+    let top = f64::from(top);
     let to_pixels =
-        |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy) as f32];
-    let mut stroker = Stroker::new(&stroke).map_err(|e| e.to_string())?;
+        |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy - top) as f32];
+    let mut stroker = Stroker::new(stroke).map_err(|e| e.to_string())?;
     let mut mesh = StrokeMesh::new();
     let mut segments: Vec<[[f32; 2]; 4]> = Vec::new();
     // The cut curve going on: its last piece's end direction and its first piece's start.
     let (mut carried, mut first_dir) = (None, None);
     let (mut curves, mut triangles) = (0u64, 0u64);
     while let Some(chunk) = reader.next_chunk()? {
-        check_2d(chunk.batch.dims(), &source)?;
+        check_2d(chunk.batch.dims(), source)?;
         let mut beziers = to_bezier(&chunk.batch, &args.options).map_err(|e| e.to_string())?;
         beziers.map_2d(to_pixels);
         mesh.clear();
@@ -298,27 +378,5 @@ pub fn run(args: Args) -> Result<(), String> {
         triangles += mesh.triangle_count() as u64;
         canvas.draw(device, queue, &mesh).map_err(|e| e.to_string())?;
     }
-    let image = canvas.finish(device, queue).map_err(|e| e.to_string())?;
-    output_file::write_atomically(&args.output, |w| {
-        let mut encoder = png::Encoder::new(w, image.width, image.height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header().map_err(std::io::Error::other)?;
-        writer.write_image_data(&image.rgba).map_err(std::io::Error::other)?;
-        writer.finish().map_err(std::io::Error::other)
-    })?;
-    if !args.quiet {
-        let info = context.adapter_info();
-        eprintln!(
-            "cardinal-tess: {} -> {} ({}x{}, {} triangles) on the GPU {} ({:?})",
-            cli::count(curves, "curve"),
-            args.output.display(),
-            size[0],
-            size[1],
-            triangles,
-            info.name,
-            info.backend
-        );
-    }
-    Ok(())
+    Ok((curves, triangles))
 }
