@@ -67,6 +67,9 @@ var<private> v_end: u32;
 var<private> i_end: u32;
 var<private> seg_id: u32;
 var<private> curve_id: u32;
+// Set when a loop ended before its condition did: lavapipe leaves loops after 65535 iterations
+// of an invocation (a segment of some 30 000 vertices) and goes on.
+var<private> cut: bool;
 
 fn push_vertex(p: vec2<f32>, distance: f32, u: f32) -> u32 {
     let index = v_cursor;
@@ -202,7 +205,8 @@ fn fan(at: vec2<f32>, start: vec2<f32>, angle: f32, distance: f32, u: f32) {
     let c = cos(step);
     let base = push_vertex(at, 0.0, u);
     var r = start;
-    for (var k = 0u; k <= m; k++) {
+    var k = 0u;
+    for (; k <= m; k++) {
         if k == m {
             // glam's Vec2::from_angle(angle).rotate(from).
             let e = vec2<f32>(cos(angle), sin(angle));
@@ -213,6 +217,9 @@ fn fan(at: vec2<f32>, start: vec2<f32>, angle: f32, distance: f32, u: f32) {
         if k > 0u {
             push_triangle(base, base + k, base + k + 1u);
         }
+    }
+    if k != m + 1u {
+        cut = true;
     }
 }
 
@@ -280,6 +287,8 @@ fn stroked_from(begin: u32, to: u32, forward: bool) -> u32 {
         }
         s = select(s - 1u, s + 1u, forward);
     }
+    // Only a loop left early gets here.
+    cut = true;
     return NONE;
 }
 
@@ -370,6 +379,9 @@ fn stroke_segment(s: u32) {
         }
     }
 
+    if !(u == 1.0 && top == 0u) {
+        cut = true;
+    }
     if stroked_from(s + 1u, g.last, true) != NONE {
         return;
     }
@@ -412,11 +424,14 @@ fn count_stroke(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocati
         return;
     }
     writing = false;
+    cut = false;
     v_cursor = 0u;
     i_cursor = 0u;
     stroke_segment(s);
-    offsets[s] = v_cursor;
-    offsets[params.index_table + s] = i_cursor;
+    // A walk cut short reads as "needs more than u32 holds" (the scan saturates), so its curve
+    // and the ones after it are not drawn and the status says u32::MAX.
+    offsets[s] = select(v_cursor, 0xffffffffu, cut);
+    offsets[params.index_table + s] = select(i_cursor, 0xffffffffu, cut);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -429,6 +444,7 @@ fn write_stroke(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocati
     v_end = offsets[s + 1u];
     i_end = offsets[params.index_table + s + 1u];
     writing = v_end <= params.vertex_capacity && i_end <= params.index_capacity;
+    cut = false;
     v_cursor = offsets[s];
     i_cursor = offsets[params.index_table + s];
     stroke_segment(s);

@@ -317,3 +317,26 @@ fn bad_input_is_a_clear_error() {
     let err = GpuStrokeMesh::new(device, u32::MAX, 16).unwrap_err();
     assert!(err.to_string().contains("storage binding limit"), "{err}");
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_walk_too_long_for_the_device_is_told_never_silently_short() {
+    // A large curve at a tolerance of 1e-5: its segments take some 80 000 vertices each, past
+    // lavapipe's 65535 loop iterations an invocation. The mesh is the CPU's where the device
+    // finishes the walk, else the status says u32::MAX and only the whole curves before are drawn.
+    let mut batch = CurveBatch::from_curves([walk(1, 4, 10.0)], Ends::Clamp).unwrap();
+    batch.push_curve(&[[0.0f32, 0.0], [1e4, 1e4], [2e4, 0.0], [0.0, 5e3]], Ends::Clamp).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    let stroke = StrokeOptions::DEFAULT.with_width(1.0).with_tolerance(1e-5);
+    let cpu = stroke::tessellate(&batch, &options, &stroke).unwrap();
+    assert!(cpu.vertices.len() > 100_000, "{} vertices", cpu.vertices.len());
+    let (gpu, status) = gpu_mesh(&batch, &options, &stroke, None);
+    if status.vertices_needed == u32::MAX {
+        eprintln!("this device cut the walk short: {status:?}");
+        assert!(status.curves_drawn < 2, "{status:?}");
+        let drawn = cpu.vertices.iter().take_while(|v| v.curve < status.curves_drawn).count();
+        assert_eq!(gpu.vertices.len(), drawn);
+    } else {
+        assert_same(&gpu, &cpu, "a long walk");
+    }
+}

@@ -21,7 +21,10 @@
 //!
 //! Limits: the segments (48 bytes each), the offsets (two tables of one u32 per segment) and the
 //! output each bind whole, so each must fit one storage binding; at most 65535 scan tiles of
-//! 1024 segments.
+//! 1024 segments. One invocation walks a whole segment, and lavapipe leaves an invocation's loops
+//! after 65535 iterations: a segment of more than some 30 000 vertices is then cut short, which
+//! the pass detects and reports as `vertices_needed == u32::MAX` (its curve and the later ones
+//! not drawn) rather than draw a short mesh.
 
 use crate::bezier::{Beziers, to_bezier};
 use crate::error::{Error, Result};

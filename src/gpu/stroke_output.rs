@@ -14,7 +14,9 @@ pub(crate) const STATUS_OFFSET: u64 = 32;
 /// What a stroke record made, read back by [`GpuStrokeMesh::read`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct StrokeStatus {
-    /// Vertices the whole batch needs (u32 saturating).
+    /// Vertices the whole batch needs (u32 saturating). `u32::MAX` also says a segment's walk
+    /// was cut short: lavapipe ends an invocation after 65535 loop iterations in all (a segment
+    /// of some 30 000 vertices); its curve and the ones after it are then not drawn.
     pub vertices_needed: u32,
     /// Indices the whole batch needs.
     pub indices_needed: u32,
