@@ -75,6 +75,43 @@ pub enum Error {
     /// Strokes are drawn in the plane: the batch has 3D or 4D points.
     #[error("strokes are 2D: the curves have {0}-component points (use x, y only)")]
     StrokeNeeds2d(usize),
+    /// A tube radius that is NaN, infinite, zero or negative.
+    #[error("tube radius {0} is not a finite number above 0")]
+    InvalidTubeRadius(f32),
+    /// A tube's radial segment count outside 3..=[`crate::tube::TubeOptions::MAX_RADIAL_SEGMENTS`].
+    #[error("radial segments {0} is outside 3..={max}", max = crate::tube::TubeOptions::MAX_RADIAL_SEGMENTS)]
+    InvalidRadialSegments(u32),
+    /// A tube tolerance that is NaN, infinite, zero or negative.
+    #[error("tube tolerance {0} is not a finite number above 0")]
+    InvalidTubeTolerance(f32),
+    /// A tube tolerance so small against the radius that the rings would need more than
+    /// [`crate::tube::TubeOptions::MAX_RADIAL_SEGMENTS`] vertices.
+    #[error(
+        "tube tolerance {tolerance} at radius {radius} needs more than {max} vertices per ring (use a larger tolerance)",
+        max = crate::tube::TubeOptions::MAX_RADIAL_SEGMENTS
+    )]
+    TubeToleranceTooFine {
+        /// The tolerance asked for.
+        tolerance: f32,
+        /// The tube's radius.
+        radius: f32,
+    },
+    /// Tubes are swept in 3D (2D curves are lifted to z = 0): the batch has 4D points.
+    #[error("tubes are 3D: the curves have {0}-component points (use x, y[, z])")]
+    TubeNeeds3d(usize),
+    /// A curve whose tangent vanishes everywhere (all its points equal) has no direction to
+    /// sweep the circle along.
+    #[error("curve {curve} has no direction (all its points are equal): a tube needs a curve that moves")]
+    DegenerateTubeCurve {
+        /// Index of the curve in the batch.
+        curve: usize,
+    },
+    /// A tube mesh with more vertices than `u32` indices address.
+    #[error("the tube mesh would have {vertices} vertices, more than u32 indices address (split the batch)")]
+    TubeTooLarge {
+        /// The vertices it would have.
+        vertices: u64,
+    },
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

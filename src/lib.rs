@@ -117,6 +117,7 @@ pub(crate) mod layout;
 pub mod output;
 pub mod spline;
 pub mod stroke;
+pub mod tube;
 
 /// Internals for this crate's tests and benches (shader sources, the byte layouts shared with
 /// WGSL, chunk planning, the CPU's scalar mirror): not a stable API.
