@@ -171,6 +171,59 @@ enum Command {
         #[command(flatten)]
         curve: CurveArgs,
     },
+    /// Sweep 3D curves into tubes and write the mesh: glTF 2.0 binary (.glb), PLY or OBJ.
+    ///
+    /// Runs on the CPU. Each curve is sampled as tessellate samples it (--samples, or in
+    /// tolerance mode), with rotation-minimizing frames along it and a ring of vertices at
+    /// distance --radius around each sample; closed curves are seamless, open ones capped with
+    /// --caps. 2D curves lie in the plane z = 0 (flat strokes are `render`'s). The format follows
+    /// OUTPUT's extension unless --to names one; the file is written whole or not at all.
+    Mesh {
+        /// Input file; `-` or nothing reads stdin.
+        input: Option<PathBuf>,
+        /// The mesh file to write: .glb, .ply or .obj.
+        #[arg(short, long, value_parser = cli::output_file::parse_output_path)]
+        output: PathBuf,
+        /// Input format (instead of the input's extension): csv, json or npz.
+        #[arg(long, value_enum, value_parser = parse_input_format)]
+        from: Option<Format>,
+        /// Output format (instead of the output's extension).
+        #[arg(long, value_enum)]
+        to: Option<cli::mesh::MeshFormat>,
+        /// The tube's radius, in the curves' units.
+        #[arg(long, default_value_t = 1.0, value_parser = parse_radius)]
+        radius: f32,
+        /// Vertices around each ring, 3..=1024.
+        #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(3..=1024))]
+        radial: u32,
+        /// Instead of --radial and --samples: the farthest a ring's chords and the centre line
+        /// may stray, in the curves' units (chooses the vertices per ring, N, and the samples).
+        #[arg(long, conflicts_with_all = ["radial", "samples"], value_parser = parse_tolerance)]
+        tolerance: Option<f32>,
+        /// Both ends of open curves: none, flat or round (closed curves have none).
+        #[arg(long, default_value = "none")]
+        caps: cardinal_tess::tube::TubeCap,
+        /// The texture coordinate along the tube: arc length, or segment index plus u.
+        #[arg(long, value_enum, default_value_t = AlongArg::Length)]
+        along: AlongArg,
+        /// Samples per segment, 1..=65536.
+        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u32).range(1..=65536))]
+        samples: u32,
+        #[command(flatten)]
+        curve: CurveArgs,
+        /// No summary on stderr: only errors.
+        #[arg(short, long)]
+        quiet: bool,
+        /// Refuse .glb outputs past this many bytes (tests of the 2 GiB limit).
+        #[arg(long, hide = true, default_value_t = (1u64 << 31) - 1)]
+        max_glb_bytes: u64,
+        /// Centre-line bytes per streamed input chunk (tests of curves cut into pieces).
+        #[arg(long, hide = true, default_value_t = 4 << 20, value_parser = clap::value_parser!(u64).range(1..))]
+        chunk_bytes: u64,
+        /// Vertices at which a part (a glTF primitive) is written (tests of many parts).
+        #[arg(long, hide = true, default_value_t = 1 << 20, value_parser = clap::value_parser!(u64).range(1..))]
+        part_vertices: u64,
+    },
     /// List the GPU adapters, the one chosen and its limits.
     Info,
     /// Benchmark the GPU against the CPU and the memory-fill limit on this machine.
@@ -201,6 +254,22 @@ fn parse_tolerance(text: &str) -> Result<f32, String> {
     let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
     TessellateOptions::DEFAULT.with_tolerance(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
+}
+
+/// A tube radius: a finite number above 0.
+fn parse_radius(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    cardinal_tess::tube::TubeOptions::DEFAULT.with_radius(v).validate().map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
+/// The texture coordinate along a tube.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+enum AlongArg {
+    /// Arc length from the curve's first point.
+    Length,
+    /// Segment index plus u.
+    Segment,
 }
 
 /// A spacing: a finite number above 0.
@@ -322,6 +391,57 @@ fn main() -> ExitCode {
                 color,
                 background,
                 quiet,
+            })
+        }
+        Command::Mesh {
+            input,
+            output,
+            from,
+            to,
+            radius,
+            radial,
+            tolerance,
+            caps,
+            along,
+            samples,
+            curve,
+            quiet,
+            max_glb_bytes,
+            chunk_bytes,
+            part_vertices,
+        } => {
+            use cardinal_tess::tube::{Along, TubeOptions};
+            check_input_format(&input, from);
+            let Some(to) = cli::mesh::MeshFormat::choose(to, &output) else {
+                let message = "mesh writes .glb, .ply or .obj: name the output so, or pass --to";
+                Cli::command().error(clap::error::ErrorKind::InvalidValue, message).exit();
+            };
+            let along = match along {
+                AlongArg::Length => Along::ArcLength,
+                AlongArg::Segment => Along::SegmentU,
+            };
+            let mut tube =
+                TubeOptions::DEFAULT.with_radius(radius).with_radial_segments(radial).with_caps(caps).with_along(along);
+            if let Some(t) = tolerance {
+                tube = tube.with_tolerance(t);
+            }
+            // A tolerance too fine for the radius is a bad flag: exit 2 like the others.
+            if let Err(e) = tube.validate() {
+                Cli::command().error(clap::error::ErrorKind::InvalidValue, e.to_string()).exit();
+            }
+            let (options, ends) = (curve.options().with_samples(samples), curve.ends);
+            cli::mesh::run(cli::mesh::Args {
+                input,
+                output,
+                from,
+                to,
+                options,
+                ends,
+                tube,
+                quiet,
+                max_glb_bytes,
+                chunk_bytes,
+                part_vertices: part_vertices as usize,
             })
         }
         Command::Info => cli::info::run(),

@@ -6,6 +6,7 @@ pub mod bezier;
 pub mod demo;
 pub mod formats;
 pub mod info;
+pub mod mesh;
 pub mod output_file;
 pub mod pipeline;
 pub mod progress;
