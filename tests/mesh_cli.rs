@@ -290,3 +290,18 @@ fn glb_past_its_size_limit_is_refused() {
     // PLY has no such limit.
     run_ok(&["mesh", "-", "-o", dir.join("t.ply").to_str().unwrap()], &csv);
 }
+
+#[test]
+fn the_readme_example_gives_its_figures() {
+    let dir = scratch("mesh-readme");
+    let out = dir.join("tubes.glb");
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/data/tubes.csv");
+    let o = out.to_str().unwrap();
+    let err = run_ok(&["mesh", data, "-o", o, "--radius", "0.15", "--tolerance", "0.002", "--caps", "round"], "");
+    assert!(
+        err.contains("2 curves") && err.contains("(10840 vertices, 20640 triangles in 1 part, 20 around)"),
+        "{err}"
+    );
+    let (_, parts) = read_glb(&out);
+    assert_eq!(parts[0].vertex_count(), 10840);
+}
