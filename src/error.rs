@@ -75,8 +75,8 @@ pub enum Error {
     /// Strokes are drawn in the plane: the batch has 3D or 4D points.
     #[error("strokes are 2D: the curves have {0}-component points (use x, y only)")]
     StrokeNeeds2d(usize),
-    /// A tube radius that is NaN, infinite, zero or negative.
-    #[error("tube radius {0} is not a finite number above 0")]
+    /// A tube radius that is NaN, zero, negative or past [`crate::spline::MAX_COORDINATE`].
+    #[error("tube radius {0} is not a number above 0 and at most 1e30")]
     InvalidTubeRadius(f32),
     /// A tube's radial segment count outside 3..=[`crate::tube::TubeOptions::MAX_RADIAL_SEGMENTS`].
     #[error("radial segments {0} is outside 3..={max}", max = crate::tube::TubeOptions::MAX_RADIAL_SEGMENTS)]

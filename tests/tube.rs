@@ -369,7 +369,7 @@ fn tolerance_chooses_the_least_radial_count() {
 #[test]
 fn bad_input_is_a_clear_error() {
     let base = TubeOptions::DEFAULT;
-    for r in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+    for r in [0.0, -1.0, f32::NAN, f32::INFINITY, 1e31] {
         assert!(matches!(base.with_radius(r).validate(), Err(Error::InvalidTubeRadius(_))));
     }
     assert_eq!(base.with_radial_segments(2).validate(), Err(Error::InvalidRadialSegments(2)));

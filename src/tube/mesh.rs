@@ -296,6 +296,19 @@ fn unit_tangents(samples: &[Sample], closed: bool) -> Option<Vec<V3>> {
 /// The tube mesh of every curve of `batch`: the centre line tessellated with `options` (or in
 /// tolerance mode, see [`TubeOptions::tolerance`]) on the CPU, then swept. 2D curves lie at z = 0.
 pub fn tessellate(batch: &CurveBatch, options: &TessellateOptions, tube: &TubeOptions) -> Result<TubeMesh> {
+    let mut mesh = TubeMesh::new();
+    tessellate_into(batch, options, tube, &mut mesh)?;
+    Ok(mesh)
+}
+
+/// As [`tessellate`], into `mesh` (emptied first, its memory reused across frames).
+pub fn tessellate_into(
+    batch: &CurveBatch,
+    options: &TessellateOptions,
+    tube: &TubeOptions,
+    mesh: &mut TubeMesh,
+) -> Result<()> {
+    mesh.clear();
     let sweeper = Sweeper::new(tube)?;
     if batch.dims() == Dims::D4 {
         return Err(Error::TubeNeeds3d(4));
@@ -304,7 +317,6 @@ pub fn tessellate(batch: &CurveBatch, options: &TessellateOptions, tube: &TubeOp
     let d = batch.dims().count();
     let tangents = line.tangents().expect("tangents were asked for");
     let lift = |v: &[f32]| -> V3 { [f64::from(v[0]), f64::from(v[1]), if d == 3 { f64::from(v[2]) } else { 0.0 }] };
-    let mut mesh = TubeMesh::new();
     let mut samples = Vec::new();
     let offsets = line.curve_offsets();
     for (c, &ends) in batch.ends().iter().enumerate() {
@@ -315,7 +327,7 @@ pub fn tessellate(batch: &CurveBatch, options: &TessellateOptions, tube: &TubeOp
             let tangent = lift(&tangents[i * d..(i + 1) * d]);
             samples.push(Sample { position: lift(p), tangent, param: segment as f64 + f64::from(u) });
         }
-        sweeper.add_curve(&mut mesh, c, &samples, ends == Ends::Closed)?;
+        sweeper.add_curve(mesh, c, &samples, ends == Ends::Closed)?;
     }
-    Ok(mesh)
+    Ok(())
 }

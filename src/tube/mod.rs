@@ -36,7 +36,7 @@
 pub mod frames;
 mod mesh;
 
-pub use mesh::{Sample, Sweeper, TubeMesh, tessellate};
+pub use mesh::{Sample, Sweeper, TubeMesh, tessellate, tessellate_into};
 
 use crate::error::{Error, Result};
 use crate::spline::TessellateOptions;
@@ -140,7 +140,7 @@ impl TubeOptions {
         self
     }
 
-    /// Checks the radius (finite, above 0), the radial count (3..=MAX) or the tolerance (finite,
+    /// Checks the radius (above 0, at most [`crate::MAX_COORDINATE`]), the radial count (3..=MAX) or the tolerance (finite,
     /// above 0, needing at most [`TubeOptions::MAX_RADIAL_SEGMENTS`] per ring).
     pub fn validate(&self) -> Result<()> {
         self.radial_count().map(|_| ())
@@ -148,7 +148,8 @@ impl TubeOptions {
 
     /// The vertices per ring N (before the seam's repeat), validating the options.
     pub fn radial_count(&self) -> Result<u32> {
-        if !(self.radius.is_finite() && self.radius > 0.0) {
+        // At most MAX_COORDINATE, so that a vertex (a point plus R) stays finite in f32.
+        if !(self.radius.is_finite() && self.radius > 0.0 && self.radius <= crate::spline::MAX_COORDINATE) {
             return Err(Error::InvalidTubeRadius(self.radius));
         }
         let Some(t) = self.tolerance else {
