@@ -6,70 +6,10 @@
 
 mod common;
 
-use cardinal_tess::gpu::preview::read_buffer;
-use cardinal_tess::gpu::{AdaptiveStatus, GpuContext, GpuOutput, PRIMITIVE_RESTART, PreparedBatch, Tessellator};
+use cardinal_tess::gpu::{AdaptiveStatus, Tessellator};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu};
+use common::embedded::{Embedded, embedded, expected_indices, read_bytes, record_and_read};
 use common::spacing::{LONG_RING_SPACING, Lcg, assert_paths_agree, check_batch, long_ring, random_batch};
-
-/// What an embedded record left: positions and tangents (the capacity's worth), the status,
-/// the draw arguments and the line-strip indices they cover.
-struct Embedded {
-    positions: Vec<f32>,
-    tangents: Option<Vec<f32>>,
-    status: AdaptiveStatus,
-    args: [u32; 9],
-    indices: Vec<u32>,
-}
-
-fn read_bytes(context: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Vec<u8> {
-    let device = context.device();
-    let size = size.next_multiple_of(4).max(4);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("test readback"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &readback, 0, size);
-    context.queue().submit([encoder.finish()]);
-    read_buffer(device, &readback).unwrap()[..size as usize].to_vec()
-}
-
-fn record_and_read(t: &Tessellator, context: &GpuContext, prepared: &PreparedBatch, output: &GpuOutput) -> Embedded {
-    let (device, queue) = (context.device(), context.queue());
-    let mut encoder = device.create_command_encoder(&Default::default());
-    t.record(&mut encoder, prepared, output).unwrap();
-    queue.submit([encoder.finish()]);
-    let status = t.read_status(device, queue, output).unwrap();
-    let args: [u32; 9] =
-        bytemuck::pod_read_unaligned(&read_bytes(context, output.indirect_buffer().unwrap(), 36)[..36]);
-    let indices: Vec<u32> =
-        bytemuck::pod_collect_to_vec(&read_bytes(context, output.index_buffer().unwrap(), u64::from(args[0]) * 4));
-    let floats = |buffer: &wgpu::Buffer| bytemuck::pod_collect_to_vec(&read_bytes(context, buffer, output.size()));
-    Embedded {
-        positions: floats(output.buffer()),
-        tangents: output.tangent_buffer().map(floats),
-        status,
-        args,
-        indices: indices[..args[0] as usize].to_vec(),
-    }
-}
-
-/// Prepares `batch`, records it into an output of `capacity` points, reads back.
-fn embedded(
-    t: &Tessellator,
-    context: &GpuContext,
-    batch: &CurveBatch,
-    options: &TessellateOptions,
-    capacity: usize,
-) -> Embedded {
-    let (device, queue) = (context.device(), context.queue());
-    let prepared = t.prepare(device, queue, batch, options).unwrap();
-    assert!(prepared.is_adaptive(), "a spacing batch has a GPU-made count");
-    let output = t.create_output_with_capacity(device, queue, &prepared, capacity).unwrap();
-    record_and_read(t, context, &prepared, &output)
-}
 
 fn bits(v: &[f32]) -> Vec<u32> {
     v.iter().map(|x| x.to_bits()).collect()
@@ -83,20 +23,6 @@ fn difference(got: &[f32], expected: &[f32]) -> Option<(usize, f32, f32, usize)>
     let differ = |(_, (a, b)): &(usize, (&f32, &f32))| a.to_bits() != b.to_bits();
     let count = got.iter().zip(expected).enumerate().filter(differ).count();
     got.iter().zip(expected).enumerate().find(differ).map(|(i, (&a, &b))| (i, a, b, count))
-}
-
-/// The line-strip indices of the first `curves` curves of `expected`, built here.
-fn expected_indices(expected: &Tessellation, batch: &CurveBatch, curves: usize) -> Vec<u32> {
-    let mut indices = Vec::new();
-    for c in 0..curves {
-        let (start, end) = (expected.curve_offsets()[c] as u32, expected.curve_offsets()[c + 1] as u32);
-        indices.extend(start..end);
-        if batch.ends()[c] == Ends::Closed {
-            indices.push(start);
-        }
-        indices.push(PRIMITIVE_RESTART);
-    }
-    indices
 }
 
 /// `got` (an output holding all of `expected`) is `expected` (the headless GPU path's) bit for

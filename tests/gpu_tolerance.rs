@@ -10,10 +10,9 @@
 mod common;
 
 use cardinal_tess::gpu::preview::read_buffer;
-use cardinal_tess::gpu::{
-    AdaptiveStatus, GpuContext, GpuOutput, GpuTessellator, PRIMITIVE_RESTART, PreparedBatch, Tessellator,
-};
+use cardinal_tess::gpu::{AdaptiveStatus, GpuTessellator, Tessellator};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
+use common::embedded::{embedded, expected_indices, read_bytes, record_and_read};
 use common::{gpu, sample_batch};
 
 /// Chunk caps: none, and a few hundred bytes (many chunks, some of one segment).
@@ -125,90 +124,6 @@ fn headless_tolerance_mode_gives_the_cpu_f32_paths_points() {
             }
         }
     }
-}
-
-/// What an embedded record left: positions and tangents (the capacity's worth), the status,
-/// the draw arguments and the line-strip indices they cover.
-struct Embedded {
-    positions: Vec<f32>,
-    tangents: Option<Vec<f32>>,
-    status: AdaptiveStatus,
-    /// DrawIndexedIndirectArgs then DrawIndirectArgs.
-    args: [u32; 9],
-    indices: Vec<u32>,
-}
-
-/// Copies `size` bytes of `buffer` (COPY_SRC) out.
-fn read_bytes(context: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Vec<u8> {
-    let device = context.device();
-    let size = size.next_multiple_of(4).max(4);
-    let readback = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("test readback"),
-        size,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &readback, 0, size);
-    context.queue().submit([encoder.finish()]);
-    read_buffer(device, &readback).unwrap()[..size as usize].to_vec()
-}
-
-/// Records `prepared` into `output`, submits, and reads everything back.
-fn record_and_read(
-    tessellator: &Tessellator,
-    context: &GpuContext,
-    prepared: &PreparedBatch,
-    output: &GpuOutput,
-) -> Embedded {
-    let (device, queue) = (context.device(), context.queue());
-    let mut encoder = device.create_command_encoder(&Default::default());
-    tessellator.record(&mut encoder, prepared, output).unwrap();
-    queue.submit([encoder.finish()]);
-    let status = tessellator.read_status(device, queue, output).unwrap();
-    let args: [u32; 9] =
-        bytemuck::pod_read_unaligned(&read_bytes(context, output.indirect_buffer().unwrap(), 36)[..36]);
-    let indices: Vec<u32> =
-        bytemuck::pod_collect_to_vec(&read_bytes(context, output.index_buffer().unwrap(), u64::from(args[0]) * 4));
-    let floats = |buffer: &wgpu::Buffer| bytemuck::pod_collect_to_vec(&read_bytes(context, buffer, output.size()));
-    Embedded {
-        positions: floats(output.buffer()),
-        tangents: output.tangent_buffer().map(floats),
-        status,
-        args,
-        indices: indices[..args[0] as usize].to_vec(),
-    }
-}
-
-/// Prepares `batch` in tolerance mode, records it into an output of `capacity` points, reads back.
-fn embedded(
-    tessellator: &Tessellator,
-    context: &GpuContext,
-    batch: &CurveBatch,
-    options: &TessellateOptions,
-    capacity: usize,
-) -> Embedded {
-    let (device, queue) = (context.device(), context.queue());
-    let prepared = tessellator.prepare(device, queue, batch, options).unwrap();
-    assert!(prepared.is_adaptive());
-    let output = tessellator.create_output_with_capacity(device, queue, &prepared, capacity).unwrap();
-    assert_eq!(output.capacity(), capacity);
-    record_and_read(tessellator, context, &prepared, &output)
-}
-
-/// The line-strip indices of the first `curves` curves of `expected` (built here, independently
-/// of the GPU's): each curve's points, its first again if closed, a restart.
-fn expected_indices(expected: &Tessellation, batch: &CurveBatch, curves: usize) -> Vec<u32> {
-    let mut indices = Vec::new();
-    for c in 0..curves {
-        let (start, end) = (expected.curve_offsets()[c] as u32, expected.curve_offsets()[c + 1] as u32);
-        indices.extend(start..end);
-        if batch.ends()[c] == Ends::Closed {
-            indices.push(start);
-        }
-        indices.push(PRIMITIVE_RESTART);
-    }
-    indices
 }
 
 #[test]

@@ -4,7 +4,7 @@
 
 use crate::error::Result;
 use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, entry};
+use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
 use crate::spline::Dims;
 
 /// An adaptive pass's WGSL: cardinal math, the shared records and window points, then `$pass`.
@@ -81,31 +81,10 @@ impl AdaptivePipelines {
             );
             let scan_layout =
                 layout("cardinal-tess scan layout", &[entry(0, UNIFORM), entry(1, READ_WRITE), entry(2, READ_WRITE)]);
-            let module = |label, source: &'static str| {
-                device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(label),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
-                })
-            };
-            let pipeline_layout = |groups: &[Option<&wgpu::BindGroupLayout>]| {
-                device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("cardinal-tess adaptive layout"),
-                    bind_group_layouts: groups,
-                    immediate_size: 0,
-                })
-            };
-            let pipeline = |layout: &wgpu::PipelineLayout,
-                            module: &wgpu::ShaderModule,
-                            entry_point: &str,
-                            constants: &[(&str, f64)]| {
-                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&format!("cardinal-tess {entry_point}")),
-                    layout: Some(layout),
-                    module,
-                    entry_point: Some(entry_point),
-                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-                    cache: None,
-                })
+            let module = |label, source| wgsl_module(device, label, source);
+            let pipeline_layout = |groups: &[_]| pipeline_layout(device, "cardinal-tess adaptive layout", groups);
+            let pipeline = |layout, module, entry_point, constants: &[_]| {
+                compute_pipeline(device, layout, module, entry_point, constants)
             };
             let dims = |d: Dims| d.count() as f64;
             let all_dims = [Dims::D2, Dims::D3, Dims::D4];

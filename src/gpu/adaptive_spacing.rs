@@ -37,7 +37,7 @@ use crate::gpu::adaptive::{AdaptiveBatch, AdaptiveChunk};
 use crate::gpu::adaptive_pipelines::AdaptivePipelines;
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, entry};
+use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
 use crate::gpu::prepared::BatchBuffers;
 use crate::gpu::spacing::{SpacingParams, base_params};
 use crate::spline::{Dims, TessellateOptions};
@@ -98,31 +98,10 @@ impl SpacingPipelines {
                 label: Some("cardinal-tess spacing marks layout"),
                 entries: &[entry(0, UNIFORM), entry(1, READ), entry(2, READ_WRITE), entry(3, READ_WRITE)],
             });
-            let module = |label, source: &'static str| {
-                device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                    label: Some(label),
-                    source: wgpu::ShaderSource::Wgsl(source.into()),
-                })
-            };
-            let layout = |groups: &[Option<&wgpu::BindGroupLayout>]| {
-                device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                    label: Some("cardinal-tess spacing layout"),
-                    bind_group_layouts: groups,
-                    immediate_size: 0,
-                })
-            };
-            let pipeline = |layout: &wgpu::PipelineLayout,
-                            module: &wgpu::ShaderModule,
-                            entry_point: &str,
-                            constants: &[(&str, f64)]| {
-                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&format!("cardinal-tess {entry_point}")),
-                    layout: Some(layout),
-                    module,
-                    entry_point: Some(entry_point),
-                    compilation_options: wgpu::PipelineCompilationOptions { constants, ..Default::default() },
-                    cache: None,
-                })
+            let module = |label, source| wgsl_module(device, label, source);
+            let layout = |groups: &[_]| pipeline_layout(device, "cardinal-tess spacing layout", groups);
+            let pipeline = |layout, module, entry_point, constants: &[_]| {
+                compute_pipeline(device, layout, module, entry_point, constants)
             };
             let all_dims = [Dims::D2, Dims::D3, Dims::D4];
             let dims = |d: Dims| d.count() as f64;

@@ -1,6 +1,7 @@
 //! Shared by the integration tests: one GPU device per test binary, and GPU-vs-CPU comparison.
 #![allow(dead_code)]
 
+pub mod embedded;
 pub mod spacing;
 
 use std::cell::RefCell;
