@@ -27,8 +27,8 @@ pub enum Ran {
 }
 
 /// Runs `job` on the GPU that `backend` picks, or on the CPU; `Err(message)` when `gpu` was
-/// asked for and there is none. With "auto", a job the GPU path cannot run (`NotOnGpu`, such as
-/// tolerance mode today) runs on the CPU.
+/// asked for and there is none. With "auto", a job the GPU path cannot run (`NotOnGpu`; every
+/// mode runs on the GPU today) runs on the CPU.
 pub fn run<T>(
     backend: Backend,
     job: impl Fn(Option<&mut GpuTessellator>) -> cardinal_tess::Result<T>,
