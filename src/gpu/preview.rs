@@ -3,6 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::pipeline::{pipeline_layout, wgsl_module};
 use crate::gpu::prepared::PreparedBatch;
 use crate::gpu::readback::map_and_wait;
 use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
@@ -31,10 +32,7 @@ impl LineRenderer {
     /// A renderer for `dims`-component outputs into targets of `format`.
     pub fn new(device: &wgpu::Device, dims: Dims, format: wgpu::TextureFormat) -> Result<Self> {
         scoped(device, Probe::Always, || {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("cardinal-tess preview shader"),
-                source: wgpu::ShaderSource::Wgsl(PREVIEW_SOURCE.into()),
-            });
+            let module = wgsl_module(device, "cardinal-tess preview shader", PREVIEW_SOURCE);
             let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("cardinal-tess preview bind group layout"),
                 entries: &[wgpu::BindGroupLayoutEntry {
@@ -48,11 +46,7 @@ impl LineRenderer {
                     count: None,
                 }],
             });
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("cardinal-tess preview layout"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
+            let pipeline_layout = pipeline_layout(device, "cardinal-tess preview layout", &[Some(&layout)]);
             let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("cardinal-tess preview pipeline"),
                 layout: Some(&pipeline_layout),

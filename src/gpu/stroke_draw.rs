@@ -5,6 +5,7 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::pipeline::{pipeline_layout, wgsl_module};
 use crate::gpu::preview::Image;
 use crate::gpu::readback::map_and_wait;
 use crate::stroke::{StrokeMesh, StrokeVertex};
@@ -51,10 +52,7 @@ impl StrokeRenderer {
     /// A renderer into `format` targets with `sample_count` samples a pixel.
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Result<Self> {
         scoped(device, Probe::Always, || {
-            let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-                label: Some("cardinal-tess stroke shader"),
-                source: wgpu::ShaderSource::Wgsl(STROKE_DRAW_SOURCE.into()),
-            });
+            let module = wgsl_module(device, "cardinal-tess stroke shader", STROKE_DRAW_SOURCE);
             let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("cardinal-tess stroke bind group layout"),
                 entries: &[wgpu::BindGroupLayoutEntry {
@@ -68,11 +66,7 @@ impl StrokeRenderer {
                     count: None,
                 }],
             });
-            let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("cardinal-tess stroke layout"),
-                bind_group_layouts: &[Some(&layout)],
-                immediate_size: 0,
-            });
+            let pipeline_layout = pipeline_layout(device, "cardinal-tess stroke layout", &[Some(&layout)]);
             let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("cardinal-tess stroke pipeline"),
                 layout: Some(&pipeline_layout),
