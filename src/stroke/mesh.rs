@@ -145,7 +145,7 @@ pub struct Stroker {
     /// Tangent turns below this sine (times h) are continued without a join.
     join_sine: f32,
     /// The steps still to halve (kept to allocate once).
-    stack: Vec<(f32, u32)>,
+    stack: Vec<(f32, u32, Option<Vec2>)>,
 }
 
 /// The last vertex pair of the strip being built.
@@ -170,6 +170,9 @@ struct Cubic {
     /// B1 - B0, B2 - B0, B3 - B0 and B3 - B2, B3 - B1, B3 - B0: the end tangents' fallbacks.
     starts: [Vec2; 3],
     ends: [Vec2; 3],
+    /// Below this squared length F' (or F'') counts as vanished: 1e-12 of the largest squared
+    /// difference (made once: every step asks).
+    vanished: f32,
     segment: u32,
 }
 
@@ -185,6 +188,8 @@ impl Cubic {
             deltas: [p1 - p0, p2 - p1, p3 - p2],
             starts: [p1 - p0, p2 - p0, p3 - p0],
             ends: [p3 - p2, p3 - p1, p3 - p0],
+            vanished: (p1 - p0).length_squared().max((p2 - p1).length_squared()).max((p3 - p2).length_squared())
+                * 1e-12,
             segment,
         }
     }
@@ -209,12 +214,11 @@ impl Cubic {
         let [d0, d1, d2] = self.deltas;
         let v = 1.0 - u;
         let velocity = (v * v) * d0 + (2.0 * u * v) * d1 + (u * u) * d2;
-        let scale = d0.length_squared().max(d1.length_squared()).max(d2.length_squared());
-        if velocity.length_squared() > scale * 1e-12 {
+        if velocity.length_squared() > self.vanished {
             return Some(velocity.normalize());
         }
         let second = v * (d1 - d0) + u * (d2 - d1);
-        if second.length_squared() > scale * 1e-12 {
+        if second.length_squared() > self.vanished {
             return Some(second.normalize());
         }
         pick(&self.starts)
@@ -357,13 +361,20 @@ impl Stroker {
         let mut u = 0.0f32;
         for j in 0..n {
             let target = if j + 1 == n { 1.0 } else { (j + 1) as f32 * step };
-            stack.push((target, 0));
-            while let Some((ub, depth)) = stack.pop() {
+            stack.push((target, 0, None));
+            // Each entry carries the direction at its end once known (a split knows its middle's),
+            // so no direction is computed twice; the end's is only asked when the middle passes.
+            while let Some((ub, depth, known)) = stack.pop() {
                 let um = 0.5 * (u + ub);
-                let (Some(tm), Some(tb)) = (cubic.direction(um), cubic.direction(ub)) else {
+                let Some(tm) = cubic.direction(um) else { continue };
+                let first_half = pair.dir.dot(tm) >= self.cos_half_turn;
+                if !first_half && depth < MAX_DEPTH {
+                    stack.push((ub, depth + 1, known));
+                    stack.push((um, depth + 1, Some(tm)));
                     continue;
-                };
-                let smooth = pair.dir.dot(tm) >= self.cos_half_turn && tm.dot(tb) >= self.cos_half_turn;
+                }
+                let Some(tb) = known.or_else(|| cubic.direction(ub)) else { continue };
+                let smooth = first_half && tm.dot(tb) >= self.cos_half_turn;
                 if smooth || depth >= MAX_DEPTH {
                     let point = cubic.point(ub);
                     if smooth {
@@ -376,8 +387,8 @@ impl Stroker {
                     }
                     u = ub;
                 } else {
-                    stack.push((ub, depth + 1));
-                    stack.push((um, depth + 1));
+                    stack.push((ub, depth + 1, Some(tb)));
+                    stack.push((um, depth + 1, Some(tm)));
                 }
             }
         }
