@@ -1,7 +1,9 @@
 //! Cost per frame for embedders: `record` of a prepared batch (host time, heap allocations),
 //! `update_points` (moving points in place) and `update` when only point positions change
 //! (host time, heap allocations, GPU buffers created); and the stroke mesh's `record`
-//! (gpu::PreparedStroke) of the same batch, beside the points'.
+//! (gpu::PreparedStroke from the engine, `Tessellator::prepare_stroke`: Béziers from the control
+//! points on the GPU, then the mesh) of the same batch, beside the points', and its
+//! `update_points`.
 //!
 //! Targets: `record` under 10 microseconds with zero heap allocations; `update_points` with no
 //! heap allocation made by this crate (what it costs is wgpu's: the same calls made bare are
@@ -14,7 +16,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
-use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, GpuStroker, Tessellator};
+use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, Tessellator};
 use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeOptions};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
@@ -77,10 +79,10 @@ fn frame(c: &mut Criterion) {
         .with_caps(LineCap::Round)
         .with_tolerance(0.01);
     let cpu_mesh = stroke::tessellate(&first, &options, &stroke_options).unwrap();
-    let stroker = GpuStroker::new(device).unwrap();
     let stroke_mesh =
         GpuStrokeMesh::new(device, cpu_mesh.vertices.len() as u32, cpu_mesh.indices.len() as u32).unwrap();
-    let stroke = stroker.prepare_batch(device, queue, &first, &options, &stroke_options, &stroke_mesh).unwrap();
+    let mut stroke =
+        tessellator.prepare_stroke(device, queue, &first, &options, &stroke_options, &stroke_mesh).unwrap();
 
     let mut group = c.benchmark_group("frame");
     group.bench_function("record", |b| {
@@ -93,7 +95,7 @@ fn frame(c: &mut Criterion) {
     group.bench_function("record_stroke", |b| {
         b.iter_batched_ref(
             || device.create_command_encoder(&Default::default()),
-            |encoder| stroke.record(encoder),
+            |encoder| stroke.record(encoder).unwrap(),
             BatchSize::SmallInput,
         )
     });
@@ -109,6 +111,13 @@ fn frame(c: &mut Criterion) {
     group.bench_function("update_points", |b| {
         b.iter(|| {
             tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap();
+            queue.submit([]);
+            let _ = device.poll(wgpu::PollType::Poll);
+        })
+    });
+    group.bench_function("update_points_stroke", |b| {
+        b.iter(|| {
+            stroke.update_points(queue, &moved_coords).unwrap();
             queue.submit([]);
             let _ = device.poll(wgpu::PollType::Poll);
         })
@@ -129,14 +138,18 @@ fn frame(c: &mut Criterion) {
         allocations_during(|| tessellator.record_in_pass(&mut pass, &prepared, &output).unwrap())
     };
     let empty_pass_allocations = allocations_during(|| drop(encoder.begin_compute_pass(&Default::default())));
-    stroke.record(&mut encoder);
-    let stroke_allocations = allocations_during(|| stroke.record(&mut encoder));
+    stroke.record(&mut encoder).unwrap();
+    let stroke_allocations = allocations_during(|| stroke.record(&mut encoder).unwrap());
     let stroke_in_pass_allocations = {
         let mut pass = encoder.begin_compute_pass(&Default::default());
-        stroke.record_in_pass(&mut pass);
-        allocations_during(|| stroke.record_in_pass(&mut pass))
+        stroke.record_in_pass(&mut pass).unwrap();
+        allocations_during(|| stroke.record_in_pass(&mut pass).unwrap())
     };
     drop(encoder);
+    let stroke_buffers_before = stroke.buffers_created();
+    stroke.update_points(queue, &moved_coords).unwrap();
+    let stroke_points_allocations = allocations_during(|| stroke.update_points(queue, &moved_coords).unwrap());
+    let stroke_new_buffers = stroke.buffers_created() - stroke_buffers_before;
     let buffers_before = prepared.buffers_created();
     let update_allocations =
         allocations_during(|| tessellator.update(device, queue, &mut prepared, &first, &options).unwrap());
@@ -177,7 +190,9 @@ fn frame(c: &mut Criterion) {
     );
     println!(
         "frame: the stroke of the same batch, {} vertices and {} triangles ({} segments); its record: \
-         {stroke_allocations} heap allocations (record_in_pass into an open pass: {stroke_in_pass_allocations})",
+         {stroke_allocations} heap allocations (record_in_pass into an open pass: {stroke_in_pass_allocations}); \
+         its update_points: {stroke_points_allocations} heap allocations (one queue write: wgpu's), \
+         {stroke_new_buffers} new GPU buffers",
         cpu_mesh.vertices.len(),
         cpu_mesh.triangle_count(),
         stroke.segment_count()

@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, GpuStroker, stroke_vertex_buffer_layout};
+use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, Tessellator, stroke_vertex_buffer_layout};
 use cardinal_tess::stroke::{LineCap, LineJoin, StrokeOptions};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 use wgpu::util::DeviceExt;
@@ -92,9 +92,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         .with_join(LineJoin::Round)
         .with_caps(LineCap::Round)
         .with_tolerance(0.1 / pixels);
-    let stroker = GpuStroker::new(device)?;
+    // The engine: the Béziers and the mesh made on the GPU from the control points.
+    let tessellator = Tessellator::new(device)?;
     let mesh = GpuStrokeMesh::new(device, 1 << 16, 1 << 18)?;
-    let prepared = stroker.prepare_batch(device, queue, &batch, &TessellateOptions::DEFAULT, &stroke, &mesh)?;
+    let prepared = tessellator.prepare_stroke(device, queue, &batch, &TessellateOptions::DEFAULT, &stroke, &mesh)?;
 
     let format = wgpu::TextureFormat::Rgba8Unorm;
     let pipeline = pipeline(device, format);
@@ -129,7 +130,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // One encoder, one submit: the stroke's compute pass, then the caller's render pass.
     let mut encoder = device.create_command_encoder(&Default::default());
-    prepared.record(&mut encoder);
+    prepared.record(&mut encoder)?;
     {
         let target = texture.create_view(&Default::default());
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {

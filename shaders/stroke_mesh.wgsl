@@ -10,7 +10,8 @@
 //
 // The walk mirrors `Stroker` in src/stroke/mesh.rs operation for operation (same f32 constants,
 // same halving, same order of vertices), so the counts and the vertex order equal the CPU mesh's.
-// Structs are kept in sync with src/gpu/stroke_mesh.rs.
+// Structs are kept in sync with src/gpu/stroke_types.rs; Segment is in stroke_segment.wgsl,
+// which this file is appended to.
 
 struct StrokeParams {
     h: f32,
@@ -33,17 +34,6 @@ struct StrokeParams {
     _pad1: u32,
 }
 
-struct Segment {
-    b01: vec4<f32>,
-    b23: vec4<f32>,
-    // The curve, its first and last segment, flags (CLOSED).
-    curve: u32,
-    first: u32,
-    last: u32,
-    flags: u32,
-}
-
-const CLOSED: u32 = 1u;
 const MAX_DEPTH: u32 = 14u;
 const STACK: u32 = 17u;
 const PI: f32 = 3.14159265358979323846;
@@ -223,9 +213,12 @@ fn fan(at: vec2<f32>, start: vec2<f32>, angle: f32, distance: f32, u: f32) {
     }
 }
 
-// The sign of the outer side of a turn from d0 to d1 (a left turn opens on the right).
+// The sign of the outer side of a turn from d0 to d1 (a left turn opens on the right; within the
+// join sine of a reversal, the left). Mirrors `Stroker::outer`.
 fn outer_sign(d0: vec2<f32>, d1: vec2<f32>) -> f32 {
-    return select(1.0, -1.0, perp_dot(d0, d1) > 0.0);
+    let s = perp_dot(d0, d1);
+    let left_turn = s > 0.0 && !(dot2(d0, d1) < 0.0 && s <= params.join_sine);
+    return select(1.0, -1.0, left_turn);
 }
 
 fn round_join(at: vec2<f32>, d0: vec2<f32>, d1: vec2<f32>, u: f32) {

@@ -88,6 +88,13 @@ pub enum Error {
         /// The limit.
         max: u64,
     },
+    /// Points were moved in a GPU stroke made from Béziers ([`crate::gpu::GpuStroker::prepare`]),
+    /// which holds no control points.
+    #[error(
+        "the stroke was prepared from Béziers, not control points: prepare it again with the new Béziers, \
+         or stroke control points with Tessellator::prepare_stroke"
+    )]
+    StrokeFromBeziers,
     /// A tube radius that is NaN, zero, negative or past [`crate::spline::MAX_COORDINATE`].
     #[error("tube radius {0} is not a number above 0 and at most 1e30")]
     InvalidTubeRadius(f32),

@@ -133,6 +133,7 @@ pub mod internals {
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
     /// Structs shared byte for byte between Rust and WGSL.
     pub mod gpu_types {
+        pub use crate::gpu::stroke_types::*;
         pub use crate::gpu_types::*;
     }
     /// Output layouts and control-point windows.

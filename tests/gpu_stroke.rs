@@ -1,12 +1,18 @@
-//! The GPU stroke mesh (gpu::GpuStroker) against the CPU's (stroke::tessellate): the same
-//! vertex count and indices, positions within f32 noise, on every join, cap and end rule; the
+//! The GPU stroke mesh against the CPU's (stroke::tessellate): the engine's
+//! (gpu::Tessellator::prepare_stroke, Béziers made on the GPU from the control points) with the
+//! same vertex count and indices, positions within f32 noise, on every join, cap, end rule,
+//! tension and parameterization; its Béziers against bezier::to_bezier's; moving points and
+//! updates (no GPU buffer made on the same topology); caller-supplied Béziers (GpuStroker); the
 //! capacity contract; and a drawn check through a caller's own antialiasing pipeline.
 
 mod common;
 
-use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker, StrokeStatus};
+use std::sync::OnceLock;
+
+use cardinal_tess::bezier::to_bezier;
+use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker, PreparedStroke, StrokeStatus, Tessellator};
 use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
-use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
+use cardinal_tess::{CurveBatch, Ends, Error, TessellateOptions};
 
 /// A seeded random walk of `n` points.
 fn walk(seed: u64, n: usize, step: f32) -> Vec<[f32; 2]> {
@@ -24,15 +30,19 @@ fn walk(seed: u64, n: usize, step: f32) -> Vec<[f32; 2]> {
         .collect()
 }
 
-/// Open and closed walks, a reversal (a cusp at tension 0.5, a join at 0), four equal points
-/// (a point segment inside a curve), a dot (points only) and a tight wiggle.
+/// Open walks (clamped, reflected, phantom ends) and closed ones, a reversal (a cusp at tension
+/// 0.5, a join at 0), four equal points (a point segment inside a curve), a dot (points only),
+/// repeated points in a closed curve and a tight wiggle.
 fn batches() -> Vec<CurveBatch> {
     let mut open = CurveBatch::from_curves((0..6).map(|s| walk(s, 12, 10.0)), Ends::Clamp).unwrap();
     open.push_curve(&[[0.0f32, 0.0], [10.0, 0.0], [5.0, 0.0], [5.0, 8.0]], Ends::Clamp).unwrap();
     open.push_curve(&[[0.0f32, 0.0], [4.0, 4.0], [4.0, 4.0], [4.0, 4.0], [4.0, 4.0], [9.0, 0.0]], Ends::Clamp).unwrap();
     open.push_curve(&[[3.0f32, 3.0], [3.0, 3.0], [3.0, 3.0]], Ends::Clamp).unwrap();
     open.push_curve(&[[0.0f32, 0.0], [0.5, 3.0], [1.0, 0.0], [1.5, 3.0], [2.0, 0.0]], Ends::Reflect).unwrap();
-    let closed = CurveBatch::from_curves((10..14).map(|s| walk(s, 9, 10.0)), Ends::Closed).unwrap();
+    open.push_curve(&walk(20, 9, 6.0), Ends::Reflect).unwrap();
+    open.push_curve(&walk(21, 10, 6.0), Ends::Phantom).unwrap();
+    let mut closed = CurveBatch::from_curves((10..14).map(|s| walk(s, 9, 10.0)), Ends::Closed).unwrap();
+    closed.push_curve(&[[0.0f32, 0.0], [6.0, 0.0], [6.0, 0.0], [6.0, 5.0], [0.0, 5.0]], Ends::Closed).unwrap();
     vec![open, closed]
 }
 
@@ -46,7 +56,37 @@ fn strokes() -> Vec<StrokeOptions> {
     ]
 }
 
-/// The GPU mesh of `batch`, with `capacity` (vertices, indices) or the CPU mesh's sizes.
+/// Tension 0, 0.5 and 1, each uniform, centripetal and chordal.
+fn shapes() -> Vec<TessellateOptions> {
+    let mut shapes = Vec::new();
+    for k in [0.0, 0.5, 1.0] {
+        for alpha in [0.0, 0.5, 1.0] {
+            shapes.push(TessellateOptions::DEFAULT.with_tension(k).with_alpha(alpha));
+        }
+    }
+    shapes
+}
+
+/// The engine of this test binary, on the shared device.
+fn engine(device: &wgpu::Device) -> &'static Tessellator {
+    static ENGINE: OnceLock<Tessellator> = OnceLock::new();
+    ENGINE.get_or_init(|| Tessellator::new(device).unwrap())
+}
+
+/// Records `prepared` into `output` and reads the mesh back.
+fn record_and_read(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    prepared: &PreparedStroke,
+    output: &GpuStrokeMesh,
+) -> (StrokeMesh, StrokeStatus) {
+    let mut encoder = device.create_command_encoder(&Default::default());
+    prepared.record(&mut encoder).unwrap();
+    queue.submit([encoder.finish()]);
+    output.read(device, queue).unwrap()
+}
+
+/// The engine's mesh of `batch`, with `capacity` (vertices, indices) or the CPU mesh's sizes.
 fn gpu_mesh(
     batch: &CurveBatch,
     options: &TessellateOptions,
@@ -57,21 +97,24 @@ fn gpu_mesh(
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let cpu = stroke::tessellate(batch, options, stroke).unwrap();
     let (v, i) = capacity.unwrap_or((cpu.vertices.len() as u32, cpu.indices.len() as u32));
-    let stroker = GpuStroker::new(device).unwrap();
     let output = GpuStrokeMesh::new(device, v, i).unwrap();
-    let prepared = stroker.prepare_batch(device, queue, batch, options, stroke, &output).unwrap();
-    let mut encoder = device.create_command_encoder(&Default::default());
-    prepared.record(&mut encoder);
-    queue.submit([encoder.finish()]);
-    output.read(device, queue).unwrap()
+    let prepared = engine(device).prepare_stroke(device, queue, batch, options, stroke, &output).unwrap();
+    record_and_read(device, queue, &prepared, &output)
 }
 
+/// Same vertex count and indices; per vertex the same distance, segment and curve, u within
+/// 1e-6 and the position within f32 noise: 2e-5 of the mesh's extent, plus, for an outline
+/// vertex (at F(u) plus or minus h times the unit normal), 2e-3 of h for its direction. A
+/// direction is normalize(F'(u)), and where the walk closes in on a cusp F' is a small
+/// difference of large terms: there an ulp of the Béziers (the GPU's f32 ones, the CPU's
+/// f64 ones rounded) turns it by some 1e-3 radians.
 fn assert_same(gpu: &StrokeMesh, cpu: &StrokeMesh, what: &str) {
     assert_eq!(gpu.vertices.len(), cpu.vertices.len(), "{what}: vertex count");
     assert_eq!(gpu.indices, cpu.indices, "{what}: indices");
     let scale = cpu.vertices.iter().flat_map(|v| v.position).fold(1.0f32, |m, x| m.max(x.abs()));
     for (k, (g, c)) in gpu.vertices.iter().zip(&cpu.vertices).enumerate() {
-        let close = |a: f32, b: f32| (a - b).abs() <= 2e-5 * scale;
+        let near = 2e-5 * scale + 2e-3 * c.distance.abs();
+        let close = |a: f32, b: f32| (a - b).abs() <= near;
         assert!(
             close(g.position[0], c.position[0]) && close(g.position[1], c.position[1]),
             "{what}: vertex {k} at {:?}, the CPU's at {:?}",
@@ -83,25 +126,194 @@ fn assert_same(gpu: &StrokeMesh, cpu: &StrokeMesh, what: &str) {
     }
 }
 
+/// The mesh of `prepared` (recorded into `output`) is the CPU's of `batch`, all of it drawn.
+fn assert_cpu_mesh(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    prepared: &PreparedStroke,
+    output: &GpuStrokeMesh,
+    (batch, options, stroke): (&CurveBatch, &TessellateOptions, &StrokeOptions),
+    what: &str,
+) {
+    let cpu = stroke::tessellate(batch, options, stroke).unwrap();
+    let (gpu, status) = record_and_read(device, queue, prepared, output);
+    assert_same(&gpu, &cpu, what);
+    assert_eq!(status.vertices_needed as usize, cpu.vertices.len(), "{what}");
+    assert_eq!(status.indices_needed as usize, cpu.indices.len(), "{what}");
+    assert_eq!(status.curves_drawn as usize, batch.len(), "{what}");
+}
+
+/// An output that holds the CPU mesh of every shape and stroke of `batch`.
+fn roomy_output(device: &wgpu::Device, batch: &CurveBatch) -> GpuStrokeMesh {
+    let (mut v, mut i) = (0, 0);
+    for stroke in strokes() {
+        for options in shapes() {
+            let cpu = stroke::tessellate(batch, &options, &stroke).unwrap();
+            (v, i) = (v.max(cpu.vertices.len()), i.max(cpu.indices.len()));
+        }
+    }
+    GpuStrokeMesh::new(device, v as u32, i as u32).unwrap()
+}
+
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn gpu_mesh_equals_the_cpu_mesh() {
-    let tensions = [0.5, 0.0, 1.0];
+fn engine_mesh_from_control_points_equals_the_cpu_mesh() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let engine = engine(device);
     for (b, batch) in batches().iter().enumerate() {
+        let output = roomy_output(device, batch);
+        let (first_shape, first_stroke) = (TessellateOptions::DEFAULT, strokes()[0]);
+        let mut prepared = engine.prepare_stroke(device, queue, batch, &first_shape, &first_stroke, &output).unwrap();
+        assert!(prepared.is_from_control_points());
+        let buffers = prepared.buffers_created();
         for stroke in strokes() {
-            for (t, &k) in tensions.iter().enumerate() {
-                let mut options = TessellateOptions::DEFAULT.with_tension(k);
-                if t == 2 {
-                    options = options.with_alpha(0.5);
-                }
-                let cpu = stroke::tessellate(batch, &options, &stroke).unwrap();
-                let (gpu, status) = gpu_mesh(batch, &options, &stroke, None);
-                let what = format!("batch {b}, tension {k}, {stroke:?}");
-                assert_same(&gpu, &cpu, &what);
-                assert_eq!(status.vertices_needed as usize, cpu.vertices.len(), "{what}");
-                assert_eq!(status.indices_needed as usize, cpu.indices.len(), "{what}");
-                assert_eq!(status.curves_drawn as usize, batch.len(), "{what}");
+            for options in shapes() {
+                // The same curves: only parameters are written.
+                engine.update_stroke(device, queue, &mut prepared, batch, &options, &stroke, &output).unwrap();
+                let what = format!("batch {b}, tension {}, alpha {}, {stroke:?}", options.tension, options.alpha);
+                assert_cpu_mesh(device, queue, &prepared, &output, (batch, &options, &stroke), &what);
             }
+        }
+        assert_eq!(prepared.buffers_created(), buffers, "batch {b}: no GPU buffer made by same-topology updates");
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn gpu_beziers_are_to_beziers_within_f32_noise() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let engine = engine(device);
+    let stroke = strokes()[0];
+    for (b, batch) in batches().iter().enumerate() {
+        let output = roomy_output(device, batch);
+        let mut prepared =
+            engine.prepare_stroke(device, queue, batch, &TessellateOptions::DEFAULT, &stroke, &output).unwrap();
+        let scale = common::extent(batch) as f32;
+        for options in shapes() {
+            engine.update_stroke(device, queue, &mut prepared, batch, &options, &stroke, &output).unwrap();
+            record_and_read(device, queue, &prepared, &output);
+            let found = prepared.read_segments(device, queue).unwrap();
+            let expected = to_bezier(batch, &options).unwrap();
+            assert_eq!(found.len(), expected.len(), "batch {b}: segments");
+            for (s, got) in found.iter().enumerate() {
+                let want = expected.segment(s).unwrap();
+                let what = format!("batch {b}, tension {}, alpha {}, segment {s}", options.tension, options.alpha);
+                // B0 and B3 are control points, bit for bit; B1 and B2 within f32 noise.
+                for end in [0, 3] {
+                    assert_eq!(got[end].map(f32::to_bits), [want[end][0].to_bits(), want[end][1].to_bits()], "{what}");
+                }
+                for inner in [1, 2] {
+                    for c in 0..2 {
+                        let error = (got[inner][c] - want[inner][c]).abs();
+                        assert!(
+                            error <= 4e-6 * scale,
+                            "{what}: B{inner} {:?}, to_bezier's {:?}",
+                            got[inner],
+                            want[inner]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn update_points_moves_the_mesh_and_makes_no_buffer() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let engine = engine(device);
+    let stroke = strokes()[1];
+    for (b, batch) in batches().iter().enumerate() {
+        let options = TessellateOptions::DEFAULT.with_alpha(0.5);
+        let mut moved = batch.clone();
+        let coords: Vec<f32> = batch.coords().iter().enumerate().map(|(i, &v)| v * 1.25 + (i % 7) as f32).collect();
+        moved.set_coords(&coords).unwrap();
+        let output = roomy_output(device, &moved);
+        let mut prepared = engine.prepare_stroke(device, queue, batch, &options, &stroke, &output).unwrap();
+        assert_cpu_mesh(device, queue, &prepared, &output, (batch, &options, &stroke), &format!("batch {b}"));
+        let buffers = prepared.buffers_created();
+        prepared.update_points(queue, &coords).unwrap();
+        assert_cpu_mesh(device, queue, &prepared, &output, (&moved, &options, &stroke), &format!("batch {b} moved"));
+        assert_eq!(prepared.buffers_created(), buffers, "batch {b}: update_points makes no GPU buffer");
+        // Back again, and bad coordinates refused before anything is written.
+        prepared.update_points(queue, batch.coords()).unwrap();
+        let err = prepared.update_points(queue, &coords[1..]).unwrap_err();
+        assert!(matches!(err, Error::CoordinateCountChanged { .. }), "{err}");
+        let mut bad = batch.coords().to_vec();
+        bad[3] = f32::NAN;
+        let err = prepared.update_points(queue, &bad).unwrap_err();
+        assert!(matches!(err, Error::NonFinitePoint { curve: 0, point: 1, .. }), "{err}");
+        assert_cpu_mesh(device, queue, &prepared, &output, (batch, &options, &stroke), &format!("batch {b} back"));
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn update_stroke_rebuilds_for_new_curves_and_rebinds_a_new_output() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let engine = engine(device);
+    let [open, closed] = <[CurveBatch; 2]>::try_from(batches()).unwrap();
+    let (options, stroke) = (TessellateOptions::DEFAULT, strokes()[0]);
+    let output = roomy_output(device, &open);
+    let mut prepared = engine.prepare_stroke(device, queue, &open, &options, &stroke, &output).unwrap();
+    assert_cpu_mesh(device, queue, &prepared, &output, (&open, &options, &stroke), "open");
+    // New curves (fewer segments): a rebuild in the buffers it has.
+    let buffers = prepared.buffers_created();
+    engine.update_stroke(device, queue, &mut prepared, &closed, &options, &stroke, &output).unwrap();
+    assert_cpu_mesh(device, queue, &prepared, &output, (&closed, &options, &stroke), "closed after open");
+    assert_eq!(prepared.buffers_created(), buffers, "a smaller topology fits the buffers it has");
+    let mut bigger = open.clone();
+    for s in 30..60 {
+        bigger.push_curve(&walk(s, 40, 5.0), Ends::Clamp).unwrap();
+    }
+    // A too-small output tells what it needs; one grown to it is bound with no stroke buffer made.
+    engine.update_stroke(device, queue, &mut prepared, &bigger, &options, &stroke, &output).unwrap();
+    let (_, status) = record_and_read(device, queue, &prepared, &output);
+    let cpu = stroke::tessellate(&bigger, &options, &stroke).unwrap();
+    assert_eq!(status.vertices_needed as usize, cpu.vertices.len());
+    assert!((status.curves_drawn as usize) < bigger.len(), "{status:?}");
+    let grown = GpuStrokeMesh::new(device, status.vertices_needed, status.indices_needed).unwrap();
+    let buffers = prepared.buffers_created();
+    engine.update_stroke(device, queue, &mut prepared, &bigger, &options, &stroke, &grown).unwrap();
+    assert_eq!(prepared.buffers_created(), buffers, "a new output on the same curves makes no stroke buffer");
+    assert_cpu_mesh(device, queue, &prepared, &grown, (&bigger, &options, &stroke), "bigger, grown output");
+    // Bad input changes nothing.
+    let flat = CurveBatch::from_curves([[[0.0f32, 0.0, 0.0], [1.0, 1.0, 1.0]]], Ends::Clamp).unwrap();
+    let err = engine.update_stroke(device, queue, &mut prepared, &flat, &options, &stroke, &grown).unwrap_err();
+    assert_eq!(err, Error::StrokeNeeds2d(3));
+    let bad = StrokeOptions::DEFAULT.with_miter_limit(0.5);
+    let err = engine.update_stroke(device, queue, &mut prepared, &bigger, &options, &bad, &grown).unwrap_err();
+    assert_eq!(err, Error::InvalidMiterLimit(0.5));
+    assert_cpu_mesh(device, queue, &prepared, &grown, (&bigger, &options, &stroke), "after refused updates");
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn callers_own_beziers_stroke_as_the_cpu_strokes_them() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let stroker = GpuStroker::new(device).unwrap();
+    for (b, batch) in batches().iter().enumerate() {
+        // Béziers of the caller's: the curves' own, mapped by an affine map (as to pixels).
+        let mut beziers = to_bezier(batch, &TessellateOptions::DEFAULT.with_tension(0.3)).unwrap();
+        beziers.map_2d(|[x, y]| [3.0 * x + 10.0, 7.0 - 3.0 * y]);
+        let closed: Vec<bool> = batch.ends().iter().map(|&e| e == Ends::Closed).collect();
+        for stroke in strokes() {
+            let mut cpu = StrokeMesh::new();
+            stroke::stroke_beziers(&beziers, &closed, &stroke, &mut cpu).unwrap();
+            let output = GpuStrokeMesh::new(device, cpu.vertices.len() as u32, cpu.indices.len() as u32).unwrap();
+            let mut prepared = stroker.prepare(device, queue, &beziers, &closed, &stroke, &output).unwrap();
+            assert!(!prepared.is_from_control_points());
+            let (gpu_mesh, status) = record_and_read(device, queue, &prepared, &output);
+            assert_same(&gpu_mesh, &cpu, &format!("batch {b}, {stroke:?}"));
+            assert_eq!(status.curves_drawn as usize, batch.len());
+            let err = prepared.update_points(queue, batch.coords()).unwrap_err();
+            assert_eq!(err, Error::StrokeFromBeziers);
         }
     }
 }
@@ -267,12 +479,11 @@ fn drawn_with_a_callers_pipeline_it_covers_what_the_cpu_mesh_does() {
 
     let gpu = common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
-    let stroker = GpuStroker::new(device).unwrap();
     let output = GpuStrokeMesh::new(device, cpu.vertices.len() as u32, cpu.indices.len() as u32).unwrap();
-    let prepared = stroker.prepare_batch(device, queue, &batch, &options, &stroke, &output).unwrap();
+    let prepared = engine(device).prepare_stroke(device, queue, &batch, &options, &stroke, &output).unwrap();
     // Recorded into the caller's encoder, then drawn from the same buffers.
     let mut encoder = device.create_command_encoder(&Default::default());
-    prepared.record(&mut encoder);
+    prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
     let from_gpu = render(device, queue, view, |pass| output.draw(pass, 0));
 
@@ -304,16 +515,18 @@ fn drawn_with_a_callers_pipeline_it_covers_what_the_cpu_mesh_does() {
 fn bad_input_is_a_clear_error() {
     let gpu = common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
-    let stroker = GpuStroker::new(device).unwrap();
+    let engine = engine(device);
     let output = GpuStrokeMesh::new(device, 16, 16).unwrap();
     let options = TessellateOptions::DEFAULT;
     let flat = CurveBatch::from_curves([[[0.0f32, 0.0, 0.0], [1.0, 1.0, 1.0]]], Ends::Clamp).unwrap();
-    let err = stroker.prepare_batch(device, queue, &flat, &options, &strokes()[0], &output).unwrap_err();
-    assert_eq!(err, cardinal_tess::Error::StrokeNeeds2d(3));
+    let err = engine.prepare_stroke(device, queue, &flat, &options, &strokes()[0], &output).unwrap_err();
+    assert_eq!(err, Error::StrokeNeeds2d(3));
     let batch = &batches()[0];
     let zero_width = StrokeOptions::DEFAULT.with_width(0.0);
-    let err = stroker.prepare_batch(device, queue, batch, &options, &zero_width, &output).unwrap_err();
-    assert_eq!(err, cardinal_tess::Error::InvalidStrokeWidth(0.0));
+    let err = engine.prepare_stroke(device, queue, batch, &options, &zero_width, &output).unwrap_err();
+    assert_eq!(err, Error::InvalidStrokeWidth(0.0));
+    let err = engine.prepare_stroke(device, queue, batch, &options.with_tension(2.0), &strokes()[0], &output);
+    assert!(matches!(err, Err(Error::InvalidTension(_))), "{err:?}");
     let err = GpuStrokeMesh::new(device, u32::MAX, 16).unwrap_err();
     assert!(err.to_string().contains("storage binding limit"), "{err}");
 }

@@ -212,3 +212,63 @@ fn shader_constants_match_rust() {
     assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
     assert_eq!(value("BLOCK_POINTS"), BLOCK_POINTS);
 }
+
+#[test]
+fn stroke_shaders_validate_and_their_structs_match_rust() {
+    use cardinal_tess::gpu::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
+    use cardinal_tess::internals::gpu_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
+    use std::mem::offset_of;
+    assert_eq!(validate(STROKE_SOURCE), ["count_stroke", "write_stroke", "finish_stroke"]);
+    assert_eq!(validate(STROKE_CONTROLS_SOURCE), ["stroke_controls"]);
+    let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
+        let (wgsl_size, members) = wgsl_layout(&parse(source), name);
+        assert_eq!(wgsl_size as usize, size, "{name}: size");
+        let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
+        assert_eq!(wgsl, offsets, "{name}: member offsets");
+    };
+    let p = [
+        offset_of!(StrokeParams, h),
+        offset_of!(StrokeParams, wang_scale),
+        offset_of!(StrokeParams, cos_half_turn),
+        offset_of!(StrokeParams, round_step),
+        offset_of!(StrokeParams, join_sine),
+        offset_of!(StrokeParams, miter_limit),
+        offset_of!(StrokeParams, join),
+        offset_of!(StrokeParams, start_cap),
+        offset_of!(StrokeParams, end_cap),
+        offset_of!(StrokeParams, segments),
+        offset_of!(StrokeParams, index_table),
+        offset_of!(StrokeParams, groups_x),
+        offset_of!(StrokeParams, vertex_capacity),
+        offset_of!(StrokeParams, index_capacity),
+        offset_of!(StrokeParams, _pad),
+        offset_of!(StrokeParams, _pad) + 4,
+    ];
+    check(STROKE_SOURCE, "StrokeParams", size_of::<StrokeParams>(), &p);
+    // B0, B1 then B2, B3 as two vec4s, then the topology.
+    let points = offset_of!(StrokeSegment, points);
+    let s = [
+        points,
+        points + 16,
+        offset_of!(StrokeSegment, curve),
+        offset_of!(StrokeSegment, first),
+        offset_of!(StrokeSegment, last),
+        offset_of!(StrokeSegment, flags),
+    ];
+    // One struct for both passes: the controls pass writes what the stroke pass reads.
+    check(STROKE_SOURCE, "Segment", size_of::<StrokeSegment>(), &s);
+    check(STROKE_CONTROLS_SOURCE, "Segment", size_of::<StrokeSegment>(), &s);
+    let c = [
+        offset_of!(ControlParams, tension),
+        offset_of!(ControlParams, alpha),
+        offset_of!(ControlParams, segments),
+        offset_of!(ControlParams, groups_x),
+    ];
+    check(STROKE_CONTROLS_SOURCE, "ControlParams", size_of::<ControlParams>(), &c);
+    for source in [STROKE_SOURCE, STROKE_CONTROLS_SOURCE] {
+        assert!(source.contains(&format!("const CLOSED: u32 = {SEGMENT_CLOSED}u;")));
+        assert!(source.contains(&format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")));
+    }
+    // The controls pass reads 2D window points.
+    assert!(STROKE_CONTROLS_SOURCE.contains("const DIMS: u32 = 2u;"));
+}

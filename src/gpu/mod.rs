@@ -20,8 +20,10 @@ pub(crate) mod spacing;
 mod spacing_plan;
 pub(crate) mod store_limit;
 pub mod stroke_draw;
+mod stroke_engine;
 mod stroke_mesh;
 mod stroke_output;
+pub(crate) mod stroke_types;
 mod tessellator;
 
 pub use crate::gpu_types::{
@@ -32,7 +34,7 @@ pub use headless::{GpuTessellator, Pending};
 pub use output::GpuOutput;
 pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
 pub use stroke_draw::{StrokeCanvas, StrokeRenderer, stroke_vertex_buffer_layout};
-pub use stroke_mesh::{GpuStroker, PreparedStroke, STROKE_SOURCE};
+pub use stroke_mesh::{GpuStroker, PreparedStroke, STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
 pub use stroke_output::{GpuStrokeMesh, StrokeStatus};
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,

@@ -105,15 +105,19 @@ impl GpuStrokeMesh {
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(StrokeMesh, StrokeStatus)> {
         let status = self.read_status(device, queue)?;
-        let vertices: Vec<StrokeVertex> =
-            read(device, queue, &self.vertices, u64::from(status.vertices_drawn) * size_of::<StrokeVertex>() as u64)?;
-        let indices: Vec<u32> = read(device, queue, &self.indices, u64::from(status.indices_drawn) * 4)?;
+        let vertices: Vec<StrokeVertex> = read_buffer(
+            device,
+            queue,
+            &self.vertices,
+            u64::from(status.vertices_drawn) * size_of::<StrokeVertex>() as u64,
+        )?;
+        let indices: Vec<u32> = read_buffer(device, queue, &self.indices, u64::from(status.indices_drawn) * 4)?;
         Ok((StrokeMesh { vertices, indices }, status))
     }
 
     /// Reads the status back (blocking).
     pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<StrokeStatus> {
-        let words: Vec<u32> = read(device, queue, &self.draw, DRAW_BYTES)?;
+        let words: Vec<u32> = read_buffer(device, queue, &self.draw, DRAW_BYTES)?;
         let s = &words[(STATUS_OFFSET / 4) as usize..];
         Ok(StrokeStatus {
             vertices_needed: s[0],
@@ -125,8 +129,8 @@ impl GpuStrokeMesh {
     }
 }
 
-/// The first `bytes` of `buffer`, copied to a staging buffer and mapped.
-fn read<T: bytemuck::Pod>(
+/// The first `bytes` of `buffer` (COPY_SRC), copied to a staging buffer and mapped.
+pub(crate) fn read_buffer<T: bytemuck::Pod>(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
     buffer: &wgpu::Buffer,

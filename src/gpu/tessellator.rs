@@ -121,6 +121,8 @@ pub struct Tessellator {
     adaptive: OnceLock<AdaptivePipelines>,
     /// Spacing mode's own passes, compiled with the first batch prepared in it.
     spacing: OnceLock<SpacingPipelines>,
+    /// The stroke passes (`gpu::stroke_engine`), compiled with the first stroke prepared.
+    pub(super) stroke: OnceLock<crate::gpu::GpuStroker>,
     max_chunk_bytes: u64,
 }
 
@@ -173,6 +175,7 @@ impl Tessellator {
             pipelines,
             adaptive: OnceLock::new(),
             spacing: OnceLock::new(),
+            stroke: OnceLock::new(),
             max_chunk_bytes: u64::MAX,
         })
     }

@@ -453,8 +453,13 @@ impl Stroker {
 
     /// The outer side of a turn from `d0` to `d1`: its sign of distance and its two normals.
     fn outer(&self, d0: Vec2, d1: Vec2) -> (f32, Vec2, Vec2) {
-        // A left turn (counter-clockwise) opens on the right.
-        if d0.perp_dot(d1) > 0.0 { (-1.0, -left(d0), -left(d1)) } else { (1.0, left(d0), left(d1)) }
+        // A left turn (counter-clockwise) opens on the right. A reversal's side is a tie that
+        // rounding noise would break (near a cusp a direction is a small difference of large
+        // terms: the GPU's f32 Béziers against the CPU's f64 ones turn it by some 1e-3): within
+        // the join sine of one the left is taken, which strays less than T / 4 from either side.
+        let sine = d0.perp_dot(d1);
+        let left_turn = sine > 0.0 && !(d0.dot(d1) < 0.0 && sine <= self.join_sine);
+        if left_turn { (-1.0, -left(d0), -left(d1)) } else { (1.0, left(d0), left(d1)) }
     }
 
     /// A fan on the outer side of the turn from `d0` to `d1` (through `d0`'s forward direction

@@ -1,10 +1,11 @@
 //! The stroke section of `cardinal-tess bench` (issue 13): stroke mesh vertices per second on the
-//! GPU (gpu::GpuStroker's record: count, scan, write, finish) and the CPU (stroke::stroke_beziers,
-//! one thread), both from the same Béziers into a reused output. lyon's StrokeTessellator, a
+//! GPU (the engine's stroke record, gpu::Tessellator::prepare_stroke: Béziers from the control
+//! points, count, scan, write, finish) and the CPU (stroke::tessellate's work: to_bezier then
+//! stroke_beziers, one thread), both from the same control points into a reused output. lyon's StrokeTessellator, a
 //! dev-dependency only, is compared in `cargo bench --bench stroke`.
 
 use cardinal_tess::bezier::to_bezier;
-use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker};
+use cardinal_tess::gpu::GpuStrokeMesh;
 use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
 use cardinal_tess::{Dims, TessellateOptions};
 
@@ -51,7 +52,8 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Ro
     let err = |e: cardinal_tess::Error| e.to_string();
     say!(
         "strokes: random walks of {WALK_POINTS} points, width 1, round joins and caps, tolerance 0.05; M vertices/s \
-         of the mesh from the same Béziers (GPU: the stroke record's compute pass; CPU: stroke_beziers, 1 thread)"
+         of the mesh from the same control points (GPU: the engine's stroke record, Béziers included; CPU: to_bezier \
+         and stroke_beziers, 1 thread)"
     )?;
     say!("{:>7} {:>10} {:>10} {:>12} {:>12}", "curves", "vertices", "triangles", "GPU kernel", "CPU 1 thread")?;
     let mut rows = Vec::new();
@@ -69,22 +71,19 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Ro
         let cpu_1t_s = median(|| {
             Ok(timed(|| {
                 mesh.clear();
+                let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT)?;
                 stroke::stroke_beziers(&beziers, &closed, &STROKE, &mut mesh)
             }))
         })?;
         let mut gpu_kernel_s = None;
-        if let Some(Gpu { context, .. }) = gpu.as_deref_mut() {
+        if let Some(Gpu { context, tessellator, .. }) = gpu.as_deref_mut() {
             let (device, queue) = (context.device(), context.queue());
-            let stroker = GpuStroker::new(device).map_err(err)?;
             let output = GpuStrokeMesh::new(device, vertices as u32, indices as u32).map_err(err)?;
-            let prepared = stroker.prepare(device, queue, &beziers, &closed, &STROKE, &output).map_err(err)?;
+            let options = TessellateOptions::DEFAULT;
+            let prepared =
+                tessellator.prepare_stroke(device, queue, &batch, &options, &STROKE, &output).map_err(err)?;
             let timer = KernelTimer::new(device);
-            gpu_kernel_s = Some(median(|| {
-                timer.measure(context, |pass| {
-                    prepared.record_in_pass(pass);
-                    Ok(())
-                })
-            })?);
+            gpu_kernel_s = Some(median(|| timer.measure(context, |pass| prepared.record_in_pass(pass).map_err(err)))?);
             // The mesh it made is the CPU's size (a cheap check that the timed work is the real one).
             let status = output.read_status(device, queue).map_err(err)?;
             if status.vertices_needed as usize != vertices {

@@ -1,0 +1,14 @@
+// A stroke's cubic Bézier segment, shared by stroke_controls.wgsl (which writes B0..B3 from the
+// control points) and stroke_mesh.wgsl (which strokes it). `StrokeSegment` in
+// src/gpu/stroke_types.rs.
+struct Segment {
+    b01: vec4<f32>,
+    b23: vec4<f32>,
+    // The curve, its first and last segment, flags (CLOSED).
+    curve: u32,
+    first: u32,
+    last: u32,
+    flags: u32,
+}
+
+const CLOSED: u32 = 1u;

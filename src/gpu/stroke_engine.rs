@@ -1,0 +1,184 @@
+//! The engine's strokes, from the control points: [`Tessellator::prepare_stroke`] uploads a 2D
+//! batch's window points (src/layout.rs `windows`, as the engine uploads a batch's) and each
+//! segment's topology (curve, first, last, flags); every record then makes the segments' Béziers
+//! on the GPU (shaders/stroke_controls.wgsl, one segment per invocation, no loop) before stroking
+//! them (`gpu::stroke_mesh`). Moving the points writes only the window points; a new tension,
+//! alpha, stroke or output on the same curves writes only parameters (a new output: two bind
+//! groups too).
+
+use crate::error::{Error, Result};
+use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::stroke_mesh::{GpuStroker, NEVER_PREPARED, PreparedStroke, segment_topology};
+use crate::gpu::stroke_output::GpuStrokeMesh;
+use crate::gpu::tessellator::Tessellator;
+use crate::layout;
+use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions, check_moved};
+use crate::stroke::StrokeOptions;
+
+/// The curves a stroke was prepared for, which moving points keeps.
+#[derive(Debug)]
+pub(crate) struct ControlTopology {
+    offsets: Vec<usize>,
+    ends: Vec<Ends>,
+    /// Each curve's first window point, and the total.
+    window_starts: Vec<usize>,
+    /// The window points, rebuilt by each move (kept to reuse the allocation).
+    windows: Vec<f32>,
+}
+
+impl ControlTopology {
+    fn of(batch: &CurveBatch) -> Self {
+        ControlTopology {
+            offsets: batch.offsets().to_vec(),
+            ends: batch.ends().to_vec(),
+            window_starts: layout::window_starts(batch.offsets(), batch.ends()),
+            windows: Vec::new(),
+        }
+    }
+
+    /// The same curves: as many, each as long, with the same ends (compared in place).
+    fn matches(&self, batch: &CurveBatch) -> bool {
+        self.offsets == batch.offsets() && self.ends == batch.ends()
+    }
+
+    fn window_points(&self) -> usize {
+        self.window_starts.last().copied().unwrap_or(0)
+    }
+}
+
+impl Tessellator {
+    /// Prepares the stroke of a 2D `batch` (shaped by `options`' tension, alpha and end modes;
+    /// its sampling fields are not used: the stroke samples for its own tolerance) into `output`.
+    /// The Béziers are made on the GPU from the control points at each record, in f32 (B0 and B3
+    /// are the control points bit for bit), then stroked as [`GpuStroker::prepare`]'s are: the
+    /// mesh is [`crate::stroke::tessellate`]'s. The stroke pipelines are compiled with the first
+    /// stroke prepared.
+    ///
+    /// Per frame: [`PreparedStroke::update_points`] moves the points (no GPU object made);
+    /// [`Tessellator::update_stroke`] takes a new batch, options, stroke or output.
+    pub fn prepare_stroke(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        stroke: &StrokeOptions,
+        output: &GpuStrokeMesh,
+    ) -> Result<PreparedStroke> {
+        let mut prepared = self.stroker(device)?.empty();
+        self.update_stroke(device, queue, &mut prepared, batch, options, stroke, output)?;
+        Ok(prepared)
+    }
+
+    /// Uploads `batch` into `prepared`, as [`Tessellator::update`] does a batch. With the same
+    /// curves (as many, each as long, the same ends) only the points and parameters are written:
+    /// a new tension, alpha or stroke makes no GPU object, and a new `output` only two bind
+    /// groups. New curves rebuild the stroke, growing its buffers only when they are too small.
+    /// Bad input (3D or 4D points, bad options) is refused before anything changes; a rebuild
+    /// that fails on the GPU leaves the stroke unprepared (records refuse it) until an update
+    /// succeeds.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update_stroke(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedStroke,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        stroke: &StrokeOptions,
+        output: &GpuStrokeMesh,
+    ) -> Result<()> {
+        if batch.dims() != Dims::D2 {
+            return Err(Error::StrokeNeeds2d(batch.dims().count()));
+        }
+        options.validate()?;
+        stroke.validate()?;
+        let stroker = self.stroker(device)?;
+        let same = prepared.is_ready() && prepared.controls.as_ref().is_some_and(|t| t.matches(batch));
+        if same {
+            stroker.bind_output(device, prepared, output)?;
+        } else {
+            let mut segment_offsets = Vec::with_capacity(batch.len() + 1);
+            segment_offsets.push(0);
+            for (c, &ends) in batch.ends().iter().enumerate() {
+                let points = batch.offsets()[c + 1] - batch.offsets()[c];
+                segment_offsets.push(segment_offsets[c] + ends.segments(points));
+            }
+            let closed = |c: usize| batch.ends()[c] == Ends::Closed;
+            // The controls pass writes the points.
+            let segments = segment_topology(&segment_offsets, closed, |_| [0.0; 8]);
+            let topology = ControlTopology::of(batch);
+            prepared.controls = None;
+            stroker.rebuild(device, queue, prepared, &segments, Some(topology.window_points()), output)?;
+            prepared.controls = Some(topology);
+        }
+        scoped(device, Probe::OnError, || {
+            prepared.write_params(queue, stroke, Some(options))?;
+            prepared.write_points(queue, batch.coords());
+            Ok(())
+        })
+    }
+
+    /// The stroke pipelines, compiled on first use.
+    fn stroker(&self, device: &wgpu::Device) -> Result<&GpuStroker> {
+        if self.stroke.get().is_none() {
+            let stroker = GpuStroker::new(device)?;
+            let _ = self.stroke.set(stroker);
+        }
+        Ok(self.stroke.get().expect("set above"))
+    }
+}
+
+impl PreparedStroke {
+    /// Moves the points of an engine stroke in place, the per-frame path: `coords` are the
+    /// batch's coordinates in its order (curve after curve, x and y per point, as many as it
+    /// holds), checked as a batch's are (finite, within [`MAX_COORDINATE`](crate::MAX_COORDINATE))
+    /// before anything is written. Only the window points are written (one queue write, built in
+    /// a buffer the stroke keeps): no GPU object is made. Tension, alpha, stroke and output stay.
+    pub fn update_points(&mut self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
+        let Some(topology) = self.controls.as_ref() else {
+            return Err(if self.is_ready() { Error::StrokeFromBeziers } else { NEVER_PREPARED });
+        };
+        let held = topology.offsets.last().copied().unwrap_or(0) * 2;
+        check_moved(&topology.offsets, 2, held, coords)?;
+        self.write_points(queue, coords);
+        Ok(())
+    }
+
+    /// Builds the window points of `coords` and writes them (an engine stroke's).
+    fn write_points(&mut self, queue: &wgpu::Queue, coords: &[f32]) {
+        let (Some(t), Some(buffer)) = (self.controls.as_mut(), self.buffers.points.buffer()) else { return };
+        let len = t.window_points() * 2;
+        t.windows.resize(len, 0.0);
+        let curves = (t.offsets.as_slice(), t.ends.as_slice(), t.window_starts.as_slice());
+        layout::fill_windows(coords, 2, curves, 0..t.window_points(), &mut t.windows);
+        if len > 0 {
+            queue.write_buffer(buffer, 0, bytemuck::cast_slice(&t.windows));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::layout::Layout;
+
+    /// The controls pass reads segment s of curve c at window point s + 3c: every end mode's
+    /// window holds three points more than its segments (src/layout.rs `window_len`).
+    #[test]
+    fn a_segments_window_starts_three_points_per_curve_past_it() {
+        let mut batch = CurveBatch::new(Dims::D2);
+        for (c, ends) in Ends::ALL.into_iter().cycle().take(12).enumerate() {
+            let n = ends.min_points() + c % 3;
+            let coords: Vec<f32> = (0..2 * n).map(|v| (v as f32 * 0.7 + c as f32).sin()).collect();
+            batch.push_curve_flat(&coords, ends).unwrap();
+        }
+        let layout = Layout::new(&batch, &TessellateOptions::DEFAULT).unwrap();
+        let segments = layout.curve_segments();
+        for c in 0..batch.len() {
+            for s in segments[c]..segments[c + 1] {
+                assert_eq!(layout.segments()[s].first_point as usize, s + 3 * c, "curve {c}, segment {s}");
+            }
+        }
+    }
+}
