@@ -106,6 +106,21 @@
 //! # Ok(()) }
 //! ```
 
+//!
+//! ## Strokes
+//!
+//! [`stroke`] makes curves of any width as triangle meshes: joins, caps, the outline on both
+//! sides within a tolerance, and per vertex the signed distance across the stroke (for
+//! antialiasing in a fragment shader) and (segment, u) along it. [`stroke::tessellate`] strokes
+//! a 2D batch on the CPU. On the GPU the engine does it in the caller's encoder, as it does
+//! points: [`gpu::Tessellator::prepare_stroke`] uploads the control points, and each
+//! [`gpu::PreparedStroke::record`] makes every segment's Bézier from them (f32, one segment per
+//! invocation), then counts, scans and writes the mesh into a [`gpu::GpuStrokeMesh`] with its
+//! `DrawIndexedIndirectArgs`: the CPU's mesh, vertex for vertex. Moving points each frame is
+//! [`gpu::PreparedStroke::update_points`] (one queue write, no GPU object); draw with your own
+//! pipeline and [`gpu::stroke_vertex_buffer_layout`]. Béziers of your own (mapped to pixels, say)
+//! stroke through [`gpu::GpuStroker::prepare`].
+
 #![warn(missing_docs)]
 
 pub mod bezier;

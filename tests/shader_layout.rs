@@ -74,13 +74,7 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
     assert_eq!(validate(INDICES_SOURCE), ["write_indices"]);
     assert_eq!(validate(DRAW_SOURCE), ["clear_status", "write_dispatch_args", "finish"]);
     assert_eq!(validate(SCAN_SOURCE), ["reduce_tiles", "scan_tile_sums", "add_tile_sums"]);
-    // Each struct: its WGSL size and member offsets are Rust's, member by member in order.
-    let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
-        let (wgsl_size, members) = wgsl_layout(&parse(source), name);
-        assert_eq!(wgsl_size as usize, size, "{name}: size");
-        let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
-        assert_eq!(wgsl, offsets, "{name}: member offsets");
-    };
+    let check = check_struct;
     use std::mem::offset_of;
     let p = [
         offset_of!(AdaptiveParams, tension),
@@ -154,6 +148,15 @@ fn indirect_args_offsets_match_wgpu() {
     assert_eq!(DRAW_ARGS_BUFFER_SIZE as usize, DRAW_ARGS_OFFSET as usize + size_of::<wgpu::util::DrawIndirectArgs>());
 }
 
+/// The WGSL struct `name` of `source` has Rust's size and member offsets, member by member in
+/// order.
+fn check_struct(source: &str, name: &str, size: usize, offsets: &[usize]) {
+    let (wgsl_size, members) = wgsl_layout(&parse(source), name);
+    assert_eq!(wgsl_size as usize, size, "{name}: size");
+    let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
+    assert_eq!(wgsl, offsets, "{name}: member offsets");
+}
+
 /// Size and member offsets of the WGSL struct `name`.
 fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
     let mut layouter = naga::proc::Layouter::default();
@@ -220,12 +223,7 @@ fn stroke_shaders_validate_and_their_structs_match_rust() {
     use std::mem::offset_of;
     assert_eq!(validate(STROKE_SOURCE), ["count_stroke", "write_stroke", "finish_stroke"]);
     assert_eq!(validate(STROKE_CONTROLS_SOURCE), ["stroke_controls"]);
-    let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
-        let (wgsl_size, members) = wgsl_layout(&parse(source), name);
-        assert_eq!(wgsl_size as usize, size, "{name}: size");
-        let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
-        assert_eq!(wgsl, offsets, "{name}: member offsets");
-    };
+    let check = check_struct;
     let p = [
         offset_of!(StrokeParams, h),
         offset_of!(StrokeParams, wang_scale),

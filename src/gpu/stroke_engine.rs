@@ -56,6 +56,54 @@ impl Tessellator {
     ///
     /// Per frame: [`PreparedStroke::update_points`] moves the points (no GPU object made);
     /// [`Tessellator::update_stroke`] takes a new batch, options, stroke or output.
+    ///
+    /// The output holds at most its capacity: the draw covers the whole curves that fit, and
+    /// [`GpuStrokeMesh::read_status`] tells what the batch needs (`vertices_needed`,
+    /// `indices_needed`), so a caller can grow it once and rebind with `update_stroke`.
+    ///
+    /// ```no_run
+    /// use cardinal_tess::gpu::{GpuStrokeMesh, Tessellator, stroke_vertex_buffer_layout};
+    /// use cardinal_tess::stroke::{LineCap, LineJoin, StrokeOptions};
+    /// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
+    ///
+    /// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, pipeline: &wgpu::RenderPipeline,
+    /// #        target: &wgpu::TextureView) -> cardinal_tess::Result<()> {
+    /// let curves = [[[0.0f32, 0.0], [0.5, 0.8], [1.0, 0.0], [1.5, 0.6]]];
+    /// let batch = CurveBatch::from_curves(curves, Ends::Clamp)?;
+    /// let options = TessellateOptions::DEFAULT;
+    /// let stroke = StrokeOptions::DEFAULT.with_width(0.05).with_join(LineJoin::Round).with_caps(LineCap::Round);
+    ///
+    /// // Once: the engine, an output of some capacity, the prepared stroke. `pipeline` is the
+    /// // caller's, a triangle list with stroke_vertex_buffer_layout() at slot 0.
+    /// let tessellator = Tessellator::new(device)?;
+    /// let output = GpuStrokeMesh::new(device, 1 << 16, 1 << 18)?;
+    /// let mut prepared = tessellator.prepare_stroke(device, queue, &batch, &options, &stroke, &output)?;
+    /// # let _ = stroke_vertex_buffer_layout();
+    ///
+    /// // Each frame: move the points (one queue write), record, draw, submit.
+    /// let mut coords = batch.coords().to_vec();
+    /// for frame in 0..60 {
+    ///     coords[3] = (frame as f32 * 0.1).sin() * 0.8;
+    ///     prepared.update_points(queue, &coords)?;
+    ///     let mut encoder = device.create_command_encoder(&Default::default());
+    ///     prepared.record(&mut encoder)?;
+    ///     {
+    ///         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+    ///             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+    ///                 view: target,
+    ///                 depth_slice: None,
+    ///                 resolve_target: None,
+    ///                 ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::WHITE), store: wgpu::StoreOp::Store },
+    ///             })],
+    ///             ..Default::default()
+    ///         });
+    ///         pass.set_pipeline(pipeline);
+    ///         output.draw(&mut pass, 0); // one indexed-indirect draw, its args written on the GPU
+    ///     }
+    ///     queue.submit([encoder.finish()]);
+    /// }
+    /// # Ok(()) }
+    /// ```
     pub fn prepare_stroke(
         &self,
         device: &wgpu::Device,

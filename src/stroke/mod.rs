@@ -5,7 +5,9 @@
 //! distance across the stroke for antialiasing, segment and u along the curve) and a `u32`
 //! triangle list, every curve in one mesh. [`Stroker`] is the lower-level builder that strokes
 //! cubic Bézier segments directly (what `cardinal-tess render` uses after mapping the curves to
-//! pixels, since Béziers stay exact under any affine map).
+//! pixels, since Béziers stay exact under any affine map). The GPU makes the same mesh in the
+//! caller's encoder: [`crate::gpu::Tessellator::prepare_stroke`] from the control points, or
+//! [`crate::gpu::GpuStroker::prepare`] from Béziers.
 //!
 //! ## Geometry
 //!
