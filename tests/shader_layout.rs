@@ -74,13 +74,7 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
     assert_eq!(validate(INDICES_SOURCE), ["write_indices"]);
     assert_eq!(validate(DRAW_SOURCE), ["clear_status", "write_dispatch_args", "finish"]);
     assert_eq!(validate(SCAN_SOURCE), ["reduce_tiles", "scan_tile_sums", "add_tile_sums"]);
-    // Each struct: its WGSL size and member offsets are Rust's, member by member in order.
-    let check = |source: &str, name: &str, size: usize, offsets: &[usize]| {
-        let (wgsl_size, members) = wgsl_layout(&parse(source), name);
-        assert_eq!(wgsl_size as usize, size, "{name}: size");
-        let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
-        assert_eq!(wgsl, offsets, "{name}: member offsets");
-    };
+    let check = check_struct;
     use std::mem::offset_of;
     let p = [
         offset_of!(AdaptiveParams, tension),
@@ -154,6 +148,15 @@ fn indirect_args_offsets_match_wgpu() {
     assert_eq!(DRAW_ARGS_BUFFER_SIZE as usize, DRAW_ARGS_OFFSET as usize + size_of::<wgpu::util::DrawIndirectArgs>());
 }
 
+/// The WGSL struct `name` of `source` has Rust's size and member offsets, member by member in
+/// order.
+fn check_struct(source: &str, name: &str, size: usize, offsets: &[usize]) {
+    let (wgsl_size, members) = wgsl_layout(&parse(source), name);
+    assert_eq!(wgsl_size as usize, size, "{name}: size");
+    let wgsl: Vec<usize> = members.iter().map(|(_, offset)| *offset as usize).collect();
+    assert_eq!(wgsl, offsets, "{name}: member offsets");
+}
+
 /// Size and member offsets of the WGSL struct `name`.
 fn wgsl_layout(module: &naga::Module, name: &str) -> (u32, Vec<(String, u32)>) {
     let mut layouter = naga::proc::Layouter::default();
@@ -211,4 +214,59 @@ fn shader_constants_match_rust() {
     };
     assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
     assert_eq!(value("BLOCK_POINTS"), BLOCK_POINTS);
+}
+
+#[test]
+fn stroke_shaders_validate_and_their_structs_match_rust() {
+    use cardinal_tess::gpu::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
+    use cardinal_tess::internals::gpu_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
+    use std::mem::offset_of;
+    assert_eq!(validate(STROKE_SOURCE), ["count_stroke", "write_stroke", "finish_stroke"]);
+    assert_eq!(validate(STROKE_CONTROLS_SOURCE), ["stroke_controls"]);
+    let check = check_struct;
+    let p = [
+        offset_of!(StrokeParams, h),
+        offset_of!(StrokeParams, wang_scale),
+        offset_of!(StrokeParams, cos_half_turn),
+        offset_of!(StrokeParams, round_step),
+        offset_of!(StrokeParams, join_sine),
+        offset_of!(StrokeParams, miter_limit),
+        offset_of!(StrokeParams, join),
+        offset_of!(StrokeParams, start_cap),
+        offset_of!(StrokeParams, end_cap),
+        offset_of!(StrokeParams, segments),
+        offset_of!(StrokeParams, index_table),
+        offset_of!(StrokeParams, groups_x),
+        offset_of!(StrokeParams, vertex_capacity),
+        offset_of!(StrokeParams, index_capacity),
+        offset_of!(StrokeParams, _pad),
+        offset_of!(StrokeParams, _pad) + 4,
+    ];
+    check(STROKE_SOURCE, "StrokeParams", size_of::<StrokeParams>(), &p);
+    // B0, B1 then B2, B3 as two vec4s, then the topology.
+    let points = offset_of!(StrokeSegment, points);
+    let s = [
+        points,
+        points + 16,
+        offset_of!(StrokeSegment, curve),
+        offset_of!(StrokeSegment, first),
+        offset_of!(StrokeSegment, last),
+        offset_of!(StrokeSegment, flags),
+    ];
+    // One struct for both passes: the controls pass writes what the stroke pass reads.
+    check(STROKE_SOURCE, "Segment", size_of::<StrokeSegment>(), &s);
+    check(STROKE_CONTROLS_SOURCE, "Segment", size_of::<StrokeSegment>(), &s);
+    let c = [
+        offset_of!(ControlParams, tension),
+        offset_of!(ControlParams, alpha),
+        offset_of!(ControlParams, segments),
+        offset_of!(ControlParams, groups_x),
+    ];
+    check(STROKE_CONTROLS_SOURCE, "ControlParams", size_of::<ControlParams>(), &c);
+    for source in [STROKE_SOURCE, STROKE_CONTROLS_SOURCE] {
+        assert!(source.contains(&format!("const CLOSED: u32 = {SEGMENT_CLOSED}u;")));
+        assert!(source.contains(&format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")));
+    }
+    // The controls pass reads 2D window points.
+    assert!(STROKE_CONTROLS_SOURCE.contains("const DIMS: u32 = 2u;"));
 }
