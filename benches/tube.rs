@@ -133,8 +133,10 @@ fn bench(c: &mut Criterion) {
     eprintln!("tube bench: {} vertices, {} triangles per mesh", ours.vertex_count(), ours.triangle_count());
     let mut group = c.benchmark_group("tube_mesh");
     group.throughput(Throughput::Elements(ours.vertex_count() as u64));
-    group
-        .bench_function("cardinal_tess_rmf", |b| b.iter(|| tube::tessellate(&batch, &options, &tube_options).unwrap()));
+    let mut reused = TubeMesh::new();
+    group.bench_function("cardinal_tess_rmf", |b| {
+        b.iter(|| tube::tessellate_into(&batch, &options, &tube_options, &mut reused).unwrap())
+    });
     group.bench_function("plain_frenet_sweep", |b| b.iter(|| frenet_sweep(&curves, &mut plain)));
     group.finish();
 }
