@@ -147,15 +147,8 @@ enum Command {
         /// widened to the image's aspect).
         #[arg(long, value_parser = cli::render::parse_view, allow_hyphen_values = true)]
         view: Option<[f64; 4]>,
-        /// How pieces meet where the tangent jumps: miter, bevel or round.
-        #[arg(long, default_value = "round")]
-        join: cardinal_tess::stroke::LineJoin,
-        /// Both ends of open curves: butt, square or round.
-        #[arg(long, default_value = "round")]
-        cap: cardinal_tess::stroke::LineCap,
-        /// The longest miter as a ratio to the width (at least 1).
-        #[arg(long, default_value_t = 4.0, value_parser = cli::render::parse_miter_limit)]
-        miter_limit: f32,
+        #[command(flatten)]
+        style: cli::strokes::StrokeStyle,
         /// How far the stroke's outline may stray from the true one, in pixels.
         #[arg(long, default_value_t = 0.1, value_parser = cli::render::parse_pixels)]
         tolerance: f32,
@@ -176,8 +169,10 @@ enum Command {
     /// Runs on the CPU. Each curve is sampled as tessellate samples it (--samples, or in
     /// tolerance mode), with rotation-minimizing frames along it and a ring of vertices at
     /// distance --radius around each sample; closed curves are seamless, open ones capped with
-    /// --caps. 2D curves lie in the plane z = 0 (flat strokes are `render`'s). The format follows
-    /// OUTPUT's extension unless --to names one; the file is written whole or not at all.
+    /// --caps. 2D curves lie in the plane z = 0 as round tubes, or with --width W as flat strokes
+    /// (the stroke mesh `render` draws: --join, --cap, --miter-limit, within --tolerance) with
+    /// +z normals. The format follows OUTPUT's extension unless --to names one; the file is
+    /// written whole or not at all.
     Mesh {
         /// Input file; `-` or nothing reads stdin.
         input: Option<PathBuf>,
@@ -193,11 +188,20 @@ enum Command {
         /// The tube's radius, in the curves' units.
         #[arg(long, default_value_t = 1.0, value_parser = parse_radius)]
         radius: f32,
+        /// Instead of a tube: 2D curves as flat strokes this wide (in the curves' units) in the
+        /// plane z = 0, normals +z. TEXCOORD_0 (u, v): u = distance across / W + 1/2 (0 on the
+        /// right edge, 1 on the left, seen along the curve), v = segment + u along the curve.
+        #[arg(long, value_parser = parse_width,
+              conflicts_with_all = ["radius", "radial", "caps", "along", "samples"])]
+        width: Option<f32>,
+        #[command(flatten)]
+        style: cli::strokes::StrokeStyle,
         /// Vertices around each ring, 3..=1024.
         #[arg(long, default_value_t = 8, value_parser = clap::value_parser!(u32).range(3..=1024))]
         radial: u32,
         /// Instead of --radial and --samples: the farthest a ring's chords and the centre line
         /// may stray, in the curves' units (chooses the vertices per ring, N, and the samples).
+        /// With --width: the farthest the stroke's outline may stray (default W / 100).
         #[arg(long, conflicts_with_all = ["radial", "samples"], value_parser = parse_tolerance)]
         tolerance: Option<f32>,
         /// Both ends of open curves: none, flat or round (closed curves have none).
@@ -253,6 +257,13 @@ fn parse_unit<const TENSION: bool>(text: &str) -> Result<f32, String> {
 fn parse_tolerance(text: &str) -> Result<f32, String> {
     let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
     TessellateOptions::DEFAULT.with_tolerance(v).validate().map_err(|e| e.to_string())?;
+    Ok(v)
+}
+
+/// A flat stroke's width: a finite number above 0.
+fn parse_width(text: &str) -> Result<f32, String> {
+    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    cardinal_tess::stroke::StrokeOptions::DEFAULT.with_width(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
 }
 
@@ -364,9 +375,7 @@ fn main() -> ExitCode {
             width,
             size,
             view,
-            join,
-            cap,
-            miter_limit,
+            style,
             tolerance,
             color,
             background,
@@ -384,9 +393,7 @@ fn main() -> ExitCode {
                 width,
                 size,
                 view,
-                join,
-                cap,
-                miter_limit,
+                style,
                 tolerance,
                 color,
                 background,
@@ -399,6 +406,8 @@ fn main() -> ExitCode {
             from,
             to,
             radius,
+            width,
+            style,
             radial,
             tolerance,
             caps,
@@ -420,13 +429,22 @@ fn main() -> ExitCode {
                 AlongArg::Length => Along::ArcLength,
                 AlongArg::Segment => Along::SegmentU,
             };
-            let mut tube =
-                TubeOptions::DEFAULT.with_radius(radius).with_radial_segments(radial).with_caps(caps).with_along(along);
-            if let Some(t) = tolerance {
-                tube = tube.with_tolerance(t);
-            }
+            let shape = match width {
+                Some(w) => cli::mesh::Shape::Stroke(style.options(w, tolerance.unwrap_or(w / 100.0))),
+                None => {
+                    let mut tube = TubeOptions::DEFAULT
+                        .with_radius(radius)
+                        .with_radial_segments(radial)
+                        .with_caps(caps)
+                        .with_along(along);
+                    if let Some(t) = tolerance {
+                        tube = tube.with_tolerance(t);
+                    }
+                    cli::mesh::Shape::Tube(tube)
+                }
+            };
             // A tolerance too fine for the radius is a bad flag: exit 2 like the others.
-            if let Err(e) = tube.validate() {
+            if let Err(e) = shape.validate() {
                 Cli::command().error(clap::error::ErrorKind::InvalidValue, e.to_string()).exit();
             }
             let (options, ends) = (curve.options().with_samples(samples), curve.ends);
@@ -437,7 +455,7 @@ fn main() -> ExitCode {
                 to,
                 options,
                 ends,
-                tube,
+                shape,
                 quiet,
                 max_glb_bytes,
                 chunk_bytes,

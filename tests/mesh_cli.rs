@@ -305,3 +305,172 @@ fn the_readme_example_gives_its_figures() {
     let (_, parts) = read_glb(&out);
     assert_eq!(parts[0].vertex_count(), 10840);
 }
+
+/// Two 2D curves as CSV (a wave, and a zigzag with sharp corners), and the same as a batch.
+fn input_2d(ends: Ends, points_per_curve: usize) -> (String, CurveBatch) {
+    let mut csv = String::from("curve,x,y\n");
+    let mut curves = Vec::new();
+    for c in 0..2 {
+        let pts: Vec<glam::Vec2> = (0..points_per_curve)
+            .map(|i| {
+                let x = i as f32 * 0.5;
+                let y = if c == 0 { (x * 1.3).sin() } else { 3.0 + (i % 2) as f32 * 0.8 };
+                glam::Vec2::new(x, y)
+            })
+            .collect();
+        for p in &pts {
+            csv += &format!("{c},{},{}\n", p.x, p.y);
+        }
+        curves.push(pts);
+    }
+    (csv, CurveBatch::from_curves(curves, ends).unwrap())
+}
+
+/// The flat-stroke export of `stroke` checked against the library's stroke mesh of `batch`:
+/// the same vertices (at z = 0, normal +z, texture coordinates from the distance across and
+/// segment + u), the same triangles, each wound counter-clockwise seen from +z.
+fn assert_flat_stroke(mesh: &TubeMesh, batch: &CurveBatch, stroke: &cardinal_tess::stroke::StrokeOptions) {
+    let lib = cardinal_tess::stroke::tessellate(batch, &TessellateOptions::DEFAULT, stroke).unwrap();
+    assert_eq!(mesh.vertex_count(), lib.vertices.len());
+    let beziers = cardinal_tess::bezier::to_bezier(batch, &TessellateOptions::DEFAULT).unwrap();
+    let first_segment = beziers.curve_segments();
+    for (i, v) in lib.vertices.iter().enumerate() {
+        assert_eq!(mesh.positions[i], [v.position[0], v.position[1], 0.0], "vertex {i}");
+        assert_eq!(mesh.normals[i], [0.0, 0.0, 1.0]);
+        let (u, along) = (mesh.texcoords[i][0], mesh.texcoords[i][1]);
+        assert!((0.0..=1.0).contains(&u), "{u}");
+        assert!((u - (v.distance / stroke.width + 0.5)).abs() <= 1e-6);
+        let segment = v.segment - first_segment[v.curve as usize] as u32;
+        assert_eq!(along, segment as f32 + v.u, "vertex {i}");
+    }
+    assert_eq!(mesh.indices.len(), lib.indices.len());
+    let sorted = |t: &[u32]| {
+        let mut t = [t[0], t[1], t[2]];
+        t.sort();
+        t
+    };
+    for (k, (got, want)) in mesh.indices.chunks_exact(3).zip(lib.indices.chunks_exact(3)).enumerate() {
+        assert_eq!(sorted(got), sorted(want), "triangle {k}");
+        let p = |i: u32| mesh.positions[i as usize].map(f64::from);
+        let (a, b, c) = (p(got[0]), p(got[1]), p(got[2]));
+        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        assert!(area >= 0.0, "triangle {k} is wound clockwise seen from +z");
+    }
+}
+
+#[test]
+fn width_gives_the_flat_stroke_mesh_in_z_0() {
+    use cardinal_tess::stroke::{LineCap, LineJoin, StrokeOptions};
+    let dir = scratch("mesh-flat");
+    for (ends, join, cap) in [(Ends::Reflect, "miter", "square"), (Ends::Closed, "round", "round")] {
+        let (csv, batch) = input_2d(ends, 9);
+        let out = dir.join("t.glb");
+        let name = ends.to_string();
+        let args = ["mesh", "-", "-o", out.to_str().unwrap(), "--ends", &name, "--width", "0.25"];
+        let err = run_ok(&[&args[..], &["--join", join, "--cap", cap, "--tolerance", "0.002"]].concat(), &csv);
+        assert!(err.contains("flat strokes"), "{err}");
+        let (json, parts) = read_glb(&out);
+        assert_eq!(parts.len(), 1);
+        assert_eq!(json["meshes"][0]["primitives"][0]["attributes"]["NORMAL"], 1);
+        let stroke = StrokeOptions::DEFAULT
+            .with_width(0.25)
+            .with_join(join.parse::<LineJoin>().unwrap())
+            .with_caps(cap.parse::<LineCap>().unwrap())
+            .with_tolerance(0.002);
+        assert_flat_stroke(&parts[0], &batch, &stroke);
+        // The same in PLY (one vertex list).
+        let ply = dir.join("t.ply");
+        let args = ["mesh", "-", "-o", ply.to_str().unwrap(), "--ends", &name, "--width", "0.25"];
+        run_ok(&[&args[..], &["--join", join, "--cap", cap, "--tolerance", "0.002"]].concat(), &csv);
+        assert_eq!(read_ply(&ply).positions, parts[0].positions, "{ends}: PLY");
+    }
+}
+
+#[test]
+fn flat_strokes_stream_in_pieces_and_parts() {
+    let dir = scratch("mesh-flat-parts");
+    let (csv, batch) = input_2d(Ends::Reflect, 300);
+    let out = dir.join("t.glb");
+    let o = out.to_str().unwrap();
+    run_ok(&["mesh", "-", "-o", o, "--width", "0.1", "--chunk-bytes", "2000", "--part-vertices", "500"], &csv);
+    let (_, parts) = read_glb(&out);
+    assert!(parts.len() > 2, "{} parts", parts.len());
+    let all = join(&parts);
+    assert!(all.positions.iter().all(|p| p[2] == 0.0) && all.normals.iter().all(|n| *n == [0.0, 0.0, 1.0]));
+    // Measured against the centre line (the CPU tessellation, finely sampled): every vertex
+    // lies within w / 2 of it (plus the tolerance and the polyline's own error), every triangle
+    // faces +z, and the cuts add only their few vertices to the whole curves' mesh.
+    let fine = cardinal_tess::cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(64)).unwrap();
+    let lines: Vec<Vec<[f32; 2]>> =
+        (0..batch.len()).map(|c| fine.curve_points(c).map(|(_, _, p)| [p[0], p[1]]).collect()).collect();
+    for (i, p) in all.positions.iter().enumerate() {
+        let d = lines
+            .iter()
+            .flat_map(|l| {
+                // The curves run left to right: only the polyline near x matters.
+                let from = l.partition_point(|q| q[0] < p[0] - 0.2);
+                let to = l.partition_point(|q| q[0] <= p[0] + 0.2);
+                l[from.saturating_sub(1)..to.min(l.len() - 1) + 1].windows(2).map(|w| segment_distance(*p, w[0], w[1]))
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(d <= 0.05 + 0.002, "vertex {i} at {p:?} is {d} from the curve");
+    }
+    for (k, t) in all.indices.chunks_exact(3).enumerate() {
+        let q = |i: u32| all.positions[i as usize].map(f64::from);
+        let (a, b, c) = (q(t[0]), q(t[1]), q(t[2]));
+        assert!((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]) >= 0.0, "triangle {k}");
+    }
+    let whole = cardinal_tess::stroke::tessellate(
+        &batch,
+        &TessellateOptions::DEFAULT,
+        &cardinal_tess::stroke::StrokeOptions::DEFAULT
+            .with_width(0.1)
+            .with_join(cardinal_tess::stroke::LineJoin::Round)
+            .with_caps(cardinal_tess::stroke::LineCap::Round)
+            .with_tolerance(0.001),
+    )
+    .unwrap();
+    let extra = all.vertex_count() as f64 / whole.vertices.len() as f64 - 1.0;
+    assert!((0.0..0.01).contains(&extra), "{} vertices in pieces, {} whole", all.vertex_count(), whole.vertices.len());
+}
+
+/// The distance from `p` (z ignored) to the segment `a` `b`.
+fn segment_distance(p: [f32; 3], a: [f32; 2], b: [f32; 2]) -> f64 {
+    let (p, a, b) = ([f64::from(p[0]), f64::from(p[1])], a.map(f64::from), b.map(f64::from));
+    let (d, e) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let t = if len2 > 0.0 { ((e[0] * d[0] + e[1] * d[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    (e[0] - t * d[0]).hypot(e[1] - t * d[1])
+}
+
+#[test]
+fn width_errors_exit_2_for_flags_and_1_for_data_leaving_no_file() {
+    let dir = scratch("mesh-flat-errors");
+    let (csv2, _) = input_2d(Ends::Reflect, 6);
+    let out = dir.join("t.glb");
+    let o = out.to_str().unwrap();
+    for flags in [
+        &["--width", "0"][..],
+        &["--width=-1"],
+        &["--width", "inf"],
+        &["--width", "nan"],
+        &["--width", "1", "--radius", "2"],
+        &["--width", "1", "--radial", "12"],
+        &["--width", "1", "--caps", "round"],
+        &["--width", "1", "--miter-limit", "0.5"],
+        &["--width", "1", "--join", "curly"],
+    ] {
+        let r = run_binary(&[&["mesh", "-", "-o", o][..], flags].concat(), csv2.as_bytes());
+        assert_eq!(r.status.code(), Some(2), "{flags:?}: {}", String::from_utf8_lossy(&r.stderr));
+        assert!(files_in(&dir).is_empty(), "{flags:?}");
+    }
+    // 3D input with --width: bad data (exit 1), the old file kept.
+    std::fs::write(&out, b"old").unwrap();
+    let (csv3, _) = input(Ends::Reflect, 6);
+    let r = run_binary(&["mesh", "-", "-o", o, "--width", "0.5"], csv3.as_bytes());
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert_eq!(r.status.code(), Some(1), "{err}");
+    assert!(err.contains("2D curves") && err.contains("3-component"), "{err}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"old", "the old file is kept");
+    assert_eq!(files_in(&dir), ["t.glb"], "no temporary left");
+}

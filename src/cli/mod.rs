@@ -12,6 +12,7 @@ pub mod pipeline;
 pub mod progress;
 pub mod render;
 pub mod stdout;
+pub mod strokes;
 pub mod svg;
 pub mod tessellate;
 

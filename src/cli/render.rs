@@ -12,13 +12,14 @@ use std::path::{Path, PathBuf};
 use cardinal_tess::bezier::to_bezier;
 use cardinal_tess::gpu::preview::Image;
 use cardinal_tess::gpu::{GpuContext, StrokeCanvas};
-use cardinal_tess::stroke::{LineCap, LineJoin, RunEnd, RunStart, StrokeMesh, StrokeOptions, Stroker};
+use cardinal_tess::stroke::{StrokeMesh, StrokeOptions};
 use cardinal_tess::{Dims, Ends, TessellateOptions};
 
 use crate::cli;
 use crate::cli::formats::chunk::BytesRead;
 use crate::cli::formats::{self, ChunkBudget, ChunkReader, Format, Source};
 use crate::cli::output_file;
+use crate::cli::strokes::{self, StrokeRuns, StrokeStyle};
 
 pub struct Args {
     pub input: Option<PathBuf>,
@@ -29,9 +30,7 @@ pub struct Args {
     pub width: f32,
     pub size: Option<[u32; 2]>,
     pub view: Option<[f64; 4]>,
-    pub join: LineJoin,
-    pub cap: LineCap,
-    pub miter_limit: f32,
+    pub style: StrokeStyle,
     pub tolerance: f32,
     pub color: [f32; 4],
     pub background: [f32; 4],
@@ -101,13 +100,6 @@ pub fn parse_pixels(text: &str) -> Result<f32, String> {
     Ok(v)
 }
 
-/// A miter limit: finite, at least 1.
-pub fn parse_miter_limit(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
-    StrokeOptions::DEFAULT.with_miter_limit(v).validate().map_err(|e| e.to_string())?;
-    Ok(v)
-}
-
 /// A mesh is drawn (and emptied) once it holds this many vertices.
 const MESH_VERTICES: usize = 1 << 18;
 
@@ -120,14 +112,7 @@ fn open(from: Format, source: &Source, ends: Ends, read: &BytesRead) -> Result<B
 }
 
 fn check_2d(dims: Dims, source: &Source) -> Result<(), String> {
-    if dims != Dims::D2 {
-        return Err(format!(
-            "{}: render draws 2D curves, but the input has {}-component points",
-            source.name,
-            dims.count()
-        ));
-    }
-    Ok(())
+    strokes::check_2d(dims, source, "render draws 2D curves")
 }
 
 /// The bounds (x0, y0, x1, y1) of every curve: of its Bézier control points, which hold it.
@@ -221,12 +206,7 @@ fn band_rows(size: [u32; 2]) -> u32 {
 }
 
 pub fn run(args: Args) -> Result<(), String> {
-    let stroke = StrokeOptions::DEFAULT
-        .with_width(args.width)
-        .with_join(args.join)
-        .with_caps(args.cap)
-        .with_miter_limit(args.miter_limit)
-        .with_tolerance(args.tolerance);
+    let stroke = args.style.options(args.width, args.tolerance);
     stroke.validate().map_err(|e| e.to_string())?;
     let mut source = Source::new(args.input.as_deref());
     let from = Format::choose(args.from, source.path.as_deref());
@@ -332,40 +312,16 @@ fn draw_band(
     let top = f64::from(top);
     let to_pixels =
         |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy - top) as f32];
-    let mut stroker = Stroker::new(stroke).map_err(|e| e.to_string())?;
+    let mut runs = StrokeRuns::new(stroke)?;
     let mut mesh = StrokeMesh::new();
-    let mut segments: Vec<[[f32; 2]; 4]> = Vec::new();
-    // The cut curve going on: its last piece's end direction and its first piece's start.
-    let (mut carried, mut first_dir) = (None, None);
     let (mut curves, mut triangles) = (0u64, 0u64);
     while let Some(chunk) = reader.next_chunk()? {
         check_2d(chunk.batch.dims(), source)?;
         let mut beziers = to_bezier(&chunk.batch, &args.options).map_err(|e| e.to_string())?;
         beziers.map_2d(to_pixels);
         mesh.clear();
-        let offsets = beziers.curve_segments().to_vec();
-        let closed = chunk.ends == Ends::Closed;
         for c in 0..chunk.batch.len() {
-            segments.clear();
-            for s in offsets[c]..offsets[c + 1] {
-                let b = beziers.segment(s).expect("in range");
-                segments.push(std::array::from_fn(|i| [b[i][0], b[i][1]]));
-            }
-            let (starts, ends_here) = (chunk.starts(c), chunk.ends_here(c));
-            let (start, end) = match (starts, ends_here, closed) {
-                (true, true, true) => (RunStart::Closed, RunEnd::Closed),
-                (true, true, false) => (RunStart::Cap, RunEnd::Cap),
-                (true, false, true) => (RunStart::After(None), RunEnd::Open),
-                (true, false, false) => (RunStart::Cap, RunEnd::Open),
-                (false, false, _) => (RunStart::After(carried), RunEnd::Open),
-                (false, true, true) => (RunStart::After(carried), RunEnd::Join(first_dir)),
-                (false, true, false) => (RunStart::After(carried), RunEnd::Cap),
-            };
-            let dirs = stroker.add_run(&mut mesh, &segments, offsets[c] as u32, c as u32, start, end);
-            if starts {
-                first_dir = dirs.first;
-            }
-            carried = dirs.last.or(carried);
+            let ends_here = runs.add(&mut mesh, &chunk, &beziers, c, c as u32);
             curves += u64::from(ends_here);
             // Drawn in parts of about 6 MiB of vertices, whatever the chunk holds: with one draw in
             // flight at a time (StrokeCanvas::draw waits for the last), that bounds the mesh's memory.
