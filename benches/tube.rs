@@ -4,7 +4,7 @@
 //! second derivative evaluated afresh, a Frenet frame from them, a ring of N + 1 vertices.
 //! Both make the same vertex and index counts (no caps) on 1000 curves of 9 points from a 3D
 //! random walk, 16 samples per segment, N = 16, one thread for the sweep, both into a reused
-//! mesh. Throughput is in mesh vertices.
+//! mesh (and ours into a fresh one, as `tube::tessellate` makes). Throughput is in mesh vertices.
 //!
 //! `cargo bench --bench tube`
 
@@ -138,6 +138,10 @@ fn bench(c: &mut Criterion) {
         b.iter(|| tube::tessellate_into(&batch, &options, &tube_options, &mut reused).unwrap())
     });
     group.bench_function("plain_frenet_sweep", |b| b.iter(|| frenet_sweep(&curves, &mut plain)));
+    // A fresh mesh per call (`tube::tessellate`): the allocation and first-touch cost included.
+    group.bench_function("cardinal_tess_rmf_fresh_mesh", |b| {
+        b.iter(|| tube::tessellate(&batch, &options, &tube_options).unwrap())
+    });
     group.finish();
 }
 

@@ -1,6 +1,8 @@
 //! The tube mesh: rings around each sample, quads between rings, caps at open ends.
 
-use super::frames::{V3, add, cross, norm, reference_vectors, scale, sub, unit};
+use std::sync::Mutex;
+
+use super::frames::{V3, add, cross, norm, scale, sub, sweep_frames, unit};
 use super::{Along, TubeCap, TubeOptions};
 use crate::error::{Error, Result};
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
@@ -45,6 +47,13 @@ impl TubeMesh {
         self.positions.is_empty()
     }
 
+    fn reserve(&mut self, vertices: usize, indices: usize) {
+        self.positions.reserve(vertices);
+        self.normals.reserve(vertices);
+        self.texcoords.reserve(vertices);
+        self.indices.reserve(indices);
+    }
+
     fn push(&mut self, p: V3, n: V3, uv: [f64; 2]) {
         self.positions.push(p.map(|v| v as f32));
         self.normals.push(n.map(|v| v as f32));
@@ -73,6 +82,13 @@ pub struct Sweeper {
     along: Along,
     /// cos and sin of 2 pi j / N, j = 0..N.
     around: Vec<(f64, f64)>,
+    /// The texture coordinate around of vertex j, j / N (in f64, then rounded), j = 0..N.
+    around_uv: Vec<f32>,
+    /// The quads between two rings a and b, per index (6 N, the order [`Sweeper::quads`]
+    /// writes): its offset j or j + 1 from its ring's start, and all ones where that ring is b.
+    quad_offsets: Vec<u32>,
+    quad_on_b: Vec<u32>,
+    scratch: ScratchCell,
 }
 
 impl Sweeper {
@@ -81,7 +97,20 @@ impl Sweeper {
         let n = options.radial_count()?;
         let around =
             (0..n).map(|j| std::f64::consts::TAU * f64::from(j) / f64::from(n)).map(|a| (a.cos(), a.sin())).collect();
-        Ok(Sweeper { radius: f64::from(options.radius), n, caps: options.caps, along: options.along, around })
+        let around_uv = (0..n).map(|j| (f64::from(j) / f64::from(n)) as f32).collect();
+        let quad_offsets = (0..n).flat_map(|j| [j, j + 1, j, j + 1, j + 1, j]).collect();
+        let quad_on_b = (0..n).flat_map(|_| [0, 0, u32::MAX, 0, u32::MAX, u32::MAX]).collect();
+        Ok(Sweeper {
+            radius: f64::from(options.radius),
+            n,
+            caps: options.caps,
+            along: options.along,
+            around,
+            around_uv,
+            quad_offsets,
+            quad_on_b,
+            scratch: ScratchCell::default(),
+        })
     }
 
     /// Vertices per ring, N (the mesh's rings hold N + 1, the seam repeated).
@@ -96,26 +125,37 @@ impl Sweeper {
         if samples.iter().all(|s| s.position == first.position) {
             return Err(Error::DegenerateTubeCurve { curve });
         }
-        let t = unit_tangents(samples, closed).ok_or(Error::DegenerateTubeCurve { curve })?;
-        let x: Vec<V3> = samples.iter().map(|s| s.position).collect();
-        let r = reference_vectors(&x, &t, closed);
-        let caps = if closed { TubeCap::None } else { self.caps };
-        let rings = samples.len() + usize::from(closed);
-        let ring = self.n as usize + 1;
-        let cap_vertices = match caps {
-            TubeCap::None => 0,
-            TubeCap::Flat => 2 * (ring + 1),
-            TubeCap::Round => 2 * ((self.latitudes() - 1) * ring + 1),
+        // This sweeper's buffers, or fresh ones while another thread holds them.
+        let mut held = self.scratch.0.try_lock();
+        let mut local = Scratch::default();
+        let scratch = match held.as_deref_mut() {
+            Ok(s) => s,
+            Err(_) => &mut local,
         };
-        let total = (mesh.vertex_count() + rings * ring + cap_vertices) as u64;
+        let Scratch { x, t, r, v, known, after } = scratch;
+        if !unit_tangents(samples, closed, [known, after], t) {
+            return Err(Error::DegenerateTubeCurve { curve });
+        }
+        x.clear();
+        x.extend(samples.iter().map(|s| s.position));
+        let caps = if closed { TubeCap::None } else { self.caps };
+        let ring = self.n as usize + 1;
+        let (vertices, indices) = self.counts(samples.len(), closed);
+        let total = (mesh.vertex_count() + vertices) as u64;
         if total > u64::from(u32::MAX) {
             return Err(Error::TubeTooLarge { vertices: total });
         }
+        mesh.reserve(vertices, indices);
         let base = mesh.vertex_count() as u32;
-        let v = self.along_coordinates(samples, closed);
-        for (i, s) in samples.iter().enumerate() {
-            self.push_ring(mesh, s.position, t[i], r[i], v[i]);
-        }
+        self.along_coordinates(samples, closed, v);
+        // Each ring (and its quads to the ring before) as soon as its frame is known.
+        sweep_frames(x, t, closed, r, |i, ri| {
+            self.push_ring(mesh, samples[i].position, self.ring_normals(t[i], ri), v[i]);
+            if i > 0 {
+                let k = i as u32 - 1;
+                self.quads(mesh, base + k * ring as u32, base + (k + 1) * ring as u32);
+            }
+        });
         if closed {
             // The seam: ring 0 again, bit for bit, with the along coordinate of a full turn.
             let start = base as usize;
@@ -124,8 +164,7 @@ impl Sweeper {
                 mesh.normals.push(mesh.normals[start + j]);
                 mesh.texcoords.push([mesh.texcoords[start + j][0], v[samples.len()] as f32]);
             }
-        }
-        for k in 0..rings as u32 - 1 {
+            let k = samples.len() as u32 - 1;
             self.quads(mesh, base + k * ring as u32, base + (k + 1) * ring as u32);
         }
         let last = samples.len() - 1;
@@ -145,34 +184,52 @@ impl Sweeper {
         Ok(())
     }
 
+    /// The vertices and indices of the tube of a curve of `samples` samples (at least one).
+    pub fn counts(&self, samples: usize, closed: bool) -> (usize, usize) {
+        let (ring, n) = (self.n as usize + 1, self.n as usize);
+        let rings = samples + usize::from(closed);
+        let (cap_vertices, cap_triangles) = match if closed { TubeCap::None } else { self.caps } {
+            TubeCap::None => (0, 0),
+            TubeCap::Flat => (2 * (ring + 1), 2 * n),
+            // Per cap: M - 1 latitude rings and a pole; 2 N triangles a ring, N at the pole.
+            TubeCap::Round => (2 * ((self.latitudes() - 1) * ring + 1), 2 * (2 * (self.latitudes() - 1) + 1) * n),
+        };
+        (rings * ring + cap_vertices, 6 * (rings - 1) * n + 3 * cap_triangles)
+    }
+
     /// Rings of a round cap from the tube's end ring to the pole: a quarter circle in N / 4 steps.
     fn latitudes(&self) -> usize {
         (self.n as usize).div_ceil(4).max(1)
     }
 
-    fn ring_normal(&self, j: usize, t: V3, r: V3) -> V3 {
-        let (c, s) = self.around[j % self.n as usize];
-        add(scale(r, c), scale(cross(t, r), s))
+    /// The unit normals of a ring with frame (`t`, `r`): r cos + (t x r) sin at each angle.
+    fn ring_normals(&self, t: V3, r: V3) -> impl Iterator<Item = V3> + Clone + '_ {
+        let b = cross(t, r);
+        self.around.iter().map(move |&(c, s)| add(scale(r, c), scale(b, s)))
     }
 
-    fn push_ring(&self, mesh: &mut TubeMesh, x: V3, t: V3, r: V3, v: f64) {
+    /// A ring of N vertices around `x` with `normals`, then the seam's repeat; `v` along.
+    fn push_ring(&self, mesh: &mut TubeMesh, x: V3, normals: impl Iterator<Item = V3> + Clone, v: f64) {
         let start = mesh.vertex_count();
-        for j in 0..self.n as usize {
-            let normal = self.ring_normal(j, t, r);
-            mesh.push(add(x, scale(normal, self.radius)), normal, [j as f64 / f64::from(self.n), v]);
-        }
+        let radius = self.radius;
+        // Three passes (each array written in one go); the normals are recomputed, not stored.
+        mesh.positions.extend(normals.clone().map(|n| add(x, scale(n, radius)).map(|c| c as f32)));
+        mesh.normals.extend(normals.map(|n| n.map(|c| c as f32)));
+        let v32 = v as f32;
+        mesh.texcoords.extend(self.around_uv.iter().map(|&u| [u, v32]));
         // The seam's repeat: the first vertex's exact position and normal, around = 1.
         mesh.positions.push(mesh.positions[start]);
         mesh.normals.push(mesh.normals[start]);
-        mesh.texcoords.push([1.0, v as f32]);
+        mesh.texcoords.push([1.0, v32]);
     }
 
-    /// Two triangles per quad between ring `a` and the next ring `b` along +t (outward front).
+    /// Two triangles per quad between ring `a` and the next ring `b` along +t (outward front):
+    /// a + j, a + j + 1, b + j, then a + j + 1, b + j + 1, b + j.
     fn quads(&self, mesh: &mut TubeMesh, a: u32, b: u32) {
-        for j in 0..self.n {
-            let (a0, a1, b0, b1) = (a + j, a + j + 1, b + j, b + j + 1);
-            mesh.indices.extend_from_slice(&[a0, a1, b0, a1, b1, b0]);
-        }
+        // a + offset, plus b - a on ring b (wrapping: b may come before a).
+        let to_b = b.wrapping_sub(a);
+        let pattern = self.quad_offsets.iter().zip(&self.quad_on_b);
+        mesh.indices.extend(pattern.map(|(&j, &on_b)| (a + j).wrapping_add(on_b & to_b)));
     }
 
     /// A disc at an end: centre and rim vertices of its own with the outward tangent as normal.
@@ -209,13 +266,9 @@ impl Sweeper {
         for k in 1..m {
             let phi = step * k as f64;
             let start = mesh.vertex_count() as u32;
-            for j in 0..self.n as usize {
-                let normal = add(scale(self.ring_normal(j, t, r), phi.cos()), scale(outward, phi.sin()));
-                mesh.push(add(x, scale(normal, self.radius)), normal, [j as f64 / f64::from(self.n), arc(phi)]);
-            }
-            mesh.positions.push(mesh.positions[start as usize]);
-            mesh.normals.push(mesh.normals[start as usize]);
-            mesh.texcoords.push([1.0, arc(phi) as f32]);
+            let (cos, sin) = (phi.cos(), phi.sin());
+            let normals = self.ring_normals(t, r).map(move |n| add(scale(n, cos), scale(outward, sin)));
+            self.push_ring(mesh, x, normals, arc(phi));
             if at_end {
                 self.quads(mesh, previous, start);
             } else {
@@ -232,11 +285,12 @@ impl Sweeper {
         }
     }
 
-    /// The texture coordinate along at every sample, plus one for a closed curve's seam repeat.
-    fn along_coordinates(&self, samples: &[Sample], closed: bool) -> Vec<f64> {
+    /// The texture coordinate along at every sample, plus one for a closed curve's seam repeat,
+    /// into `v`.
+    fn along_coordinates(&self, samples: &[Sample], closed: bool, v: &mut Vec<f64>) {
+        v.clear();
         match self.along {
             Along::ArcLength => {
-                let mut v = Vec::with_capacity(samples.len() + 1);
                 let mut s = 0.0;
                 v.push(0.0);
                 for w in samples.windows(2) {
@@ -247,50 +301,70 @@ impl Sweeper {
                     s += norm(sub(samples[0].position, samples[samples.len() - 1].position));
                     v.push(s);
                 }
-                v
             }
             Along::SegmentU => {
-                let mut v: Vec<f64> = samples.iter().map(|s| s.param).collect();
+                v.extend(samples.iter().map(|s| s.param));
                 if closed {
                     v.push(samples[samples.len() - 1].param.floor() + 1.0);
                 }
-                v
             }
         }
     }
 }
 
-/// Unit tangents of `samples`; a zero one takes the bisector of the nearest non-zero ones
-/// before and after it (wrapping round a closed curve), or the one that exists. `None` when
-/// every tangent is zero.
-fn unit_tangents(samples: &[Sample], closed: bool) -> Option<Vec<V3>> {
-    let units: Vec<Option<V3>> = samples.iter().map(|s| unit(s.tangent)).collect();
-    let last_known = units.iter().rev().find_map(|u| *u)?;
-    let first_known = units.iter().find_map(|u| *u)?;
-    let mut before = vec![None; units.len()];
-    let mut carried = closed.then_some(last_known);
-    for (i, u) in units.iter().enumerate() {
-        before[i] = carried;
-        carried = u.or(carried);
+/// Unit tangents of `samples` into `t`; a zero one takes the bisector of the nearest non-zero
+/// ones before and after it (wrapping round a closed curve), or the one that exists. False
+/// when every tangent is zero. `known` and `after` are scratch.
+fn unit_tangents(samples: &[Sample], closed: bool, scratch: [&mut Vec<Option<V3>>; 2], t: &mut Vec<V3>) -> bool {
+    let [known, after] = scratch;
+    known.clear();
+    known.extend(samples.iter().map(|s| unit(s.tangent)));
+    t.clear();
+    let Some(last_known) = known.iter().rev().find_map(|u| *u) else { return false };
+    let first_known = known.iter().find_map(|u| *u).expect("one is known");
+    // The nearest known tangent after each sample (only needed, and made, when one is zero).
+    after.clear();
+    if known.iter().any(Option::is_none) {
+        after.resize(known.len(), None);
+        let mut carried = closed.then_some(first_known);
+        for (i, u) in known.iter().enumerate().rev() {
+            after[i] = carried;
+            carried = u.or(carried);
+        }
     }
-    let mut after = vec![None; units.len()];
-    let mut carried = closed.then_some(first_known);
-    for (i, u) in units.iter().enumerate().rev() {
-        after[i] = carried;
-        carried = u.or(carried);
+    let mut before = closed.then_some(last_known);
+    for (i, u) in known.iter().enumerate() {
+        t.push(u.unwrap_or_else(|| match (before, after[i]) {
+            (Some(b), Some(a)) => unit(add(a, b)).unwrap_or(b),
+            (Some(only), None) | (None, Some(only)) => only,
+            (None, None) => first_known,
+        }));
+        before = u.or(before);
     }
-    let tangents = units
-        .iter()
-        .enumerate()
-        .map(|(i, u)| {
-            u.unwrap_or_else(|| match (before[i], after[i]) {
-                (Some(b), Some(a)) => unit(add(a, b)).unwrap_or(b),
-                (Some(only), None) | (None, Some(only)) => only,
-                (None, None) => first_known,
-            })
-        })
-        .collect();
-    Some(tangents)
+    true
+}
+
+/// Buffers of one curve's sweep, kept by a [`Sweeper`] between curves.
+#[derive(Debug, Default)]
+struct Scratch {
+    /// Positions, unit tangents, reference vectors and along coordinates of the samples.
+    x: Vec<V3>,
+    t: Vec<V3>,
+    r: Vec<V3>,
+    v: Vec<f64>,
+    /// The samples' unit tangents where they are not zero, and the nearest such after each.
+    known: Vec<Option<V3>>,
+    after: Vec<Option<V3>>,
+}
+
+/// A sweeper's [`Scratch`], locked per curve (a clone starts empty).
+#[derive(Debug, Default)]
+struct ScratchCell(Mutex<Scratch>);
+
+impl Clone for ScratchCell {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
 }
 
 /// The tube mesh of every curve of `batch`: the centre line tessellated with `options` (or in
@@ -319,6 +393,19 @@ pub fn tessellate_into(
     let lift = |v: &[f32]| -> V3 { [f64::from(v[0]), f64::from(v[1]), if d == 3 { f64::from(v[2]) } else { 0.0 }] };
     let mut samples = Vec::new();
     let offsets = line.curve_offsets();
+    // The whole mesh's memory at once (a fresh mesh would otherwise grow, copying, curve by curve).
+    let (mut vertices, mut indices) = (0, 0);
+    for (c, &ends) in batch.ends().iter().enumerate() {
+        let points = offsets[c + 1] - offsets[c];
+        if points > 0 {
+            let (v, i) = sweeper.counts(points, ends == Ends::Closed);
+            (vertices, indices) = (vertices + v, indices + i);
+        }
+    }
+    // (Past u32 indices the sweep refuses the mesh: nothing to reserve for.)
+    if vertices <= u32::MAX as usize {
+        mesh.reserve(vertices, indices);
+    }
     for (c, &ends) in batch.ends().iter().enumerate() {
         samples.clear();
         let first = offsets[c];
