@@ -10,6 +10,7 @@ use std::f32::consts::TAU;
 use std::path::PathBuf;
 
 use cardinal_tess::gpu::GpuContext;
+use cardinal_tess::gpu::preview::read_buffer;
 use cardinal_tess::tube::{self, TubeCap, TubeOptions};
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
 use glam::{Mat4, Vec3};
@@ -273,14 +274,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         resolved.size(),
     );
     queue.submit([encoder.finish()]);
-    let slice = readback.slice(..);
-    let (sender, receiver) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| drop(sender.send(r)));
-    device.poll(wgpu::PollType::wait_indefinitely())?;
-    receiver.recv()??;
     // Opaque: RGB only, the row padding dropped.
-    let rgb: Vec<u8> = slice
-        .get_mapped_range()?
+    let rgb: Vec<u8> = read_buffer(device, &readback)?
         .chunks_exact(row as usize)
         .flat_map(|r| r[..SIZE[0] as usize * 4].chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>())
         .collect();
@@ -292,11 +287,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     encoder.set_compression(png::Compression::Best);
     encoder.write_header()?.write_image_data(&rgb)?;
     println!(
-        "{}: {} vertices, {} triangles (CPU tube mesh) drawn with 4x MSAA on {}",
+        "{}: {} vertices, {} triangles (CPU tube mesh) drawn with 4x MSAA on {} ({:?})",
         path.display(),
         geometry.positions.len(),
         geometry.indices.len() / 3,
-        context.adapter_info().name
+        context.adapter_info().name,
+        context.adapter_info().backend
     );
     Ok(())
 }

@@ -256,19 +256,35 @@ fn bad_flags_exit_2_and_bad_data_exit_1_leaving_no_file() {
         &["--tolerance", "1e-9"],
         &["--caps", "pointy"],
         &["--radial", "8", "--tolerance", "0.1"],
+        // Flat strokes: the width, and the tube's flags beside it.
+        &["--width", "0"],
+        &["--width=-1"],
+        &["--width", "inf"],
+        &["--width", "nan"],
+        &["--width", "1", "--radius", "2"],
+        &["--width", "1", "--radial", "12"],
+        &["--width", "1", "--caps", "round"],
+        &["--width", "1", "--miter-limit", "0.5"],
+        &["--width", "1", "--join", "curly"],
     ] {
         let r = run_binary(&[&["mesh", "-", "-o", o][..], flags].concat(), csv.as_bytes());
         assert_eq!(r.status.code(), Some(2), "{flags:?}: {}", String::from_utf8_lossy(&r.stderr));
+        assert!(files_in(&dir).is_empty(), "{flags:?}");
     }
     let r = run_binary(&["mesh", "-", "-o", dir.join("t.stl").to_str().unwrap()], csv.as_bytes());
     assert_eq!(r.status.code(), Some(2));
     // Bad data, found after good curves were written to the temporary file: exit 1, nothing left.
     std::fs::write(&out, b"old").unwrap();
-    for (data, says) in [
-        (format!("{csv}2,1,1,1\n2,1,1,1\n"), "curve 2 has no direction"),
-        ("curve,x,y,z,w\n0,0,0,0,0\n0,1,1,1,1\n".to_string(), "tubes are 3D"),
+    for (flags, data, says) in [
+        (&[][..], format!("{csv}2,1,1,1\n2,1,1,1\n"), "curve 2 has no direction"),
+        (&[], "curve,x,y,z,w\n0,0,0,0,0\n0,1,1,1,1\n".to_string(), "tubes are 3D"),
+        (
+            &["--width", "0.5"],
+            csv.clone(),
+            "2D curves flat in the plane z = 0 (--radius sweeps tubes around 3D ones), but the input has 3-component points",
+        ),
     ] {
-        let r = run_binary(&["mesh", "-", "-o", o], data.as_bytes());
+        let r = run_binary(&[&["mesh", "-", "-o", o][..], flags].concat(), data.as_bytes());
         let err = String::from_utf8_lossy(&r.stderr);
         assert_eq!(r.status.code(), Some(1), "{err}");
         assert!(err.contains(says), "{err}");
@@ -441,36 +457,4 @@ fn segment_distance(p: [f32; 3], a: [f32; 2], b: [f32; 2]) -> f64 {
     let len2 = d[0] * d[0] + d[1] * d[1];
     let t = if len2 > 0.0 { ((e[0] * d[0] + e[1] * d[1]) / len2).clamp(0.0, 1.0) } else { 0.0 };
     (e[0] - t * d[0]).hypot(e[1] - t * d[1])
-}
-
-#[test]
-fn width_errors_exit_2_for_flags_and_1_for_data_leaving_no_file() {
-    let dir = scratch("mesh-flat-errors");
-    let (csv2, _) = input_2d(Ends::Reflect, 6);
-    let out = dir.join("t.glb");
-    let o = out.to_str().unwrap();
-    for flags in [
-        &["--width", "0"][..],
-        &["--width=-1"],
-        &["--width", "inf"],
-        &["--width", "nan"],
-        &["--width", "1", "--radius", "2"],
-        &["--width", "1", "--radial", "12"],
-        &["--width", "1", "--caps", "round"],
-        &["--width", "1", "--miter-limit", "0.5"],
-        &["--width", "1", "--join", "curly"],
-    ] {
-        let r = run_binary(&[&["mesh", "-", "-o", o][..], flags].concat(), csv2.as_bytes());
-        assert_eq!(r.status.code(), Some(2), "{flags:?}: {}", String::from_utf8_lossy(&r.stderr));
-        assert!(files_in(&dir).is_empty(), "{flags:?}");
-    }
-    // 3D input with --width: bad data (exit 1), the old file kept.
-    std::fs::write(&out, b"old").unwrap();
-    let (csv3, _) = input(Ends::Reflect, 6);
-    let r = run_binary(&["mesh", "-", "-o", o, "--width", "0.5"], csv3.as_bytes());
-    let err = String::from_utf8_lossy(&r.stderr);
-    assert_eq!(r.status.code(), Some(1), "{err}");
-    assert!(err.contains("2D curves") && err.contains("3-component"), "{err}");
-    assert_eq!(std::fs::read(&out).unwrap(), b"old", "the old file is kept");
-    assert_eq!(files_in(&dir), ["t.glb"], "no temporary left");
 }
