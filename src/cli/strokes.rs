@@ -12,13 +12,13 @@ use crate::cli::formats::Source;
 /// The stroke's joins, caps and miter limit.
 #[derive(clap::Args, Clone, Copy, Debug)]
 pub struct StrokeStyle {
-    /// How pieces meet where the tangent jumps: miter, bevel or round.
+    /// How a stroke's pieces meet where the tangent jumps: miter, bevel or round.
     #[arg(long, default_value = "round")]
     pub join: LineJoin,
-    /// Both ends of open curves: butt, square or round.
+    /// A stroke's ends on open curves: butt, square or round.
     #[arg(long, default_value = "round")]
     pub cap: LineCap,
-    /// The longest miter as a ratio to the width (at least 1).
+    /// A stroke's longest miter as a ratio to its width (at least 1).
     #[arg(long, default_value_t = 4.0, value_parser = parse_miter_limit)]
     pub miter_limit: f32,
 }
