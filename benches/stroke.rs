@@ -6,6 +6,8 @@
 //! grid points whose coverage disagrees with their distance d to the true curve (at most the
 //! tolerance means the stroke is the pen's region to within it).
 //!
+//! A second group times whole strokes at equal or better accuracy (lyon at a finer tolerance).
+//!
 //! `cargo bench --bench stroke`
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
@@ -176,6 +178,35 @@ fn coverage_error(
     worst
 }
 
+/// The first 10 curves of the walk, as exact Béziers (the accuracy sample).
+fn few_beziers(batch: &CurveBatch) -> Beziers {
+    let few = CurveBatch::from_flat(
+        cardinal_tess::Dims::D2,
+        batch.coords()[..10 * POINTS * 2].to_vec(),
+        (0..=10).map(|c| c * POINTS).collect(),
+        Ends::Reflect,
+    )
+    .unwrap();
+    to_bezier(&few, &TessellateOptions::DEFAULT).unwrap()
+}
+
+/// Our worst coverage error on the first 10 curves.
+fn ours_few_error(batch: &CurveBatch, ours: &StrokeOptions) -> f64 {
+    let beziers = few_beziers(batch);
+    let mut mesh = StrokeMesh::new();
+    stroke_beziers(&beziers, &[false; 10], ours, &mut mesh).unwrap();
+    let positions: Vec<[f32; 2]> = mesh.vertices.iter().map(|v| v.position).collect();
+    coverage_error(&beziers, 0..10, f64::from(ours.width) / 2.0, &positions, &mesh.indices)
+}
+
+/// lyon's worst coverage error on the first 10 curves.
+fn lyon_few_error(batch: &CurveBatch, tess: &mut lyon::StrokeTessellator, theirs: &lyon::StrokeOptions) -> f64 {
+    let beziers = few_beziers(batch);
+    let mut out = lyon::VertexBuffers::new();
+    lyon_stroke(tess, &lyon_path(&beziers, 0..10), theirs, &mut out);
+    coverage_error(&beziers, 0..10, f64::from(theirs.line_width) / 2.0, &out.vertices, &out.indices)
+}
+
 fn strokes(c: &mut Criterion) {
     let batch = walk();
     let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).unwrap();
@@ -197,25 +228,8 @@ fn strokes(c: &mut Criterion) {
         stroke_beziers(&beziers, &closed, &ours, &mut mesh).unwrap();
         lyon_stroke(&mut tess, &path, &theirs, &mut lyon_out);
         // Accuracy on the first 10 curves.
-        let few = 0..10;
-        let mut few_mesh = StrokeMesh::new();
-        let few_beziers = to_bezier(
-            &CurveBatch::from_flat(
-                cardinal_tess::Dims::D2,
-                batch.coords()[..10 * POINTS * 2].to_vec(),
-                (0..=10).map(|c| c * POINTS).collect(),
-                Ends::Reflect,
-            )
-            .unwrap(),
-            &TessellateOptions::DEFAULT,
-        )
-        .unwrap();
-        stroke_beziers(&few_beziers, &closed[..10], &ours, &mut few_mesh).unwrap();
-        let positions: Vec<[f32; 2]> = few_mesh.vertices.iter().map(|v| v.position).collect();
-        let ours_error = coverage_error(&few_beziers, few.clone(), f64::from(w) / 2.0, &positions, &few_mesh.indices);
-        let mut few_lyon = lyon::VertexBuffers::new();
-        lyon_stroke(&mut tess, &lyon_path(&few_beziers, few.clone()), &theirs, &mut few_lyon);
-        let lyon_error = coverage_error(&few_beziers, few, f64::from(w) / 2.0, &few_lyon.vertices, &few_lyon.indices);
+        let ours_error = ours_few_error(&batch, &ours);
+        let lyon_error = lyon_few_error(&batch, &mut tess, &theirs);
         println!(
             "stroke w {w} T {t}: cardinal-tess {} vertices (worst coverage error {ours_error:.4}), lyon {} vertices (worst coverage error {lyon_error:.4})",
             mesh.vertices.len(),
@@ -236,5 +250,57 @@ fn strokes(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, strokes);
+/// Whole strokes per second at equal or better accuracy: ours at tolerance 0.1 against lyon at
+/// the coarsest tolerance of a ladder whose coverage error is no worse than ours (lyon flattens
+/// the centre line to its tolerance, so its outline needs a finer one to be as close).
+fn strokes_at_equal_accuracy(c: &mut Criterion) {
+    let batch = walk();
+    let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).unwrap();
+    let closed = vec![false; CURVES];
+    let path = lyon_path(&beziers, 0..CURVES);
+    let mut tess = lyon::StrokeTessellator::new();
+    let mut lyon_out = lyon::VertexBuffers::new();
+    let mut mesh = StrokeMesh::new();
+    let mut group = c.benchmark_group("stroke_equal_accuracy");
+    group
+        .sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(2))
+        .warm_up_time(std::time::Duration::from_millis(500))
+        .throughput(Throughput::Elements(CURVES as u64));
+    for w in [2.0f32, 8.0] {
+        let ours = StrokeOptions::DEFAULT
+            .with_width(w)
+            .with_tolerance(0.1)
+            .with_join(LineJoin::Round)
+            .with_caps(LineCap::Round);
+        let ours_error = ours_few_error(&batch, &ours);
+        let ladder = [0.1f32, 0.03, 0.01, 0.003, 0.001, 0.0003, 0.0001];
+        let found = ladder
+            .iter()
+            .map(|&t| (t, lyon_few_error(&batch, &mut tess, &lyon_options(w, t))))
+            .find(|&(_, e)| e <= ours_error);
+        let Some((t, lyon_error)) = found else {
+            println!(
+                "stroke w {w}: no lyon tolerance down to 1e-4 reaches cardinal-tess's error {ours_error:.4} at T 0.1"
+            );
+            continue;
+        };
+        let theirs = lyon_options(w, t);
+        println!(
+            "stroke w {w}: cardinal-tess at T 0.1 (worst coverage error {ours_error:.4}) against lyon at T {t} ({lyon_error:.4})"
+        );
+        group.bench_function(format!("cardinal_tess_cpu_1t_w{w}_t0.1"), |b| {
+            b.iter(|| {
+                mesh.clear();
+                stroke_beziers(&beziers, &closed, &ours, &mut mesh).unwrap();
+            })
+        });
+        group.bench_function(format!("lyon_1t_w{w}_t{t}"), |b| {
+            b.iter(|| lyon_stroke(&mut tess, &path, &theirs, &mut lyon_out))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, strokes, strokes_at_equal_accuracy);
 criterion_main!(benches);
