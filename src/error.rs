@@ -125,6 +125,31 @@ pub enum Error {
         /// The vertices it would have.
         vertices: u64,
     },
+    /// A GPU tube mesh part (its vertices, indices, inputs or work buffer) past one storage
+    /// binding.
+    #[error(
+        "the GPU tube's {what} take {bytes} bytes, past the device's storage binding limit of {max} bytes; split the batch"
+    )]
+    GpuTubeTooLarge {
+        /// What did not fit.
+        what: &'static str,
+        /// Bytes it needs.
+        bytes: u64,
+        /// The limit.
+        max: u64,
+    },
+    /// A batch past a limit of the GPU tube pass (samples of a segment, segments of a curve,
+    /// curves or mesh size): its invocations walk segments and curves whole, and lavapipe ends
+    /// an invocation after 65535 loop iterations.
+    #[error("the GPU tube takes at most {max} {what}, not {count} (split the curves or sample them less finely)")]
+    GpuTubeLimit {
+        /// What is past the limit.
+        what: &'static str,
+        /// How many there are.
+        count: u64,
+        /// The most the pass takes.
+        max: u64,
+    },
     /// The dimension is not 2, 3 or 4.
     #[error("points must have 2, 3 or 4 components, not {0}")]
     UnsupportedDimension(usize),

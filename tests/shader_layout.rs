@@ -212,3 +212,51 @@ fn shader_constants_match_rust() {
     assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
     assert_eq!(value("BLOCK_POINTS"), BLOCK_POINTS);
 }
+
+#[test]
+fn tube_shader_validates_and_its_params_match_rust() {
+    use cardinal_tess::gpu::TUBE_SOURCE;
+    use cardinal_tess::internals::TubeParams;
+    let entries = [
+        "clear_status",
+        "sample_segments",
+        "curve_tangents",
+        "fix_tangents",
+        "segment_frames",
+        "curve_frames",
+        "finish_tube",
+        "write_rings",
+        "write_ends",
+    ];
+    assert_eq!(validate(TUBE_SOURCE), entries);
+    let (size, members) = wgsl_layout(&parse(TUBE_SOURCE), "TubeParams");
+    assert_eq!(size as usize, size_of::<TubeParams>());
+    macro_rules! offsets {
+        ($($field:ident),*) => { vec![$((stringify!($field).to_string(), std::mem::offset_of!(TubeParams, $field) as u32)),*] };
+    }
+    let rust = offsets!(
+        radius,
+        radial,
+        latitudes,
+        caps,
+        along,
+        segments,
+        curves,
+        tension,
+        alpha,
+        segment_table,
+        curve_table,
+        around_table,
+        segment_work,
+        curve_work,
+        status_work,
+        vertex_capacity,
+        index_capacity,
+        samples
+    );
+    let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
+    assert_eq!(members, rust);
+    assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");
+    // The vertex the shader writes as two vec4 is TubeVertex's 32 bytes.
+    assert_eq!(size_of::<cardinal_tess::gpu::TubeVertex>(), 32);
+}

@@ -121,6 +121,8 @@ pub struct Tessellator {
     adaptive: OnceLock<AdaptivePipelines>,
     /// Spacing mode's own passes, compiled with the first batch prepared in it.
     spacing: OnceLock<SpacingPipelines>,
+    /// The tube passes, compiled with the first tube prepared (`gpu::tube_mesh`).
+    pub(crate) tube: OnceLock<crate::gpu::tube_mesh::TubePipelines>,
     max_chunk_bytes: u64,
 }
 
@@ -173,6 +175,7 @@ impl Tessellator {
             pipelines,
             adaptive: OnceLock::new(),
             spacing: OnceLock::new(),
+            tube: OnceLock::new(),
             max_chunk_bytes: u64::MAX,
         })
     }

@@ -3,6 +3,7 @@
 
 pub mod embedded;
 pub mod spacing;
+pub mod tube;
 
 use std::cell::RefCell;
 use std::sync::{Mutex, MutexGuard, OnceLock};

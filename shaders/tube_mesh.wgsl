@@ -1,0 +1,700 @@
+// Entry points: the tube mesh on the GPU (src/gpu/tube_mesh.rs), appended to cardinal.wgsl.
+// Every pass is recorded into one compute pass with nothing read back:
+//
+// 1. clear_status: the degenerate-curve words of the status;
+// 2. sample_segments (a segment per invocation): centre-line positions and unit tangents (zero
+//    where dF/du vanishes), each segment's first and last non-zero tangent;
+// 3. curve_tangents (a curve per invocation, over its segments): the non-zero tangents before
+//    and after each segment (wrapping round closed curves); curves with no direction reported;
+// 4. fix_tangents (a segment per invocation): a zero tangent takes the bisector of the nearest
+//    non-zero ones, as `unit_tangents` in src/tube/mesh.rs;
+// 5. segment_frames (a segment per invocation): double-reflection frames from
+//    perpendicular(t) at the segment's first sample, the angle by which the frame carried to the
+//    next segment's first sample is off that sample's perpendicular, chord lengths;
+// 6. curve_frames (a curve per invocation, over its segments): the prefix sums of those angles
+//    and lengths (each segment's starting rotation and arc length), a closed curve's seam angle;
+// 7. finish_tube: the whole curves that fit the capacities (and come before the first
+//    degenerate one), the status and DrawIndexedIndirectArgs;
+// 8. write_rings (a sample per invocation): its ring of N + 1 vertices and the quads to the next;
+// 9. write_ends (a curve and job per invocation): a closed curve's seam ring (ring 0 copied),
+//    an open curve's flat caps or round caps' latitude rings and poles.
+//
+// Frames in parallel: a double-reflection step is an orientation-preserving orthogonal map M
+// with M t0 = t1, so a frame turned by theta about t0 comes out turned by theta about t1. Each
+// segment therefore runs its own frames from perpendicular(t) and is turned by the sum of the
+// earlier segments' angles. Vertex order and counts are the CPU mesh's (src/tube/mesh.rs).
+// Structs are kept in sync with src/gpu/tube_mesh.rs.
+
+struct TubeParams {
+    radius: f32,
+    // N, the vertices of a ring before the seam's repeat.
+    radial: u32,
+    // Latitude rings of a round cap, pole included: max(ceil(N / 4), 1).
+    latitudes: u32,
+    // 0 none, 1 flat, 2 round.
+    caps: u32,
+    // 0 arc length, 1 segment + u.
+    along: u32,
+    segments: u32,
+    curves: u32,
+    tension: f32,
+    alpha: f32,
+    // Where the tables start in `inputs` (in vec4 units).
+    segment_table: u32,
+    curve_table: u32,
+    around_table: u32,
+    // Where the per-segment and per-curve words start in `work`, and the status word.
+    segment_work: u32,
+    curve_work: u32,
+    status_work: u32,
+    vertex_capacity: u32,
+    index_capacity: u32,
+    // Centre-line samples of the batch.
+    samples: u32,
+    _pad1: u32,
+    _pad2: u32,
+}
+
+@group(0) @binding(0) var<uniform> params: TubeParams;
+// Window points (xyzw as f32 bits), then the segment records (two vec4 each), the curve records
+// (two vec4 each, one more for the totals) and the ring table (cos, sin of 2 pi j / N).
+@group(0) @binding(1) var<storage, read> inputs: array<vec4<u32>>;
+// Three vec4 per sample: (position, segment + u), (unit tangent, segment index), (frame, arc
+// from the segment's first sample); six per segment, one per curve, then the status copy.
+@group(0) @binding(2) var<storage, read_write> work: array<vec4<u32>>;
+// A vertex as two vec4: (position, normal.x), (normal.yz, texcoord).
+@group(0) @binding(3) var<storage, read_write> vertices: array<vec4<f32>>;
+@group(0) @binding(4) var<storage, read_write> indices: array<u32>;
+// [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (see STATUS_* below).
+@group(0) @binding(5) var<storage, read_write> draw: array<atomic<u32>>;
+
+const WORKGROUP_SIZE: u32 = 64u;
+const NONE: u32 = 0xffffffffu;
+const CLOSED: u32 = 1u;
+const LAST_OPEN: u32 = 2u;
+const DEGENERATE: u32 = 4u;
+const STATUS_VERTICES_NEEDED: u32 = 8u;
+const STATUS_INDICES_NEEDED: u32 = 9u;
+const STATUS_VERTICES_DRAWN: u32 = 10u;
+const STATUS_INDICES_DRAWN: u32 = 11u;
+const STATUS_CURVES_DRAWN: u32 = 12u;
+const STATUS_FIRST_DEGENERATE: u32 = 13u;
+const STATUS_DEGENERATE: u32 = 14u;
+
+// The invocation's item: x then z (a dispatch of more than 65535 workgroups).
+fn item(id: vec3<u32>, groups: vec3<u32>) -> u32 {
+    return id.z * groups.x * WORKGROUP_SIZE + id.x;
+}
+
+// Host records.
+struct SegmentRecord {
+    first_point: u32,
+    curve: u32,
+    first_sample: u32,
+    // Samples written: n_i, plus the end point for an open curve's last segment.
+    count: u32,
+    // n_i, the u denominator.
+    samples: u32,
+    in_curve: u32,
+    flags: u32,
+}
+
+fn segment_record(s: u32) -> SegmentRecord {
+    let a = inputs[params.segment_table + 2u * s];
+    let b = inputs[params.segment_table + 2u * s + 1u];
+    return SegmentRecord(a.x, a.y, a.z, a.w, b.x, b.y, b.z);
+}
+
+struct CurveRecord {
+    first_segment: u32,
+    segments: u32,
+    first_sample: u32,
+    samples: u32,
+    vertex_base: u32,
+    index_base: u32,
+    flags: u32,
+}
+
+fn curve_record(c: u32) -> CurveRecord {
+    let a = inputs[params.curve_table + 2u * c];
+    let b = inputs[params.curve_table + 2u * c + 1u];
+    return CurveRecord(a.x, a.y, a.z, a.w, b.x, b.y, b.z);
+}
+
+fn load_point(i: u32) -> vec4<f32> {
+    return bitcast<vec4<f32>>(inputs[i]);
+}
+
+// Work words as floats.
+fn load_work(i: u32) -> vec4<f32> {
+    return bitcast<vec4<f32>>(work[i]);
+}
+fn store_work(i: u32, v: vec4<f32>) {
+    work[i] = bitcast<vec4<u32>>(v);
+}
+fn sample_position(i: u32) -> vec3<f32> {
+    return load_work(3u * i).xyz;
+}
+fn sample_tangent_unit(i: u32) -> vec3<f32> {
+    return load_work(3u * i + 1u).xyz;
+}
+fn segment_word(s: u32, k: u32) -> u32 {
+    return params.segment_work + 6u * s + k;
+}
+
+fn is_zero(v: vec3<f32>) -> bool {
+    return all(v == vec3<f32>(0.0));
+}
+
+// v / |v|, scaled by its largest component first so that tiny tangents do not underflow; zero
+// for a zero vector.
+fn unit(v: vec3<f32>) -> vec3<f32> {
+    let m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    if m == 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let w = v / m;
+    return w / sqrt(dot(w, w));
+}
+
+// `perpendicular` of src/tube/frames.rs: t crossed with the axis it is least aligned with.
+fn perpendicular(t: vec3<f32>) -> vec3<f32> {
+    let a = abs(t);
+    var axis = vec3<f32>(0.0, 0.0, 1.0);
+    if a.x <= a.y && a.x <= a.z {
+        axis = vec3<f32>(1.0, 0.0, 0.0);
+    } else if a.y <= a.z {
+        axis = vec3<f32>(0.0, 1.0, 0.0);
+    }
+    return unit(cross(t, axis));
+}
+
+// `step` of src/tube/frames.rs: one double reflection, re-orthogonalized.
+fn rmf_step(x0: vec3<f32>, t0: vec3<f32>, r0: vec3<f32>, x1: vec3<f32>, t1: vec3<f32>) -> vec3<f32> {
+    let v1 = x1 - x0;
+    let c1 = dot(v1, v1);
+    var r_l = r0;
+    var t_l = t0;
+    if c1 > 0.0 {
+        r_l = r0 - v1 * (2.0 / c1 * dot(v1, r0));
+        t_l = t0 - v1 * (2.0 / c1 * dot(v1, t0));
+    }
+    let v2 = t1 - t_l;
+    let c2 = dot(v2, v2);
+    var r1 = r_l;
+    if c2 > 0.0 {
+        r1 = r_l - v2 * (2.0 / c2 * dot(v2, r_l));
+    }
+    let r = unit(r1 - t1 * dot(r1, t1));
+    if is_zero(r) {
+        return perpendicular(t1);
+    }
+    return r;
+}
+
+// r (perpendicular to t) turned by theta about t.
+fn rotate(r: vec3<f32>, t: vec3<f32>, theta: f32) -> vec3<f32> {
+    return r * cos(theta) + cross(t, r) * sin(theta);
+}
+
+// The signed angle from a to b about t (both perpendicular to t).
+fn angle_about(a: vec3<f32>, b: vec3<f32>, t: vec3<f32>) -> f32 {
+    return atan2(dot(t, cross(a, b)), dot(a, b));
+}
+
+@compute @workgroup_size(1)
+fn clear_status() {
+    atomicStore(&draw[STATUS_FIRST_DEGENERATE], NONE);
+    atomicStore(&draw[STATUS_DEGENERATE], 0u);
+}
+
+// Pass 2. Segment words 0 and 1: (first non-zero tangent, its sample or NONE), (last non-zero
+// tangent, its sample); word 5.x: whether every sample is at the segment's first position.
+@compute @workgroup_size(64)
+fn sample_segments(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let s = item(id, groups);
+    if s >= params.segments {
+        return;
+    }
+    let g = segment_record(s);
+    let k = params.tension;
+    let alpha = params.alpha;
+    let w = Window(load_point(g.first_point), load_point(g.first_point + 1u), load_point(g.first_point + 2u),
+        load_point(g.first_point + 3u));
+    var t = array<vec4<f32>, 2>(vec4<f32>(), vec4<f32>());
+    if alpha != 0.0 {
+        t = nonuniform_tangents(w, k, alpha);
+    }
+    let q = basis_inputs(w, t, alpha);
+    var first = vec4<f32>(0.0, 0.0, 0.0, bitcast<f32>(NONE));
+    var last = first;
+    var same = 1u;
+    let origin = w.p1.xyz;
+    for (var j = 0u; j < g.count; j++) {
+        let i = g.first_sample + j;
+        let p = sample_point_from(q, w.p1, w.p2, j, g.samples, k, alpha).xyz;
+        let d = unit(sample_tangent_from(q, j, g.samples, k, alpha).xyz);
+        let param = f32(g.in_curve) + sample_u(j, g.samples);
+        store_work(3u * i, vec4<f32>(p, param));
+        work[3u * i + 1u] = vec4<u32>(bitcast<vec3<u32>>(d), s);
+        if any(p != origin) {
+            same = 0u;
+        }
+        if !is_zero(d) {
+            last = vec4<f32>(d, bitcast<f32>(i));
+            if bitcast<u32>(first.w) == NONE {
+                first = last;
+            }
+        }
+    }
+    store_work(segment_word(s, 0u), first);
+    store_work(segment_word(s, 1u), last);
+    work[segment_word(s, 5u)] = vec4<u32>(same, 0u, 0u, 0u);
+}
+
+fn has_tangent(v: vec4<f32>) -> bool {
+    return bitcast<u32>(v.w) != NONE;
+}
+
+// Pass 3. Segment words 2 and 3: the non-zero tangent before and after the segment (w: 1 when
+// there is one). A curve whose samples all coincide or whose tangents all vanish is degenerate.
+@compute @workgroup_size(64)
+fn curve_tangents(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let c = item(id, groups);
+    if c >= params.curves {
+        return;
+    }
+    let curve = curve_record(c);
+    let closed = (curve.flags & CLOSED) != 0u;
+    let end = curve.first_segment + curve.segments;
+    var degenerate = (curve.flags & DEGENERATE) != 0u || curve.segments == 0u;
+    var last_known = vec4<f32>(0.0, 0.0, 0.0, bitcast<f32>(NONE));
+    var first_known = last_known;
+    if !degenerate {
+        // All samples at one point: every segment's samples at its first, and those the same.
+        var same = true;
+        let origin = sample_position(curve.first_sample);
+        for (var s = curve.first_segment; s < end; s++) {
+            let g = segment_record(s);
+            same = same && work[segment_word(s, 5u)].x == 1u && all(sample_position(g.first_sample) == origin);
+            if !has_tangent(first_known) && has_tangent(load_work(segment_word(s, 0u))) {
+                first_known = load_work(segment_word(s, 0u));
+            }
+            if has_tangent(load_work(segment_word(s, 1u))) {
+                last_known = load_work(segment_word(s, 1u));
+            }
+        }
+        degenerate = same || !has_tangent(first_known);
+    }
+    if degenerate {
+        atomicMin(&draw[STATUS_FIRST_DEGENERATE], c);
+        atomicAdd(&draw[STATUS_DEGENERATE], 1u);
+        return;
+    }
+    var carried = vec4<f32>(0.0);
+    if closed {
+        carried = vec4<f32>(last_known.xyz, 1.0);
+    }
+    for (var s = curve.first_segment; s < end; s++) {
+        store_work(segment_word(s, 2u), carried);
+        let l = load_work(segment_word(s, 1u));
+        if has_tangent(l) {
+            carried = vec4<f32>(l.xyz, 1.0);
+        }
+    }
+    carried = vec4<f32>(0.0);
+    if closed {
+        carried = vec4<f32>(first_known.xyz, 1.0);
+    }
+    for (var s = end; s > curve.first_segment; s--) {
+        store_work(segment_word(s - 1u, 3u), carried);
+        let f = load_work(segment_word(s - 1u, 0u));
+        if has_tangent(f) {
+            carried = vec4<f32>(f.xyz, 1.0);
+        }
+    }
+}
+
+// Pass 4: zero tangents of a segment take the bisector of the nearest non-zero ones, or the
+// one that exists (`unit_tangents` of src/tube/mesh.rs). The frame words serve as scratch for
+// the tangent after each sample.
+@compute @workgroup_size(64)
+fn fix_tangents(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let s = item(id, groups);
+    if s >= params.segments {
+        return;
+    }
+    let g = segment_record(s);
+    if g.count == 0u {
+        return;
+    }
+    // Most segments have no zero tangent: one look, then nothing to do.
+    var any_zero = false;
+    for (var j = 0u; j < g.count; j++) {
+        any_zero = any_zero || is_zero(sample_tangent_unit(g.first_sample + j));
+    }
+    if !any_zero {
+        return;
+    }
+    var carried = load_work(segment_word(s, 3u));
+    for (var j = g.count; j > 0u; j--) {
+        let i = g.first_sample + j - 1u;
+        let t = sample_tangent_unit(i);
+        if is_zero(t) {
+            store_work(3u * i + 2u, carried);
+        } else {
+            carried = vec4<f32>(t, 1.0);
+        }
+    }
+    carried = load_work(segment_word(s, 2u));
+    for (var j = 0u; j < g.count; j++) {
+        let i = g.first_sample + j;
+        let t = sample_tangent_unit(i);
+        if !is_zero(t) {
+            carried = vec4<f32>(t, 1.0);
+            continue;
+        }
+        let after = load_work(3u * i + 2u);
+        var fixed = vec3<f32>(0.0);
+        if carried.w == 1.0 && after.w == 1.0 {
+            fixed = unit(after.xyz + carried.xyz);
+            if is_zero(fixed) {
+                fixed = carried.xyz;
+            }
+        } else if carried.w == 1.0 {
+            fixed = carried.xyz;
+        } else {
+            fixed = after.xyz;
+        }
+        work[3u * i + 1u] = vec4<u32>(bitcast<vec3<u32>>(fixed), s);
+    }
+}
+
+// The first sample of the segment after s along its curve (a closed curve's last goes round).
+fn next_first_sample(g: SegmentRecord) -> u32 {
+    let curve = curve_record(g.curve);
+    if g.in_curve + 1u < curve.segments {
+        return g.first_sample + g.count;
+    }
+    return curve.first_sample;
+}
+
+// Pass 5. Sample words 2: (frame from perpendicular(t) at the segment's first sample, arc from
+// it); segment word 4: (angle to carry into the next segment, chord length to it, -, -).
+@compute @workgroup_size(64)
+fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let s = item(id, groups);
+    if s >= params.segments {
+        return;
+    }
+    let g = segment_record(s);
+    if g.count == 0u {
+        return;
+    }
+    var x = sample_position(g.first_sample);
+    var t = sample_tangent_unit(g.first_sample);
+    var r = perpendicular(t);
+    var arc = 0.0;
+    store_work(3u * g.first_sample + 2u, vec4<f32>(r, 0.0));
+    for (var j = 1u; j < g.count; j++) {
+        let i = g.first_sample + j;
+        let x1 = sample_position(i);
+        let t1 = sample_tangent_unit(i);
+        r = rmf_step(x, t, r, x1, t1);
+        arc += length(x1 - x);
+        store_work(3u * i + 2u, vec4<f32>(r, arc));
+        x = x1;
+        t = t1;
+    }
+    var delta = 0.0;
+    if (g.flags & LAST_OPEN) == 0u {
+        let n = next_first_sample(g);
+        let x1 = sample_position(n);
+        let t1 = sample_tangent_unit(n);
+        let carried = rmf_step(x, t, r, x1, t1);
+        delta = angle_about(perpendicular(t1), carried, t1);
+        arc += length(x1 - x);
+    }
+    store_work(segment_word(s, 4u), vec4<f32>(delta, arc, 0.0, 0.0));
+}
+
+// Pass 6. Segment word 4 gets (.., .., the rotation at its start, the arc length at its start);
+// curve word: (the seam angle phi spread along a closed curve, its length, -, -).
+@compute @workgroup_size(64)
+fn curve_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let c = item(id, groups);
+    if c >= params.curves {
+        return;
+    }
+    let curve = curve_record(c);
+    var theta = 0.0;
+    var arc = 0.0;
+    for (var s = curve.first_segment; s < curve.first_segment + curve.segments; s++) {
+        let w = load_work(segment_word(s, 4u));
+        store_work(segment_word(s, 4u), vec4<f32>(w.x, w.y, theta, arc));
+        theta += w.x;
+        arc += w.y;
+    }
+    // Carried round a closed curve the frame is theta off its first; phi turns it back, in
+    // (-pi, pi] as the CPU's atan2 gives it.
+    let phi = atan2(-sin(theta), cos(theta));
+    store_work(params.curve_work + c, vec4<f32>(phi, arc, 0.0, 0.0));
+}
+
+// Pass 7, one invocation.
+@compute @workgroup_size(1)
+fn finish_tube() {
+    // The most whole curves within both capacities: curve records' bases rise with c.
+    var lo = 0u;
+    var hi = params.curves;
+    while lo < hi {
+        let mid = hi - (hi - lo) / 2u;
+        let m = curve_record(mid);
+        if m.vertex_base <= params.vertex_capacity && m.index_base <= params.index_capacity {
+            lo = mid;
+        } else {
+            hi = mid - 1u;
+        }
+    }
+    let drawn = min(lo, atomicLoad(&draw[STATUS_FIRST_DEGENERATE]));
+    let totals = curve_record(params.curves);
+    let ends = curve_record(drawn);
+    atomicStore(&draw[0], ends.index_base);
+    atomicStore(&draw[1], 1u);
+    atomicStore(&draw[2], 0u);
+    atomicStore(&draw[3], 0u);
+    atomicStore(&draw[4], 0u);
+    atomicStore(&draw[STATUS_VERTICES_NEEDED], totals.vertex_base);
+    atomicStore(&draw[STATUS_INDICES_NEEDED], totals.index_base);
+    atomicStore(&draw[STATUS_VERTICES_DRAWN], ends.vertex_base);
+    atomicStore(&draw[STATUS_INDICES_DRAWN], ends.index_base);
+    atomicStore(&draw[STATUS_CURVES_DRAWN], drawn);
+    work[params.status_work] = vec4<u32>(drawn, 0u, 0u, 0u);
+}
+
+// A sample's frame: position, unit tangent, reference vector, texture coordinate along.
+struct Frame {
+    x: vec3<f32>,
+    t: vec3<f32>,
+    r: vec3<f32>,
+    v: f32,
+}
+
+fn frame_at(i: u32, curve: CurveRecord, curve_index: u32) -> Frame {
+    let a = load_work(3u * i);
+    let b = load_work(3u * i + 1u);
+    let local = load_work(3u * i + 2u);
+    let s = bitcast<u32>(b.w);
+    let segment = load_work(segment_word(s, 4u));
+    let arc = segment.w + local.w;
+    var theta = segment.z;
+    if (curve.flags & CLOSED) != 0u {
+        let whole = load_work(params.curve_work + curve_index);
+        if whole.y > 0.0 {
+            theta += whole.x * (arc / whole.y);
+        }
+    }
+    var v = arc;
+    if params.along == 1u {
+        v = a.w;
+    }
+    return Frame(a.xyz, b.xyz, rotate(local.xyz, b.xyz, theta), v);
+}
+
+fn put_vertex(index: u32, p: vec3<f32>, n: vec3<f32>, uv: vec2<f32>) {
+    vertices[2u * index] = vec4<f32>(p, n.x);
+    vertices[2u * index + 1u] = vec4<f32>(n.yz, uv);
+}
+
+fn around(j: u32) -> vec2<f32> {
+    return bitcast<vec2<f32>>(inputs[params.around_table + j % params.radial].xy);
+}
+
+fn ring_normal(j: u32, f: Frame) -> vec3<f32> {
+    let cs = around(j);
+    return f.r * cs.x + cross(f.t, f.r) * cs.y;
+}
+
+// A ring of N + 1 vertices from `base`; the last repeats the first with around = 1.
+fn put_ring(base: u32, f: Frame) {
+    let n = params.radial;
+    for (var j = 0u; j < n; j++) {
+        let normal = ring_normal(j, f);
+        put_vertex(base + j, f.x + normal * params.radius, normal, vec2<f32>(f32(j) / f32(n), f.v));
+    }
+    let first = vertices[2u * base];
+    let second = vertices[2u * base + 1u];
+    vertices[2u * (base + n)] = first;
+    vertices[2u * (base + n) + 1u] = vec4<f32>(second.xy, 1.0, f.v);
+}
+
+// Two triangles per quad between ring a and the next ring b along +t, from index `at`.
+fn put_quads(at: u32, a: u32, b: u32) {
+    for (var j = 0u; j < params.radial; j++) {
+        let o = at + 6u * j;
+        indices[o] = a + j;
+        indices[o + 1u] = a + j + 1u;
+        indices[o + 2u] = b + j;
+        indices[o + 3u] = a + j + 1u;
+        indices[o + 4u] = b + j + 1u;
+        indices[o + 5u] = b + j;
+    }
+}
+
+fn curves_drawn() -> u32 {
+    return work[params.status_work].x;
+}
+
+// Pass 8: a sample per invocation.
+@compute @workgroup_size(64)
+fn write_rings(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let i = item(id, groups);
+    if i >= params.samples {
+        return;
+    }
+    let s = work[3u * i + 1u].w;
+    let g = segment_record(s);
+    if g.curve >= curves_drawn() {
+        return;
+    }
+    let curve = curve_record(g.curve);
+    let ring = params.radial + 1u;
+    let rings = curve.samples + (curve.flags & CLOSED);
+    let k = i - curve.first_sample;
+    let base = curve.vertex_base + k * ring;
+    put_ring(base, frame_at(i, curve, g.curve));
+    if k + 1u < rings {
+        put_quads(curve.index_base + k * 6u * params.radial, base, base + ring);
+    }
+}
+
+// Jobs per curve in write_ends: 1 (a closed curve's seam), 2 flat caps, 2 * latitudes round.
+fn put_flat_cap(curve: CurveRecord, c: u32, at_end: bool) {
+    let ring = params.radial + 1u;
+    let n = params.radial;
+    let last = curve.samples - 1u;
+    var sample = curve.first_sample;
+    var ring_start = curve.vertex_base;
+    var vertex = curve.vertex_base + curve.samples * ring;
+    var index = curve.index_base + last * 6u * n;
+    if at_end {
+        sample += last;
+        ring_start += last * ring;
+        vertex += ring + 1u;
+        index += 3u * n;
+    }
+    let f = frame_at(sample, curve, c);
+    let outward = select(-f.t, f.t, at_end);
+    put_vertex(vertex, f.x, outward, vec2<f32>(0.5, f.v));
+    for (var j = 0u; j <= n; j++) {
+        let p = vertices[2u * (ring_start + j)];
+        let q = vertices[2u * (ring_start + j) + 1u];
+        put_vertex(vertex + 1u + j, p.xyz, outward, q.zw);
+    }
+    for (var j = 0u; j < n; j++) {
+        let o = index + 3u * j;
+        let a = vertex + 1u + j;
+        let b = vertex + 2u + j;
+        indices[o] = vertex;
+        indices[o + 1u] = select(b, a, at_end);
+        indices[o + 2u] = select(a, b, at_end);
+    }
+}
+
+// Latitude ring k (1..m - 1) of a round cap, or its pole (k = m).
+fn put_round_cap(curve: CurveRecord, c: u32, at_end: bool, k: u32) {
+    let ring = params.radial + 1u;
+    let n = params.radial;
+    let m = params.latitudes;
+    let last = curve.samples - 1u;
+    let cap_vertices = (m - 1u) * ring + 1u;
+    let cap_indices = (m - 1u) * 6u * n + 3u * n;
+    var sample = curve.first_sample;
+    var ring_start = curve.vertex_base;
+    var vertex = curve.vertex_base + curve.samples * ring;
+    var index = curve.index_base + last * 6u * n;
+    if at_end {
+        sample += last;
+        ring_start += last * ring;
+        vertex += cap_vertices;
+        index += cap_indices;
+    }
+    let f = frame_at(sample, curve, c);
+    let outward = select(-f.t, f.t, at_end);
+    let phi = (1.5707963267948966 / f32(m)) * f32(k);
+    var v = f.v;
+    if params.along == 0u {
+        v = select(f.v - params.radius * phi, f.v + params.radius * phi, at_end);
+    }
+    var previous = ring_start;
+    if k > 1u {
+        previous = vertex + (k - 2u) * ring;
+    }
+    let start = vertex + (k - 1u) * ring;
+    let at = index + (k - 1u) * 6u * n;
+    if k < m {
+        let cp = cos(phi);
+        let sp = sin(phi);
+        for (var j = 0u; j < n; j++) {
+            let normal = ring_normal(j, f) * cp + outward * sp;
+            put_vertex(start + j, f.x + normal * params.radius, normal, vec2<f32>(f32(j) / f32(n), v));
+        }
+        let first = vertices[2u * start];
+        let second = vertices[2u * start + 1u];
+        vertices[2u * (start + n)] = first;
+        vertices[2u * (start + n) + 1u] = vec4<f32>(second.xy, 1.0, v);
+        if at_end {
+            put_quads(at, previous, start);
+        } else {
+            put_quads(at, start, previous);
+        }
+        return;
+    }
+    // The pole: k = m, after m - 1 latitude rings.
+    let pole = start;
+    put_vertex(pole, f.x + outward * params.radius, outward, vec2<f32>(0.5, v));
+    for (var j = 0u; j < n; j++) {
+        let o = at + 3u * j;
+        let a = previous + j;
+        let b = previous + j + 1u;
+        indices[o] = select(b, a, at_end);
+        indices[o + 1u] = select(a, b, at_end);
+        indices[o + 2u] = pole;
+    }
+}
+
+// Pass 9: the dispatch's y is the job.
+@compute @workgroup_size(64)
+fn write_ends(@builtin(global_invocation_id) id: vec3<u32>) {
+    let c = id.x;
+    let job = id.y;
+    if c >= curves_drawn() {
+        return;
+    }
+    let curve = curve_record(c);
+    let ring = params.radial + 1u;
+    if (curve.flags & CLOSED) != 0u {
+        if job != 0u {
+            return;
+        }
+        // The seam: ring 0 again, bit for bit, with the along coordinate of a full turn.
+        let seam = curve.vertex_base + curve.samples * ring;
+        var v = load_work(params.curve_work + c).y;
+        if params.along == 1u {
+            v = f32(curve.segments);
+        }
+        for (var j = 0u; j < ring; j++) {
+            let p = vertices[2u * (curve.vertex_base + j)];
+            let q = vertices[2u * (curve.vertex_base + j) + 1u];
+            vertices[2u * (seam + j)] = p;
+            vertices[2u * (seam + j) + 1u] = vec4<f32>(q.xyz, v);
+        }
+        return;
+    }
+    if params.caps == 1u && job < 2u {
+        put_flat_cap(curve, c, job == 1u);
+    } else if params.caps == 2u && job < 2u * params.latitudes {
+        let at_end = job >= params.latitudes;
+        put_round_cap(curve, c, at_end, job % params.latitudes + 1u);
+    }
+}

@@ -1,0 +1,455 @@
+//! The tube mesh made on the GPU: [`Tessellator::prepare_tube`] uploads a batch's control points
+//! (the windows every backend reads) and its layout, and [`PreparedTube::record`] writes the
+//! tube into a [`GpuTubeMesh`] inside the caller's encoder, with no submit, poll or readback.
+//!
+//! ## What runs where
+//!
+//! On the CPU, at prepare: the layout (samples per segment; in tolerance mode each segment's
+//! n_i by [`crate::cpu::tolerance`], the counts the CPU mesh uses), so every curve's vertex and
+//! index offsets, and the ring table (cos, sin of 2 pi j / N). On the GPU, at each record, one
+//! compute pass (shaders/tube_mesh.wgsl):
+//! 1. the centre line, a segment per invocation, from the window points with the f32 math of
+//!    [`crate::cpu`] (shaders/cardinal.wgsl): positions and unit tangents;
+//! 2. zero tangents (tension 0 stops at every control point) take the bisector of the nearest
+//!    non-zero ones before and after, wrapping round closed curves: a curve per invocation finds
+//!    each segment's neighbours over its segments, then a segment per invocation fixes its own;
+//! 3. rotation-minimizing frames by double reflection, in parallel: a step is an
+//!    orientation-preserving orthogonal map M with M t0 = t1, so a frame turned by theta about t0
+//!    comes out turned by theta about t1. Each segment (a invocation) carries a frame from
+//!    `perpendicular(t)` at its first sample across its samples and on to the next segment's
+//!    first sample, and records the angle by which it lands off that sample's
+//!    `perpendicular(t)`. A curve per invocation then sums those angles over its segments (each
+//!    segment's starting rotation) and the chord lengths (arc length at each segment's start);
+//!    a closed curve's leftover rotation phi at the seam is spread along it in proportion to arc
+//!    length, as [`crate::tube::frames::reference_vectors`] does;
+//! 4. the whole curves that fit the capacities (and come before the first degenerate curve);
+//! 5. rings, a sample per invocation, and quads to the next ring; then a closed curve's seam
+//!    ring (ring 0 copied bit for bit) and open curves' flat or round caps.
+//!
+//! The mesh is the CPU's ([`crate::tube::tessellate`]): the same vertex order, vertex and index
+//! counts and indices; positions, normals and texture coordinates within f32 noise (the CPU
+//! runs its frames in f64, one sample after another; the GPU in f32, per segment and turned).
+//! A curve whose samples all coincide or whose tangents all vanish, which the CPU refuses, is
+//! reported in [`TubeStatus::first_degenerate`] and neither it nor the curves after it are drawn.
+//!
+//! Limits: equal arc-length spacing is not on the GPU ([`Error::NotOnGpu`]); at most
+//! [`MAX_SEGMENT_SAMPLES`] samples a segment and [`MAX_CURVE_SEGMENTS`] segments a curve
+//! ([`Error::GpuTubeLimit`]): invocations walk a segment's samples or a curve's segments whole,
+//! and lavapipe ends an invocation after 65535 loop iterations. In tolerance mode the counts are
+//! the host's, so [`PreparedTube::update_points`] refuses (prepare again instead).
+
+use crate::error::{Error, Result};
+use crate::gpu::chunks::dispatch_size;
+use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module};
+use crate::gpu::tessellator::Tessellator;
+use crate::gpu::tube_output::{DRAW_BYTES, GpuTubeMesh};
+use crate::layout::{Layout, window_starts};
+use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
+use crate::tube::{Along, TubeCap, TubeOptions};
+
+/// The WGSL of the tube passes: cardinal.wgsl's spline math, then the passes.
+pub const TUBE_SOURCE: &str =
+    concat!(include_str!("../../shaders/cardinal.wgsl"), "\n", include_str!("../../shaders/tube_mesh.wgsl"));
+
+/// The most samples a segment may have on the GPU (its end point included).
+pub const MAX_SEGMENT_SAMPLES: u32 = 16385;
+/// The most segments a curve may have on the GPU.
+pub const MAX_CURVE_SEGMENTS: u32 = 16383;
+/// The most curves a batch may have on the GPU (one x dimension of workgroups of 64).
+const MAX_CURVES: u64 = 65535 * 64;
+
+/// `TubeParams` of shaders/tube_mesh.wgsl (public for tests/shader_layout.rs only).
+#[doc(hidden)]
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+#[allow(missing_docs)]
+pub struct TubeParams {
+    pub radius: f32,
+    pub radial: u32,
+    pub latitudes: u32,
+    pub caps: u32,
+    pub along: u32,
+    pub segments: u32,
+    pub curves: u32,
+    pub tension: f32,
+    pub alpha: f32,
+    pub segment_table: u32,
+    pub curve_table: u32,
+    pub around_table: u32,
+    pub segment_work: u32,
+    pub curve_work: u32,
+    pub status_work: u32,
+    pub vertex_capacity: u32,
+    pub index_capacity: u32,
+    pub samples: u32,
+    pub _pad: [u32; 2],
+}
+
+const CLOSED: u32 = 1;
+const LAST_OPEN: u32 = 2;
+const DEGENERATE: u32 = 4;
+
+/// The tube pipelines, compiled once per device (with the first tube prepared).
+#[derive(Debug)]
+pub(crate) struct TubePipelines {
+    main_layout: wgpu::BindGroupLayout,
+    status_layout: wgpu::BindGroupLayout,
+    /// clear_status, sample_segments, curve_tangents, fix_tangents, segment_frames,
+    /// curve_frames, finish_tube, write_rings, write_ends.
+    pipelines: [wgpu::ComputePipeline; 9],
+}
+
+impl TubePipelines {
+    pub(crate) fn new(device: &wgpu::Device) -> Result<Self> {
+        scoped(device, Probe::Always, || {
+            let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
+                device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
+            };
+            // Four storage buffers a stage at most: the status passes bind the draw buffer
+            // instead of the mesh.
+            let main_layout = layout(
+                "cardinal-tess tube layout",
+                &[entry(0, UNIFORM), entry(1, READ), entry(2, READ_WRITE), entry(3, READ_WRITE), entry(4, READ_WRITE)],
+            );
+            let status_layout = layout(
+                "cardinal-tess tube status layout",
+                &[entry(0, UNIFORM), entry(1, READ), entry(2, READ_WRITE), entry(5, READ_WRITE)],
+            );
+            let module = wgsl_module(device, "cardinal-tess tube shader", TUBE_SOURCE);
+            let main = pipeline_layout(device, "cardinal-tess tube pipeline layout", &[Some(&main_layout)]);
+            let status = pipeline_layout(device, "cardinal-tess tube status pipeline layout", &[Some(&status_layout)]);
+            let pipeline = |layout, name| compute_pipeline(device, layout, &module, name, &[]);
+            let pipelines = [
+                pipeline(&status, "clear_status"),
+                pipeline(&main, "sample_segments"),
+                pipeline(&status, "curve_tangents"),
+                pipeline(&main, "fix_tangents"),
+                pipeline(&main, "segment_frames"),
+                pipeline(&main, "curve_frames"),
+                pipeline(&status, "finish_tube"),
+                pipeline(&main, "write_rings"),
+                pipeline(&main, "write_ends"),
+            ];
+            Ok(TubePipelines { main_layout, status_layout, pipelines })
+        })
+    }
+}
+
+/// A prepared tube batch: its buffers and bind groups, bound to one [`GpuTubeMesh`];
+/// [`PreparedTube::record`] runs it.
+#[derive(Debug)]
+pub struct PreparedTube {
+    pipelines: [wgpu::ComputePipeline; 9],
+    main: wgpu::BindGroup,
+    status: wgpu::BindGroup,
+    segment_groups: [u32; 3],
+    curve_groups: [u32; 3],
+    sample_groups: [u32; 3],
+    end_groups: [u32; 3],
+    segments: u32,
+    inputs: wgpu::Buffer,
+    /// What [`PreparedTube::update_points`] needs to rebuild the windows.
+    offsets: Vec<usize>,
+    ends: Vec<Ends>,
+    window_starts: Vec<usize>,
+    dims: usize,
+    host_counts: bool,
+    // Kept alive with the bind groups.
+    _buffers: [wgpu::Buffer; 2],
+}
+
+/// The host tables of a batch: inputs (windows, records, ring table) and the sizes.
+struct Tables {
+    inputs: Vec<[u32; 4]>,
+    params: TubeParams,
+    samples: u64,
+    jobs: u32,
+}
+
+impl Tessellator {
+    /// Prepares the tube of `batch` (2D curves at z = 0; shaped by `options`' tension, alpha,
+    /// end modes and samples, or in tolerance mode as [`TubeOptions::centre_line`] says) into
+    /// `output`: the same mesh as [`crate::tube::tessellate`]. See [`crate::gpu::tube_mesh`]
+    /// for what runs where.
+    pub fn prepare_tube(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        tube: &TubeOptions,
+        output: &GpuTubeMesh,
+    ) -> Result<PreparedTube> {
+        let radial = tube.radial_count()?;
+        if batch.dims() == Dims::D4 {
+            return Err(Error::TubeNeeds3d(4));
+        }
+        let centre = tube.centre_line(options);
+        let layout = Layout::new(batch, &centre)?;
+        let tables = tables(batch, &centre, tube, radial, &layout, output)?;
+        let pipelines = self.tube_pipelines(device)?;
+        let max = device.limits().max_storage_buffer_binding_size;
+        let segments = u64::from(tables.params.segments);
+        let curves = u64::from(tables.params.curves);
+        let work_words = 3 * tables.samples + 6 * segments + curves + 1;
+        let (input_bytes, work_bytes) = (tables.inputs.len() as u64 * 16, work_words * 16);
+        for (what, bytes) in [("inputs", input_bytes), ("work buffer", work_bytes)] {
+            if bytes > max {
+                return Err(Error::GpuTubeTooLarge { what, bytes, max });
+            }
+        }
+        scoped(device, Probe::Always, || {
+            use wgpu::BufferUsages as U;
+            let buffer = |label, size: u64, usage| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size: size.max(16),
+                    usage,
+                    mapped_at_creation: false,
+                })
+            };
+            let params_bytes = size_of::<TubeParams>() as u64;
+            let uniforms = buffer("cardinal-tess tube params", params_bytes, U::UNIFORM | U::COPY_DST);
+            let inputs = buffer("cardinal-tess tube inputs", input_bytes, U::STORAGE | U::COPY_DST);
+            let work = buffer("cardinal-tess tube work", work_bytes, U::STORAGE);
+            queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&tables.params));
+            queue.write_buffer(&inputs, 0, bytemuck::cast_slice(&tables.inputs));
+            let main = bind_group(
+                device,
+                "cardinal-tess tube",
+                &pipelines.main_layout,
+                &[
+                    (&uniforms, 0, params_bytes),
+                    (&inputs, 0, inputs.size()),
+                    (&work, 0, work.size()),
+                    (&output.vertices, 0, output.vertices.size()),
+                    (&output.indices, 0, output.indices.size()),
+                ],
+            );
+            let status = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("cardinal-tess tube status"),
+                layout: &pipelines.status_layout,
+                entries: &[
+                    binding(0, &uniforms, params_bytes),
+                    binding(1, &inputs, inputs.size()),
+                    binding(2, &work, work.size()),
+                    binding(5, &output.draw, DRAW_BYTES),
+                ],
+            });
+            let curve_groups = dispatch_size(curves, 1);
+            Ok(PreparedTube {
+                pipelines: pipelines.pipelines.clone(),
+                main,
+                status,
+                segment_groups: dispatch_size(segments, 1),
+                curve_groups,
+                sample_groups: dispatch_size(tables.samples, 1),
+                end_groups: [curve_groups[0], tables.jobs, 1],
+                segments: segments as u32,
+                inputs,
+                offsets: batch.offsets().to_vec(),
+                ends: batch.ends().to_vec(),
+                window_starts: window_starts(batch.offsets(), batch.ends()),
+                dims: batch.dims().count(),
+                host_counts: centre.tolerance.is_some(),
+                _buffers: [uniforms, work],
+            })
+        })
+    }
+
+    fn tube_pipelines(&self, device: &wgpu::Device) -> Result<&TubePipelines> {
+        if self.tube.get().is_none() {
+            let pipelines = TubePipelines::new(device)?;
+            let _ = self.tube.set(pipelines);
+        }
+        Ok(self.tube.get().expect("set above"))
+    }
+}
+
+/// The inputs and parameters of `batch` laid out as `layout`, for `output`'s capacities.
+fn tables(
+    batch: &CurveBatch,
+    centre: &TessellateOptions,
+    tube: &TubeOptions,
+    radial: u32,
+    layout: &Layout,
+    output: &GpuTubeMesh,
+) -> Result<Tables> {
+    let limit = |what, count: u64, max: u64| {
+        if count > max { Err(Error::GpuTubeLimit { what, count, max }) } else { Ok(()) }
+    };
+    let curves = batch.len() as u64;
+    limit("curves", curves, MAX_CURVES)?;
+    let records = layout.segments();
+    let largest = records.iter().map(|r| r.count).max().unwrap_or(0);
+    limit("samples a segment", u64::from(largest), u64::from(MAX_SEGMENT_SAMPLES))?;
+    let ring = u64::from(radial) + 1;
+    let n = u64::from(radial);
+    let latitudes = u64::from(radial.div_ceil(4).max(1));
+    let (cap_vertices, cap_indices) = match tube.caps {
+        TubeCap::None => (0, 0),
+        TubeCap::Flat => (2 * (ring + 1), 2 * 3 * n),
+        TubeCap::Round => (2 * ((latitudes - 1) * ring + 1), 2 * ((latitudes - 1) * 6 * n + 3 * n)),
+    };
+    let window: Vec<f32> = crate::layout::windows(batch);
+    let d = batch.dims().count();
+    let mut inputs: Vec<[u32; 4]> = window.chunks_exact(d).map(widen).collect();
+    let segment_table = inputs.len() as u64;
+    let curve_segments = layout.curve_segments();
+    let curve_out = layout.curve_out();
+    for (c, &ends) in batch.ends().iter().enumerate() {
+        let (first, last) = (curve_segments[c], curve_segments[c + 1]);
+        limit("segments a curve", (last - first) as u64, u64::from(MAX_CURVE_SEGMENTS))?;
+        for (k, r) in records[first..last].iter().enumerate() {
+            let last_open = ends.is_open() && first + k + 1 == last;
+            let samples = r.count - u32::from(last_open);
+            let flags = if last_open { LAST_OPEN } else { 0 };
+            inputs.push([r.first_point, c as u32, r.out_offset, r.count]);
+            inputs.push([samples, k as u32, flags, 0]);
+        }
+    }
+    let curve_table = inputs.len() as u64;
+    let (mut vertices, mut indices) = (0u64, 0u64);
+    for (c, &ends) in batch.ends().iter().enumerate() {
+        let closed = ends == Ends::Closed;
+        let segments = (curve_segments[c + 1] - curve_segments[c]) as u32;
+        let samples = (curve_out[c + 1] - curve_out[c]) as u64;
+        let rings = samples + u64::from(closed);
+        let mut flags = if closed { CLOSED } else { 0 };
+        if segments == 0 {
+            flags |= DEGENERATE;
+        }
+        inputs.push([curve_segments[c] as u32, segments, curve_out[c] as u32, samples as u32]);
+        inputs.push([vertices as u32, indices as u32, flags, 0]);
+        vertices += rings * ring + if closed { 0 } else { cap_vertices };
+        indices += rings.saturating_sub(1) * 6 * n + if closed { 0 } else { cap_indices };
+        if vertices > u64::from(u32::MAX) {
+            return Err(Error::TubeTooLarge { vertices });
+        }
+        limit("indices", indices, u64::from(u32::MAX))?;
+    }
+    // The totals: where a curve after the last would start.
+    inputs.push([0, 0, 0, 0]);
+    inputs.push([vertices as u32, indices as u32, 0, 0]);
+    let around_table = inputs.len() as u64;
+    for j in 0..radial {
+        let a = std::f64::consts::TAU * f64::from(j) / f64::from(radial);
+        inputs.push([(a.cos() as f32).to_bits(), (a.sin() as f32).to_bits(), 0, 0]);
+    }
+    let samples = layout.point_count() as u64;
+    let segments = records.len() as u64;
+    let words = |v: u64| u32::try_from(v).map_err(|_| Error::GpuTubeLimit { what: "table words", count: v, max: u64::from(u32::MAX) });
+    let params = TubeParams {
+        radius: tube.radius,
+        radial,
+        latitudes: latitudes as u32,
+        caps: match tube.caps {
+            TubeCap::None => 0,
+            TubeCap::Flat => 1,
+            TubeCap::Round => 2,
+        },
+        along: match tube.along {
+            Along::ArcLength => 0,
+            Along::SegmentU => 1,
+        },
+        segments: segments as u32,
+        curves: curves as u32,
+        tension: centre.tension,
+        alpha: centre.alpha,
+        segment_table: words(segment_table)?,
+        curve_table: words(curve_table)?,
+        around_table: words(around_table)?,
+        segment_work: words(3 * samples)?,
+        curve_work: words(3 * samples + 6 * segments)?,
+        status_work: words(3 * samples + 6 * segments + curves)?,
+        vertex_capacity: output.vertex_capacity(),
+        index_capacity: output.index_capacity(),
+        samples: words(samples)?,
+        _pad: [0; 2],
+    };
+    let jobs = match tube.caps {
+        TubeCap::None | TubeCap::Flat => 2,
+        TubeCap::Round => 2 * latitudes as u32,
+    };
+    Ok(Tables { inputs, params, samples, jobs })
+}
+
+/// A window point of `d` coordinates as four f32 bit patterns (zeros after the last).
+fn widen(p: &[f32]) -> [u32; 4] {
+    std::array::from_fn(|i| p.get(i).map_or(0, |v| v.to_bits()))
+}
+
+fn binding(binding: u32, buffer: &wgpu::Buffer, size: u64) -> wgpu::BindGroupEntry<'_> {
+    wgpu::BindGroupEntry {
+        binding,
+        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+            buffer,
+            offset: 0,
+            size: wgpu::BufferSize::new(size),
+        }),
+    }
+}
+
+impl PreparedTube {
+    /// Records the tube passes into `encoder` (one compute pass); submitting is the caller's.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+        let mut pass = encoder
+            .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("cardinal-tess tube"), timestamp_writes: None });
+        self.record_in_pass(&mut pass);
+    }
+
+    /// Records the tube's dispatches into a compute pass the caller has open; it leaves the
+    /// pass's pipeline and bind group 0 changed.
+    pub fn record_in_pass(&self, pass: &mut wgpu::ComputePass<'_>) {
+        let [clear, sample, curve_tangents, fix, segment_frames, curve_frames, finish, rings, ends] = &self.pipelines;
+        let dispatch = |pass: &mut wgpu::ComputePass<'_>, pipeline, group, [x, y, z]: [u32; 3]| {
+            pass.set_pipeline(pipeline);
+            pass.set_bind_group(0, group, &[]);
+            pass.dispatch_workgroups(x, y, z);
+        };
+        let (main, status) = (&self.main, &self.status);
+        dispatch(pass, clear, status, [1, 1, 1]);
+        if self.segments > 0 {
+            dispatch(pass, sample, main, self.segment_groups);
+            dispatch(pass, curve_tangents, status, self.curve_groups);
+            dispatch(pass, fix, main, self.segment_groups);
+            dispatch(pass, segment_frames, main, self.segment_groups);
+            dispatch(pass, curve_frames, main, self.curve_groups);
+        }
+        dispatch(pass, finish, status, [1, 1, 1]);
+        if self.segments > 0 {
+            dispatch(pass, rings, main, self.sample_groups);
+            dispatch(pass, ends, main, self.end_groups);
+        }
+    }
+
+    /// Moves the control points (the same curves, sizes and dimension; `coords` as
+    /// [`CurveBatch::coords`] holds them): writes only the window points, through `queue`.
+    /// In tolerance mode the sample counts were the host's for the old points:
+    /// [`Error::OutputMismatch`] (prepare again).
+    pub fn update_points(&self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
+        if self.host_counts {
+            return Err(Error::OutputMismatch("its sample counts were made on the host for other points"));
+        }
+        let held = self.offsets.last().copied().unwrap_or(0) * self.dims;
+        crate::spline::check_moved(&self.offsets, self.dims, held, coords)?;
+        let points = self.window_starts.last().copied().unwrap_or(0);
+        let mut window = vec![0.0f32; points * self.dims];
+        crate::layout::fill_windows(
+            coords,
+            self.dims,
+            (&self.offsets, &self.ends, &self.window_starts),
+            0..points,
+            &mut window,
+        );
+        let widened: Vec<[u32; 4]> = window.chunks_exact(self.dims).map(widen).collect();
+        queue.write_buffer(&self.inputs, 0, bytemuck::cast_slice(&widened));
+        Ok(())
+    }
+
+    /// Segments in the batch.
+    pub fn segment_count(&self) -> u32 {
+        self.segments
+    }
+}
