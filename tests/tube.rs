@@ -12,7 +12,6 @@ fn mesh(curve: &Curve, tube: TubeOptions, samples: u32) -> TubeMesh {
     tube::tessellate(&curve.batch(), &options, &tube.with_along(Along::SegmentU)).unwrap()
 }
 
-
 #[test]
 fn ring_vertices_lie_at_distance_r_from_the_curve() {
     let curve = helix();
@@ -102,7 +101,6 @@ fn a_closed_tubes_seam_vertices_coincide_and_turn_smoothly() {
     // step would turn by that much, which the check above catches.
     assert_eq!(m.triangle_count(), (rings.len() - 1) * 10 * 2);
 }
-
 
 #[test]
 fn capped_tubes_are_watertight_and_wound_outward() {

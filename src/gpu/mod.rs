@@ -36,8 +36,8 @@ pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
 pub use stroke_draw::{StrokeCanvas, StrokeRenderer, stroke_vertex_buffer_layout};
 pub use stroke_mesh::{GpuStroker, PreparedStroke, STROKE_SOURCE};
 pub use stroke_output::{GpuStrokeMesh, StrokeStatus};
-pub use tube_mesh::{PreparedTube, TUBE_SOURCE};
-pub use tube_output::{GpuTubeMesh, TubeStatus, TubeVertex, tube_vertex_buffer_layout};
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
 };
+pub use tube_mesh::{PreparedTube, TUBE_SOURCE};
+pub use tube_output::{GpuTubeMesh, TubeStatus, TubeVertex, tube_vertex_buffer_layout};

@@ -41,7 +41,9 @@
 use crate::error::{Error, Result};
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module};
+use crate::gpu::pipeline::{
+    READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
+};
 use crate::gpu::tessellator::Tessellator;
 use crate::gpu::tube_output::{DRAW_BYTES, GpuTubeMesh};
 use crate::layout::{Layout, window_starts};
@@ -339,7 +341,9 @@ fn tables(
     }
     let samples = layout.point_count() as u64;
     let segments = records.len() as u64;
-    let words = |v: u64| u32::try_from(v).map_err(|_| Error::GpuTubeLimit { what: "table words", count: v, max: u64::from(u32::MAX) });
+    let words = |v: u64| {
+        u32::try_from(v).map_err(|_| Error::GpuTubeLimit { what: "table words", count: v, max: u64::from(u32::MAX) })
+    };
     let params = TubeParams {
         radius: tube.radius,
         radial,
@@ -394,8 +398,10 @@ fn binding(binding: u32, buffer: &wgpu::Buffer, size: u64) -> wgpu::BindGroupEnt
 impl PreparedTube {
     /// Records the tube passes into `encoder` (one compute pass); submitting is the caller's.
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
-        let mut pass = encoder
-            .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("cardinal-tess tube"), timestamp_writes: None });
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("cardinal-tess tube"),
+            timestamp_writes: None,
+        });
         self.record_in_pass(&mut pass);
     }
 

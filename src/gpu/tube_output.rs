@@ -95,7 +95,12 @@ impl GpuTubeMesh {
         }
         scoped(device, Probe::Always, || {
             let buffer = |label, size, usage| {
-                device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size, usage, mapped_at_creation: false })
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(label),
+                    size,
+                    usage,
+                    mapped_at_creation: false,
+                })
             };
             Ok(GpuTubeMesh {
                 vertices: buffer("cardinal-tess tube vertices", vertex_bytes, U::STORAGE | U::VERTEX | U::COPY_SRC),
@@ -139,8 +144,12 @@ impl GpuTubeMesh {
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, TubeStatus)> {
         let status = self.read_status(device, queue)?;
-        let vertices: Vec<TubeVertex> =
-            read_prefix(device, queue, &self.vertices, u64::from(status.vertices_drawn) * size_of::<TubeVertex>() as u64)?;
+        let vertices: Vec<TubeVertex> = read_prefix(
+            device,
+            queue,
+            &self.vertices,
+            u64::from(status.vertices_drawn) * size_of::<TubeVertex>() as u64,
+        )?;
         let indices: Vec<u32> = read_prefix(device, queue, &self.indices, u64::from(status.indices_drawn) * 4)?;
         let mesh = TubeMesh {
             positions: vertices.iter().map(|v| v.position).collect(),
