@@ -355,6 +355,10 @@ fn bench_writes_json_and_svg() {
         "{text}"
     );
     assert_eq!(text.matches("\"stroke_cpu_1t_s\": ").count(), 1, "{text}");
+    // The tube section: likewise its first batch.
+    assert!(out.contains("tubes: 3D random walks") && text.contains("\"tubes\": ["), "{text}");
+    assert_eq!(text.matches("\"tube_cpu_s\": ").count(), 1, "{text}");
+    assert_eq!(text.matches("{\"curves\": 100, ").count(), 2, "the stroke and tube rows of 100 curves: {text}");
     let picture = std::fs::read_to_string(&svg).unwrap();
     assert!(picture.starts_with("<svg") && picture.contains("fill all cores (limit)"));
     assert!(picture.matches("<polyline").count() >= 8, "a line per path and panel");

@@ -1,6 +1,7 @@
 //! `cardinal-tess bench`: GPU against CPU on this machine, against the limit of filling the same
 //! bytes in host memory; then tolerance mode against uniform mode at the same bound (the
-//! `adaptive` module); then stroke mesh vertices/s on the GPU and the CPU (the `stroke` module).
+//! `adaptive` module); then stroke mesh vertices/s on the GPU and the CPU (the `stroke` module)
+//! and tube mesh vertices/s (the `tube` module).
 //! Seconds per run are medians of several runs after a warm-up.
 
 use crate::cli::stdout::say;
@@ -16,6 +17,7 @@ use crate::cli::output_file;
 
 mod adaptive;
 mod stroke;
+mod tube;
 
 /// Output points the matrix aims at (each case rounds to whole curves of 129 points).
 const SIZES: [usize; 6] = [1_000, 10_000, 100_000, 1_000_000, 4_000_000, 16_000_000];
@@ -319,8 +321,10 @@ pub fn run(args: Args) -> Result<(), String> {
     }
     let adaptive = adaptive::run(args.max_points, gpu.as_mut())?;
     let strokes = stroke::run(args.max_points, gpu.as_mut())?;
+    let tubes = tube::run(args.max_points, gpu.as_mut())?;
     if let Some(path) = &args.json {
-        output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, &adaptive, &strokes, w))?;
+        let sections = Sections { adaptive: &adaptive, strokes: &strokes, tubes: &tubes };
+        output_file::write_atomically(path, |w| write_json(&adapter, cores, &cases, &sections, w))?;
         say!("wrote {}", path.display())?;
     }
     if let Some(path) = &args.svg {
@@ -330,25 +334,33 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
+/// The sections after the matrix, for the JSON.
+struct Sections<'a> {
+    adaptive: &'a [adaptive::Row],
+    strokes: &'a [stroke::Row],
+    tubes: &'a [tube::Row],
+}
+
 /// The JSON of a run: `{"adapter": .., "cores": .., "cases": [..], "adaptive": [..],
-/// "adaptive_targets": {..}, "strokes": [..]}`, through serde_json.
+/// "adaptive_targets": {..}, "strokes": [..], "tubes": [..]}`, through serde_json.
 fn write_json(
     adapter: &str,
     cores: usize,
     cases: &[Case],
-    adaptive: &[adaptive::Row],
-    strokes: &[stroke::Row],
+    sections: &Sections<'_>,
     out: &mut dyn Write,
 ) -> std::io::Result<()> {
+    let Sections { adaptive, strokes, tubes } = sections;
     use serde::ser::{SerializeStruct, Serializer};
     let mut serializer = serde_json::Serializer::with_formatter(&mut *out, OneCasePerLine);
-    let mut report = serializer.serialize_struct("Report", 6)?;
+    let mut report = serializer.serialize_struct("Report", 7)?;
     report.serialize_field("adapter", adapter)?;
     report.serialize_field("cores", &cores)?;
     report.serialize_field("cases", cases)?;
     report.serialize_field("adaptive", adaptive)?;
     report.serialize_field("adaptive_targets", &adaptive::Targets::of(adaptive))?;
     report.serialize_field("strokes", strokes)?;
+    report.serialize_field("tubes", tubes)?;
     report.end()?;
     writeln!(out)
 }

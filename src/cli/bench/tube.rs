@@ -1,0 +1,120 @@
+//! The tube section of `cardinal-tess bench` (issue 14): tube mesh vertices per second on the GPU
+//! (Tessellator::prepare_tube's record: a whole record, submit to done, and its compute pass's
+//! kernel time) and the CPU (tube::tessellate_into: the centre line on all cores, the sweep on
+//! one thread), from the same control points into a reused output. The plain Frenet sweep
+//! (three.js's way) is compared in `cargo bench --bench tube`.
+
+use std::time::Instant;
+
+use cardinal_tess::gpu::GpuTubeMesh;
+use cardinal_tess::tube::{self, TubeMesh, TubeOptions};
+use cardinal_tess::{Dims, TessellateOptions};
+
+use super::adaptive::random_walks;
+use super::{Gpu, KernelTimer, median, timed};
+use crate::cli::stdout::say;
+
+/// Random-walk 3D batches (curves of WALK_POINTS points); the first is always timed, the rest
+/// when their mesh's vertices fit `--max-points` (the quick CI run stays quick).
+const CURVES: [usize; 3] = [100, 1000, 4000];
+const WALK_POINTS: usize = 40;
+const SAMPLES: u32 = 8;
+const SEED: u64 = 0x9e37_79b9_7f4a_7c15;
+const TUBE: TubeOptions = TubeOptions::DEFAULT.with_radius(0.05).with_radial_segments(16);
+
+/// One timed batch.
+pub(super) struct Row {
+    curves: usize,
+    vertices: usize,
+    triangles: usize,
+    gpu_record_s: Option<f64>,
+    gpu_kernel_s: Option<f64>,
+    cpu_s: f64,
+}
+
+impl serde::Serialize for Row {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut row = serializer.serialize_struct("TubeRow", 6)?;
+        row.serialize_field("curves", &self.curves)?;
+        row.serialize_field("vertices", &self.vertices)?;
+        row.serialize_field("triangles", &self.triangles)?;
+        row.serialize_field("tube_gpu_record_s", &self.gpu_record_s)?;
+        row.serialize_field("tube_gpu_kernel_s", &self.gpu_kernel_s)?;
+        row.serialize_field("tube_cpu_s", &self.cpu_s)?;
+        row.end()
+    }
+}
+
+fn rate(vertices: usize, seconds: Option<f64>) -> String {
+    seconds.map_or("-".to_string(), |s| format!("{:.1}", vertices as f64 / s / 1e6))
+}
+
+/// Runs the section; returns its rows for the JSON.
+pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Row>, String> {
+    let err = |e: cardinal_tess::Error| e.to_string();
+    say!(
+        "tubes: 3D random walks of {WALK_POINTS} points, {SAMPLES} samples a segment, radius 0.05, 16 radial, no caps; \
+         M vertices/s (GPU: a whole record, submit to done, and its kernel; CPU: tube::tessellate_into)"
+    )?;
+    say!(
+        "{:>7} {:>10} {:>10} {:>12} {:>12} {:>12}",
+        "curves",
+        "vertices",
+        "triangles",
+        "GPU record",
+        "GPU kernel",
+        "CPU"
+    )?;
+    let options = TessellateOptions::DEFAULT.with_samples(SAMPLES);
+    let mut rows = Vec::new();
+    for (i, curves) in CURVES.into_iter().enumerate() {
+        let batch = random_walks(Dims::D3, curves, WALK_POINTS, SEED);
+        let mut mesh = TubeMesh::new();
+        tube::tessellate_into(&batch, &options, &TUBE, &mut mesh).map_err(err)?;
+        let (vertices, indices) = (mesh.vertex_count(), mesh.indices.len());
+        if i > 0 && vertices > max_points {
+            say!("{curves:>7} {vertices:>10} not timed (vertices over --max-points), nor the larger")?;
+            break;
+        }
+        let cpu_s = median(|| Ok(timed(|| tube::tessellate_into(&batch, &options, &TUBE, &mut mesh))))?;
+        let (mut gpu_record_s, mut gpu_kernel_s) = (None, None);
+        if let Some(Gpu { context, tessellator, .. }) = gpu.as_deref_mut() {
+            let (device, queue) = (context.device(), context.queue());
+            let output = GpuTubeMesh::new(device, vertices as u32, indices as u32).map_err(err)?;
+            let prepared = tessellator.prepare_tube(device, queue, &batch, &options, &TUBE, &output).map_err(err)?;
+            gpu_record_s = Some(median(|| {
+                let start = Instant::now();
+                let mut encoder = device.create_command_encoder(&Default::default());
+                prepared.record(&mut encoder);
+                queue.submit([encoder.finish()]);
+                device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
+                Ok(start.elapsed())
+            })?);
+            let timer = KernelTimer::new(device);
+            gpu_kernel_s = Some(median(|| {
+                timer.measure(context, |pass| {
+                    prepared.record_in_pass(pass);
+                    Ok(())
+                })
+            })?);
+            // The mesh it made is the CPU's size, all drawn (the timed work is the real one).
+            let status = output.read_status(device, queue).map_err(err)?;
+            if status.vertices_drawn as usize != vertices || status.indices_drawn as usize != indices {
+                return Err(format!("the GPU tube drew {} vertices, the CPU made {vertices}", status.vertices_drawn));
+            }
+        }
+        let row = Row { curves, vertices, triangles: indices / 3, gpu_record_s, gpu_kernel_s, cpu_s };
+        say!(
+            "{:>7} {:>10} {:>10} {:>12} {:>12} {:>12}",
+            row.curves,
+            row.vertices,
+            row.triangles,
+            rate(vertices, row.gpu_record_s),
+            rate(vertices, row.gpu_kernel_s),
+            rate(vertices, Some(row.cpu_s))
+        )?;
+        rows.push(row);
+    }
+    Ok(rows)
+}
