@@ -100,9 +100,13 @@ struct SegmentRecord {
 }
 
 fn segment_record(s: u32) -> SegmentRecord {
-    let a = inputs[params.segment_table + 2u * s];
-    let b = inputs[params.segment_table + 2u * s + 1u];
-    return SegmentRecord(a.x, a.y, a.z, a.w, b.x, b.y, b.z);
+    let w = record_words(params.segment_table, s);
+    return SegmentRecord(w[0].x, w[0].y, w[0].z, w[0].w, w[1].x, w[1].y, w[1].z);
+}
+
+// Record i of a table of two vec4 a record.
+fn record_words(table: u32, i: u32) -> array<vec4<u32>, 2> {
+    return array<vec4<u32>, 2>(inputs[table + 2u * i], inputs[table + 2u * i + 1u]);
 }
 
 struct CurveRecord {
@@ -116,9 +120,8 @@ struct CurveRecord {
 }
 
 fn curve_record(c: u32) -> CurveRecord {
-    let a = inputs[params.curve_table + 2u * c];
-    let b = inputs[params.curve_table + 2u * c + 1u];
-    return CurveRecord(a.x, a.y, a.z, a.w, b.x, b.y, b.z);
+    let w = record_words(params.curve_table, c);
+    return CurveRecord(w[0].x, w[0].y, w[0].z, w[0].w, w[1].x, w[1].y, w[1].z);
 }
 
 fn load_point(i: u32) -> vec4<f32> {
@@ -515,17 +518,38 @@ fn ring_normal(j: u32, f: Frame) -> vec3<f32> {
     return f.r * cs.x + cross(f.t, f.r) * cs.y;
 }
 
-// A ring of N + 1 vertices from `base`; the last repeats the first with around = 1.
-fn put_ring(base: u32, f: Frame) {
+// A ring of N + 1 vertices from `base`, its normals the tube's turned by phi towards `outward`
+// (cos, sin given; 1, 0 on the tube itself); the last repeats the first with around = 1.
+fn put_ring(base: u32, f: Frame, cp: f32, sp: f32, outward: vec3<f32>, v: f32) {
     let n = params.radial;
     for (var j = 0u; j < n; j++) {
-        let normal = ring_normal(j, f);
-        put_vertex(base + j, f.x + normal * params.radius, normal, vec2<f32>(f32(j) / f32(n), f.v));
+        let normal = ring_normal(j, f) * cp + outward * sp;
+        put_vertex(base + j, f.x + normal * params.radius, normal, vec2<f32>(f32(j) / f32(n), v));
     }
     let first = vertices[2u * base];
     let second = vertices[2u * base + 1u];
     vertices[2u * (base + n)] = first;
-    vertices[2u * (base + n) + 1u] = vec4<f32>(second.xy, 1.0, f.v);
+    vertices[2u * (base + n) + 1u] = vec4<f32>(second.xy, 1.0, v);
+}
+
+// Triangles fanning from `hub` to ring `ring` from index `at`: (hub, b, a) at the start cap,
+// (hub, a, b) at the end (a disc's centre comes first), or (b, a, hub), (a, b, hub) (a pole last).
+fn put_fan(at: u32, hub: u32, ring: u32, at_end: bool, hub_first: bool) {
+    for (var j = 0u; j < params.radial; j++) {
+        let o = at + 3u * j;
+        let a = ring + j;
+        let b = ring + j + 1u;
+        var tri = vec3<u32>(b, a, hub);
+        if at_end {
+            tri = vec3<u32>(a, b, hub);
+        }
+        if hub_first {
+            tri = vec3<u32>(hub, tri.x, tri.y);
+        }
+        indices[o] = tri.x;
+        indices[o + 1u] = tri.y;
+        indices[o + 2u] = tri.z;
+    }
 }
 
 // Two triangles per quad between ring a and the next ring b along +t, from index `at`.
@@ -562,87 +586,71 @@ fn write_rings(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     let rings = curve.samples + (curve.flags & CLOSED);
     let k = i - curve.first_sample;
     let base = curve.vertex_base + k * ring;
-    put_ring(base, frame_at(i, curve, g.curve));
+    let f = frame_at(i, curve, g.curve);
+    put_ring(base, f, 1.0, 0.0, vec3<f32>(0.0), f.v);
     if k + 1u < rings {
         put_quads(curve.index_base + k * 6u * params.radial, base, base + ring);
     }
 }
 
-// Jobs per curve in write_ends: 1 (a closed curve's seam), 2 flat caps, 2 * latitudes round.
-fn put_flat_cap(curve: CurveRecord, c: u32, at_end: bool) {
-    let ring = params.radial + 1u;
-    let n = params.radial;
-    let last = curve.samples - 1u;
-    var sample = curve.first_sample;
-    var ring_start = curve.vertex_base;
-    var vertex = curve.vertex_base + curve.samples * ring;
-    var index = curve.index_base + last * 6u * n;
-    if at_end {
-        sample += last;
-        ring_start += last * ring;
-        vertex += ring + 1u;
-        index += 3u * n;
-    }
-    let f = frame_at(sample, curve, c);
-    let outward = select(-f.t, f.t, at_end);
-    put_vertex(vertex, f.x, outward, vec2<f32>(0.5, f.v));
-    for (var j = 0u; j <= n; j++) {
-        let p = vertices[2u * (ring_start + j)];
-        let q = vertices[2u * (ring_start + j) + 1u];
-        put_vertex(vertex + 1u + j, p.xyz, outward, q.zw);
-    }
-    for (var j = 0u; j < n; j++) {
-        let o = index + 3u * j;
-        let a = vertex + 1u + j;
-        let b = vertex + 2u + j;
-        indices[o] = vertex;
-        indices[o + 1u] = select(b, a, at_end);
-        indices[o + 2u] = select(a, b, at_end);
-    }
+// Where an open curve's cap goes: its end sample, the tube's ring there, the cap's first vertex
+// and first index (caps of `cap_vertices` and `cap_indices` each, the start cap's first).
+struct CapPlace {
+    sample: u32,
+    ring_start: u32,
+    vertex: u32,
+    index: u32,
 }
 
-// Latitude ring k (1..m - 1) of a round cap, or its pole (k = m).
+fn cap_place(curve: CurveRecord, at_end: bool, cap_vertices: u32, cap_indices: u32) -> CapPlace {
+    let ring = params.radial + 1u;
+    let last = curve.samples - 1u;
+    let place = CapPlace(curve.first_sample, curve.vertex_base, curve.vertex_base + curve.samples * ring,
+        curve.index_base + last * 6u * params.radial);
+    if !at_end {
+        return place;
+    }
+    return CapPlace(place.sample + last, place.ring_start + last * ring, place.vertex + cap_vertices,
+        place.index + cap_indices);
+}
+
+// A disc: a centre vertex and the end ring's positions again, the outward tangent as normal.
+fn put_flat_cap(curve: CurveRecord, c: u32, at_end: bool) {
+    let n = params.radial;
+    let place = cap_place(curve, at_end, n + 2u, 3u * n);
+    let f = frame_at(place.sample, curve, c);
+    let outward = select(-f.t, f.t, at_end);
+    put_vertex(place.vertex, f.x, outward, vec2<f32>(0.5, f.v));
+    for (var j = 0u; j <= n; j++) {
+        let p = vertices[2u * (place.ring_start + j)];
+        let q = vertices[2u * (place.ring_start + j) + 1u];
+        put_vertex(place.vertex + 1u + j, p.xyz, outward, q.zw);
+    }
+    put_fan(place.index, place.vertex, place.vertex + 1u, at_end, true);
+}
+
+// Latitude ring k (1..m - 1) of a round cap and the quads to the ring before, or its pole
+// (k = m) and the triangles to the last latitude ring.
 fn put_round_cap(curve: CurveRecord, c: u32, at_end: bool, k: u32) {
     let ring = params.radial + 1u;
     let n = params.radial;
     let m = params.latitudes;
-    let last = curve.samples - 1u;
-    let cap_vertices = (m - 1u) * ring + 1u;
-    let cap_indices = (m - 1u) * 6u * n + 3u * n;
-    var sample = curve.first_sample;
-    var ring_start = curve.vertex_base;
-    var vertex = curve.vertex_base + curve.samples * ring;
-    var index = curve.index_base + last * 6u * n;
-    if at_end {
-        sample += last;
-        ring_start += last * ring;
-        vertex += cap_vertices;
-        index += cap_indices;
-    }
-    let f = frame_at(sample, curve, c);
+    let place = cap_place(curve, at_end, (m - 1u) * ring + 1u, (m - 1u) * 6u * n + 3u * n);
+    let f = frame_at(place.sample, curve, c);
     let outward = select(-f.t, f.t, at_end);
     let phi = (1.5707963267948966 / f32(m)) * f32(k);
     var v = f.v;
     if params.along == 0u {
         v = select(f.v - params.radius * phi, f.v + params.radius * phi, at_end);
     }
-    var previous = ring_start;
+    var previous = place.ring_start;
     if k > 1u {
-        previous = vertex + (k - 2u) * ring;
+        previous = place.vertex + (k - 2u) * ring;
     }
-    let start = vertex + (k - 1u) * ring;
-    let at = index + (k - 1u) * 6u * n;
+    let start = place.vertex + (k - 1u) * ring;
+    let at = place.index + (k - 1u) * 6u * n;
     if k < m {
-        let cp = cos(phi);
-        let sp = sin(phi);
-        for (var j = 0u; j < n; j++) {
-            let normal = ring_normal(j, f) * cp + outward * sp;
-            put_vertex(start + j, f.x + normal * params.radius, normal, vec2<f32>(f32(j) / f32(n), v));
-        }
-        let first = vertices[2u * start];
-        let second = vertices[2u * start + 1u];
-        vertices[2u * (start + n)] = first;
-        vertices[2u * (start + n) + 1u] = vec4<f32>(second.xy, 1.0, v);
+        put_ring(start, f, cos(phi), sin(phi), outward, v);
         if at_end {
             put_quads(at, previous, start);
         } else {
@@ -650,17 +658,8 @@ fn put_round_cap(curve: CurveRecord, c: u32, at_end: bool, k: u32) {
         }
         return;
     }
-    // The pole: k = m, after m - 1 latitude rings.
-    let pole = start;
-    put_vertex(pole, f.x + outward * params.radius, outward, vec2<f32>(0.5, v));
-    for (var j = 0u; j < n; j++) {
-        let o = at + 3u * j;
-        let a = previous + j;
-        let b = previous + j + 1u;
-        indices[o] = select(b, a, at_end);
-        indices[o + 1u] = select(a, b, at_end);
-        indices[o + 2u] = pole;
-    }
+    put_vertex(start, f.x + outward * params.radius, outward, vec2<f32>(0.5, v));
+    put_fan(at, start, previous, at_end, false);
 }
 
 // Pass 9: the dispatch's y is the job.

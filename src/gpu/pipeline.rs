@@ -232,11 +232,22 @@ pub fn bind_group(
     layout: &wgpu::BindGroupLayout,
     buffers: &[(&wgpu::Buffer, u64, u64)],
 ) -> wgpu::BindGroup {
+    let numbered: Vec<_> =
+        buffers.iter().enumerate().map(|(i, &(b, offset, size))| (i as u32, b, offset, size)).collect();
+    bind_group_at(device, label, layout, &numbered)
+}
+
+/// A bind group over `(binding, buffer, offset, size)`s: bindings numbered as the layout's.
+pub(crate) fn bind_group_at(
+    device: &wgpu::Device,
+    label: &str,
+    layout: &wgpu::BindGroupLayout,
+    buffers: &[(u32, &wgpu::Buffer, u64, u64)],
+) -> wgpu::BindGroup {
     let entries: Vec<wgpu::BindGroupEntry> = buffers
         .iter()
-        .enumerate()
-        .map(|(i, &(buffer, offset, size))| wgpu::BindGroupEntry {
-            binding: i as u32,
+        .map(|&(binding, buffer, offset, size)| wgpu::BindGroupEntry {
+            binding,
             resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                 buffer,
                 offset,
@@ -245,4 +256,13 @@ pub fn bind_group(
         })
         .collect();
     device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout, entries: &entries })
+}
+
+/// A compute bind group layout of `entries`.
+pub(crate) fn bind_group_layout(
+    device: &wgpu::Device,
+    label: &str,
+    entries: &[wgpu::BindGroupLayoutEntry],
+) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
 }

@@ -41,11 +41,13 @@
 use crate::error::{Error, Result};
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::mesh_buffers::DRAW_BYTES;
 use crate::gpu::pipeline::{
-    READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
+    READ, READ_WRITE, UNIFORM, bind_group, bind_group_at, bind_group_layout, compute_pipeline, entry, pipeline_layout,
+    wgsl_module,
 };
 use crate::gpu::tessellator::Tessellator;
-use crate::gpu::tube_output::{DRAW_BYTES, GpuTubeMesh};
+use crate::gpu::tube_output::GpuTubeMesh;
 use crate::layout::{Layout, window_starts};
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::tube::{Along, TubeCap, TubeOptions};
@@ -105,9 +107,7 @@ pub(crate) struct TubePipelines {
 impl TubePipelines {
     pub(crate) fn new(device: &wgpu::Device) -> Result<Self> {
         scoped(device, Probe::Always, || {
-            let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| {
-                device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some(label), entries })
-            };
+            let layout = |label, entries: &[wgpu::BindGroupLayoutEntry]| bind_group_layout(device, label, entries);
             // Four storage buffers a stage at most: the status passes bind the draw buffer
             // instead of the mesh.
             let main_layout = layout(
@@ -225,20 +225,21 @@ impl Tessellator {
                     (&uniforms, 0, params_bytes),
                     (&inputs, 0, inputs.size()),
                     (&work, 0, work.size()),
-                    (&output.vertices, 0, output.vertices.size()),
-                    (&output.indices, 0, output.indices.size()),
+                    (&output.buffers.vertices, 0, output.buffers.vertices.size()),
+                    (&output.buffers.indices, 0, output.buffers.indices.size()),
                 ],
             );
-            let status = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("cardinal-tess tube status"),
-                layout: &pipelines.status_layout,
-                entries: &[
-                    binding(0, &uniforms, params_bytes),
-                    binding(1, &inputs, inputs.size()),
-                    binding(2, &work, work.size()),
-                    binding(5, &output.draw, DRAW_BYTES),
+            let status = bind_group_at(
+                device,
+                "cardinal-tess tube status",
+                &pipelines.status_layout,
+                &[
+                    (0, &uniforms, 0, params_bytes),
+                    (1, &inputs, 0, inputs.size()),
+                    (2, &work, 0, work.size()),
+                    (5, &output.buffers.draw, 0, DRAW_BYTES),
                 ],
-            });
+            );
             let curve_groups = dispatch_size(curves, 1);
             Ok(PreparedTube {
                 pipelines: pipelines.pipelines.clone(),
@@ -382,17 +383,6 @@ fn tables(
 /// A window point of `d` coordinates as four f32 bit patterns (zeros after the last).
 fn widen(p: &[f32]) -> [u32; 4] {
     std::array::from_fn(|i| p.get(i).map_or(0, |v| v.to_bits()))
-}
-
-fn binding(binding: u32, buffer: &wgpu::Buffer, size: u64) -> wgpu::BindGroupEntry<'_> {
-    wgpu::BindGroupEntry {
-        binding,
-        resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-            buffer,
-            offset: 0,
-            size: wgpu::BufferSize::new(size),
-        }),
-    }
 }
 
 impl PreparedTube {

@@ -1,0 +1,90 @@
+//! The buffers of a GPU-made indexed mesh (vertex, index, indirect draw with a status after the
+//! arguments) with fixed capacities, and drawing and reading them: what the GPU mesh outputs
+//! share.
+
+use crate::error::{Error, Result};
+use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::readback::read_prefix;
+
+/// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
+pub(crate) const DRAW_BYTES: u64 = 64;
+/// Where the status (eight u32) is in the draw buffer.
+pub(crate) const STATUS_OFFSET: u64 = 32;
+
+/// Vertex, index and draw buffers; nothing is written past the capacities.
+#[derive(Debug)]
+pub(crate) struct MeshBuffers {
+    pub(crate) vertices: wgpu::Buffer,
+    pub(crate) indices: wgpu::Buffer,
+    pub(crate) draw: wgpu::Buffer,
+    pub(crate) vertex_capacity: u32,
+    pub(crate) index_capacity: u32,
+}
+
+impl MeshBuffers {
+    /// Buffers named `what` for up to `vertex_capacity` vertices of `vertex_bytes` and
+    /// `index_capacity` indices (each at least 1); `too_large(part, bytes, max)` is the error
+    /// for a part past one storage binding.
+    pub(crate) fn new(
+        device: &wgpu::Device,
+        what: &str,
+        vertex_bytes: u64,
+        (vertex_capacity, index_capacity): (u32, u32),
+        too_large: fn(&'static str, u64, u64) -> Error,
+    ) -> Result<Self> {
+        use wgpu::BufferUsages as U;
+        let (vertex_capacity, index_capacity) = (vertex_capacity.max(1), index_capacity.max(1));
+        let max = device.limits().max_storage_buffer_binding_size;
+        let vertex_size = u64::from(vertex_capacity) * vertex_bytes;
+        let index_size = u64::from(index_capacity) * 4;
+        for (part, bytes) in [("vertices", vertex_size), ("indices", index_size)] {
+            if bytes > max {
+                return Err(too_large(part, bytes, max));
+            }
+        }
+        scoped(device, Probe::Always, || {
+            let buffer = |part: &str, size, usage| {
+                device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some(&format!("cardinal-tess {what} {part}")),
+                    size,
+                    usage,
+                    mapped_at_creation: false,
+                })
+            };
+            Ok(MeshBuffers {
+                vertices: buffer("vertices", vertex_size, U::STORAGE | U::VERTEX | U::COPY_SRC),
+                indices: buffer("indices", index_size, U::STORAGE | U::INDEX | U::COPY_SRC),
+                draw: buffer("draw", DRAW_BYTES, U::STORAGE | U::INDIRECT | U::COPY_SRC),
+                vertex_capacity,
+                index_capacity,
+            })
+        })
+    }
+
+    /// Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect.
+    pub(crate) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
+        pass.set_vertex_buffer(slot, self.vertices.slice(..));
+        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
+        pass.draw_indexed_indirect(&self.draw, 0);
+    }
+
+    /// The eight status words (blocking).
+    pub(crate) fn read_status_words(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<[u32; 8]> {
+        let words: Vec<u32> = read_prefix(device, queue, &self.draw, DRAW_BYTES)?;
+        let status = &words[(STATUS_OFFSET / 4) as usize..];
+        Ok(std::array::from_fn(|i| status[i]))
+    }
+
+    /// The first `vertices` vertices (of `T`) and `indices` indices (blocking).
+    pub(crate) fn read<T: bytemuck::Pod>(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        vertices: u32,
+        indices: u32,
+    ) -> Result<(Vec<T>, Vec<u32>)> {
+        let vertex_bytes = u64::from(vertices) * size_of::<T>() as u64;
+        let vertices = read_prefix(device, queue, &self.vertices, vertex_bytes)?;
+        Ok((vertices, read_prefix(device, queue, &self.indices, u64::from(indices) * 4)?))
+    }
+}
