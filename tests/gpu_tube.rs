@@ -382,10 +382,23 @@ fn moved_points_give_the_cpus_mesh_of_the_moved_batch() {
     }
     let wrong = prepared.update_points(queue, &batch.coords()[1..]).unwrap_err();
     assert!(matches!(wrong, Error::CoordinateCountChanged { .. }), "{wrong}");
-    // Tolerance mode's counts are the host's: moving its points is refused.
+    // Tolerance mode's counts are the host's: points that keep them move, others are refused.
     let fine = tube.with_tolerance(0.01);
+    let cpu = tube::tessellate(&batch, &options, &fine).unwrap();
+    let output = GpuTubeMesh::new(device, cpu.vertex_count() as u32, cpu.indices.len() as u32).unwrap();
     let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &fine, &output).unwrap();
-    assert!(matches!(prepared.update_points(queue, batch.coords()), Err(Error::OutputMismatch(_))));
+    let mut shifted = batch.clone();
+    let coords: Vec<f32> = batch.coords().iter().map(|v| v + 0.5).collect();
+    shifted.set_coords(&coords).unwrap();
+    prepared.update_points(queue, &coords).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    prepared.record(&mut encoder);
+    queue.submit([encoder.finish()]);
+    let (mesh, _) = output.read(device, queue).unwrap();
+    let expected = tube::tessellate(&shifted, &options, &fine).unwrap();
+    assert_same_mesh(&mesh, &expected, scale(&shifted, &fine), "a shifted tolerance-mode batch");
+    let stretched: Vec<f32> = batch.coords().iter().map(|v| v * 3.0).collect();
+    assert!(matches!(prepared.update_points(queue, &stretched), Err(Error::OutputMismatch(_))));
 }
 
 #[test]

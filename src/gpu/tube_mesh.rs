@@ -36,7 +36,8 @@
 //! [`MAX_SEGMENT_SAMPLES`] samples a segment and [`MAX_CURVE_SEGMENTS`] segments a curve
 //! ([`Error::GpuTubeLimit`]): invocations walk a segment's samples or a curve's segments whole,
 //! and lavapipe ends an invocation after 65535 loop iterations. In tolerance mode the counts are
-//! the host's, so [`PreparedTube::update_points`] refuses (prepare again instead).
+//! the host's: [`PreparedTube::update_points`] makes them again for the moved points and takes
+//! the points only where they are unchanged (else prepare again).
 
 use crate::error::{Error, Result};
 use crate::gpu::chunks::dispatch_size;
@@ -156,9 +157,19 @@ pub struct PreparedTube {
     ends: Vec<Ends>,
     window_starts: Vec<usize>,
     dims: usize,
-    host_counts: bool,
+    /// Tolerance mode: the batch, its centre-line options and the host's counts, to tell
+    /// whether moved points keep them.
+    host_counts: Option<Box<HostCounts>>,
     // Kept alive with the bind groups.
     _buffers: [wgpu::Buffer; 2],
+}
+
+/// What a tolerance-mode batch's counts were made from.
+#[derive(Debug)]
+struct HostCounts {
+    batch: CurveBatch,
+    centre: TessellateOptions,
+    counts: Vec<u32>,
 }
 
 /// The host tables of a batch: inputs (windows, records, ring table) and the sizes.
@@ -255,7 +266,9 @@ impl Tessellator {
                 ends: batch.ends().to_vec(),
                 window_starts: window_starts(batch.offsets(), batch.ends()),
                 dims: batch.dims().count(),
-                host_counts: centre.tolerance.is_some(),
+                host_counts: layout
+                    .segment_samples()
+                    .map(|counts| Box::new(HostCounts { batch: batch.clone(), centre, counts: counts.to_vec() })),
                 _buffers: [uniforms, work],
             })
         })
@@ -422,11 +435,17 @@ impl PreparedTube {
 
     /// Moves the control points (the same curves, sizes and dimension; `coords` as
     /// [`CurveBatch::coords`] holds them): writes only the window points, through `queue`.
-    /// In tolerance mode the sample counts were the host's for the old points:
-    /// [`Error::OutputMismatch`] (prepare again).
+    /// In tolerance mode the sample counts are the host's: the moved points' are made again, and
+    /// where a segment's differs from the prepared one it is [`Error::OutputMismatch`] (prepare
+    /// again: the mesh's layout changes).
     pub fn update_points(&self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
-        if self.host_counts {
-            return Err(Error::OutputMismatch("its sample counts were made on the host for other points"));
+        if let Some(host) = &self.host_counts {
+            let mut moved = host.batch.clone();
+            moved.set_coords(coords)?;
+            let t = host.centre.tolerance.expect("tolerance mode");
+            if crate::cpu::tolerance::segment_counts(&moved, &host.centre, t).0 != host.counts {
+                return Err(Error::OutputMismatch("the moved points need other sample counts: prepare the tube again"));
+            }
         }
         let held = self.offsets.last().copied().unwrap_or(0) * self.dims;
         crate::spline::check_moved(&self.offsets, self.dims, held, coords)?;
