@@ -423,3 +423,12 @@ fn bad_input_is_a_clear_error() {
     let long = CurveBatch::from_curves([walk(90, 16_400, 1.0)], Ends::Reflect).unwrap();
     assert!(matches!(prepare(&long, &options.with_samples(1), &tube), Err(Error::GpuTubeLimit { .. })));
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn an_empty_batch_draws_nothing() {
+    drop(common::gpu());
+    let (mesh, status) = gpu_mesh(&CurveBatch::new(cardinal_tess::Dims::D3), &TessellateOptions::DEFAULT, &TubeOptions::DEFAULT, None);
+    assert!(mesh.is_empty() && mesh.indices.is_empty());
+    assert_eq!(status, TubeStatus::default());
+}

@@ -15,10 +15,11 @@ use super::{Gpu, KernelTimer, median, timed};
 use crate::cli::stdout::say;
 
 /// Random-walk 3D batches (curves of WALK_POINTS points); the first is always timed, the rest
-/// when their mesh's vertices fit `--max-points` (the quick CI run stays quick).
-const CURVES: [usize; 3] = [100, 1000, 4000];
+/// when their mesh's vertices fit `--max-points` (the quick CI run stays quick) and the GPU's
+/// storage binding (lavapipe's 128 MiB holds 4 million vertices).
+const CURVES: [usize; 3] = [100, 1000, 10_000];
 const WALK_POINTS: usize = 40;
-const SAMPLES: u32 = 8;
+const SAMPLES: u32 = 4;
 const SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 const TUBE: TubeOptions = TubeOptions::DEFAULT.with_radius(0.05).with_radial_segments(16);
 
@@ -81,7 +82,13 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Ro
         let (mut gpu_record_s, mut gpu_kernel_s) = (None, None);
         if let Some(Gpu { context, tessellator, .. }) = gpu.as_deref_mut() {
             let (device, queue) = (context.device(), context.queue());
-            let output = GpuTubeMesh::new(device, vertices as u32, indices as u32).map_err(err)?;
+            let output = match GpuTubeMesh::new(device, vertices as u32, indices as u32) {
+                Err(e @ cardinal_tess::Error::GpuTubeTooLarge { .. }) if i > 0 => {
+                    say!("{curves:>7} {vertices:>10} not timed ({e}), nor the larger")?;
+                    break;
+                }
+                output => output.map_err(err)?,
+            };
             let prepared = tessellator.prepare_tube(device, queue, &batch, &options, &TUBE, &output).map_err(err)?;
             gpu_record_s = Some(median(|| {
                 let start = Instant::now();
