@@ -513,23 +513,19 @@ fn around(j: u32) -> vec2<f32> {
     return bitcast<vec2<f32>>(inputs[params.around_table + j % params.radial].xy);
 }
 
-fn ring_normal(j: u32, f: Frame) -> vec3<f32> {
-    let cs = around(j);
-    return f.r * cs.x + cross(f.t, f.r) * cs.y;
-}
 
 // A ring of N + 1 vertices from `base`, its normals the tube's turned by phi towards `outward`
 // (cos, sin given; 1, 0 on the tube itself); the last repeats the first with around = 1.
 fn put_ring(base: u32, f: Frame, cp: f32, sp: f32, outward: vec3<f32>, v: f32) {
     let n = params.radial;
-    for (var j = 0u; j < n; j++) {
-        let normal = ring_normal(j, f) * cp + outward * sp;
-        put_vertex(base + j, f.x + normal * params.radius, normal, vec2<f32>(f32(j) / f32(n), v));
+    let side = cross(f.t, f.r);
+    for (var j = 0u; j <= n; j++) {
+        // j = N repeats j = 0: the same arithmetic, so the same bits.
+        let cs = around(j);
+        let normal = (f.r * cs.x + side * cs.y) * cp + outward * sp;
+        let u = select(f32(j) / f32(n), 1.0, j == n);
+        put_vertex(base + j, f.x + normal * params.radius, normal, vec2<f32>(u, v));
     }
-    let first = vertices[2u * base];
-    let second = vertices[2u * base + 1u];
-    vertices[2u * (base + n)] = first;
-    vertices[2u * (base + n) + 1u] = vec4<f32>(second.xy, 1.0, v);
 }
 
 // Triangles fanning from `hub` to ring `ring` from index `at`: (hub, b, a) at the start cap,
