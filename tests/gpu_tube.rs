@@ -428,7 +428,8 @@ fn bad_input_is_a_clear_error() {
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn an_empty_batch_draws_nothing() {
     drop(common::gpu());
-    let (mesh, status) = gpu_mesh(&CurveBatch::new(cardinal_tess::Dims::D3), &TessellateOptions::DEFAULT, &TubeOptions::DEFAULT, None);
+    let (mesh, status) =
+        gpu_mesh(&CurveBatch::new(cardinal_tess::Dims::D3), &TessellateOptions::DEFAULT, &TubeOptions::DEFAULT, None);
     assert!(mesh.is_empty() && mesh.indices.is_empty());
     assert_eq!(status, TubeStatus::default());
 }

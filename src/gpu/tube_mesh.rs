@@ -5,7 +5,7 @@
 //! ## What runs where
 //!
 //! On the CPU, at prepare: the layout (samples per segment; in tolerance mode each segment's
-//! n_i by [`crate::cpu::tolerance`], the counts the CPU mesh uses), so every curve's vertex and
+//! n_i by the CPU's tolerance counts, the ones the CPU mesh uses), so every curve's vertex and
 //! index offsets, and the ring table (cos, sin of 2 pi j / N). On the GPU, at each record, one
 //! compute pass (shaders/tube_mesh.wgsl):
 //! 1. the centre line, a segment per invocation, from the window points with the f32 math of
@@ -30,7 +30,7 @@
 //! counts and indices; positions, normals and texture coordinates within f32 noise (the CPU
 //! runs its frames in f64, one sample after another; the GPU in f32, per segment and turned).
 //! A curve whose samples all coincide or whose tangents all vanish, which the CPU refuses, is
-//! reported in [`TubeStatus::first_degenerate`] and neither it nor the curves after it are drawn.
+//! reported in [`TubeStatus::first_degenerate`](crate::gpu::TubeStatus::first_degenerate) and neither it nor the curves after it are drawn.
 //!
 //! Limits: equal arc-length spacing is not on the GPU ([`Error::NotOnGpu`]); at most
 //! [`MAX_SEGMENT_SAMPLES`] samples a segment and [`MAX_CURVE_SEGMENTS`] segments a curve
