@@ -4,14 +4,15 @@
 // 1. clear_status: the degenerate-curve words of the status;
 // 2. sample_segments (a segment per invocation): centre-line positions and unit tangents (zero
 //    where dF/du vanishes), each segment's first and last non-zero tangent;
-// 3. curve_tangents (a curve per invocation, over its segments): the non-zero tangents before
-//    and after each segment (wrapping round closed curves); curves with no direction reported;
+// 3. find_tangents, tangents_before, tangents_after (a curve per invocation, over its segments
+//    in blocks): the non-zero tangents before and after each segment (wrapping round closed
+//    curves); curves with no direction reported;
 // 4. fix_tangents (a segment per invocation): a zero tangent takes the bisector of the nearest
 //    non-zero ones, as `unit_tangents` in src/tube/mesh.rs;
 // 5. segment_frames (a segment per invocation): double-reflection frames from
 //    perpendicular(t) at the segment's first sample, the angle by which the frame carried to the
 //    next segment's first sample is off that sample's perpendicular, chord lengths;
-// 6. curve_frames (a curve per invocation, over its segments): the prefix sums of those angles
+// 6. curve_frames (a curve per invocation, over its segments in blocks): the prefix sums of those angles
 //    and lengths (each segment's starting rotation and arc length), a closed curve's seam angle;
 // 7. finish_tube: the whole curves that fit the capacities (and come before the first
 //    degenerate one), the status and DrawIndexedIndirectArgs;
@@ -51,7 +52,8 @@ struct TubeParams {
     index_capacity: u32,
     // Centre-line samples of the batch.
     samples: u32,
-    _pad1: u32,
+    // Blocks of CURVE_BLOCK segments of the longest curve (at least 1).
+    blocks: u32,
     _pad2: u32,
 }
 
@@ -60,7 +62,8 @@ struct TubeParams {
 // (two vec4 each, one more for the totals) and the ring table (cos, sin of 2 pi j / N).
 @group(0) @binding(1) var<storage, read> inputs: array<vec4<u32>>;
 // Three vec4 per sample: (position, segment + u), (unit tangent, segment index), (frame, arc
-// from the segment's first sample); six per segment, one per curve, then the status copy.
+// from the segment's first sample); six per segment, CURVE_WORDS per curve, then the status
+// copy and the block walked.
 @group(0) @binding(2) var<storage, read_write> work: array<vec4<u32>>;
 // A vertex as two vec4: (position, normal.x), (normal.yz, texcoord).
 @group(0) @binding(3) var<storage, read_write> vertices: array<vec4<f32>>;
@@ -195,14 +198,25 @@ fn rmf_step(x0: vec3<f32>, t0: vec3<f32>, r0: vec3<f32>, x1: vec3<f32>, t1: vec3
     return r;
 }
 
-// r (perpendicular to t) turned by theta about t.
-fn rotate(r: vec3<f32>, t: vec3<f32>, theta: f32) -> vec3<f32> {
-    return r * cos(theta) + cross(t, r) * sin(theta);
+// Rotations about a tangent are unit complex numbers (cos, sin): summed as products, they keep
+// their rounding at f32's epsilon a step where an angle summed over thousands of segments grows
+// and loses bits.
+
+// r (perpendicular to t) turned by z = (cos, sin) about t.
+fn rotate(r: vec3<f32>, t: vec3<f32>, z: vec2<f32>) -> vec3<f32> {
+    return r * z.x + cross(t, r) * z.y;
 }
 
-// The signed angle from a to b about t (both perpendicular to t).
-fn angle_about(a: vec3<f32>, b: vec3<f32>, t: vec3<f32>) -> f32 {
-    return atan2(dot(t, cross(a, b)), dot(a, b));
+// The rotation about t from a to b (both unit and perpendicular to t).
+fn rotation_about(a: vec3<f32>, b: vec3<f32>, t: vec3<f32>) -> vec2<f32> {
+    let z = vec2<f32>(dot(a, b), dot(t, cross(a, b)));
+    return z / length(z);
+}
+
+// The product of two rotations, renormalized.
+fn compose(a: vec2<f32>, b: vec2<f32>) -> vec2<f32> {
+    let z = vec2<f32>(a.x * b.x - a.y * b.y, a.x * b.y + a.y * b.x);
+    return z / length(z);
 }
 
 @compute @workgroup_size(1)
@@ -259,63 +273,168 @@ fn has_tangent(v: vec4<f32>) -> bool {
     return bitcast<u32>(v.w) != NONE;
 }
 
-// Pass 3. Segment words 2 and 3: the non-zero tangent before and after the segment (w: 1 when
-// there is one). A curve whose samples all coincide or whose tangents all vanish is degenerate.
+// Passes 3 and 6 walk a curve's segments in order, in blocks of CURVE_BLOCK segments (one
+// dispatch a block, every curve's block `block` at once: lavapipe ends an invocation after 65535
+// loop iterations), carrying their state between blocks in the curve's words:
+//   0: first non-zero tangent (w: its sample or NONE), 1: the last one, 2: the tangent carried
+//   (w: 1 when there is one), 3: (the rotation so far as (cos, sin), whether every sample so
+//   far is at the first sample, whether the curve is degenerate), 4: (phi, length; the length
+//   so far while walking).
+// The block walked is the work word `status_work + 1`, stepped by block_* between dispatches.
+const CURVE_BLOCK: u32 = 4096u;
+const CURVE_WORDS: u32 = 5u;
+
+fn curve_word(c: u32, k: u32) -> u32 {
+    return params.curve_work + CURVE_WORDS * c + k;
+}
+
+fn block() -> u32 {
+    return work[params.status_work + 1u].x;
+}
+
+fn set_block(b: u32) {
+    work[params.status_work + 1u] = vec4<u32>(b, 0u, 0u, 0u);
+}
+
+@compute @workgroup_size(1)
+fn block_reset_forward() {
+    set_block(0u);
+}
+@compute @workgroup_size(1)
+fn block_reset_backward() {
+    set_block(params.blocks - 1u);
+}
+@compute @workgroup_size(1)
+fn block_forward() {
+    set_block(block() + 1u);
+}
+@compute @workgroup_size(1)
+fn block_backward() {
+    set_block(block() - 1u);
+}
+
+// The segments of curve c's block b (empty past its last block).
+fn block_segments(curve: CurveRecord, b: u32) -> vec2<u32> {
+    let end = curve.first_segment + curve.segments;
+    let first = min(curve.first_segment + b * CURVE_BLOCK, end);
+    return vec2<u32>(first, min(first + CURVE_BLOCK, end));
+}
+
+fn last_block(curve: CurveRecord) -> u32 {
+    return max((curve.segments + CURVE_BLOCK - 1u) / CURVE_BLOCK, 1u) - 1u;
+}
+
+fn is_degenerate(c: u32) -> bool {
+    return work[curve_word(c, 3u)].w != 0u;
+}
+
+// Pass 3a, forward: the curve's first and last non-zero tangents, and whether all its samples
+// coincide.
 @compute @workgroup_size(64)
-fn curve_tangents(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+fn find_tangents(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let c = item(id, groups);
     if c >= params.curves {
         return;
     }
     let curve = curve_record(c);
-    let closed = (curve.flags & CLOSED) != 0u;
-    let end = curve.first_segment + curve.segments;
-    var degenerate = (curve.flags & DEGENERATE) != 0u || curve.segments == 0u;
-    var last_known = vec4<f32>(0.0, 0.0, 0.0, bitcast<f32>(NONE));
-    var first_known = last_known;
-    if !degenerate {
-        // All samples at one point: every segment's samples at its first, and those the same.
-        var same = true;
-        let origin = sample_position(curve.first_sample);
-        for (var s = curve.first_segment; s < end; s++) {
-            let g = segment_record(s);
-            same = same && work[segment_word(s, 5u)].x == 1u && all(sample_position(g.first_sample) == origin);
-            if !has_tangent(first_known) && has_tangent(load_work(segment_word(s, 0u))) {
-                first_known = load_work(segment_word(s, 0u));
-            }
-            if has_tangent(load_work(segment_word(s, 1u))) {
-                last_known = load_work(segment_word(s, 1u));
-            }
-        }
-        degenerate = same || !has_tangent(first_known);
+    let b = block();
+    if b == 0u {
+        let none = vec4<f32>(0.0, 0.0, 0.0, bitcast<f32>(NONE));
+        store_work(curve_word(c, 0u), none);
+        store_work(curve_word(c, 1u), none);
+        work[curve_word(c, 3u)] = vec4<u32>(0u, 0u, 1u, 0u);
     }
-    if degenerate {
-        atomicMin(&draw[STATUS_FIRST_DEGENERATE], c);
-        atomicAdd(&draw[STATUS_DEGENERATE], 1u);
+    var first_known = load_work(curve_word(c, 0u));
+    var last_known = load_work(curve_word(c, 1u));
+    var same = work[curve_word(c, 3u)].z == 1u;
+    let origin = sample_position(curve.first_sample);
+    let range = block_segments(curve, b);
+    for (var s = range.x; s < range.y; s++) {
+        let g = segment_record(s);
+        same = same && work[segment_word(s, 5u)].x == 1u && all(sample_position(g.first_sample) == origin);
+        if !has_tangent(first_known) && has_tangent(load_work(segment_word(s, 0u))) {
+            first_known = load_work(segment_word(s, 0u));
+        }
+        if has_tangent(load_work(segment_word(s, 1u))) {
+            last_known = load_work(segment_word(s, 1u));
+        }
+    }
+    store_work(curve_word(c, 0u), first_known);
+    store_work(curve_word(c, 1u), last_known);
+    work[curve_word(c, 3u)] = vec4<u32>(0u, 0u, select(0u, 1u, same), 0u);
+}
+
+// Pass 3b, forward. Segment word 2: the non-zero tangent before the segment (w: 1 when there is
+// one), wrapping round a closed curve. A curve whose samples all coincide or whose tangents all
+// vanish is degenerate: reported, and left.
+@compute @workgroup_size(64)
+fn tangents_before(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let c = item(id, groups);
+    if c >= params.curves {
         return;
     }
-    var carried = vec4<f32>(0.0);
-    if closed {
-        carried = vec4<f32>(last_known.xyz, 1.0);
+    let curve = curve_record(c);
+    let b = block();
+    if b == 0u {
+        let words = work[curve_word(c, 3u)];
+        let degenerate = (curve.flags & DEGENERATE) != 0u || curve.segments == 0u || words.z == 1u
+            || !has_tangent(load_work(curve_word(c, 0u)));
+        if degenerate {
+            atomicMin(&draw[STATUS_FIRST_DEGENERATE], c);
+            atomicAdd(&draw[STATUS_DEGENERATE], 1u);
+            work[curve_word(c, 3u)] = vec4<u32>(0u, 0u, words.z, 1u);
+            return;
+        }
+        var carried = vec4<f32>(0.0);
+        if (curve.flags & CLOSED) != 0u {
+            carried = vec4<f32>(load_work(curve_word(c, 1u)).xyz, 1.0);
+        }
+        store_work(curve_word(c, 2u), carried);
     }
-    for (var s = curve.first_segment; s < end; s++) {
+    if is_degenerate(c) {
+        return;
+    }
+    var carried = load_work(curve_word(c, 2u));
+    let range = block_segments(curve, b);
+    for (var s = range.x; s < range.y; s++) {
         store_work(segment_word(s, 2u), carried);
         let l = load_work(segment_word(s, 1u));
         if has_tangent(l) {
             carried = vec4<f32>(l.xyz, 1.0);
         }
     }
-    carried = vec4<f32>(0.0);
-    if closed {
-        carried = vec4<f32>(first_known.xyz, 1.0);
+    store_work(curve_word(c, 2u), carried);
+}
+
+// Pass 3c, backward. Segment word 3: the non-zero tangent after the segment.
+@compute @workgroup_size(64)
+fn tangents_after(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let c = item(id, groups);
+    if c >= params.curves || is_degenerate(c) {
+        return;
     }
-    for (var s = end; s > curve.first_segment; s--) {
+    let curve = curve_record(c);
+    let b = block();
+    if b > last_block(curve) {
+        return;
+    }
+    if b == last_block(curve) {
+        var carried = vec4<f32>(0.0);
+        if (curve.flags & CLOSED) != 0u {
+            carried = vec4<f32>(load_work(curve_word(c, 0u)).xyz, 1.0);
+        }
+        store_work(curve_word(c, 2u), carried);
+    }
+    var carried = load_work(curve_word(c, 2u));
+    let range = block_segments(curve, b);
+    for (var s = range.y; s > range.x; s--) {
         store_work(segment_word(s - 1u, 3u), carried);
         let f = load_work(segment_word(s - 1u, 0u));
         if has_tangent(f) {
             carried = vec4<f32>(f.xyz, 1.0);
         }
     }
+    store_work(curve_word(c, 2u), carried);
 }
 
 // Pass 4: zero tangents of a segment take the bisector of the nearest non-zero ones, or the
@@ -383,7 +502,7 @@ fn next_first_sample(g: SegmentRecord) -> u32 {
 }
 
 // Pass 5. Sample words 2: (frame from perpendicular(t) at the segment's first sample, arc from
-// it); segment word 4: (angle to carry into the next segment, chord length to it, -, -).
+// it); segment word 4: (the rotation to carry into the next segment, chord length to it, -).
 @compute @workgroup_size(64)
 fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let s = item(id, groups);
@@ -409,39 +528,50 @@ fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wor
         x = x1;
         t = t1;
     }
-    var delta = 0.0;
+    var delta = vec2<f32>(1.0, 0.0);
     if (g.flags & LAST_OPEN) == 0u {
         let n = next_first_sample(g);
         let x1 = sample_position(n);
         let t1 = sample_tangent_unit(n);
         let carried = rmf_step(x, t, r, x1, t1);
-        delta = angle_about(perpendicular(t1), carried, t1);
+        delta = rotation_about(perpendicular(t1), carried, t1);
         arc += length(x1 - x);
     }
-    store_work(segment_word(s, 4u), vec4<f32>(delta, arc, 0.0, 0.0));
+    store_work(segment_word(s, 4u), vec4<f32>(delta, arc, 0.0));
 }
 
-// Pass 6. Segment word 4 gets (.., .., the rotation at its start, the arc length at its start);
-// curve word: (the seam angle phi spread along a closed curve, its length, -, -).
+// Pass 6, forward. Segment word 4 becomes (the rotation at its start, the arc length at its
+// start, -); curve word 4: (the seam angle phi spread along a closed curve, its length), the
+// running rotation in curve word 3's xy and the arc length in word 4's y while walking.
 @compute @workgroup_size(64)
 fn curve_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let c = item(id, groups);
-    if c >= params.curves {
+    if c >= params.curves || is_degenerate(c) {
         return;
     }
     let curve = curve_record(c);
-    var theta = 0.0;
-    var arc = 0.0;
-    for (var s = curve.first_segment; s < curve.first_segment + curve.segments; s++) {
-        let w = load_work(segment_word(s, 4u));
-        store_work(segment_word(s, 4u), vec4<f32>(w.x, w.y, theta, arc));
-        theta += w.x;
-        arc += w.y;
+    let b = block();
+    if b > last_block(curve) {
+        return;
     }
-    // Carried round a closed curve the frame is theta off its first; phi turns it back, in
+    var z = vec2<f32>(1.0, 0.0);
+    var arc = 0.0;
+    if b > 0u {
+        z = load_work(curve_word(c, 3u)).xy;
+        arc = load_work(curve_word(c, 4u)).y;
+    }
+    let range = block_segments(curve, b);
+    for (var s = range.x; s < range.y; s++) {
+        let w = load_work(segment_word(s, 4u));
+        store_work(segment_word(s, 4u), vec4<f32>(z, arc, 0.0));
+        z = compose(z, w.xy);
+        arc += w.z;
+    }
+    let words = work[curve_word(c, 3u)];
+    work[curve_word(c, 3u)] = vec4<u32>(bitcast<vec2<u32>>(z), words.zw);
+    // Carried round a closed curve the frame is z off its first; phi turns it back, in
     // (-pi, pi] as the CPU's atan2 gives it.
-    let phi = atan2(-sin(theta), cos(theta));
-    store_work(params.curve_work + c, vec4<f32>(phi, arc, 0.0, 0.0));
+    store_work(curve_word(c, 4u), vec4<f32>(atan2(-z.y, z.x), arc, 0.0, 0.0));
 }
 
 // Pass 7, one invocation.
@@ -489,19 +619,20 @@ fn frame_at(i: u32, curve: CurveRecord, curve_index: u32) -> Frame {
     let local = load_work(3u * i + 2u);
     let s = bitcast<u32>(b.w);
     let segment = load_work(segment_word(s, 4u));
-    let arc = segment.w + local.w;
-    var theta = segment.z;
+    let arc = segment.z + local.w;
+    var z = segment.xy;
     if (curve.flags & CLOSED) != 0u {
-        let whole = load_work(params.curve_work + curve_index);
+        let whole = load_work(curve_word(curve_index, 4u));
         if whole.y > 0.0 {
-            theta += whole.x * (arc / whole.y);
+            let spread = whole.x * (arc / whole.y);
+            z = compose(z, vec2<f32>(cos(spread), sin(spread)));
         }
     }
     var v = arc;
     if params.along == 1u {
         v = a.w;
     }
-    return Frame(a.xyz, b.xyz, rotate(local.xyz, b.xyz, theta), v);
+    return Frame(a.xyz, b.xyz, rotate(local.xyz, b.xyz, z), v);
 }
 
 fn put_vertex(index: u32, p: vec3<f32>, n: vec3<f32>, uv: vec2<f32>) {
@@ -674,7 +805,7 @@ fn write_ends(@builtin(global_invocation_id) id: vec3<u32>) {
         }
         // The seam: ring 0 again, bit for bit, with the along coordinate of a full turn.
         let seam = curve.vertex_base + curve.samples * ring;
-        var v = load_work(params.curve_work + c).y;
+        var v = load_work(curve_word(c, 4u)).y;
         if params.along == 1u {
             v = f32(curve.segments);
         }

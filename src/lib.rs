@@ -131,7 +131,7 @@ pub mod internals {
     pub use crate::gpu::chunks::{Chunk, dispatch_size, plan_chunks};
     pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
-    pub use crate::gpu::tube_mesh::TubeParams;
+    pub use crate::gpu::tube_mesh::{CURVE_BLOCK, CURVE_WORDS, TubeParams};
     /// Structs shared byte for byte between Rust and WGSL.
     pub mod gpu_types {
         pub use crate::gpu_types::*;

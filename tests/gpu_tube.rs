@@ -420,8 +420,26 @@ fn bad_input_is_a_clear_error() {
     assert!(matches!(prepare(&batch, &options.with_spacing(0.1), &tube), Err(Error::NotOnGpu(_))));
     let too_fine = options.with_samples(cardinal_tess::gpu::tube_mesh::MAX_SEGMENT_SAMPLES);
     assert!(matches!(prepare(&batch, &too_fine, &tube), Err(Error::GpuTubeLimit { .. })));
-    let long = CurveBatch::from_curves([walk(90, 16_400, 1.0)], Ends::Reflect).unwrap();
-    assert!(matches!(prepare(&long, &options.with_samples(1), &tube), Err(Error::GpuTubeLimit { .. })));
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn curves_longer_than_a_walk_block_are_the_cpus() {
+    drop(common::gpu());
+    // The curve walks go in blocks of CURVE_BLOCK segments: frames' rotations, arc lengths and
+    // the tangents carried past zero-tangent runs cross block boundaries (a run of equal points
+    // over the first boundary, at tension 0 whole segments of zero tangents).
+    let block = cardinal_tess::internals::CURVE_BLOCK as usize;
+    let mut points = walk(90, 2 * block + 500, 1.0);
+    let p = points[block - 6];
+    points[block - 6..block + 6].fill(p);
+    let open = CurveBatch::from_curves([points.clone()], Ends::Reflect).unwrap();
+    let closed = CurveBatch::from_curves([points], Ends::Closed).unwrap();
+    let tube = TubeOptions::DEFAULT.with_radius(0.05).with_radial_segments(4).with_caps(TubeCap::Flat);
+    for (name, batch) in [("open", &open), ("closed", &closed)] {
+        let options = TessellateOptions::DEFAULT.with_samples(2).with_tension(0.0);
+        check(batch, &options, &tube, &format!("{name}, three blocks"));
+    }
 }
 
 #[test]

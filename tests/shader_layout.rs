@@ -220,7 +220,13 @@ fn tube_shader_validates_and_its_params_match_rust() {
     let entries = [
         "clear_status",
         "sample_segments",
-        "curve_tangents",
+        "block_reset_forward",
+        "block_reset_backward",
+        "block_forward",
+        "block_backward",
+        "find_tangents",
+        "tangents_before",
+        "tangents_after",
         "fix_tangents",
         "segment_frames",
         "curve_frames",
@@ -252,11 +258,22 @@ fn tube_shader_validates_and_its_params_match_rust() {
         status_work,
         vertex_capacity,
         index_capacity,
-        samples
+        samples,
+        blocks
     );
     let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
     assert_eq!(members, rust);
     assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");
+    let module = parse(TUBE_SOURCE);
+    let constant = |name: &str| {
+        let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).expect(name);
+        match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => u64::from(v),
+            ref other => panic!("{name} is {other:?}"),
+        }
+    };
+    assert_eq!(constant("CURVE_BLOCK"), cardinal_tess::internals::CURVE_BLOCK);
+    assert_eq!(constant("CURVE_WORDS"), cardinal_tess::internals::CURVE_WORDS);
     // The vertex the shader writes as two vec4 is TubeVertex's 32 bytes.
     assert_eq!(size_of::<cardinal_tess::gpu::TubeVertex>(), 32);
 }

@@ -15,13 +15,16 @@
 //!    each segment's neighbours over its segments, then a segment per invocation fixes its own;
 //! 3. rotation-minimizing frames by double reflection, in parallel: a step is an
 //!    orientation-preserving orthogonal map M with M t0 = t1, so a frame turned by theta about t0
-//!    comes out turned by theta about t1. Each segment (a invocation) carries a frame from
+//!    comes out turned by theta about t1. Each segment (an invocation) carries a frame from
 //!    `perpendicular(t)` at its first sample across its samples and on to the next segment's
-//!    first sample, and records the angle by which it lands off that sample's
-//!    `perpendicular(t)`. A curve per invocation then sums those angles over its segments (each
-//!    segment's starting rotation) and the chord lengths (arc length at each segment's start);
-//!    a closed curve's leftover rotation phi at the seam is spread along it in proportion to arc
-//!    length, as [`crate::tube::frames::reference_vectors`] does;
+//!    first sample, and records the rotation by which it lands off that sample's
+//!    `perpendicular(t)`. A curve per invocation then composes those rotations over its
+//!    segments (each segment's starting rotation; as unit complex numbers, whose products keep
+//!    f32's rounding where a sum of angles over thousands of segments loses bits) and sums the
+//!    chord lengths (arc length at each segment's start); a closed curve's leftover rotation phi
+//!    at the seam is spread along it in proportion to arc length, as
+//!    [`crate::tube::frames::reference_vectors`] does. The curve walks go in blocks of 4096
+//!    segments, a dispatch a block, carrying their state between blocks;
 //! 4. the whole curves that fit the capacities (and come before the first degenerate curve);
 //! 5. rings, a sample per invocation, and quads to the next ring; then a closed curve's seam
 //!    ring (ring 0 copied bit for bit) and open curves' flat or round caps.
@@ -30,13 +33,14 @@
 //! counts and indices; positions, normals and texture coordinates within f32 noise (the CPU
 //! runs its frames in f64, one sample after another; the GPU in f32, per segment and turned).
 //! A curve whose samples all coincide or whose tangents all vanish, which the CPU refuses, is
-//! reported in [`TubeStatus::first_degenerate`](crate::gpu::TubeStatus::first_degenerate) and neither it nor the curves after it are drawn.
+//! reported in [`TubeStatus::first_degenerate`](crate::gpu::TubeStatus::first_degenerate), and
+//! neither it nor the curves after it are drawn.
 //!
 //! Limits: equal arc-length spacing is not on the GPU ([`Error::NotOnGpu`]); at most
-//! [`MAX_SEGMENT_SAMPLES`] samples a segment and [`MAX_CURVE_SEGMENTS`] segments a curve
-//! ([`Error::GpuTubeLimit`]): invocations walk a segment's samples or a curve's segments whole,
-//! and lavapipe ends an invocation after 65535 loop iterations. In tolerance mode the counts are
-//! the host's: [`PreparedTube::update_points`] makes them again for the moved points and takes
+//! [`MAX_SEGMENT_SAMPLES`] samples a segment ([`Error::GpuTubeLimit`]): an invocation walks a
+//! segment's samples whole, and lavapipe ends an invocation after 65535 loop iterations (the
+//! curve walks take any length: the longest curve's blocks are the walks' dispatches). In
+//! tolerance mode the counts are the host's: [`PreparedTube::update_points`] makes them again for the moved points and takes
 //! the points only where they are unchanged (else prepare again).
 
 use crate::error::{Error, Result};
@@ -59,8 +63,13 @@ pub const TUBE_SOURCE: &str =
 
 /// The most samples a segment may have on the GPU (its end point included).
 pub const MAX_SEGMENT_SAMPLES: u32 = 16385;
-/// The most segments a curve may have on the GPU.
-pub const MAX_CURVE_SEGMENTS: u32 = 16383;
+/// Segments of a curve one invocation of the curve walks takes (a dispatch a block); the
+/// shader's `CURVE_BLOCK`.
+#[doc(hidden)]
+pub const CURVE_BLOCK: u64 = 4096;
+/// Work words (vec4) a curve; the shader's `CURVE_WORDS`.
+#[doc(hidden)]
+pub const CURVE_WORDS: u64 = 5;
 /// The most curves a batch may have on the GPU (one x dimension of workgroups of 64).
 const MAX_CURVES: u64 = 65535 * 64;
 
@@ -88,7 +97,8 @@ pub struct TubeParams {
     pub vertex_capacity: u32,
     pub index_capacity: u32,
     pub samples: u32,
-    pub _pad: [u32; 2],
+    pub blocks: u32,
+    pub _pad: u32,
 }
 
 const CLOSED: u32 = 1;
@@ -100,9 +110,49 @@ const DEGENERATE: u32 = 4;
 pub(crate) struct TubePipelines {
     main_layout: wgpu::BindGroupLayout,
     status_layout: wgpu::BindGroupLayout,
-    /// clear_status, sample_segments, curve_tangents, fix_tangents, segment_frames,
-    /// curve_frames, finish_tube, write_rings, write_ends.
-    pipelines: [wgpu::ComputePipeline; 9],
+    /// See [`Pass`].
+    pipelines: [wgpu::ComputePipeline; PASSES],
+}
+
+/// The entry points, in the order of [`TubePipelines::pipelines`], and whether each binds the
+/// status (draw) buffer instead of the mesh.
+const ENTRY_POINTS: [(&str, bool); PASSES] = [
+    ("clear_status", true),
+    ("sample_segments", false),
+    ("block_reset_forward", false),
+    ("block_reset_backward", false),
+    ("block_forward", false),
+    ("block_backward", false),
+    ("find_tangents", false),
+    ("tangents_before", true),
+    ("tangents_after", false),
+    ("fix_tangents", false),
+    ("segment_frames", false),
+    ("curve_frames", false),
+    ("finish_tube", true),
+    ("write_rings", false),
+    ("write_ends", false),
+];
+const PASSES: usize = 15;
+
+/// Indices into [`ENTRY_POINTS`].
+#[derive(Clone, Copy)]
+enum Pass {
+    Clear,
+    Sample,
+    ResetForward,
+    ResetBackward,
+    Forward,
+    Backward,
+    FindTangents,
+    TangentsBefore,
+    TangentsAfter,
+    FixTangents,
+    SegmentFrames,
+    CurveFrames,
+    Finish,
+    Rings,
+    Ends,
 }
 
 impl TubePipelines {
@@ -122,18 +172,9 @@ impl TubePipelines {
             let module = wgsl_module(device, "cardinal-tess tube shader", TUBE_SOURCE);
             let main = pipeline_layout(device, "cardinal-tess tube pipeline layout", &[Some(&main_layout)]);
             let status = pipeline_layout(device, "cardinal-tess tube status pipeline layout", &[Some(&status_layout)]);
-            let pipeline = |layout, name| compute_pipeline(device, layout, &module, name, &[]);
-            let pipelines = [
-                pipeline(&status, "clear_status"),
-                pipeline(&main, "sample_segments"),
-                pipeline(&status, "curve_tangents"),
-                pipeline(&main, "fix_tangents"),
-                pipeline(&main, "segment_frames"),
-                pipeline(&main, "curve_frames"),
-                pipeline(&status, "finish_tube"),
-                pipeline(&main, "write_rings"),
-                pipeline(&main, "write_ends"),
-            ];
+            let pipelines = ENTRY_POINTS.map(|(name, status_layout)| {
+                compute_pipeline(device, if status_layout { &status } else { &main }, &module, name, &[])
+            });
             Ok(TubePipelines { main_layout, status_layout, pipelines })
         })
     }
@@ -143,7 +184,7 @@ impl TubePipelines {
 /// [`PreparedTube::record`] runs it.
 #[derive(Debug)]
 pub struct PreparedTube {
-    pipelines: [wgpu::ComputePipeline; 9],
+    pipelines: [wgpu::ComputePipeline; PASSES],
     main: wgpu::BindGroup,
     status: wgpu::BindGroup,
     segment_groups: [u32; 3],
@@ -151,6 +192,8 @@ pub struct PreparedTube {
     sample_groups: [u32; 3],
     end_groups: [u32; 3],
     segments: u32,
+    /// Blocks of the longest curve's segments (the curve walks' dispatches).
+    blocks: u32,
     inputs: wgpu::Buffer,
     /// What [`PreparedTube::update_points`] needs to rebuild the windows.
     offsets: Vec<usize>,
@@ -205,7 +248,7 @@ impl Tessellator {
         let max = device.limits().max_storage_buffer_binding_size;
         let segments = u64::from(tables.params.segments);
         let curves = u64::from(tables.params.curves);
-        let work_words = 3 * tables.samples + 6 * segments + curves + 1;
+        let work_words = 3 * tables.samples + 6 * segments + CURVE_WORDS * curves + 2;
         let (input_bytes, work_bytes) = (tables.inputs.len() as u64 * 16, work_words * 16);
         for (what, bytes) in [("inputs", input_bytes), ("work buffer", work_bytes)] {
             if bytes > max {
@@ -261,6 +304,7 @@ impl Tessellator {
                 sample_groups: dispatch_size(tables.samples, 1),
                 end_groups: [curve_groups[0], tables.jobs, 1],
                 segments: segments as u32,
+                blocks: tables.params.blocks,
                 inputs,
                 offsets: batch.offsets().to_vec(),
                 ends: batch.ends().to_vec(),
@@ -316,7 +360,6 @@ fn tables(
     let curve_out = layout.curve_out();
     for (c, &ends) in batch.ends().iter().enumerate() {
         let (first, last) = (curve_segments[c], curve_segments[c + 1]);
-        limit("segments a curve", (last - first) as u64, u64::from(MAX_CURVE_SEGMENTS))?;
         for (k, r) in records[first..last].iter().enumerate() {
             let last_open = ends.is_open() && first + k + 1 == last;
             let samples = r.count - u32::from(last_open);
@@ -326,6 +369,7 @@ fn tables(
         }
     }
     let curve_table = inputs.len() as u64;
+    let longest = curve_segments.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0) as u64;
     let (mut vertices, mut indices) = (0u64, 0u64);
     for (c, &ends) in batch.ends().iter().enumerate() {
         let closed = ends == Ends::Closed;
@@ -380,11 +424,12 @@ fn tables(
         around_table: words(around_table)?,
         segment_work: words(3 * samples)?,
         curve_work: words(3 * samples + 6 * segments)?,
-        status_work: words(3 * samples + 6 * segments + curves)?,
+        status_work: words(3 * samples + 6 * segments + CURVE_WORDS * curves)?,
         vertex_capacity: output.vertex_capacity(),
         index_capacity: output.index_capacity(),
         samples: words(samples)?,
-        _pad: [0; 2],
+        blocks: (longest.div_ceil(CURVE_BLOCK)).max(1) as u32,
+        _pad: 0,
     };
     let jobs = match tube.caps {
         TubeCap::None | TubeCap::Flat => 2,
@@ -411,25 +456,38 @@ impl PreparedTube {
     /// Records the tube's dispatches into a compute pass the caller has open; it leaves the
     /// pass's pipeline and bind group 0 changed.
     pub fn record_in_pass(&self, pass: &mut wgpu::ComputePass<'_>) {
-        let [clear, sample, curve_tangents, fix, segment_frames, curve_frames, finish, rings, ends] = &self.pipelines;
-        let dispatch = |pass: &mut wgpu::ComputePass<'_>, pipeline, group, [x, y, z]: [u32; 3]| {
-            pass.set_pipeline(pipeline);
-            pass.set_bind_group(0, group, &[]);
+        let (main, status) = (&self.main, &self.status);
+        let dispatch = |pass: &mut wgpu::ComputePass<'_>, which: Pass, [x, y, z]: [u32; 3]| {
+            pass.set_pipeline(&self.pipelines[which as usize]);
+            pass.set_bind_group(0, if ENTRY_POINTS[which as usize].1 { status } else { main }, &[]);
             pass.dispatch_workgroups(x, y, z);
         };
-        let (main, status) = (&self.main, &self.status);
-        dispatch(pass, clear, status, [1, 1, 1]);
+        // A curve walk: every curve's block 0, 1, .. (or the last first), the block stepped between.
+        let walk = |pass: &mut wgpu::ComputePass<'_>, which: Pass, backward: bool| {
+            let (reset, step) =
+                if backward { (Pass::ResetBackward, Pass::Backward) } else { (Pass::ResetForward, Pass::Forward) };
+            dispatch(pass, reset, [1, 1, 1]);
+            for b in 0..self.blocks {
+                if b > 0 {
+                    dispatch(pass, step, [1, 1, 1]);
+                }
+                dispatch(pass, which, self.curve_groups);
+            }
+        };
+        dispatch(pass, Pass::Clear, [1, 1, 1]);
         if self.segments > 0 {
-            dispatch(pass, sample, main, self.segment_groups);
-            dispatch(pass, curve_tangents, status, self.curve_groups);
-            dispatch(pass, fix, main, self.segment_groups);
-            dispatch(pass, segment_frames, main, self.segment_groups);
-            dispatch(pass, curve_frames, main, self.curve_groups);
+            dispatch(pass, Pass::Sample, self.segment_groups);
+            walk(pass, Pass::FindTangents, false);
+            walk(pass, Pass::TangentsBefore, false);
+            walk(pass, Pass::TangentsAfter, true);
+            dispatch(pass, Pass::FixTangents, self.segment_groups);
+            dispatch(pass, Pass::SegmentFrames, self.segment_groups);
+            walk(pass, Pass::CurveFrames, false);
         }
-        dispatch(pass, finish, status, [1, 1, 1]);
+        dispatch(pass, Pass::Finish, [1, 1, 1]);
         if self.segments > 0 {
-            dispatch(pass, rings, main, self.sample_groups);
-            dispatch(pass, ends, main, self.end_groups);
+            dispatch(pass, Pass::Rings, self.sample_groups);
+            dispatch(pass, Pass::Ends, self.end_groups);
         }
     }
 
