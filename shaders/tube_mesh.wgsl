@@ -364,9 +364,34 @@ fn find_tangents(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_work
     work[curve_word(c, 3u)] = vec4<u32>(0u, 0u, select(0u, 1u, same), 0u);
 }
 
-// Pass 3b, forward. Segment word 2: the non-zero tangent before the segment (w: 1 when there is
-// one), wrapping round a closed curve. A curve whose samples all coincide or whose tangents all
-// vanish is degenerate: reported, and left.
+// One block of carrying the nearest non-zero tangent along curve c: forward, each segment's
+// word 2 gets the last one before it (from segment words 1); backward, word 3 the first after
+// it (from words 0). The walk starts (its first block) from the curve's other end's tangent
+// when it is closed (curve word 1 forward, 0 backward), from none when open.
+fn carry_tangents(c: u32, curve: CurveRecord, b: u32, backward: bool) {
+    let start = select(0u, last_block(curve), backward);
+    if b == start {
+        var carried = vec4<f32>(0.0);
+        if (curve.flags & CLOSED) != 0u {
+            carried = vec4<f32>(load_work(curve_word(c, select(1u, 0u, backward))).xyz, 1.0);
+        }
+        store_work(curve_word(c, 2u), carried);
+    }
+    var carried = load_work(curve_word(c, 2u));
+    let range = block_segments(curve, b);
+    for (var k = 0u; k < range.y - range.x; k++) {
+        let s = select(range.x + k, range.y - 1u - k, backward);
+        store_work(segment_word(s, select(2u, 3u, backward)), carried);
+        let known = load_work(segment_word(s, select(1u, 0u, backward)));
+        if has_tangent(known) {
+            carried = vec4<f32>(known.xyz, 1.0);
+        }
+    }
+    store_work(curve_word(c, 2u), carried);
+}
+
+// Pass 3b, forward: segment words 2. A curve whose samples all coincide or whose tangents all
+// vanish is degenerate: reported (first block), and left.
 @compute @workgroup_size(64)
 fn tangents_before(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let c = item(id, groups);
@@ -383,30 +408,14 @@ fn tangents_before(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wo
             atomicMin(&draw[STATUS_FIRST_DEGENERATE], c);
             atomicAdd(&draw[STATUS_DEGENERATE], 1u);
             work[curve_word(c, 3u)] = vec4<u32>(0u, 0u, words.z, 1u);
-            return;
-        }
-        var carried = vec4<f32>(0.0);
-        if (curve.flags & CLOSED) != 0u {
-            carried = vec4<f32>(load_work(curve_word(c, 1u)).xyz, 1.0);
-        }
-        store_work(curve_word(c, 2u), carried);
-    }
-    if is_degenerate(c) {
-        return;
-    }
-    var carried = load_work(curve_word(c, 2u));
-    let range = block_segments(curve, b);
-    for (var s = range.x; s < range.y; s++) {
-        store_work(segment_word(s, 2u), carried);
-        let l = load_work(segment_word(s, 1u));
-        if has_tangent(l) {
-            carried = vec4<f32>(l.xyz, 1.0);
         }
     }
-    store_work(curve_word(c, 2u), carried);
+    if !is_degenerate(c) {
+        carry_tangents(c, curve, b, false);
+    }
 }
 
-// Pass 3c, backward. Segment word 3: the non-zero tangent after the segment.
+// Pass 3c, backward: segment words 3.
 @compute @workgroup_size(64)
 fn tangents_after(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
     let c = item(id, groups);
@@ -415,26 +424,9 @@ fn tangents_after(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wor
     }
     let curve = curve_record(c);
     let b = block();
-    if b > last_block(curve) {
-        return;
+    if b <= last_block(curve) {
+        carry_tangents(c, curve, b, true);
     }
-    if b == last_block(curve) {
-        var carried = vec4<f32>(0.0);
-        if (curve.flags & CLOSED) != 0u {
-            carried = vec4<f32>(load_work(curve_word(c, 0u)).xyz, 1.0);
-        }
-        store_work(curve_word(c, 2u), carried);
-    }
-    var carried = load_work(curve_word(c, 2u));
-    let range = block_segments(curve, b);
-    for (var s = range.y; s > range.x; s--) {
-        store_work(segment_word(s - 1u, 3u), carried);
-        let f = load_work(segment_word(s - 1u, 0u));
-        if has_tangent(f) {
-            carried = vec4<f32>(f.xyz, 1.0);
-        }
-    }
-    store_work(curve_word(c, 2u), carried);
 }
 
 // Pass 4: zero tangents of a segment take the bisector of the nearest non-zero ones, or the
