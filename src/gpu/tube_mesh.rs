@@ -228,6 +228,32 @@ impl Tessellator {
     /// end modes and samples, or in tolerance mode as [`TubeOptions::centre_line`] says) into
     /// `output`: the same mesh as [`crate::tube::tessellate`]. See [`crate::gpu::tube_mesh`]
     /// for what runs where.
+    ///
+    /// ```no_run
+    /// use cardinal_tess::gpu::{GpuTubeMesh, Tessellator};
+    /// use cardinal_tess::tube::{TubeCap, TubeOptions};
+    /// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
+    ///
+    /// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, pass: &mut wgpu::RenderPass<'_>) -> cardinal_tess::Result<()> {
+    /// let curves = [[[0.0f32, 0.0, 0.0], [1.0, 1.0, 0.5], [2.0, 0.0, 1.0], [3.0, 1.0, 0.0]]];
+    /// let batch = CurveBatch::from_curves(curves, Ends::Reflect)?;
+    /// let options = TessellateOptions::DEFAULT;
+    /// let tube = TubeOptions::DEFAULT.with_radius(0.1).with_radial_segments(12).with_caps(TubeCap::Round);
+    ///
+    /// // Once: the engine, an output with room for the mesh, the prepared batch.
+    /// let tessellator = Tessellator::new(device)?;
+    /// let output = GpuTubeMesh::new(device, 1 << 16, 1 << 18)?;
+    /// let prepared = tessellator.prepare_tube(device, queue, &batch, &options, &tube, &output)?;
+    ///
+    /// // Each frame: move the points, record the sweep into the frame's encoder, submit.
+    /// prepared.update_points(queue, batch.coords())?;
+    /// let mut encoder = device.create_command_encoder(&Default::default());
+    /// prepared.record(&mut encoder);
+    /// queue.submit([encoder.finish()]);
+    /// // In a render pass whose pipeline has `tube_vertex_buffer_layout()` at slot 0:
+    /// output.draw(pass, 0);
+    /// # Ok(()) }
+    /// ```
     pub fn prepare_tube(
         &self,
         device: &wgpu::Device,
