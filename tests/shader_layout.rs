@@ -270,3 +270,68 @@ fn stroke_shaders_validate_and_their_structs_match_rust() {
     // The controls pass reads 2D window points.
     assert!(STROKE_CONTROLS_SOURCE.contains("const DIMS: u32 = 2u;"));
 }
+
+#[test]
+fn tube_shader_validates_and_its_params_match_rust() {
+    use cardinal_tess::gpu::TUBE_SOURCE;
+    use cardinal_tess::internals::TubeParams;
+    let entries = [
+        "clear_status",
+        "sample_segments",
+        "block_reset_forward",
+        "block_reset_backward",
+        "block_forward",
+        "block_backward",
+        "find_tangents",
+        "tangents_before",
+        "tangents_after",
+        "fix_tangents",
+        "segment_frames",
+        "curve_frames",
+        "finish_tube",
+        "write_rings",
+        "write_ends",
+    ];
+    assert_eq!(validate(TUBE_SOURCE), entries);
+    let (size, members) = wgsl_layout(&parse(TUBE_SOURCE), "TubeParams");
+    assert_eq!(size as usize, size_of::<TubeParams>());
+    macro_rules! offsets {
+        ($($field:ident),*) => { vec![$((stringify!($field).to_string(), std::mem::offset_of!(TubeParams, $field) as u32)),*] };
+    }
+    let rust = offsets!(
+        radius,
+        radial,
+        latitudes,
+        caps,
+        along,
+        segments,
+        curves,
+        tension,
+        alpha,
+        segment_table,
+        curve_table,
+        around_table,
+        segment_work,
+        curve_work,
+        status_work,
+        vertex_capacity,
+        index_capacity,
+        samples,
+        blocks
+    );
+    let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
+    assert_eq!(members, rust);
+    assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");
+    let module = parse(TUBE_SOURCE);
+    let constant = |name: &str| {
+        let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).expect(name);
+        match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::U32(v)) => u64::from(v),
+            ref other => panic!("{name} is {other:?}"),
+        }
+    };
+    assert_eq!(constant("CURVE_BLOCK"), cardinal_tess::internals::CURVE_BLOCK);
+    assert_eq!(constant("CURVE_WORDS"), cardinal_tess::internals::CURVE_WORDS);
+    // The vertex the shader writes as two vec4 is TubeVertex's 32 bytes.
+    assert_eq!(size_of::<cardinal_tess::gpu::TubeVertex>(), 32);
+}

@@ -10,6 +10,7 @@ mod context;
 pub(crate) mod errors;
 mod grow_buffer;
 mod headless;
+mod mesh_buffers;
 mod output;
 pub(crate) mod pipeline;
 mod prepared;
@@ -25,6 +26,8 @@ mod stroke_mesh;
 mod stroke_output;
 pub(crate) mod stroke_types;
 mod tessellator;
+pub mod tube_mesh;
+mod tube_output;
 
 pub use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET,
@@ -39,3 +42,5 @@ pub use stroke_output::{GpuStrokeMesh, StrokeStatus};
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
 };
+pub use tube_mesh::{PreparedTube, TUBE_SOURCE};
+pub use tube_output::{GpuTubeMesh, TubeStatus, TubeVertex, tube_vertex_buffer_layout};

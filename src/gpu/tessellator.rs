@@ -123,6 +123,8 @@ pub struct Tessellator {
     spacing: OnceLock<SpacingPipelines>,
     /// The stroke passes (`gpu::stroke_engine`), compiled with the first stroke prepared.
     pub(super) stroke: OnceLock<crate::gpu::GpuStroker>,
+    /// The tube passes, compiled with the first tube prepared (`gpu::tube_mesh`).
+    pub(crate) tube: OnceLock<crate::gpu::tube_mesh::TubePipelines>,
     max_chunk_bytes: u64,
 }
 
@@ -176,6 +178,7 @@ impl Tessellator {
             adaptive: OnceLock::new(),
             spacing: OnceLock::new(),
             stroke: OnceLock::new(),
+            tube: OnceLock::new(),
             max_chunk_bytes: u64::MAX,
         })
     }

@@ -1,0 +1,137 @@
+//! Where the GPU tube pass writes: the vertex, index and indirect buffers a 3D renderer draws,
+//! with fixed capacities, and the status after a record.
+
+use crate::error::{Error, Result};
+use crate::gpu::mesh_buffers::MeshBuffers;
+use crate::tube::TubeMesh;
+
+/// One vertex of the GPU tube mesh: what [`TubeMesh`]'s parallel arrays hold, interleaved.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct TubeVertex {
+    /// The position.
+    pub position: [f32; 3],
+    /// The unit normal, pointing out of the tube.
+    pub normal: [f32; 3],
+    /// Around the ring in [0, 1], then along the curve (see [`crate::tube::Along`]).
+    pub texcoord: [f32; 2],
+}
+
+const TUBE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+
+/// The layout of [`GpuTubeMesh::vertex_buffer`] for the caller's pipeline: position at shader
+/// location 0, normal at 1, texture coordinate at 2 (32 bytes a vertex).
+pub fn tube_vertex_buffer_layout() -> wgpu::VertexBufferLayout<'static> {
+    wgpu::VertexBufferLayout {
+        array_stride: size_of::<TubeVertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &TUBE_ATTRIBUTES,
+    }
+}
+
+/// What a tube record made, read back by [`GpuTubeMesh::read`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TubeStatus {
+    /// Vertices the whole batch needs (degenerate curves included).
+    pub vertices_needed: u32,
+    /// Indices the whole batch needs.
+    pub indices_needed: u32,
+    /// Vertices of the whole curves drawn.
+    pub vertices_drawn: u32,
+    /// Indices drawn (the indirect draw's index count).
+    pub indices_drawn: u32,
+    /// Curves drawn: the first this many, whole. They stop at the capacities and before the
+    /// first degenerate curve.
+    pub curves_drawn: u32,
+    /// The first curve with no direction (all its points equal), which the CPU refuses with
+    /// [`Error::DegenerateTubeCurve`]; it and the curves after it are not drawn.
+    pub first_degenerate: Option<u32>,
+    /// How many curves are degenerate.
+    pub degenerate_curves: u32,
+}
+
+impl TubeStatus {
+    /// [`Error::DegenerateTubeCurve`] for the first degenerate curve, as the CPU reports it.
+    pub fn check(&self) -> Result<()> {
+        match self.first_degenerate {
+            Some(curve) => Err(Error::DegenerateTubeCurve { curve: curve as usize }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// The tube mesh's buffers on the GPU: [`TubeVertex`]es (draw them with
+/// [`tube_vertex_buffer_layout`]), `u32` triangle-list indices and the
+/// `DrawIndexedIndirectArgs` at offset 0 of [`GpuTubeMesh::indirect_buffer`]. Nothing is
+/// written past the capacities; the draw covers the whole curves that fit.
+#[derive(Debug)]
+pub struct GpuTubeMesh {
+    pub(crate) buffers: MeshBuffers,
+}
+
+impl GpuTubeMesh {
+    /// Buffers for up to `vertex_capacity` vertices and `index_capacity` indices (each at least 1).
+    pub fn new(device: &wgpu::Device, vertex_capacity: u32, index_capacity: u32) -> Result<Self> {
+        let too_large = |what, bytes, max| Error::GpuTubeTooLarge { what, bytes, max };
+        let size = size_of::<TubeVertex>() as u64;
+        Ok(GpuTubeMesh {
+            buffers: MeshBuffers::new(device, "tube", size, (vertex_capacity, index_capacity), too_large)?,
+        })
+    }
+
+    /// The vertices it holds at most.
+    pub fn vertex_capacity(&self) -> u32 {
+        self.buffers.vertex_capacity
+    }
+    /// The indices it holds at most.
+    pub fn index_capacity(&self) -> u32 {
+        self.buffers.index_capacity
+    }
+    /// The [`TubeVertex`] buffer.
+    pub fn vertex_buffer(&self) -> &wgpu::Buffer {
+        &self.buffers.vertices
+    }
+    /// The `u32` index buffer (a triangle list, front faces counter-clockwise seen from outside).
+    pub fn index_buffer(&self) -> &wgpu::Buffer {
+        &self.buffers.indices
+    }
+    /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
+    pub fn indirect_buffer(&self) -> &wgpu::Buffer {
+        &self.buffers.draw
+    }
+
+    /// Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect: the
+    /// caller's pipeline, with [`tube_vertex_buffer_layout`] at `slot`, is set.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
+        self.buffers.draw(pass, slot);
+    }
+
+    /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, TubeStatus)> {
+        let status = self.read_status(device, queue)?;
+        let (vertices, indices) =
+            self.buffers.read::<TubeVertex>(device, queue, status.vertices_drawn, status.indices_drawn)?;
+        let mesh = TubeMesh {
+            positions: vertices.iter().map(|v| v.position).collect(),
+            normals: vertices.iter().map(|v| v.normal).collect(),
+            texcoords: vertices.iter().map(|v| v.texcoord).collect(),
+            indices,
+        };
+        Ok((mesh, status))
+    }
+
+    /// Reads the status back (blocking).
+    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<TubeStatus> {
+        let s = self.buffers.read_status_words(device, queue)?;
+        Ok(TubeStatus {
+            vertices_needed: s[0],
+            indices_needed: s[1],
+            vertices_drawn: s[2],
+            indices_drawn: s[3],
+            curves_drawn: s[4],
+            first_degenerate: (s[5] != u32::MAX).then_some(s[5]),
+            degenerate_curves: s[6],
+        })
+    }
+}
