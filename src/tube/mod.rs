@@ -31,7 +31,8 @@
 //! tolerance ([`TessellateOptions::with_tolerance`]) and N is the least with
 //! R (1 - cos(pi / N)) <= tolerance (a ring's chords stray at most that far from the circle).
 //!
-//! The GPU compute pass of the sweep is future work: this module is CPU-only.
+//! The same mesh is made on the GPU by [`crate::gpu::Tessellator::prepare_tube`] into a
+//! [`crate::gpu::GpuTubeMesh`] (see `gpu::tube_mesh` for what runs where).
 
 pub mod frames;
 mod mesh;
