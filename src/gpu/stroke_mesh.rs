@@ -41,7 +41,8 @@ use crate::gpu::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
 };
 use crate::gpu::stroke_engine::ControlTopology;
-use crate::gpu::stroke_output::{DRAW_BYTES, GpuStrokeMesh, read_buffer};
+use crate::gpu::readback::read_prefix;
+use crate::gpu::stroke_output::{DRAW_BYTES, GpuStrokeMesh};
 use crate::gpu::stroke_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
 use crate::gpu_types::{SCAN_TILE, ScanParams};
 use crate::spline::{Dims, TessellateOptions};
@@ -548,7 +549,7 @@ impl PreparedStroke {
     pub fn read_segments(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<[[f32; 2]; 4]>> {
         let n = u64::from(self.segment_count());
         let Some(buffer) = self.buffers.segments.buffer() else { return Ok(Vec::new()) };
-        let segments: Vec<StrokeSegment> = read_buffer(device, queue, buffer, n * size_of::<StrokeSegment>() as u64)?;
+        let segments: Vec<StrokeSegment> = read_prefix(device, queue, buffer, n * size_of::<StrokeSegment>() as u64)?;
         Ok(segments.iter().map(|s| std::array::from_fn(|b| [s.points[2 * b], s.points[2 * b + 1]])).collect())
     }
 }

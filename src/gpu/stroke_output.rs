@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::readback::map_and_wait;
+use crate::gpu::readback::read_prefix;
 use crate::stroke::{StrokeMesh, StrokeVertex};
 
 /// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
@@ -105,19 +105,19 @@ impl GpuStrokeMesh {
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(StrokeMesh, StrokeStatus)> {
         let status = self.read_status(device, queue)?;
-        let vertices: Vec<StrokeVertex> = read_buffer(
+        let vertices: Vec<StrokeVertex> = read_prefix(
             device,
             queue,
             &self.vertices,
             u64::from(status.vertices_drawn) * size_of::<StrokeVertex>() as u64,
         )?;
-        let indices: Vec<u32> = read_buffer(device, queue, &self.indices, u64::from(status.indices_drawn) * 4)?;
+        let indices: Vec<u32> = read_prefix(device, queue, &self.indices, u64::from(status.indices_drawn) * 4)?;
         Ok((StrokeMesh { vertices, indices }, status))
     }
 
     /// Reads the status back (blocking).
     pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<StrokeStatus> {
-        let words: Vec<u32> = read_buffer(device, queue, &self.draw, DRAW_BYTES)?;
+        let words: Vec<u32> = read_prefix(device, queue, &self.draw, DRAW_BYTES)?;
         let s = &words[(STATUS_OFFSET / 4) as usize..];
         Ok(StrokeStatus {
             vertices_needed: s[0],
@@ -127,35 +127,4 @@ impl GpuStrokeMesh {
             curves_drawn: s[4],
         })
     }
-}
-
-/// The first `bytes` of `buffer` (COPY_SRC), copied to a staging buffer and mapped.
-pub(crate) fn read_buffer<T: bytemuck::Pod>(
-    device: &wgpu::Device,
-    queue: &wgpu::Queue,
-    buffer: &wgpu::Buffer,
-    bytes: u64,
-) -> Result<Vec<T>> {
-    if bytes == 0 {
-        return Ok(Vec::new());
-    }
-    let staging = scoped(device, Probe::Always, || {
-        let staging = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("cardinal-tess stroke readback"),
-            size: bytes,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let mut encoder = device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes);
-        queue.submit([encoder.finish()]);
-        Ok(staging)
-    })?;
-    let slice = staging.slice(..);
-    map_and_wait(device, &slice)?;
-    let data = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?;
-    let values = bytemuck::cast_slice(&data).to_vec();
-    drop(data);
-    staging.unmap();
-    Ok(values)
 }
