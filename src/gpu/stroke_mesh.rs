@@ -42,7 +42,8 @@ use crate::gpu::pipeline::{
 };
 use crate::gpu::stroke_engine::ControlTopology;
 use crate::gpu::readback::read_prefix;
-use crate::gpu::stroke_output::{DRAW_BYTES, GpuStrokeMesh};
+use crate::gpu::mesh_buffers::DRAW_BYTES;
+use crate::gpu::stroke_output::GpuStrokeMesh;
 use crate::gpu::stroke_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
 use crate::gpu_types::{SCAN_TILE, ScanParams};
 use crate::spline::{Dims, TessellateOptions};
@@ -308,7 +309,7 @@ impl GpuStroker {
                 tiles: tiles as u32,
                 segments: n as u32,
                 index_table,
-                output: output.vertices.clone(),
+                output: output.buffers.vertices.clone(),
                 capacity: [output.vertex_capacity(), output.index_capacity()],
             })
         })?;
@@ -325,7 +326,7 @@ impl GpuStroker {
         output: &GpuStrokeMesh,
     ) -> Result<()> {
         let Some(bound) = prepared.bound.as_mut() else { return Err(NEVER_PREPARED) };
-        if bound.output == output.vertices {
+        if bound.output == output.buffers.vertices {
             return Ok(());
         }
         let (n, index_table, buffers) = (u64::from(bound.segments), bound.index_table, &prepared.buffers);
@@ -334,7 +335,7 @@ impl GpuStroker {
         prepared.pipelines = self.pipelines.clone();
         bound.main = main;
         bound.finish = finish;
-        bound.output = output.vertices.clone();
+        bound.output = output.buffers.vertices.clone();
         bound.capacity = [output.vertex_capacity(), output.index_capacity()];
         Ok(())
     }
@@ -359,8 +360,8 @@ impl GpuStroker {
                 (b.uniforms.get(), 0, params_bytes),
                 (b.segments.get(), 0, segment_bytes),
                 (b.offsets.get(), 0, offset_bytes),
-                (&output.vertices, 0, output.vertices.size()),
-                (&output.indices, 0, output.indices.size()),
+                (&output.buffers.vertices, 0, output.buffers.vertices.size()),
+                (&output.buffers.indices, 0, output.buffers.indices.size()),
             ],
         );
         // Bindings 0, 1, 2 and 5: not bind_group's consecutive numbers.
@@ -371,7 +372,7 @@ impl GpuStroker {
                 binding(0, b.uniforms.get(), 0, params_bytes),
                 binding(1, b.segments.get(), 0, segment_bytes),
                 binding(2, b.offsets.get(), 0, offset_bytes),
-                binding(5, &output.draw, 0, DRAW_BYTES),
+                binding(5, &output.buffers.draw, 0, DRAW_BYTES),
             ],
         });
         [main, finish]

@@ -2,14 +2,8 @@
 //! fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::readback::read_prefix;
+use crate::gpu::mesh_buffers::MeshBuffers;
 use crate::stroke::{StrokeMesh, StrokeVertex};
-
-/// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
-pub(crate) const DRAW_BYTES: u64 = 64;
-/// Where the status (eight u32) is in the draw buffer.
-pub(crate) const STATUS_OFFSET: u64 = 32;
 
 /// What a stroke record made, read back by [`GpuStrokeMesh::read`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -34,91 +28,57 @@ pub struct StrokeStatus {
 /// written past the capacities; the draw covers the whole curves that fit.
 #[derive(Debug)]
 pub struct GpuStrokeMesh {
-    pub(crate) vertices: wgpu::Buffer,
-    pub(crate) indices: wgpu::Buffer,
-    pub(crate) draw: wgpu::Buffer,
-    vertex_capacity: u32,
-    index_capacity: u32,
+    pub(crate) buffers: MeshBuffers,
 }
 
 impl GpuStrokeMesh {
     /// Buffers for up to `vertex_capacity` vertices and `index_capacity` indices (each at least 1).
     pub fn new(device: &wgpu::Device, vertex_capacity: u32, index_capacity: u32) -> Result<Self> {
-        use wgpu::BufferUsages as U;
-        let (vertex_capacity, index_capacity) = (vertex_capacity.max(1), index_capacity.max(1));
-        let max = device.limits().max_storage_buffer_binding_size;
-        let vertex_bytes = u64::from(vertex_capacity) * size_of::<StrokeVertex>() as u64;
-        let index_bytes = u64::from(index_capacity) * 4;
-        for (what, bytes) in [("vertices", vertex_bytes), ("indices", index_bytes)] {
-            if bytes > max {
-                return Err(Error::StrokeTooLarge { what, bytes, max });
-            }
-        }
-        scoped(device, Probe::Always, || {
-            let buffer = |label, size, usage| {
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size,
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
-            Ok(GpuStrokeMesh {
-                vertices: buffer("cardinal-tess stroke vertices", vertex_bytes, U::STORAGE | U::VERTEX | U::COPY_SRC),
-                indices: buffer("cardinal-tess stroke indices", index_bytes, U::STORAGE | U::INDEX | U::COPY_SRC),
-                draw: buffer("cardinal-tess stroke draw", DRAW_BYTES, U::STORAGE | U::INDIRECT | U::COPY_SRC),
-                vertex_capacity,
-                index_capacity,
-            })
+        let too_large = |what, bytes, max| Error::StrokeTooLarge { what, bytes, max };
+        let size = size_of::<StrokeVertex>() as u64;
+        Ok(GpuStrokeMesh {
+            buffers: MeshBuffers::new(device, "stroke", size, (vertex_capacity, index_capacity), too_large)?,
         })
     }
 
     /// The vertices it holds at most.
     pub fn vertex_capacity(&self) -> u32 {
-        self.vertex_capacity
+        self.buffers.vertex_capacity
     }
     /// The indices it holds at most.
     pub fn index_capacity(&self) -> u32 {
-        self.index_capacity
+        self.buffers.index_capacity
     }
     /// The [`StrokeVertex`] buffer.
     pub fn vertex_buffer(&self) -> &wgpu::Buffer {
-        &self.vertices
+        &self.buffers.vertices
     }
     /// The `u32` index buffer (a triangle list).
     pub fn index_buffer(&self) -> &wgpu::Buffer {
-        &self.indices
+        &self.buffers.indices
     }
     /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
     pub fn indirect_buffer(&self) -> &wgpu::Buffer {
-        &self.draw
+        &self.buffers.draw
     }
 
     /// Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect: the
     /// caller's pipeline, with [`crate::gpu::stroke_vertex_buffer_layout`] at `slot`, is set.
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
-        pass.set_vertex_buffer(slot, self.vertices.slice(..));
-        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed_indirect(&self.draw, 0);
+        self.buffers.draw(pass, slot);
     }
 
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(StrokeMesh, StrokeStatus)> {
         let status = self.read_status(device, queue)?;
-        let vertices: Vec<StrokeVertex> = read_prefix(
-            device,
-            queue,
-            &self.vertices,
-            u64::from(status.vertices_drawn) * size_of::<StrokeVertex>() as u64,
-        )?;
-        let indices: Vec<u32> = read_prefix(device, queue, &self.indices, u64::from(status.indices_drawn) * 4)?;
+        let (vertices, indices) =
+            self.buffers.read::<StrokeVertex>(device, queue, status.vertices_drawn, status.indices_drawn)?;
         Ok((StrokeMesh { vertices, indices }, status))
     }
 
     /// Reads the status back (blocking).
     pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<StrokeStatus> {
-        let words: Vec<u32> = read_prefix(device, queue, &self.draw, DRAW_BYTES)?;
-        let s = &words[(STATUS_OFFSET / 4) as usize..];
+        let s = self.buffers.read_status_words(device, queue)?;
         Ok(StrokeStatus {
             vertices_needed: s[0],
             indices_needed: s[1],
