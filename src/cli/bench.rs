@@ -16,6 +16,7 @@ use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 use crate::cli::output_file;
 
 mod adaptive;
+mod mesh_row;
 mod stroke;
 mod tube;
 
@@ -337,8 +338,8 @@ pub fn run(args: Args) -> Result<(), String> {
 /// The sections after the matrix, for the JSON.
 struct Sections<'a> {
     adaptive: &'a [adaptive::Row],
-    strokes: &'a [stroke::Row],
-    tubes: &'a [tube::Row],
+    strokes: &'a [mesh_row::MeshRow],
+    tubes: &'a [mesh_row::MeshRow],
 }
 
 /// The JSON of a run: `{"adapter": .., "cores": .., "cases": [..], "adaptive": [..],

@@ -10,6 +10,7 @@ use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
 use cardinal_tess::{Dims, TessellateOptions};
 
 use super::adaptive::random_walks;
+use super::mesh_row::{MeshRow, header};
 use super::{Gpu, KernelTimer, median, timed};
 use crate::cli::stdout::say;
 
@@ -21,41 +22,15 @@ const SEED: u64 = 0x2545_f491_4f6c_dd1d;
 const STROKE: StrokeOptions =
     StrokeOptions::DEFAULT.with_width(1.0).with_join(LineJoin::Round).with_caps(LineCap::Round).with_tolerance(0.05);
 
-/// One timed batch.
-pub(super) struct Row {
-    curves: usize,
-    vertices: usize,
-    triangles: usize,
-    gpu_kernel_s: Option<f64>,
-    cpu_1t_s: f64,
-}
-
-impl serde::Serialize for Row {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        let mut row = serializer.serialize_struct("StrokeRow", 5)?;
-        row.serialize_field("curves", &self.curves)?;
-        row.serialize_field("vertices", &self.vertices)?;
-        row.serialize_field("triangles", &self.triangles)?;
-        row.serialize_field("stroke_gpu_kernel_s", &self.gpu_kernel_s)?;
-        row.serialize_field("stroke_cpu_1t_s", &self.cpu_1t_s)?;
-        row.end()
-    }
-}
-
-fn rate(vertices: usize, seconds: Option<f64>) -> String {
-    seconds.map_or("-".to_string(), |s| format!("{:.1}", vertices as f64 / s / 1e6))
-}
-
 /// Runs the section; returns its rows for the JSON.
-pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Row>, String> {
+pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<MeshRow>, String> {
     let err = |e: cardinal_tess::Error| e.to_string();
     say!(
         "strokes: random walks of {WALK_POINTS} points, width 1, round joins and caps, tolerance 0.05; M vertices/s \
          of the mesh from the same control points (GPU: the engine's stroke record, Béziers included; CPU: to_bezier \
          and stroke_beziers, 1 thread)"
     )?;
-    say!("{:>7} {:>10} {:>10} {:>12} {:>12}", "curves", "vertices", "triangles", "GPU kernel", "CPU 1 thread")?;
+    say!("{}", header(&["GPU kernel", "CPU 1 thread"]))?;
     let mut rows = Vec::new();
     for (i, curves) in CURVES.into_iter().enumerate() {
         let batch = random_walks(Dims::D2, curves, WALK_POINTS, SEED);
@@ -90,15 +65,9 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Ro
                 return Err(format!("the GPU stroke made {} vertices, the CPU {vertices}", status.vertices_needed));
             }
         }
-        let row = Row { curves, vertices, triangles: indices / 3, gpu_kernel_s, cpu_1t_s };
-        say!(
-            "{:>7} {:>10} {:>10} {:>12} {:>12}",
-            row.curves,
-            row.vertices,
-            row.triangles,
-            rate(vertices, row.gpu_kernel_s),
-            rate(vertices, Some(row.cpu_1t_s))
-        )?;
+        let seconds = vec![("stroke_gpu_kernel_s", gpu_kernel_s), ("stroke_cpu_1t_s", Some(cpu_1t_s))];
+        let row = MeshRow { curves, vertices, triangles: indices / 3, seconds };
+        say!("{}", row.line())?;
         rows.push(row);
     }
     Ok(rows)

@@ -11,6 +11,7 @@ use cardinal_tess::tube::{self, TubeMesh, TubeOptions};
 use cardinal_tess::{Dims, TessellateOptions};
 
 use super::adaptive::random_walks;
+use super::mesh_row::{MeshRow, header};
 use super::{Gpu, KernelTimer, median, timed};
 use crate::cli::stdout::say;
 
@@ -23,50 +24,14 @@ const SAMPLES: u32 = 4;
 const SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 const TUBE: TubeOptions = TubeOptions::DEFAULT.with_radius(0.05).with_radial_segments(16);
 
-/// One timed batch.
-pub(super) struct Row {
-    curves: usize,
-    vertices: usize,
-    triangles: usize,
-    gpu_record_s: Option<f64>,
-    gpu_kernel_s: Option<f64>,
-    cpu_s: f64,
-}
-
-impl serde::Serialize for Row {
-    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeStruct;
-        let mut row = serializer.serialize_struct("TubeRow", 6)?;
-        row.serialize_field("curves", &self.curves)?;
-        row.serialize_field("vertices", &self.vertices)?;
-        row.serialize_field("triangles", &self.triangles)?;
-        row.serialize_field("tube_gpu_record_s", &self.gpu_record_s)?;
-        row.serialize_field("tube_gpu_kernel_s", &self.gpu_kernel_s)?;
-        row.serialize_field("tube_cpu_s", &self.cpu_s)?;
-        row.end()
-    }
-}
-
-fn rate(vertices: usize, seconds: Option<f64>) -> String {
-    seconds.map_or("-".to_string(), |s| format!("{:.1}", vertices as f64 / s / 1e6))
-}
-
 /// Runs the section; returns its rows for the JSON.
-pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Row>, String> {
+pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<MeshRow>, String> {
     let err = |e: cardinal_tess::Error| e.to_string();
     say!(
         "tubes: 3D random walks of {WALK_POINTS} points, {SAMPLES} samples a segment, radius 0.05, 16 radial, no caps; \
          M vertices/s (GPU: a whole record, submit to done, and its kernel; CPU: tube::tessellate_into)"
     )?;
-    say!(
-        "{:>7} {:>10} {:>10} {:>12} {:>12} {:>12}",
-        "curves",
-        "vertices",
-        "triangles",
-        "GPU record",
-        "GPU kernel",
-        "CPU"
-    )?;
+    say!("{}", header(&["GPU record", "GPU kernel", "CPU"]))?;
     let options = TessellateOptions::DEFAULT.with_samples(SAMPLES);
     let mut rows = Vec::new();
     for (i, curves) in CURVES.into_iter().enumerate() {
@@ -111,16 +76,13 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Ro
                 return Err(format!("the GPU tube drew {} vertices, the CPU made {vertices}", status.vertices_drawn));
             }
         }
-        let row = Row { curves, vertices, triangles: indices / 3, gpu_record_s, gpu_kernel_s, cpu_s };
-        say!(
-            "{:>7} {:>10} {:>10} {:>12} {:>12} {:>12}",
-            row.curves,
-            row.vertices,
-            row.triangles,
-            rate(vertices, row.gpu_record_s),
-            rate(vertices, row.gpu_kernel_s),
-            rate(vertices, Some(row.cpu_s))
-        )?;
+        let seconds = vec![
+            ("tube_gpu_record_s", gpu_record_s),
+            ("tube_gpu_kernel_s", gpu_kernel_s),
+            ("tube_cpu_s", Some(cpu_s)),
+        ];
+        let row = MeshRow { curves, vertices, triangles: indices / 3, seconds };
+        say!("{}", row.line())?;
         rows.push(row);
     }
     Ok(rows)
