@@ -10,7 +10,8 @@
 //!
 //! `cargo bench --bench stroke`
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use lyon_tessellation as lyon;
 use lyon_tessellation::math::point;
 use lyon_tessellation::path::Path;
@@ -60,6 +61,48 @@ fn lyon_path(beziers: &Beziers, curves: std::ops::Range<usize>) -> Path {
         builder.end(false);
     }
     builder.build()
+}
+
+/// What both groups stroke (the walk, its Béziers and lyon path) and each side's reused output.
+struct Setup {
+    batch: CurveBatch,
+    beziers: Beziers,
+    closed: Vec<bool>,
+    path: Path,
+    tess: lyon::StrokeTessellator,
+    lyon_out: lyon::VertexBuffers<[f32; 2], u32>,
+    mesh: StrokeMesh,
+}
+
+impl Setup {
+    fn new() -> Self {
+        let batch = walk();
+        let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).unwrap();
+        let path = lyon_path(&beziers, 0..CURVES);
+        Setup {
+            batch,
+            beziers,
+            closed: vec![false; CURVES],
+            path,
+            tess: lyon::StrokeTessellator::new(),
+            lyon_out: lyon::VertexBuffers::new(),
+            mesh: StrokeMesh::new(),
+        }
+    }
+}
+
+/// A criterion group of 10 samples in 2 s after 0.5 s of warm-up, as both groups here run.
+fn short_group<'a>(c: &'a mut Criterion, name: &str) -> BenchmarkGroup<'a, WallTime> {
+    let mut group = c.benchmark_group(name);
+    group
+        .sample_size(10)
+        .measurement_time(std::time::Duration::from_secs(2))
+        .warm_up_time(std::time::Duration::from_millis(500));
+    group
+}
+
+fn ours_options(w: f32, t: f32) -> StrokeOptions {
+    StrokeOptions::DEFAULT.with_width(w).with_tolerance(t).with_join(LineJoin::Round).with_caps(LineCap::Round)
 }
 
 fn lyon_options(w: f32, t: f32) -> lyon::StrokeOptions {
@@ -208,21 +251,10 @@ fn lyon_few_error(batch: &CurveBatch, tess: &mut lyon::StrokeTessellator, theirs
 }
 
 fn strokes(c: &mut Criterion) {
-    let batch = walk();
-    let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).unwrap();
-    let closed = vec![false; CURVES];
-    let path = lyon_path(&beziers, 0..CURVES);
-    let mut tess = lyon::StrokeTessellator::new();
-    let mut lyon_out = lyon::VertexBuffers::new();
-    let mut mesh = StrokeMesh::new();
-    let mut group = c.benchmark_group("stroke");
-    group
-        .sample_size(10)
-        .measurement_time(std::time::Duration::from_secs(2))
-        .warm_up_time(std::time::Duration::from_millis(500));
+    let Setup { batch, beziers, closed, path, mut tess, mut lyon_out, mut mesh } = Setup::new();
+    let mut group = short_group(c, "stroke");
     for (w, t) in [(2.0f32, 0.1f32), (8.0, 0.1), (2.0, 0.01), (8.0, 0.01)] {
-        let ours =
-            StrokeOptions::DEFAULT.with_width(w).with_tolerance(t).with_join(LineJoin::Round).with_caps(LineCap::Round);
+        let ours = ours_options(w, t);
         let theirs = lyon_options(w, t);
         mesh.clear();
         stroke_beziers(&beziers, &closed, &ours, &mut mesh).unwrap();
@@ -254,25 +286,11 @@ fn strokes(c: &mut Criterion) {
 /// the coarsest tolerance of a ladder whose coverage error is no worse than ours (lyon flattens
 /// the centre line to its tolerance, so its outline needs a finer one to be as close).
 fn strokes_at_equal_accuracy(c: &mut Criterion) {
-    let batch = walk();
-    let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).unwrap();
-    let closed = vec![false; CURVES];
-    let path = lyon_path(&beziers, 0..CURVES);
-    let mut tess = lyon::StrokeTessellator::new();
-    let mut lyon_out = lyon::VertexBuffers::new();
-    let mut mesh = StrokeMesh::new();
-    let mut group = c.benchmark_group("stroke_equal_accuracy");
-    group
-        .sample_size(10)
-        .measurement_time(std::time::Duration::from_secs(2))
-        .warm_up_time(std::time::Duration::from_millis(500))
-        .throughput(Throughput::Elements(CURVES as u64));
+    let Setup { batch, beziers, closed, path, mut tess, mut lyon_out, mut mesh } = Setup::new();
+    let mut group = short_group(c, "stroke_equal_accuracy");
+    group.throughput(Throughput::Elements(CURVES as u64));
     for w in [2.0f32, 8.0] {
-        let ours = StrokeOptions::DEFAULT
-            .with_width(w)
-            .with_tolerance(0.1)
-            .with_join(LineJoin::Round)
-            .with_caps(LineCap::Round);
+        let ours = ours_options(w, 0.1);
         let ours_error = ours_few_error(&batch, &ours);
         let ladder = [0.1f32, 0.03, 0.01, 0.003, 0.001, 0.0003, 0.0001];
         let found = ladder
