@@ -37,12 +37,12 @@ use crate::gpu::adaptive_pipelines::SCAN_SOURCE;
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::grow_buffer::GrowBuffer;
+use crate::gpu::mesh_buffers::DRAW_BYTES;
 use crate::gpu::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
 };
-use crate::gpu::stroke_engine::ControlTopology;
 use crate::gpu::readback::read_prefix;
-use crate::gpu::mesh_buffers::DRAW_BYTES;
+use crate::gpu::stroke_engine::ControlTopology;
 use crate::gpu::stroke_output::GpuStrokeMesh;
 use crate::gpu::stroke_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
 use crate::gpu_types::{SCAN_TILE, ScanParams};

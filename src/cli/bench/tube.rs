@@ -76,11 +76,8 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
                 return Err(format!("the GPU tube drew {} vertices, the CPU made {vertices}", status.vertices_drawn));
             }
         }
-        let seconds = vec![
-            ("tube_gpu_record_s", gpu_record_s),
-            ("tube_gpu_kernel_s", gpu_kernel_s),
-            ("tube_cpu_s", Some(cpu_s)),
-        ];
+        let seconds =
+            vec![("tube_gpu_record_s", gpu_record_s), ("tube_gpu_kernel_s", gpu_kernel_s), ("tube_cpu_s", Some(cpu_s))];
         let row = MeshRow { curves, vertices, triangles: indices / 3, seconds };
         say!("{}", row.line())?;
         rows.push(row);
