@@ -88,3 +88,40 @@ impl MeshBuffers {
         Ok((vertices, read_prefix(device, queue, &self.indices, u64::from(indices) * 4)?))
     }
 }
+
+/// The public accessors and draw of a mesh output that keeps its [`MeshBuffers`] in `buffers`
+/// (`GpuStrokeMesh`, `GpuTubeMesh`): `vertex` names its vertex type, `layout` the function of
+/// its vertex buffer layout, `indices` says what its index buffer holds (all for the docs).
+macro_rules! mesh_output_methods {
+    (vertex: $vertex:literal, layout: $layout:literal, indices: $indices:literal) => {
+        /// The vertices it holds at most.
+        pub fn vertex_capacity(&self) -> u32 {
+            self.buffers.vertex_capacity
+        }
+        /// The indices it holds at most.
+        pub fn index_capacity(&self) -> u32 {
+            self.buffers.index_capacity
+        }
+        #[doc = concat!("The [`", $vertex, "`] buffer.")]
+        pub fn vertex_buffer(&self) -> &wgpu::Buffer {
+            &self.buffers.vertices
+        }
+        #[doc = concat!("The `u32` index buffer (", $indices, ").")]
+        pub fn index_buffer(&self) -> &wgpu::Buffer {
+            &self.buffers.indices
+        }
+        /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
+        pub fn indirect_buffer(&self) -> &wgpu::Buffer {
+            &self.buffers.draw
+        }
+
+        #[doc = concat!(
+                    "Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect: the\n",
+                    "caller's pipeline, with [`", $layout, "`] at `slot`, is set."
+                )]
+        pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
+            self.buffers.draw(pass, slot);
+        }
+    };
+}
+pub(crate) use mesh_output_methods;

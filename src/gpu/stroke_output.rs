@@ -2,7 +2,7 @@
 //! fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::mesh_buffers::MeshBuffers;
+use crate::gpu::mesh_buffers::{MeshBuffers, mesh_output_methods};
 use crate::stroke::{StrokeMesh, StrokeVertex};
 
 /// What a stroke record made, read back by [`GpuStrokeMesh::read`].
@@ -41,32 +41,11 @@ impl GpuStrokeMesh {
         })
     }
 
-    /// The vertices it holds at most.
-    pub fn vertex_capacity(&self) -> u32 {
-        self.buffers.vertex_capacity
-    }
-    /// The indices it holds at most.
-    pub fn index_capacity(&self) -> u32 {
-        self.buffers.index_capacity
-    }
-    /// The [`StrokeVertex`] buffer.
-    pub fn vertex_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.vertices
-    }
-    /// The `u32` index buffer (a triangle list).
-    pub fn index_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.indices
-    }
-    /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
-    pub fn indirect_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.draw
-    }
-
-    /// Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect: the
-    /// caller's pipeline, with [`crate::gpu::stroke_vertex_buffer_layout`] at `slot`, is set.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
-        self.buffers.draw(pass, slot);
-    }
+    mesh_output_methods!(
+        vertex: "StrokeVertex",
+        layout: "crate::gpu::stroke_vertex_buffer_layout",
+        indices: "a triangle list"
+    );
 
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(StrokeMesh, StrokeStatus)> {

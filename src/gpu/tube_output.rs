@@ -2,7 +2,7 @@
 //! with fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::mesh_buffers::MeshBuffers;
+use crate::gpu::mesh_buffers::{MeshBuffers, mesh_output_methods};
 use crate::tube::TubeMesh;
 
 /// One vertex of the GPU tube mesh: what [`TubeMesh`]'s parallel arrays hold, interleaved.
@@ -80,32 +80,11 @@ impl GpuTubeMesh {
         })
     }
 
-    /// The vertices it holds at most.
-    pub fn vertex_capacity(&self) -> u32 {
-        self.buffers.vertex_capacity
-    }
-    /// The indices it holds at most.
-    pub fn index_capacity(&self) -> u32 {
-        self.buffers.index_capacity
-    }
-    /// The [`TubeVertex`] buffer.
-    pub fn vertex_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.vertices
-    }
-    /// The `u32` index buffer (a triangle list, front faces counter-clockwise seen from outside).
-    pub fn index_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.indices
-    }
-    /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
-    pub fn indirect_buffer(&self) -> &wgpu::Buffer {
-        &self.buffers.draw
-    }
-
-    /// Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect: the
-    /// caller's pipeline, with [`tube_vertex_buffer_layout`] at `slot`, is set.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
-        self.buffers.draw(pass, slot);
-    }
+    mesh_output_methods!(
+        vertex: "TubeVertex",
+        layout: "tube_vertex_buffer_layout",
+        indices: "a triangle list, front faces counter-clockwise seen from outside"
+    );
 
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
     pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, TubeStatus)> {
