@@ -37,11 +37,13 @@ use crate::gpu::adaptive_pipelines::SCAN_SOURCE;
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::grow_buffer::GrowBuffer;
+use crate::gpu::mesh_buffers::DRAW_BYTES;
 use crate::gpu::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
 };
+use crate::gpu::readback::read_prefix;
 use crate::gpu::stroke_engine::ControlTopology;
-use crate::gpu::stroke_output::{DRAW_BYTES, GpuStrokeMesh, read_buffer};
+use crate::gpu::stroke_output::GpuStrokeMesh;
 use crate::gpu::stroke_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
 use crate::gpu_types::{SCAN_TILE, ScanParams};
 use crate::spline::{Dims, TessellateOptions};
@@ -307,7 +309,7 @@ impl GpuStroker {
                 tiles: tiles as u32,
                 segments: n as u32,
                 index_table,
-                output: output.vertices.clone(),
+                output: output.buffers.vertices.clone(),
                 capacity: [output.vertex_capacity(), output.index_capacity()],
             })
         })?;
@@ -324,7 +326,7 @@ impl GpuStroker {
         output: &GpuStrokeMesh,
     ) -> Result<()> {
         let Some(bound) = prepared.bound.as_mut() else { return Err(NEVER_PREPARED) };
-        if bound.output == output.vertices {
+        if bound.output == output.buffers.vertices {
             return Ok(());
         }
         let (n, index_table, buffers) = (u64::from(bound.segments), bound.index_table, &prepared.buffers);
@@ -333,7 +335,7 @@ impl GpuStroker {
         prepared.pipelines = self.pipelines.clone();
         bound.main = main;
         bound.finish = finish;
-        bound.output = output.vertices.clone();
+        bound.output = output.buffers.vertices.clone();
         bound.capacity = [output.vertex_capacity(), output.index_capacity()];
         Ok(())
     }
@@ -358,8 +360,8 @@ impl GpuStroker {
                 (b.uniforms.get(), 0, params_bytes),
                 (b.segments.get(), 0, segment_bytes),
                 (b.offsets.get(), 0, offset_bytes),
-                (&output.vertices, 0, output.vertices.size()),
-                (&output.indices, 0, output.indices.size()),
+                (&output.buffers.vertices, 0, output.buffers.vertices.size()),
+                (&output.buffers.indices, 0, output.buffers.indices.size()),
             ],
         );
         // Bindings 0, 1, 2 and 5: not bind_group's consecutive numbers.
@@ -370,7 +372,7 @@ impl GpuStroker {
                 binding(0, b.uniforms.get(), 0, params_bytes),
                 binding(1, b.segments.get(), 0, segment_bytes),
                 binding(2, b.offsets.get(), 0, offset_bytes),
-                binding(5, &output.draw, 0, DRAW_BYTES),
+                binding(5, &output.buffers.draw, 0, DRAW_BYTES),
             ],
         });
         [main, finish]
@@ -548,7 +550,7 @@ impl PreparedStroke {
     pub fn read_segments(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Vec<[[f32; 2]; 4]>> {
         let n = u64::from(self.segment_count());
         let Some(buffer) = self.buffers.segments.buffer() else { return Ok(Vec::new()) };
-        let segments: Vec<StrokeSegment> = read_buffer(device, queue, buffer, n * size_of::<StrokeSegment>() as u64)?;
+        let segments: Vec<StrokeSegment> = read_prefix(device, queue, buffer, n * size_of::<StrokeSegment>() as u64)?;
         Ok(segments.iter().map(|s| std::array::from_fn(|b| [s.points[2 * b], s.points[2 * b + 1]])).collect())
     }
 }
