@@ -177,25 +177,48 @@ fn perpendicular(t: vec3<f32>) -> vec3<f32> {
 
 // `step` of src/tube/frames.rs: one double reflection, re-orthogonalized.
 fn rmf_step(x0: vec3<f32>, t0: vec3<f32>, r0: vec3<f32>, x1: vec3<f32>, t1: vec3<f32>) -> vec3<f32> {
-    let v1 = x1 - x0;
+    // The reflections do not depend on the chord's length: scaled to its largest component so
+    // that dot(v1, v1) neither overflows (coordinates up to 1e30) nor underflows in f32.
+    let d = x1 - x0;
+    let m = max(max(abs(d.x), abs(d.y)), abs(d.z));
+    var v1 = vec3<f32>(0.0);
+    if m > 0.0 {
+        v1 = d / m;
+    }
     let c1 = dot(v1, v1);
+    // Always two reflections (a rotation), as frames.rs `step`: coincident samples reflect in
+    // the plane normal to t0.
     var r_l = r0;
-    var t_l = t0;
+    var t_l = -t0;
     if c1 > 0.0 {
         r_l = r0 - v1 * (2.0 / c1 * dot(v1, r0));
         t_l = t0 - v1 * (2.0 / c1 * dot(v1, t0));
     }
-    let v2 = t1 - t_l;
-    let c2 = dot(v2, v2);
-    var r1 = r_l;
-    if c2 > 0.0 {
-        r1 = r_l - v2 * (2.0 / c2 * dot(v2, r_l));
+    var v2 = t1 - t_l;
+    var c2 = dot(v2, v2);
+    if c2 == 0.0 {
+        v2 = v1 - t1 * dot(v1, t1);
+        c2 = dot(v2, v2);
+        if c2 == 0.0 {
+            v2 = perpendicular(t1);
+            c2 = 1.0;
+        }
     }
+    let r1 = r_l - v2 * (2.0 / c2 * dot(v2, r_l));
     let r = unit(r1 - t1 * dot(r1, t1));
     if is_zero(r) {
         return perpendicular(t1);
     }
     return r;
+}
+
+// |v| without overflow or underflow in f32 (coordinates up to 1e30).
+fn safe_length(v: vec3<f32>) -> f32 {
+    let m = max(max(abs(v.x), abs(v.y)), abs(v.z));
+    if m == 0.0 {
+        return 0.0;
+    }
+    return m * length(v / m);
 }
 
 // Rotations about a tangent are unit complex numbers (cos, sin): summed as products, they keep
@@ -515,7 +538,7 @@ fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wor
         let x1 = sample_position(i);
         let t1 = sample_tangent_unit(i);
         r = rmf_step(x, t, r, x1, t1);
-        arc += length(x1 - x);
+        arc += safe_length(x1 - x);
         store_work(3u * i + 2u, vec4<f32>(r, arc));
         x = x1;
         t = t1;
@@ -527,7 +550,7 @@ fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wor
         let t1 = sample_tangent_unit(n);
         let carried = rmf_step(x, t, r, x1, t1);
         delta = rotation_about(perpendicular(t1), carried, t1);
-        arc += length(x1 - x);
+        arc += safe_length(x1 - x);
     }
     store_work(segment_word(s, 4u), vec4<f32>(delta, arc, 0.0));
 }

@@ -176,6 +176,57 @@ fn zero_speed_points_take_the_cpus_bisectors() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn coincident_samples_with_different_tangents_keep_the_frames_a_rotation() {
+    drop(common::gpu());
+    // One sample a segment over a repeated point: both samples of the segment B -> B lie at B
+    // with different tangents, where the step has no chord to reflect in. A single reflection
+    // there would turn every later ring by -theta instead of theta on the GPU (its frames are
+    // rotated per segment); so would a closed curve whose first point is repeated at its end.
+    let (a, b, c, d) = (
+        glam::Vec3::ZERO,
+        glam::Vec3::new(3.0, 1.0, 0.5),
+        glam::Vec3::new(4.0, 5.0, -1.0),
+        glam::Vec3::new(8.0, 4.0, 2.0),
+    );
+    let open = CurveBatch::from_curves([[a, b, b, c, d, c + glam::Vec3::Z]], Ends::Reflect).unwrap();
+    let closed = CurveBatch::from_curves([[a, b, c, d, a]], Ends::Closed).unwrap();
+    for (name, batch) in [("open", open), ("closed", closed)] {
+        for samples in [1, 2] {
+            let options = TessellateOptions::DEFAULT.with_tension(0.5).with_samples(samples);
+            let tube = TubeOptions::DEFAULT.with_radius(0.1).with_radial_segments(9);
+            check(&batch, &options, &tube, &format!("{name}, {samples} samples a segment"));
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn huge_and_tiny_coordinates_stay_finite_and_the_cpus() {
+    drop(common::gpu());
+    // Chords past 1.8e19 overflow a squared length in f32, and below 4e-23 it underflows: the
+    // frames and arc lengths must not (the CPU's are f64).
+    for scale in [1e25f32, 1e-25] {
+        let curves = (60..63).map(|s| walk(s, 7, 1.0).into_iter().map(|p| p * scale).collect::<Vec<_>>());
+        let curves: Vec<Vec<glam::Vec3>> = curves.collect();
+        for ends in [Ends::Reflect, Ends::Closed] {
+            let batch = CurveBatch::from_curves(curves.clone(), ends).unwrap();
+            let tube = TubeOptions::DEFAULT.with_radius(0.05 * scale).with_radial_segments(6);
+            let m =
+                check(&batch, &TessellateOptions::DEFAULT.with_samples(4), &tube, &format!("scale {scale}, {ends:?}"));
+            assert!(
+                m.positions
+                    .iter()
+                    .chain(&m.normals)
+                    .flatten()
+                    .chain(m.texcoords.iter().flatten())
+                    .all(|v| v.is_finite())
+            );
+        }
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn tolerance_mode_and_non_uniform_knots_are_the_cpus() {
     drop(common::gpu());
     let batch = CurveBatch::from_curves((40..46).map(|s| walk(s, 10, 2.0)), Ends::Reflect).unwrap();

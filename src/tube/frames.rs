@@ -53,15 +53,27 @@ pub fn perpendicular(t: V3) -> V3 {
 pub fn step(x0: V3, t0: V3, r0: V3, x1: V3, t1: V3) -> V3 {
     let v1 = sub(x1, x0);
     let c1 = dot(v1, v1);
-    // Coincident samples: nothing to reflect in; the second reflection alone turns the frame.
+    // Always two reflections, so the step is a rotation (the GPU's parallel frames rely on it:
+    // a frame turned by theta about t0 comes out turned by theta about t1, not by -theta).
+    // Coincident samples have no chord to reflect in: the plane normal to t0 stands in for it.
     let (r_l, t_l) = if c1 > 0.0 {
         (sub(r0, scale(v1, 2.0 / c1 * dot(v1, r0))), sub(t0, scale(v1, 2.0 / c1 * dot(v1, t0))))
     } else {
-        (r0, t0)
+        (r0, scale(t0, -1.0))
     };
-    let v2 = sub(t1, t_l);
-    let c2 = dot(v2, v2);
-    let r1 = if c2 > 0.0 { sub(r_l, scale(v2, 2.0 / c2 * dot(v2, r_l))) } else { r_l };
+    let mut v2 = sub(t1, t_l);
+    let mut c2 = dot(v2, v2);
+    if c2 == 0.0 {
+        // The first reflection already took t0 onto t1: the second is across a plane through t1,
+        // the one normal to the chord's part across t1 (where v2 tends to), else any.
+        v2 = sub(v1, scale(t1, dot(v1, t1)));
+        c2 = dot(v2, v2);
+        if c2 == 0.0 {
+            v2 = perpendicular(t1);
+            c2 = 1.0;
+        }
+    }
+    let r1 = sub(r_l, scale(v2, 2.0 / c2 * dot(v2, r_l)));
     unit(sub(r1, scale(t1, dot(r1, t1)))).unwrap_or_else(|| perpendicular(t1))
 }
 
