@@ -5,7 +5,7 @@ mod cli;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Args, CommandFactory, Parser, Subcommand};
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
 
 use cardinal_tess::{Ends, Parameterization, TessellateOptions};
 use cli::backend::Backend;
@@ -330,13 +330,27 @@ fn check_input_format(input: &Option<PathBuf>, from: Option<Format>) {
     }
 }
 
+/// `mesh`'s stroke style (--join, --cap, --miter-limit) shapes flat strokes only: given without
+/// --width it would be ignored (and --cap is easily taken for the tube's --caps), so it is an
+/// error (exit 2).
+fn refuse_stroke_style_without_width(matches: &clap::ArgMatches) {
+    let Some(mesh) = matches.subcommand_matches("mesh") else { return };
+    for (id, flag) in [("join", "--join"), ("cap", "--cap"), ("miter_limit", "--miter-limit")] {
+        if mesh.value_source(id) == Some(clap::parser::ValueSource::CommandLine) {
+            let message = format!("{flag} shapes flat strokes and needs --width (a tube's ends are --caps)");
+            Cli::command().error(clap::error::ErrorKind::ArgumentConflict, message).exit();
+        }
+    }
+}
+
 fn main() -> ExitCode {
     // Mesa's device-select layer prints noise about XDG_RUNTIME_DIR and picks nothing we use.
     if std::env::var_os("NODEVICE_SELECT").is_none() {
         // SAFETY: the process is single-threaded here; nothing reads the environment concurrently.
         unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
     }
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     cli::output_file::remove_unfinished_files_on_interrupt();
     let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
         Command::Demo { output } => cli::demo::run(&output),
@@ -425,6 +439,9 @@ fn main() -> ExitCode {
                 let message = "mesh writes .glb, .ply or .obj: name the output so, or pass --to";
                 Cli::command().error(clap::error::ErrorKind::InvalidValue, message).exit();
             };
+            if width.is_none() {
+                refuse_stroke_style_without_width(&matches);
+            }
             let along = match along {
                 AlongArg::Length => Along::ArcLength,
                 AlongArg::Segment => Along::SegmentU,

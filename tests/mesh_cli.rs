@@ -266,6 +266,10 @@ fn bad_flags_exit_2_and_bad_data_exit_1_leaving_no_file() {
         &["--width", "1", "--caps", "round"],
         &["--width", "1", "--miter-limit", "0.5"],
         &["--width", "1", "--join", "curly"],
+        // The stroke style without --width would be ignored (--cap is not the tube's --caps).
+        &["--cap", "round"],
+        &["--join", "bevel"],
+        &["--miter-limit", "2"],
     ] {
         let r = run_binary(&[&["mesh", "-", "-o", o][..], flags].concat(), csv.as_bytes());
         assert_eq!(r.status.code(), Some(2), "{flags:?}: {}", String::from_utf8_lossy(&r.stderr));
