@@ -145,10 +145,12 @@ pub enum Error {
         /// The limit.
         max: u64,
     },
-    /// A batch past a limit of the GPU tube pass (samples of a segment, segments of a curve,
-    /// curves or mesh size): its invocations walk segments and curves whole, and lavapipe ends
-    /// an invocation after 65535 loop iterations.
-    #[error("the GPU tube takes at most {max} {what}, not {count} (split the curves or sample them less finely)")]
+    /// A batch past a limit of the GPU tube pass (samples of a segment, curves, indices or table
+    /// size): an invocation walks a segment's samples whole, and lavapipe ends an invocation
+    /// after 65535 loop iterations; tables and indices are u32.
+    #[error(
+        "the GPU tube takes at most {max} {what}, not {count} (prepare fewer curves at a time, or sample them less finely)"
+    )]
     GpuTubeLimit {
         /// What is past the limit.
         what: &'static str,

@@ -328,6 +328,12 @@ fn bad_options_and_3d_curves_are_typed_errors() {
     batch3.push_curve(&[[0.0f32, 0.0, 0.0], [1.0, 1.0, 1.0]], Ends::Reflect).unwrap();
     assert_eq!(stroke::tessellate(&batch3, &options, &StrokeOptions::DEFAULT).unwrap_err(), Error::StrokeNeeds2d(3));
     assert_eq!(Error::InvalidMiterLimit(0.5).to_string(), "miter limit 0.5 is not a finite number of at least 1");
+    // One closed flag per curve: a short or long slice is an error, not read as open.
+    let beziers = cardinal_tess::bezier::to_bezier(&batch, &options).unwrap();
+    for flags in [&[][..], &[false, true]] {
+        let e = stroke::stroke_beziers(&beziers, flags, &StrokeOptions::DEFAULT, &mut StrokeMesh::new()).unwrap_err();
+        assert_eq!(e, Error::LengthMismatch { what: "closed flags (one per curve)", expected: 1, found: flags.len() });
+    }
 }
 
 #[test]

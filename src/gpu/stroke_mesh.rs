@@ -198,10 +198,11 @@ impl GpuStroker {
             return Err(Error::StrokeNeeds2d(beziers.dims().count()));
         }
         stroke.validate()?;
+        crate::stroke::check_closed_flags(beziers, closed)?;
         let offsets = beziers.curve_segments();
         let segments = segment_topology(
             offsets,
-            |c| closed.get(c).copied().unwrap_or(false),
+            |c| closed[c],
             |s| {
                 let b = beziers.segment(s).expect("segment in range");
                 std::array::from_fn(|i| b[i / 2][i % 2])

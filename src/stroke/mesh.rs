@@ -66,13 +66,14 @@ pub fn tessellate(batch: &CurveBatch, options: &TessellateOptions, stroke: &Stro
     Ok(mesh)
 }
 
-/// Appends the stroke of every curve of 2D `beziers` to `mesh`; `closed[c]` says whether curve
+/// Appends the stroke of every curve of 2D `beziers` to `mesh`; `closed[c]` (one per curve) says whether curve
 /// `c` is closed (its last segment ends at its first point: no caps, joined there).
 pub fn stroke_beziers(beziers: &Beziers, closed: &[bool], stroke: &StrokeOptions, mesh: &mut StrokeMesh) -> Result<()> {
     if beziers.dims() != Dims::D2 {
         return Err(Error::StrokeNeeds2d(beziers.dims().count()));
     }
     let mut stroker = Stroker::new(stroke)?;
+    check_closed_flags(beziers, closed)?;
     let offsets = beziers.curve_segments();
     let mut segments = Vec::new();
     for c in 0..beziers.curve_count() {
@@ -81,9 +82,21 @@ pub fn stroke_beziers(beziers: &Beziers, closed: &[bool], stroke: &StrokeOptions
             let b = beziers.segment(s).expect("segment in range");
             segments.push(std::array::from_fn(|i| [b[i][0], b[i][1]]));
         }
-        let is_closed = closed.get(c).copied().unwrap_or(false);
+        let is_closed = closed[c];
         let (start, end) = if is_closed { (RunStart::Closed, RunEnd::Closed) } else { (RunStart::Cap, RunEnd::Cap) };
         stroker.add_run(mesh, &segments, offsets[c] as u32, c as u32, start, end);
+    }
+    Ok(())
+}
+
+/// `closed` must give one flag per curve of `beziers` ([`Error::LengthMismatch`] otherwise).
+pub(crate) fn check_closed_flags(beziers: &Beziers, closed: &[bool]) -> Result<()> {
+    if closed.len() != beziers.curve_count() {
+        return Err(Error::LengthMismatch {
+            what: "closed flags (one per curve)",
+            expected: beziers.curve_count(),
+            found: closed.len(),
+        });
     }
     Ok(())
 }

@@ -37,6 +37,7 @@
 
 mod mesh;
 
+pub(crate) use mesh::check_closed_flags;
 pub use mesh::{RunDirections, RunEnd, RunStart, StrokeMesh, StrokeVertex, Stroker, stroke_beziers, tessellate};
 
 use crate::error::{Error, Result};
