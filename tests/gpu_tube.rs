@@ -71,6 +71,7 @@ fn check(batch: &CurveBatch, options: &TessellateOptions, tube: &TubeOptions, wh
     let (gpu, status) = gpu_mesh(batch, options, tube, None);
     assert_eq!(status.curves_drawn as usize, batch.len(), "{what}: every curve drawn");
     assert_eq!(status.first_degenerate, None, "{what}");
+    assert!(status.is_complete(), "{what}");
     assert_eq!(status.vertices_needed as usize, cpu.vertex_count(), "{what}");
     assert_eq!(status.indices_needed as usize, cpu.indices.len(), "{what}");
     assert_same_mesh(&gpu, &cpu, scale(batch, tube), what);
@@ -278,6 +279,7 @@ fn a_degenerate_curve_is_reported_by_index_and_nothing_from_it_on_is_drawn() {
     assert_eq!(status.first_degenerate, Some(2));
     assert_eq!(status.degenerate_curves, 2);
     assert_eq!(status.check(), Err(Error::DegenerateTubeCurve { curve: 2 }));
+    assert!(!status.is_complete());
     assert_eq!(status.curves_drawn, 2);
     let first_two = CurveBatch::from_curves([walk(60, 5, 1.0), walk(61, 4, 1.0)], Ends::Reflect).unwrap();
     let cpu = tube::tessellate(&first_two, &options, &tube).unwrap();
@@ -322,12 +324,16 @@ fn an_undersized_output_draws_the_whole_curves_that_fit_and_writes_nothing_past_
         ((cpu.vertex_count() as u32, (cpu.indices.len() * 5 / 12) as u32), 2),
     ] {
         let output = GpuTubeMesh::new(device, capacity.0, capacity.1).unwrap();
+        // Not recorded into yet: nothing drawn, and no curve reported degenerate.
+        let blank = output.read_status(device, queue).unwrap();
+        assert_eq!((blank.first_degenerate, blank.curves_drawn), (None, 0));
         let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &tube, &output).unwrap();
         let mut encoder = device.create_command_encoder(&Default::default());
         prepared.record(&mut encoder);
         queue.submit([encoder.finish()]);
         let (mesh, status) = output.read(device, queue).unwrap();
         assert_eq!(status.curves_drawn, drawn);
+        assert!(!status.is_complete() && status.check().is_ok(), "cut short by the capacities, with no bad curve");
         assert_eq!(
             (status.vertices_needed as usize, status.indices_needed as usize),
             (cpu.vertex_count(), cpu.indices.len())

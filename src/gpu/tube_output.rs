@@ -59,6 +59,14 @@ impl TubeStatus {
             None => Ok(()),
         }
     }
+
+    /// Whether the whole batch was drawn: no degenerate curve, and every vertex and index fit
+    /// the output's capacities (else make an output of `vertices_needed` and `indices_needed`).
+    pub fn is_complete(&self) -> bool {
+        self.first_degenerate.is_none()
+            && self.vertices_drawn == self.vertices_needed
+            && self.indices_drawn == self.indices_needed
+    }
 }
 
 /// The tube mesh's buffers on the GPU: [`TubeVertex`]es (draw them with
@@ -109,7 +117,8 @@ impl GpuTubeMesh {
             vertices_drawn: s[2],
             indices_drawn: s[3],
             curves_drawn: s[4],
-            first_degenerate: (s[5] != u32::MAX).then_some(s[5]),
+            // A count of none: also the zeroed words of an output not yet recorded into.
+            first_degenerate: (s[5] != u32::MAX && s[6] > 0).then_some(s[5]),
             degenerate_curves: s[6],
         })
     }
