@@ -7,7 +7,7 @@ mod common;
 
 use std::sync::OnceLock;
 
-use cardinal_tess::gpu::{GpuTubeMesh, Tessellator, TubeStatus};
+use cardinal_tess::gpu::{GpuTubeMesh, PreparedTube, Tessellator, TubeStatus};
 use cardinal_tess::tube::{self, Along, TubeCap, TubeMesh, TubeOptions};
 use cardinal_tess::{CurveBatch, Ends, Error, TessellateOptions};
 use common::tube::{angle, check_watertight, closed_loop, dot, f64s, helix, len, rings, straight_then_s, sub};
@@ -367,7 +367,8 @@ fn moved_points_give_the_cpus_mesh_of_the_moved_batch() {
     let tube = TubeOptions::DEFAULT.with_radius(0.2).with_radial_segments(7);
     let cpu = tube::tessellate(&batch, &options, &tube).unwrap();
     let output = GpuTubeMesh::new(device, cpu.vertex_count() as u32, cpu.indices.len() as u32).unwrap();
-    let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &tube, &output).unwrap();
+    let mut prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &tube, &output).unwrap();
+    let created = prepared.buffers_created();
     for frame in 0..3 {
         let coords: Vec<f32> =
             batch.coords().iter().enumerate().map(|(i, v)| v + 0.1 * (i as f32 + frame as f32).sin()).collect();
@@ -380,25 +381,119 @@ fn moved_points_give_the_cpus_mesh_of_the_moved_batch() {
         let moved = tube::tessellate(&batch, &options, &tube).unwrap();
         assert_same_mesh(&mesh, &moved, scale(&batch, &tube), &format!("frame {frame}"));
     }
+    assert_eq!(prepared.buffers_created(), created, "update_points makes no GPU buffer");
     let wrong = prepared.update_points(queue, &batch.coords()[1..]).unwrap_err();
     assert!(matches!(wrong, Error::CoordinateCountChanged { .. }), "{wrong}");
-    // Tolerance mode's counts are the host's: points that keep them move, others are refused.
-    let fine = tube.with_tolerance(0.01);
-    let cpu = tube::tessellate(&batch, &options, &fine).unwrap();
-    let output = GpuTubeMesh::new(device, cpu.vertex_count() as u32, cpu.indices.len() as u32).unwrap();
-    let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &fine, &output).unwrap();
-    let mut shifted = batch.clone();
-    let coords: Vec<f32> = batch.coords().iter().map(|v| v + 0.5).collect();
-    shifted.set_coords(&coords).unwrap();
-    prepared.update_points(queue, &coords).unwrap();
+}
+
+/// Records `prepared` and reads `output` back.
+fn record_and_read(
+    (device, queue): (&wgpu::Device, &wgpu::Queue),
+    prepared: &PreparedTube,
+    output: &GpuTubeMesh,
+) -> (TubeMesh, TubeStatus) {
     let mut encoder = device.create_command_encoder(&Default::default());
     prepared.record(&mut encoder);
     queue.submit([encoder.finish()]);
-    let (mesh, _) = output.read(device, queue).unwrap();
-    let expected = tube::tessellate(&shifted, &options, &fine).unwrap();
-    assert_same_mesh(&mesh, &expected, scale(&shifted, &fine), "a shifted tolerance-mode batch");
-    let stretched: Vec<f32> = batch.coords().iter().map(|v| v * 3.0).collect();
-    assert!(matches!(prepared.update_points(queue, &stretched), Err(Error::OutputMismatch(_))));
+    output.read(device, queue).unwrap()
+}
+
+/// `batch`'s points scaled about the origin by `factor`.
+fn scaled(batch: &CurveBatch, factor: f32) -> CurveBatch {
+    let mut moved = batch.clone();
+    moved.set_coords(&batch.coords().iter().map(|v| v * factor).collect::<Vec<_>>()).unwrap();
+    moved
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn tolerance_mode_points_that_change_the_counts_give_the_cpus_mesh() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let engine = tessellator(device);
+    let options = TessellateOptions::DEFAULT;
+    let mut open = CurveBatch::from_curves((80..83).map(|s| walk(s, 6, 1.0)), Ends::Reflect).unwrap();
+    open.push_curve(&walk(84, 5, 1.0), Ends::Closed).unwrap();
+    let tube = TubeOptions::DEFAULT.with_radius(0.2).with_radial_segments(7).with_tolerance(0.01);
+    for caps in [TubeCap::None, TubeCap::Flat, TubeCap::Round] {
+        let tube = tube.with_caps(caps);
+        let output = GpuTubeMesh::new(device, 1 << 16, 1 << 18).unwrap();
+        let mut prepared = engine.prepare_tube(device, queue, &open, &options, &tube, &output).unwrap();
+        let created = prepared.buffers_created();
+        let mut last = tube::tessellate(&open, &options, &tube).unwrap().vertex_count();
+        // Smaller curves take fewer samples: update_points lays them out in the buffers it has.
+        for factor in [0.6f32, 0.3, 0.8] {
+            let moved = scaled(&open, factor);
+            let cpu = tube::tessellate(&moved, &options, &tube).unwrap();
+            assert_ne!(cpu.vertex_count(), last, "{caps:?} x{factor}: the counts change (else the test is moot)");
+            last = cpu.vertex_count();
+            prepared.update_points(queue, moved.coords()).unwrap();
+            let (mesh, status) = record_and_read((device, queue), &prepared, &output);
+            assert_eq!(status.vertices_needed as usize, cpu.vertex_count(), "{caps:?} x{factor}");
+            assert_same_mesh(&mesh, &cpu, scale(&moved, &tube), &format!("{caps:?}: update_points x{factor}"));
+        }
+        assert_eq!(prepared.buffers_created(), created, "{caps:?}: update_points makes no GPU buffer");
+        // Larger ones outgrow them: update_points refuses (and changes nothing), update_tube grows them.
+        let big = scaled(&open, 4.0);
+        let refused = prepared.update_points(queue, big.coords()).unwrap_err();
+        assert!(matches!(refused, Error::OutputMismatch(_)), "{caps:?}: {refused}");
+        let (mesh, _) = record_and_read((device, queue), &prepared, &output);
+        let before = tube::tessellate(&scaled(&open, 0.8), &options, &tube).unwrap();
+        assert_same_mesh(&mesh, &before, scale(&open, &tube), &format!("{caps:?}: unchanged by a refused move"));
+        engine.update_tube(device, queue, &mut prepared, &big, &options, &tube, &output).unwrap();
+        assert!(prepared.buffers_created() > created, "{caps:?}: the buffers grew");
+        let (mesh, _) = record_and_read((device, queue), &prepared, &output);
+        let cpu = tube::tessellate(&big, &options, &tube).unwrap();
+        assert_same_mesh(&mesh, &cpu, scale(&big, &tube), &format!("{caps:?}: update_tube x4"));
+        // Back down and up within what the buffers hold: no buffer, either way in.
+        let grown = prepared.buffers_created();
+        for (factor, by_points) in [(1.0f32, false), (2.5, true), (4.0, false)] {
+            let moved = scaled(&open, factor);
+            if by_points {
+                prepared.update_points(queue, moved.coords()).unwrap();
+            } else {
+                engine.update_tube(device, queue, &mut prepared, &moved, &options, &tube, &output).unwrap();
+            }
+            let (mesh, _) = record_and_read((device, queue), &prepared, &output);
+            let cpu = tube::tessellate(&moved, &options, &tube).unwrap();
+            assert_same_mesh(&mesh, &cpu, scale(&moved, &tube), &format!("{caps:?}: x{factor} in grown buffers"));
+        }
+        assert_eq!(prepared.buffers_created(), grown, "{caps:?}: a layout the buffers hold makes no GPU buffer");
+    }
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn update_tube_takes_new_curves_options_and_outputs() {
+    let gpu = common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let engine = tessellator(device);
+    let options = TessellateOptions::DEFAULT.with_samples(6);
+    let tube = TubeOptions::DEFAULT.with_radius(0.2).with_radial_segments(6).with_caps(TubeCap::Flat);
+    let small = CurveBatch::from_curves((90..92).map(|s| walk(s, 6, 1.0)), Ends::Reflect).unwrap();
+    let large = CurveBatch::from_curves((92..97).map(|s| walk(s, 9, 1.0)), Ends::Closed).unwrap();
+    let output = GpuTubeMesh::new(device, 1 << 14, 1 << 16).unwrap();
+    let mut prepared = engine.prepare_tube(device, queue, &large, &options, &tube, &output).unwrap();
+    let created = prepared.buffers_created();
+    // Fewer curves, other tension and caps, then a new output: the buffers held stay.
+    let other = options.with_tension(0.3);
+    let round = tube.with_caps(TubeCap::Round).with_along(Along::SegmentU);
+    engine.update_tube(device, queue, &mut prepared, &small, &other, &round, &output).unwrap();
+    let (mesh, _) = record_and_read((device, queue), &prepared, &output);
+    assert_same_mesh(&mesh, &tube::tessellate(&small, &other, &round).unwrap(), scale(&small, &round), "small");
+    let cpu = tube::tessellate(&large, &options, &tube).unwrap();
+    let exact = GpuTubeMesh::new(device, cpu.vertex_count() as u32, cpu.indices.len() as u32).unwrap();
+    engine.update_tube(device, queue, &mut prepared, &large, &options, &tube, &exact).unwrap();
+    let (mesh, status) = record_and_read((device, queue), &prepared, &exact);
+    assert_eq!(status.curves_drawn as usize, large.len());
+    assert_same_mesh(&mesh, &cpu, scale(&large, &tube), "large, into a new output");
+    assert_eq!(prepared.buffers_created(), created, "no tube buffer made for layouts the buffers hold");
+    // Bad input is refused and leaves the tube as it was.
+    let four = CurveBatch::from_curves([[glam::Vec4::ZERO, glam::Vec4::ONE]], Ends::Reflect).unwrap();
+    let err = engine.update_tube(device, queue, &mut prepared, &four, &options, &tube, &exact).unwrap_err();
+    assert_eq!(err, Error::TubeNeeds3d(4));
+    let (mesh, _) = record_and_read((device, queue), &prepared, &exact);
+    assert_same_mesh(&mesh, &cpu, scale(&large, &tube), "after a refused update");
 }
 
 #[test]

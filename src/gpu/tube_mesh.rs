@@ -4,10 +4,14 @@
 //!
 //! ## What runs where
 //!
-//! On the CPU, at prepare: the layout (samples per segment; in tolerance mode each segment's
-//! n_i by the CPU's tolerance counts, the ones the CPU mesh uses), so every curve's vertex and
-//! index offsets, and the ring table (cos, sin of 2 pi j / N). On the GPU, at each record, one
-//! compute pass (shaders/tube_mesh.wgsl):
+//! On the CPU, at prepare and at [`Tessellator::update_tube`]: the layout (samples per segment;
+//! in tolerance mode each segment's n_i by the CPU's tolerance counts, the ones the CPU mesh
+//! uses), so every curve's vertex and index offsets, and the ring table (cos, sin of 2 pi j / N),
+//! written into buffers the tube keeps and grows only when a layout outgrows them. On the CPU
+//! at [`PreparedTube::update_points`]: the window points; in tolerance mode also the moved
+//! points' counts (a walk over the segments, into a copy of the batch kept for it) and, where
+//! one changed, the layout again (written into the buffers when they hold it). On the GPU, at
+//! each record, one compute pass (shaders/tube_mesh.wgsl):
 //! 1. the centre line, a segment per invocation, from the window points with the f32 math of
 //!    [`crate::cpu`] (shaders/cardinal.wgsl): positions and unit tangents;
 //! 2. zero tangents (tension 0 stops at every control point) take the bisector of the nearest
@@ -40,12 +44,15 @@
 //! [`MAX_SEGMENT_SAMPLES`] samples a segment ([`Error::GpuTubeLimit`]): an invocation walks a
 //! segment's samples whole, and lavapipe ends an invocation after 65535 loop iterations (the
 //! curve walks take any length: the longest curve's blocks are the walks' dispatches). In
-//! tolerance mode the counts are the host's: [`PreparedTube::update_points`] makes them again for the moved points and takes
-//! the points only where they are unchanged (else prepare again).
+//! tolerance mode the counts are the host's, not the GPU's: moving points costs a count on the
+//! host, and a layout that outgrows the buffers needs [`Tessellator::update_tube`] (it has the
+//! device to grow them), which [`PreparedTube::update_points`] says with
+//! [`Error::OutputMismatch`].
 
 use crate::error::{Error, Result};
 use crate::gpu::chunks::dispatch_size;
 use crate::gpu::errors::{Probe, scoped};
+use crate::gpu::grow_buffer::GrowBuffer;
 use crate::gpu::mesh_buffers::DRAW_BYTES;
 use crate::gpu::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, bind_group_at, bind_group_layout, compute_pipeline, entry, pipeline_layout,
@@ -185,8 +192,35 @@ impl TubePipelines {
 #[derive(Debug)]
 pub struct PreparedTube {
     pipelines: [wgpu::ComputePipeline; PASSES],
+    buffers: TubeBuffers,
+    buffers_created: u64,
+    /// `None` while an update that failed on the GPU leaves the tube unprepared.
+    bound: Option<Bound>,
+    /// The dispatch sizes of the layout written.
+    sizes: Sizes,
+    curves: Curves,
+}
+
+/// The buffers a prepared tube keeps between updates (they grow and never shrink).
+#[derive(Debug)]
+struct TubeBuffers {
+    uniforms: GrowBuffer,
+    inputs: GrowBuffer,
+    work: GrowBuffer,
+}
+
+/// The bind groups over [`TubeBuffers`] and one output.
+#[derive(Debug)]
+struct Bound {
     main: wgpu::BindGroup,
     status: wgpu::BindGroup,
+    /// The output bound, told by its vertex buffer.
+    output: wgpu::Buffer,
+}
+
+/// What a record dispatches for the layout written.
+#[derive(Clone, Copy, Debug, Default)]
+struct Sizes {
     segment_groups: [u32; 3],
     curve_groups: [u32; 3],
     sample_groups: [u32; 3],
@@ -194,20 +228,28 @@ pub struct PreparedTube {
     segments: u32,
     /// Blocks of the longest curve's segments (the curve walks' dispatches).
     blocks: u32,
-    inputs: wgpu::Buffer,
-    /// What [`PreparedTube::update_points`] needs to rebuild the windows.
+}
+
+/// The curves prepared, which moving points keeps, and what re-laying them out needs.
+#[derive(Debug)]
+struct Curves {
     offsets: Vec<usize>,
     ends: Vec<Ends>,
     window_starts: Vec<usize>,
     dims: usize,
-    /// Tolerance mode: the batch, its centre-line options and the host's counts, to tell
-    /// whether moved points keep them.
+    tube: TubeOptions,
+    radial: u32,
+    /// The output's capacities the parameters hold.
+    capacity: (u32, u32),
+    /// The window points, rebuilt by each move (kept to reuse the allocation).
+    windows: Vec<f32>,
+    widened: Vec<[u32; 4]>,
+    /// Tolerance mode: the counts written and a copy of the batch the moved points are set
+    /// into (made once), to count them again.
     host_counts: Option<Box<HostCounts>>,
-    // Kept alive with the bind groups.
-    _buffers: [wgpu::Buffer; 2],
 }
 
-/// What a tolerance-mode batch's counts were made from.
+/// A tolerance-mode batch's counts, and the batch they are made again from.
 #[derive(Debug)]
 struct HostCounts {
     batch: CurveBatch,
@@ -221,6 +263,23 @@ struct Tables {
     params: TubeParams,
     samples: u64,
     jobs: u32,
+    /// Bytes of the inputs and of the work buffer.
+    input_bytes: u64,
+    work_bytes: u64,
+}
+
+impl Tables {
+    fn sizes(&self) -> Sizes {
+        let curve_groups = dispatch_size(u64::from(self.params.curves), 1);
+        Sizes {
+            segment_groups: dispatch_size(u64::from(self.params.segments), 1),
+            curve_groups,
+            sample_groups: dispatch_size(self.samples, 1),
+            end_groups: [curve_groups[0], self.jobs, 1],
+            segments: self.params.segments,
+            blocks: self.params.blocks,
+        }
+    }
 }
 
 impl Tessellator {
@@ -229,6 +288,11 @@ impl Tessellator {
     /// `output`: the same mesh as [`crate::tube::tessellate`]. See [`crate::gpu::tube_mesh`]
     /// for what runs where.
     ///
+    /// Per frame: [`PreparedTube::update_points`] moves the points (no GPU object made; in
+    /// tolerance mode it lays the tube out again when the counts change and the buffers hold
+    /// it); [`Tessellator::update_tube`] takes a new batch, options or output, and moved
+    /// points whose layout outgrows the buffers.
+    ///
     /// ```no_run
     /// use cardinal_tess::gpu::{GpuTubeMesh, Tessellator};
     /// use cardinal_tess::tube::{TubeCap, TubeOptions};
@@ -236,17 +300,21 @@ impl Tessellator {
     ///
     /// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, pass: &mut wgpu::RenderPass<'_>) -> cardinal_tess::Result<()> {
     /// let curves = [[[0.0f32, 0.0, 0.0], [1.0, 1.0, 0.5], [2.0, 0.0, 1.0], [3.0, 1.0, 0.0]]];
-    /// let batch = CurveBatch::from_curves(curves, Ends::Reflect)?;
+    /// let mut batch = CurveBatch::from_curves(curves, Ends::Reflect)?;
     /// let options = TessellateOptions::DEFAULT;
     /// let tube = TubeOptions::DEFAULT.with_radius(0.1).with_radial_segments(12).with_caps(TubeCap::Round);
     ///
     /// // Once: the engine, an output with room for the mesh, the prepared batch.
     /// let tessellator = Tessellator::new(device)?;
     /// let output = GpuTubeMesh::new(device, 1 << 16, 1 << 18)?;
-    /// let prepared = tessellator.prepare_tube(device, queue, &batch, &options, &tube, &output)?;
+    /// let mut prepared = tessellator.prepare_tube(device, queue, &batch, &options, &tube, &output)?;
     ///
     /// // Each frame: move the points, record the sweep into the frame's encoder, submit.
-    /// prepared.update_points(queue, batch.coords())?;
+    /// let mut coords = batch.coords().to_vec();
+    /// coords[4] += 0.25;
+    /// batch.set_coords(&coords)?;
+    /// // update_points would do (one queue write); update_tube takes any change.
+    /// tessellator.update_tube(device, queue, &mut prepared, &batch, &options, &tube, &output)?;
     /// let mut encoder = device.create_command_encoder(&Default::default());
     /// prepared.record(&mut encoder);
     /// queue.submit([encoder.finish()]);
@@ -263,85 +331,106 @@ impl Tessellator {
         tube: &TubeOptions,
         output: &GpuTubeMesh,
     ) -> Result<PreparedTube> {
+        use wgpu::BufferUsages as U;
+        let pipelines = self.tube_pipelines(device)?;
+        let mut prepared = PreparedTube {
+            pipelines: pipelines.pipelines.clone(),
+            buffers: TubeBuffers {
+                uniforms: GrowBuffer::new("cardinal-tess tube params", U::UNIFORM | U::COPY_DST),
+                inputs: GrowBuffer::new("cardinal-tess tube inputs", U::STORAGE | U::COPY_DST),
+                work: GrowBuffer::new("cardinal-tess tube work", U::STORAGE),
+            },
+            buffers_created: 0,
+            bound: None,
+            sizes: Sizes::default(),
+            curves: Curves {
+                offsets: Vec::new(),
+                ends: Vec::new(),
+                window_starts: Vec::new(),
+                dims: 0,
+                tube: *tube,
+                radial: 0,
+                capacity: (0, 0),
+                windows: Vec::new(),
+                widened: Vec::new(),
+                host_counts: None,
+            },
+        };
+        self.update_tube(device, queue, &mut prepared, batch, options, tube, output)?;
+        Ok(prepared)
+    }
+
+    /// Lays `batch` out into `prepared` again, for `options`, `tube` and `output` (any of
+    /// them new, or the same): the host makes the layout (in tolerance mode the counts, as
+    /// at prepare) and writes it with the points and parameters. The buffers are reused when
+    /// they hold the new layout (no GPU buffer made; a new `output` makes two bind groups)
+    /// and grow only when they do not. Bad input is refused before anything changes; an
+    /// update that fails on the GPU leaves the tube unprepared (records record nothing) until
+    /// an update succeeds.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update_tube(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &mut PreparedTube,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        tube: &TubeOptions,
+        output: &GpuTubeMesh,
+    ) -> Result<()> {
         let radial = tube.radial_count()?;
         if batch.dims() == Dims::D4 {
             return Err(Error::TubeNeeds3d(4));
         }
         let centre = tube.centre_line(options);
         let layout = Layout::new(batch, &centre)?;
-        let tables = tables(batch, &centre, tube, radial, &layout, output)?;
-        let pipelines = self.tube_pipelines(device)?;
+        let capacity = (output.vertex_capacity(), output.index_capacity());
+        let tables = tables(batch, &centre, tube, radial, &layout, capacity)?;
         let max = device.limits().max_storage_buffer_binding_size;
-        let segments = u64::from(tables.params.segments);
-        let curves = u64::from(tables.params.curves);
-        let work_words = 3 * tables.samples + 6 * segments + CURVE_WORDS * curves + 2;
-        let (input_bytes, work_bytes) = (tables.inputs.len() as u64 * 16, work_words * 16);
-        for (what, bytes) in [("inputs", input_bytes), ("work buffer", work_bytes)] {
+        for (what, bytes) in [("inputs", tables.input_bytes), ("work buffer", tables.work_bytes)] {
             if bytes > max {
                 return Err(Error::GpuTubeTooLarge { what, bytes, max });
             }
         }
-        scoped(device, Probe::Always, || {
-            use wgpu::BufferUsages as U;
-            let buffer = |label, size: u64, usage| {
-                device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size: size.max(16),
-                    usage,
-                    mapped_at_creation: false,
-                })
-            };
-            let params_bytes = size_of::<TubeParams>() as u64;
-            let uniforms = buffer("cardinal-tess tube params", params_bytes, U::UNIFORM | U::COPY_DST);
-            let inputs = buffer("cardinal-tess tube inputs", input_bytes, U::STORAGE | U::COPY_DST);
-            let work = buffer("cardinal-tess tube work", work_bytes, U::STORAGE);
-            queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&tables.params));
-            queue.write_buffer(&inputs, 0, bytemuck::cast_slice(&tables.inputs));
-            let main = bind_group(
-                device,
-                "cardinal-tess tube",
-                &pipelines.main_layout,
-                &[
-                    (&uniforms, 0, params_bytes),
-                    (&inputs, 0, inputs.size()),
-                    (&work, 0, work.size()),
-                    (&output.buffers.vertices, 0, output.buffers.vertices.size()),
-                    (&output.buffers.indices, 0, output.buffers.indices.size()),
-                ],
-            );
-            let status = bind_group_at(
-                device,
-                "cardinal-tess tube status",
-                &pipelines.status_layout,
-                &[
-                    (0, &uniforms, 0, params_bytes),
-                    (1, &inputs, 0, inputs.size()),
-                    (2, &work, 0, work.size()),
-                    (5, &output.buffers.draw, 0, DRAW_BYTES),
-                ],
-            );
-            let curve_groups = dispatch_size(curves, 1);
-            Ok(PreparedTube {
-                pipelines: pipelines.pipelines.clone(),
-                main,
-                status,
-                segment_groups: dispatch_size(segments, 1),
-                curve_groups,
-                sample_groups: dispatch_size(tables.samples, 1),
-                end_groups: [curve_groups[0], tables.jobs, 1],
-                segments: segments as u32,
-                blocks: tables.params.blocks,
-                inputs,
-                offsets: batch.offsets().to_vec(),
-                ends: batch.ends().to_vec(),
-                window_starts: window_starts(batch.offsets(), batch.ends()),
-                dims: batch.dims().count(),
-                host_counts: layout
-                    .segment_samples()
-                    .map(|counts| Box::new(HostCounts { batch: batch.clone(), centre, counts: counts.to_vec() })),
-                _buffers: [uniforms, work],
-            })
-        })
+        let pipelines = self.tube_pipelines(device)?;
+        let curves = &mut prepared.curves;
+        if curves.offsets != batch.offsets() || curves.ends != batch.ends() || curves.dims != batch.dims().count() {
+            curves.offsets = batch.offsets().to_vec();
+            curves.ends = batch.ends().to_vec();
+            curves.window_starts = window_starts(batch.offsets(), batch.ends());
+            curves.dims = batch.dims().count();
+        }
+        (curves.tube, curves.radial, curves.capacity) = (*tube, radial, capacity);
+        curves.host_counts = match (layout.segment_samples(), curves.host_counts.take()) {
+            (None, _) => None,
+            (Some(counts), Some(mut host)) if same_curves(&host.batch, batch) => {
+                host.batch.set_coords(batch.coords())?;
+                host.centre = centre;
+                host.counts.clear();
+                host.counts.extend_from_slice(counts);
+                Some(host)
+            }
+            (Some(counts), _) => Some(Box::new(HostCounts { batch: batch.clone(), centre, counts: counts.to_vec() })),
+        };
+        let buffers_before = prepared.buffers_created;
+        let bound = prepared.bound.take();
+        let result = scoped(device, Probe::Always, || {
+            let (b, created) = (&mut prepared.buffers, &mut prepared.buffers_created);
+            b.uniforms.ensure(device, size_of::<TubeParams>() as u64, created)?;
+            b.inputs.ensure(device, tables.input_bytes, created)?;
+            b.work.ensure(device, tables.work_bytes, created)?;
+            let same = bound.as_ref().is_some_and(|g| g.output == output.buffers.vertices);
+            if same && *created == buffers_before {
+                return Ok(bound.expect("checked above"));
+            }
+            Ok(bind(device, pipelines, b, output))
+        });
+        let bound = result?;
+        write_layout(queue, &prepared.buffers, &tables);
+        prepared.sizes = tables.sizes();
+        prepared.bound = Some(bound);
+        prepared.pipelines = pipelines.pipelines.clone();
+        Ok(())
     }
 
     fn tube_pipelines(&self, device: &wgpu::Device) -> Result<&TubePipelines> {
@@ -353,6 +442,50 @@ impl Tessellator {
     }
 }
 
+/// The same curves: as many, each as long, with the same ends and dimension.
+fn same_curves(a: &CurveBatch, b: &CurveBatch) -> bool {
+    a.dims() == b.dims() && a.offsets() == b.offsets() && a.ends() == b.ends()
+}
+
+/// The two bind groups over `buffers` (whole: the shader bounds its reads by the parameters)
+/// and `output`.
+fn bind(device: &wgpu::Device, pipelines: &TubePipelines, b: &TubeBuffers, output: &GpuTubeMesh) -> Bound {
+    let params_bytes = size_of::<TubeParams>() as u64;
+    let (uniforms, inputs, work) = (b.uniforms.get(), b.inputs.get(), b.work.get());
+    let main = bind_group(
+        device,
+        "cardinal-tess tube",
+        &pipelines.main_layout,
+        &[
+            (uniforms, 0, params_bytes),
+            (inputs, 0, inputs.size()),
+            (work, 0, work.size()),
+            (&output.buffers.vertices, 0, output.buffers.vertices.size()),
+            (&output.buffers.indices, 0, output.buffers.indices.size()),
+        ],
+    );
+    let status = bind_group_at(
+        device,
+        "cardinal-tess tube status",
+        &pipelines.status_layout,
+        &[
+            (0, uniforms, 0, params_bytes),
+            (1, inputs, 0, inputs.size()),
+            (2, work, 0, work.size()),
+            (5, &output.buffers.draw, 0, DRAW_BYTES),
+        ],
+    );
+    Bound { main, status, output: output.buffers.vertices.clone() }
+}
+
+/// Writes a layout's parameters and inputs (the buffers hold them).
+fn write_layout(queue: &wgpu::Queue, b: &TubeBuffers, tables: &Tables) {
+    queue.write_buffer(b.uniforms.get(), 0, bytemuck::bytes_of(&tables.params));
+    if !tables.inputs.is_empty() {
+        queue.write_buffer(b.inputs.get(), 0, bytemuck::cast_slice(&tables.inputs));
+    }
+}
+
 /// The inputs and parameters of `batch` laid out as `layout`, for `output`'s capacities.
 fn tables(
     batch: &CurveBatch,
@@ -360,7 +493,7 @@ fn tables(
     tube: &TubeOptions,
     radial: u32,
     layout: &Layout,
-    output: &GpuTubeMesh,
+    (vertex_capacity, index_capacity): (u32, u32),
 ) -> Result<Tables> {
     let limit = |what, count: u64, max: u64| {
         if count > max { Err(Error::GpuTubeLimit { what, count, max }) } else { Ok(()) }
@@ -451,8 +584,8 @@ fn tables(
         segment_work: words(3 * samples)?,
         curve_work: words(3 * samples + 6 * segments)?,
         status_work: words(3 * samples + 6 * segments + CURVE_WORDS * curves)?,
-        vertex_capacity: output.vertex_capacity(),
-        index_capacity: output.index_capacity(),
+        vertex_capacity,
+        index_capacity,
         samples: words(samples)?,
         blocks: (longest.div_ceil(CURVE_BLOCK)).max(1) as u32,
         _pad: 0,
@@ -461,7 +594,9 @@ fn tables(
         TubeCap::None | TubeCap::Flat => 2,
         TubeCap::Round => 2 * latitudes as u32,
     };
-    Ok(Tables { inputs, params, samples, jobs })
+    let work_words = 3 * samples + 6 * segments + CURVE_WORDS * curves + 2;
+    let input_bytes = inputs.len() as u64 * 16;
+    Ok(Tables { inputs, params, samples, jobs, input_bytes, work_bytes: work_words * 16 })
 }
 
 /// A window point of `d` coordinates as four f32 bit patterns (zeros after the last).
@@ -471,6 +606,7 @@ fn widen(p: &[f32]) -> [u32; 4] {
 
 impl PreparedTube {
     /// Records the tube passes into `encoder` (one compute pass); submitting is the caller's.
+    /// A tube left unprepared by a failed update records nothing.
     pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("cardinal-tess tube"),
@@ -482,7 +618,8 @@ impl PreparedTube {
     /// Records the tube's dispatches into a compute pass the caller has open; it leaves the
     /// pass's pipeline and bind group 0 changed.
     pub fn record_in_pass(&self, pass: &mut wgpu::ComputePass<'_>) {
-        let (main, status) = (&self.main, &self.status);
+        let Some(Bound { main, status, .. }) = &self.bound else { return };
+        let sizes = &self.sizes;
         let dispatch = |pass: &mut wgpu::ComputePass<'_>, which: Pass, [x, y, z]: [u32; 3]| {
             pass.set_pipeline(&self.pipelines[which as usize]);
             pass.set_bind_group(0, if ENTRY_POINTS[which as usize].1 { status } else { main }, &[]);
@@ -493,62 +630,82 @@ impl PreparedTube {
             let (reset, step) =
                 if backward { (Pass::ResetBackward, Pass::Backward) } else { (Pass::ResetForward, Pass::Forward) };
             dispatch(pass, reset, [1, 1, 1]);
-            for b in 0..self.blocks {
+            for b in 0..sizes.blocks {
                 if b > 0 {
                     dispatch(pass, step, [1, 1, 1]);
                 }
-                dispatch(pass, which, self.curve_groups);
+                dispatch(pass, which, sizes.curve_groups);
             }
         };
         dispatch(pass, Pass::Clear, [1, 1, 1]);
-        if self.segments > 0 {
-            dispatch(pass, Pass::Sample, self.segment_groups);
+        if sizes.segments > 0 {
+            dispatch(pass, Pass::Sample, sizes.segment_groups);
             walk(pass, Pass::FindTangents, false);
             walk(pass, Pass::TangentsBefore, false);
             walk(pass, Pass::TangentsAfter, true);
-            dispatch(pass, Pass::FixTangents, self.segment_groups);
-            dispatch(pass, Pass::SegmentFrames, self.segment_groups);
+            dispatch(pass, Pass::FixTangents, sizes.segment_groups);
+            dispatch(pass, Pass::SegmentFrames, sizes.segment_groups);
             walk(pass, Pass::CurveFrames, false);
         }
         dispatch(pass, Pass::Finish, [1, 1, 1]);
-        if self.segments > 0 {
-            dispatch(pass, Pass::Rings, self.sample_groups);
-            dispatch(pass, Pass::Ends, self.end_groups);
+        if sizes.segments > 0 {
+            dispatch(pass, Pass::Rings, sizes.sample_groups);
+            dispatch(pass, Pass::Ends, sizes.end_groups);
         }
     }
 
     /// Moves the control points (the same curves, sizes and dimension; `coords` as
-    /// [`CurveBatch::coords`] holds them): writes only the window points, through `queue`.
-    /// In tolerance mode the sample counts are the host's: the moved points' are made again, and
-    /// where a segment's differs from the prepared one it is [`Error::OutputMismatch`] (prepare
-    /// again: the mesh's layout changes).
-    pub fn update_points(&self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
-        if let Some(host) = &self.host_counts {
-            let mut moved = host.batch.clone();
-            moved.set_coords(coords)?;
+    /// [`CurveBatch::coords`] holds them), checked as a batch's are, through `queue`: no GPU
+    /// object is made. With fixed counts it writes only the window points. In tolerance mode
+    /// the host counts the moved points again (into a copy of the batch made at prepare, not
+    /// a new one); where a count changed it writes the new layout too (the mesh's vertex and
+    /// index offsets move with it), when the tube's buffers hold it, and otherwise changes
+    /// nothing and returns [`Error::OutputMismatch`]: [`Tessellator::update_tube`] grows them.
+    pub fn update_points(&mut self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
+        if self.bound.is_none() {
+            return Err(Error::OutputMismatch("the tube is unprepared: update it with Tessellator::update_tube"));
+        }
+        let c = &mut self.curves;
+        let held = c.offsets.last().copied().unwrap_or(0) * c.dims;
+        crate::spline::check_moved(&c.offsets, c.dims, held, coords)?;
+        if let Some(host) = c.host_counts.as_deref_mut() {
+            host.batch.set_coords(coords)?;
             let t = host.centre.tolerance.expect("tolerance mode");
-            if crate::cpu::tolerance::segment_counts(&moved, &host.centre, t).0 != host.counts {
-                return Err(Error::OutputMismatch("the moved points need other sample counts: prepare the tube again"));
+            let (counts, _) = crate::cpu::tolerance::segment_counts(&host.batch, &host.centre, t);
+            if counts != host.counts {
+                let layout = Layout::new(&host.batch, &host.centre)?;
+                let tables = tables(&host.batch, &host.centre, &c.tube, c.radial, &layout, c.capacity)?;
+                let b = &self.buffers;
+                if tables.input_bytes > b.inputs.get().size() || tables.work_bytes > b.work.get().size() {
+                    return Err(Error::OutputMismatch(
+                        "the moved points' layout outgrows the tube's buffers: update it with Tessellator::update_tube",
+                    ));
+                }
+                write_layout(queue, b, &tables);
+                self.sizes = tables.sizes();
+                host.counts = counts;
+                return Ok(());
             }
         }
-        let held = self.offsets.last().copied().unwrap_or(0) * self.dims;
-        crate::spline::check_moved(&self.offsets, self.dims, held, coords)?;
-        let points = self.window_starts.last().copied().unwrap_or(0);
-        let mut window = vec![0.0f32; points * self.dims];
-        crate::layout::fill_windows(
-            coords,
-            self.dims,
-            (&self.offsets, &self.ends, &self.window_starts),
-            0..points,
-            &mut window,
-        );
-        let widened: Vec<[u32; 4]> = window.chunks_exact(self.dims).map(widen).collect();
-        queue.write_buffer(&self.inputs, 0, bytemuck::cast_slice(&widened));
+        let points = c.window_starts.last().copied().unwrap_or(0);
+        c.windows.resize(points * c.dims, 0.0);
+        crate::layout::fill_windows(coords, c.dims, (&c.offsets, &c.ends, &c.window_starts), 0..points, &mut c.windows);
+        c.widened.clear();
+        c.widened.extend(c.windows.chunks_exact(c.dims).map(widen));
+        if !c.widened.is_empty() {
+            queue.write_buffer(self.buffers.inputs.get(), 0, bytemuck::cast_slice(&c.widened));
+        }
         Ok(())
+    }
+
+    /// GPU buffers this tube has made (they grow and never shrink): a same-layout update
+    /// makes none.
+    pub fn buffers_created(&self) -> u64 {
+        self.buffers_created
     }
 
     /// Segments in the batch.
     pub fn segment_count(&self) -> u32 {
-        self.segments
+        self.sizes.segments
     }
 }
