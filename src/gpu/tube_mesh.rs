@@ -671,9 +671,9 @@ impl PreparedTube {
         if let Some(host) = c.host_counts.as_deref_mut() {
             host.batch.set_coords(coords)?;
             let t = host.centre.tolerance.expect("tolerance mode");
-            let (counts, _) = crate::cpu::tolerance::segment_counts(&host.batch, &host.centre, t);
+            let (counts, clamped) = crate::cpu::tolerance::segment_counts(&host.batch, &host.centre, t);
             if counts != host.counts {
-                let layout = Layout::new(&host.batch, &host.centre)?;
+                let layout = Layout::with_counts(&host.batch, host.centre.samples, Some(counts), clamped)?;
                 let tables = tables(&host.batch, &host.centre, &c.tube, c.radial, &layout, c.capacity)?;
                 let b = &self.buffers;
                 if tables.input_bytes > b.inputs.get().size() || tables.work_bytes > b.work.get().size() {
@@ -683,7 +683,8 @@ impl PreparedTube {
                 }
                 write_layout(queue, b, &tables);
                 self.sizes = tables.sizes();
-                host.counts = counts;
+                host.counts.clear();
+                host.counts.extend_from_slice(layout.segment_samples().expect("tolerance counts"));
                 return Ok(());
             }
         }
