@@ -412,21 +412,29 @@ impl Tessellator {
             }
             (Some(counts), _) => Some(Box::new(HostCounts { batch: batch.clone(), centre, counts: counts.to_vec() })),
         };
-        let buffers_before = prepared.buffers_created;
         let bound = prepared.bound.take();
-        let result = scoped(device, Probe::Always, || {
+        let b = &prepared.buffers;
+        let holds = |g: &GrowBuffer, bytes: u64| g.buffer().is_some_and(|g| g.size() >= bytes);
+        let reuse = bound.as_ref().is_some_and(|g| g.output == output.buffers.vertices)
+            && holds(&b.uniforms, size_of::<TubeParams>() as u64)
+            && holds(&b.inputs, tables.input_bytes)
+            && holds(&b.work, tables.work_bytes);
+        // Only a layout that makes GPU objects probes for a lost device.
+        let probe = if reuse { Probe::OnError } else { Probe::Always };
+        let bound = scoped(device, probe, || {
             let (b, created) = (&mut prepared.buffers, &mut prepared.buffers_created);
-            b.uniforms.ensure(device, size_of::<TubeParams>() as u64, created)?;
-            b.inputs.ensure(device, tables.input_bytes, created)?;
-            b.work.ensure(device, tables.work_bytes, created)?;
-            let same = bound.as_ref().is_some_and(|g| g.output == output.buffers.vertices);
-            if same && *created == buffers_before {
-                return Ok(bound.expect("checked above"));
-            }
-            Ok(bind(device, pipelines, b, output))
-        });
-        let bound = result?;
-        write_layout(queue, &prepared.buffers, &tables);
+            let bound = match bound {
+                Some(bound) if reuse => bound,
+                _ => {
+                    b.uniforms.ensure(device, size_of::<TubeParams>() as u64, created)?;
+                    b.inputs.ensure(device, tables.input_bytes, created)?;
+                    b.work.ensure(device, tables.work_bytes, created)?;
+                    bind(device, pipelines, b, output)
+                }
+            };
+            write_layout(queue, b, &tables);
+            Ok(bound)
+        })?;
         prepared.sizes = tables.sizes();
         prepared.bound = Some(bound);
         prepared.pipelines = pipelines.pipelines.clone();
