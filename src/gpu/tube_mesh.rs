@@ -669,6 +669,7 @@ impl PreparedTube {
     /// a new one); where a count changed it writes the new layout too (the mesh's vertex and
     /// index offsets move with it), when the tube's buffers hold it, and otherwise changes
     /// nothing and returns [`Error::OutputMismatch`]: [`Tessellator::update_tube`] grows them.
+    /// A moved count past [`MAX_SEGMENT_SAMPLES`] is [`Error::GpuTubeLimit`], nothing written.
     pub fn update_points(&mut self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
         if self.bound.is_none() {
             return Err(Error::OutputMismatch("the tube is unprepared: update it with Tessellator::update_tube"));
