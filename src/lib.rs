@@ -125,7 +125,8 @@
 //!
 //! [`tube`] sweeps a circle along 3D curves (2D ones at z = 0) into a lit, indexed triangle mesh
 //! with rotation-minimizing frames: [`tube::tessellate`] on the CPU, and on the GPU
-//! [`gpu::Tessellator::prepare_tube`] and [`gpu::PreparedTube::record`] into a
+//! [`gpu::Tessellator::prepare_tube`] (and [`gpu::Tessellator::update_tube`]) and
+//! [`gpu::PreparedTube::record`] into a
 //! [`gpu::GpuTubeMesh`] (positions, normals, texture coordinates, indices and
 //! `DrawIndexedIndirectArgs`), the CPU's mesh vertex for vertex; draw it with your own pipeline
 //! and [`gpu::tube_vertex_buffer_layout`].
