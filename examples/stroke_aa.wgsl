@@ -1,4 +1,4 @@
-// A caller's own stroke pipeline (examples/stroke_png.rs, tests/gpu_stroke.rs): antialiasing from
+// A caller's own stroke pipeline (examples/render_png.rs, tests/gpu_stroke.rs): antialiasing from
 // the signed distance across the stroke (StrokeVertex.distance, location 1), no MSAA needed.
 // The mesh is stroked half a pixel wider than the pen (width + 1 px) so the ramp has room:
 // coverage = clamp((half_width - |distance|) * pixels + 0.5, 0, 1) is 0 at the mesh's edge and
