@@ -16,10 +16,6 @@ use proptest::test_runner::{Config, TestCaseResult, TestRunner};
 /// The golden control points of docs/GOLDEN.md.
 pub const GOLDEN_POINTS: [[f32; 2]; 4] = [[0.0, 1.0], [1.0, 3.0], [2.0, 1.0], [3.0, 3.0]];
 
-/// The fix for a GPU test that finds no adapter.
-pub const NO_ADAPTER_FIX: &str = "with no GPU, install lavapipe (`apt-get install mesa-vulkan-drivers`) \
-    or set CARDINAL_TESS_SKIP_GPU=1 to skip the GPU tests (they then show as ignored)";
-
 /// The shared GPU tessellator: one device per test binary.
 ///
 /// Every GPU test is marked `#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]` (build.rs
@@ -139,44 +135,6 @@ pub fn assert_control_points_exact(batch: &CurveBatch, t: &Tessellation<f32>) {
             );
         }
     }
-}
-
-/// A fresh empty folder for one test (named after it; the process id keeps test binaries apart).
-pub fn scratch(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("cardinal-tess-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// The names in `dir`, sorted.
-pub fn files_in(dir: &std::path::Path) -> Vec<String> {
-    let mut names: Vec<String> =
-        std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
-    names.sort();
-    names
-}
-
-/// Runs the `cardinal-tess` binary with `args`, feeding `stdin` from a thread (a large output
-/// must not block on a full stdin pipe; a process that exits early makes the write fail, fine).
-pub fn run_binary(args: &[&str], stdin: &[u8]) -> std::process::Output {
-    use std::io::Write;
-    use std::process::{Command, Stdio};
-    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("binary starts");
-    let mut pipe = child.stdin.take().unwrap();
-    let input = stdin.to_vec();
-    let writer = std::thread::spawn(move || {
-        let _ = pipe.write_all(&input);
-    });
-    let output = child.wait_with_output().unwrap();
-    writer.join().unwrap();
-    output
 }
 
 /// The largest |GPU tangent - f64 reference tangent| of `got`, and the scale it is judged

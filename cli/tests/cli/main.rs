@@ -1,0 +1,10 @@
+//! The `cardinal-tess` binary, run as a user runs it: every command, format, flag and error.
+
+mod common;
+
+mod commands;
+mod formats;
+mod mesh;
+mod output_files;
+mod render;
+mod svg;

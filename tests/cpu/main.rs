@@ -1,0 +1,11 @@
+//! The tests that need no GPU: the CPU reference, spacing, strokes, tubes and shader validation
+//! through naga.
+
+#[path = "../common/mod.rs"]
+mod common;
+
+mod reference;
+mod shader_layout;
+mod spacing;
+mod stroke;
+mod tube;
