@@ -3,55 +3,14 @@
 //! Tessellates Cardinal splines (Catmull-Rom is tension k = 1/2) on the GPU with a WGSL compute
 //! shader through wgpu, and on the CPU with an f64 reference the GPU is tested against.
 //!
-//! ## The curve
-//!
-//! Segment i between P_i and P_{i+1}, for u in [0, 1], is
-//! `F(u) = eta_0(u) P_{i-1} + eta_1(u) P_i + eta_2(u) P_{i+1} + eta_3(u) P_{i+2}` with the
-//! cardinal basis of tension k:
-//!
-//! ```text
-//! eta = { -k u + 2k u^2 - k u^3,  1 + (k-3) u^2 + (2-k) u^3,  k u + (3-2k) u^2 + (k-2) u^3,  -k u^2 + k u^3 }
-//! ```
-//!
-//! * **Interpolation**: the curve passes through every control point it spans; a sample at
-//!   u = 0 equals its control point bit for bit, and so does an open curve's last point.
-//! * **Tangency**: the tangent at P_i is k (P_{i+1} - P_{i-1}).
-//! * **Continuity**: C1 across segments (equal tangents), C2 in general not.
-//! * **Parametrization**: uniform by default (the basis above); centripetal, chordal or any
-//!   alpha in [0, 1] with [`TessellateOptions::with_alpha`] (three.js's non-uniform Catmull-Rom
-//!   tangents times 2k, each segment a Hermite cubic). Each segment has its own u, never one
-//!   global t (which loses precision on long curves); [`bezier::to_bezier`] gives each segment
-//!   exactly as a cubic Bézier, and `with_tangents(true)` outputs dF/du.
-//!
-//! ## The tension convention
-//!
-//! `k` is finite and in [0, 1]; k = 0.5 is Catmull-Rom, k = 0 gives straight tangents of zero
-//! length. It is exactly bevy's `CubicCardinalSpline::tension` and three.js's
-//! `CatmullRomCurve3.tension`; d3's `curveCardinal.tension(t)` is k = (1 - t) / 2.
-//!
-//! ## Ends
-//!
-//! | [`Ends`] | phantom points | segments | min points |
-//! |---|---|---|---|
-//! | `Reflect` (default) | P_-1 = 2P_0 - P_1, P_n = 2P_{n-1} - P_{n-2} | n - 1 | 2 |
-//! | `Clamp` | P_-1 = P_0, P_n = P_{n-1} | n - 1 | 2 |
-//! | `Phantom` | none: P_0 and P_{n-1} only shape the ends | n - 3 | 4 |
-//! | `Closed` | wrap around | n | 3 |
-//!
-//! ## Coordinates
-//!
-//! A batch accepts finite coordinates of magnitude at most [`MAX_COORDINATE`] (1e30) and refuses
-//! others with [`Error::NonFinitePoint`] or [`Error::CoordinateOutOfRange`]. Within that range no
-//! intermediate overflows f32, so every point and tangent is finite on the GPU and the CPU alike
-//! (knot intervals take their length without squaring where the square would overflow).
-//!
-//! With S samples per segment, segment i emits u = j / S for j = 0..S; an open curve then adds
-//! its end point, so it gives segments * S + 1 points and a closed one segments * S. In
-//! tolerance mode ([`TessellateOptions::with_tolerance`]; on the GPU too, counted on the host)
-//! each segment has its own n_i in place of S, the fewest that keep the polyline within the
-//! tolerance of the curve. In spacing mode ([`TessellateOptions::with_spacing`]; on the CPU and
-//! the headless [`gpu::GpuTessellator`], not the embedding engine) a curve gets a point every D
-//! of arc length instead, each with its own u ([`cpu::spacing`]).
+//! The curve, its tension convention (bevy's `CubicCardinalSpline::tension` and three.js's
+//! `CatmullRomCurve3.tension`), end modes ([`Ends`]), parameterizations, coordinate range
+//! ([`MAX_COORDINATE`]) and the sampling rules of uniform, tolerance
+//! ([`TessellateOptions::with_tolerance`]) and spacing ([`TessellateOptions::with_spacing`]) mode
+//! are defined once, in the repository's `docs/CURVES.md`. In short: segment i between P_i and
+//! P_{i+1} is a cubic in its own u in [0, 1] with the tangent k (P_{i+1} - P_{i-1}) at P_i; a
+//! sample at u = 0 equals its control point bit for bit. Every mode runs on the CPU, headless on
+//! the GPU ([`gpu::GpuTessellator`]) and in the caller's encoder ([`gpu::Tessellator`]).
 //!
 //! ## Example
 //!
@@ -171,3 +130,9 @@ pub mod internals {
 pub use error::{Error, Result, WgpuError};
 pub use output::{PointInfo, Tessellation, sample_u};
 pub use spline::{ControlPoint, CurveBatch, Dims, Ends, MAX_COORDINATE, Parameterization, TessellateOptions};
+
+/// README.md's and docs/EMBEDDING.md's Rust examples, compiled and run as doctests.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+#[doc = include_str!("../docs/EMBEDDING.md")]
+struct DocumentationExamples;
