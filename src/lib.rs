@@ -108,17 +108,21 @@ pub mod tube;
 #[doc(hidden)]
 pub mod internals {
     pub use crate::cpu::scalar_tessellate;
-    pub use crate::gpu::adaptive_pipelines::{COUNT_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCAN_SOURCE};
-    pub use crate::gpu::adaptive_spacing::{
+    pub use crate::gpu::device::chunks::{Chunk, dispatch_size, plan_chunks};
+    pub use crate::gpu::points::adaptive_pipelines::{
+        COUNT_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCAN_SOURCE,
+    };
+    pub use crate::gpu::points::pipeline::{
+        DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines,
+    };
+    pub use crate::gpu::points::spacing::{
         LENGTHS_SOURCE, MARK_BLOCK, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS,
     };
-    pub use crate::gpu::chunks::{Chunk, dispatch_size, plan_chunks};
-    pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
-    pub use crate::gpu::tube_mesh::{CURVE_BLOCK, CURVE_WORDS, TubeParams};
+    pub use crate::gpu::tube::mesh::{CURVE_BLOCK, CURVE_WORDS, TubeParams};
     /// Structs shared byte for byte between Rust and WGSL.
     pub mod gpu_types {
-        pub use crate::gpu::stroke_types::*;
+        pub use crate::gpu::stroke::types::*;
         pub use crate::gpu_types::*;
     }
     /// Output layouts and control-point windows.

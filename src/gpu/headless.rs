@@ -3,11 +3,11 @@
 
 use crate::cpu::spacing::TwoFloat;
 use crate::error::{Error, Result};
-use crate::gpu::context::GpuContext;
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::prepared::PreparedBatch;
-use crate::gpu::readback::map_and_wait;
-use crate::gpu::spacing::SpacingEngine;
+use crate::gpu::device::context::GpuContext;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::readback::map_and_wait;
+use crate::gpu::points::headless_spacing::SpacingEngine;
+use crate::gpu::points::prepared::PreparedBatch;
 use crate::gpu::tessellator::{Target, Tessellator, Upload};
 use crate::layout::Layout;
 use crate::output::Tessellation;

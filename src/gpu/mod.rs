@@ -1,46 +1,35 @@
 //! The GPU path: adapter and device choice; the [`Tessellator`] engine, which records into the
 //! caller's encoder (the embedding API); and the headless [`GpuTessellator`], a client of it
 //! that runs a whole batch and reads it back.
+//!
+//! The modules mirror the CPU side: `device/` (adapter, requirements, errors, readback, buffers
+//! and chunking shared by every pass), `points/` (uniform, tolerance and spacing points and
+//! drawing them as line strips), `stroke/` and `tube/` (the mesh passes and their outputs);
+//! `tessellator.rs` is the engine every product records through, `headless.rs` the engine plus
+//! a readback.
 
-mod adaptive;
-pub(crate) mod adaptive_pipelines;
-pub(crate) mod adaptive_spacing;
-pub(crate) mod chunks;
-mod context;
-pub(crate) mod errors;
-mod grow_buffer;
+pub(crate) mod device;
 mod headless;
-mod mesh_buffers;
-mod output;
-pub(crate) mod pipeline;
-mod prepared;
-pub mod preview;
-mod readback;
-pub mod requirements;
-pub(crate) mod spacing;
-mod spacing_plan;
+pub(crate) mod points;
 pub(crate) mod store_limit;
-pub mod stroke_draw;
-mod stroke_engine;
-mod stroke_mesh;
-mod stroke_output;
-pub(crate) mod stroke_types;
+pub(crate) mod stroke;
 mod tessellator;
-pub mod tube_mesh;
-mod tube_output;
+pub(crate) mod tube;
 
 pub use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET,
 };
-pub use context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
+pub use device::context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
+pub use device::requirements;
 pub use headless::{GpuTessellator, Pending};
-pub use output::GpuOutput;
-pub use prepared::{PRIMITIVE_RESTART, PreparedBatch};
-pub use stroke_draw::{StrokeCanvas, StrokeRenderer, stroke_vertex_buffer_layout};
-pub use stroke_mesh::{GpuStroker, PreparedStroke, STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
-pub use stroke_output::{GpuStrokeMesh, StrokeStatus};
+pub use points::output::GpuOutput;
+pub use points::prepared::{PRIMITIVE_RESTART, PreparedBatch};
+pub use points::preview;
+pub use stroke::draw::{StrokeCanvas, StrokeRenderer, stroke_vertex_buffer_layout};
+pub use stroke::mesh::{GpuStroker, PreparedStroke, STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
+pub use stroke::output::{GpuStrokeMesh, StrokeStatus};
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
 };
-pub use tube_mesh::{PreparedTube, TUBE_SOURCE};
-pub use tube_output::{GpuTubeMesh, TubeStatus, TubeVertex, tube_vertex_buffer_layout};
+pub use tube::mesh::{MAX_SEGMENT_SAMPLES as MAX_TUBE_SEGMENT_SAMPLES, PreparedTube, TUBE_SOURCE};
+pub use tube::output::{GpuTubeMesh, TubeStatus, TubeVertex, tube_vertex_buffer_layout};

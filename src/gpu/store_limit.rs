@@ -2,8 +2,8 @@
 //! (contiguous 16-byte vectors), written with no arithmetic, in a shape of the caller's choice.
 
 use crate::error::Result;
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::bind_group;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::points::pipeline::bind_group;
 
 /// The WGSL of the `store_limit` entry point.
 pub const STORE_LIMIT_SOURCE: &str = include_str!("../../shaders/store_limit.wgsl");

@@ -9,16 +9,16 @@ use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use crate::error::{Error, Result};
-use crate::gpu::adaptive::{self, AdaptiveDestination};
-use crate::gpu::adaptive_pipelines::AdaptivePipelines;
-use crate::gpu::adaptive_spacing::SpacingPipelines;
-use crate::gpu::chunks::{SLOTS, Slot, plan_chunks};
-use crate::gpu::errors::{Probe, scoped};
-pub(crate) use crate::gpu::output::GpuOutput;
-use crate::gpu::output::{bytes_needed, chunk_bindings};
-use crate::gpu::pipeline::{Stores, TessellatePipelines, bind_group};
-use crate::gpu::prepared::line_strip_indices;
-use crate::gpu::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
+use crate::gpu::device::chunks::{SLOTS, Slot, plan_chunks};
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::points::adaptive::{self, AdaptiveDestination};
+use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
+pub(crate) use crate::gpu::points::output::GpuOutput;
+use crate::gpu::points::output::{bytes_needed, chunk_bindings};
+use crate::gpu::points::pipeline::{Stores, TessellatePipelines, bind_group};
+use crate::gpu::points::prepared::line_strip_indices;
+use crate::gpu::points::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
+use crate::gpu::points::spacing::SpacingPipelines;
 use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord,
 };
@@ -124,7 +124,7 @@ pub struct Tessellator {
     /// The stroke passes (`gpu::stroke_engine`), compiled with the first stroke prepared.
     pub(super) stroke: OnceLock<crate::gpu::GpuStroker>,
     /// The tube passes, compiled with the first tube prepared (`gpu::tube_mesh`).
-    pub(crate) tube: OnceLock<crate::gpu::tube_mesh::TubePipelines>,
+    pub(crate) tube: OnceLock<crate::gpu::tube::mesh::TubePipelines>,
     max_chunk_bytes: u64,
 }
 
@@ -151,9 +151,9 @@ impl Tessellator {
     ///
     /// # Device requirements
     /// No optional `wgpu::Features`. Downlevel capabilities
-    /// [`REQUIRED_DOWNLEVEL_FLAGS`](crate::gpu::requirements::REQUIRED_DOWNLEVEL_FLAGS): compute
+    /// [`REQUIRED_DOWNLEVEL_FLAGS`](crate::gpu::device::requirements::REQUIRED_DOWNLEVEL_FLAGS): compute
     /// shaders, and indirect execution (the indirect draw arguments, and
-    /// [`draw_line_strips`]). Limits [`required_limits`](crate::gpu::requirements::required_limits),
+    /// [`draw_line_strips`]). Limits [`required_limits`](crate::gpu::device::requirements::required_limits),
     /// which `wgpu::Limits::downlevel_defaults()` and `defaults()` meet (WebGL2's do not: no
     /// compute):
     /// - 2 bind groups; per compute stage 4 storage buffers (window points and segment records,
@@ -166,11 +166,11 @@ impl Tessellator {
     /// primitive restart. `new` checks the device's limits and returns
     /// [`Error::DeviceTooLimited`] naming the first that falls short; the downlevel flags belong
     /// to the adapter, so check them before making the device with
-    /// [`check_adapter`](crate::gpu::requirements::check_adapter).
+    /// [`check_adapter`](crate::gpu::device::requirements::check_adapter).
     pub fn new(device: &wgpu::Device) -> Result<Self> {
-        crate::gpu::requirements::check_limits(&device.limits())?;
+        crate::gpu::device::requirements::check_limits(&device.limits())?;
         // wgpu's GL backend never turns primitive restart on; draw_line_strips needs it.
-        crate::gpu::context::enable_strip_restart(device);
+        crate::gpu::device::context::enable_strip_restart(device);
         let pipelines = TessellatePipelines::new(device)?;
         Ok(Tessellator {
             id: next_id(),
@@ -440,7 +440,7 @@ impl Tessellator {
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        b: &mut crate::gpu::prepared::BatchBuffers,
+        b: &mut crate::gpu::points::prepared::BatchBuffers,
         created: &mut u64,
         layout: &Layout,
         batch: &CurveBatch,
@@ -864,7 +864,7 @@ fn write_points(
 /// `coords` into `windows` (reused: no heap allocation in this crate once it has grown).
 fn write_chunk_points(
     queue: &wgpu::Queue,
-    buffers: &crate::gpu::prepared::BatchBuffers,
+    buffers: &crate::gpu::points::prepared::BatchBuffers,
     windows: &mut Vec<f32>,
     ready: &Ready,
     coords: &[f32],
@@ -895,7 +895,7 @@ fn write_chunk_points(
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
     }
     if let (Some(adaptive), Some(options)) = (&ready.adaptive, options) {
-        crate::gpu::adaptive_spacing::write_params(queue, buffers, adaptive, options);
+        crate::gpu::points::spacing::write_params(queue, buffers, adaptive, options);
     }
     for c in ready.adaptive.iter().flat_map(|a| &a.chunks) {
         if let Some(options) = options {
@@ -923,7 +923,7 @@ fn read_buffer(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer
     encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size.min(buffer.size()));
     queue.submit([encoder.finish()]);
     let slice = staging.slice(..);
-    crate::gpu::readback::map_and_wait(device, &slice)?;
+    crate::gpu::device::readback::map_and_wait(device, &slice)?;
     let data = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?[..bytes as usize].to_vec();
     staging.unmap();
     Ok(data)

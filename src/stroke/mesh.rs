@@ -269,7 +269,7 @@ impl Stroker {
         })
     }
 
-    /// The f32 constants the GPU stroke pass (src/gpu/stroke_mesh.rs) mirrors, so its counts
+    /// The f32 constants the GPU stroke pass (src/gpu/stroke/mesh.rs) mirrors, so its counts
     /// are these: h, Wang's scale, cos of the half turn, the round step, the join sine.
     pub(crate) fn constants(&self) -> [f32; 5] {
         [self.h, self.wang_scale, self.cos_half_turn, self.round_step, self.join_sine]

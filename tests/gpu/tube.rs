@@ -252,7 +252,7 @@ fn long_curves_and_long_segments_stay_the_cpus() {
     let tube = TubeOptions::DEFAULT.with_radius(0.05).with_radial_segments(6);
     check(&long, &TessellateOptions::DEFAULT.with_samples(64), &tube, "250 segments of 64");
     let short = CurveBatch::from_curves([walk(51, 3, 1.0)], Ends::Reflect).unwrap();
-    let largest = cardinal_tess::gpu::tube_mesh::MAX_SEGMENT_SAMPLES - 1;
+    let largest = cardinal_tess::gpu::MAX_TUBE_SEGMENT_SAMPLES - 1;
     check(
         &short,
         &TessellateOptions::DEFAULT.with_samples(largest),
@@ -568,7 +568,7 @@ fn bad_input_is_a_clear_error() {
     assert_eq!(prepare(&batch, &options, &tube.with_radial_segments(2)), Err(Error::InvalidRadialSegments(2)));
     assert!(matches!(prepare(&batch, &options, &tube.with_radius(f32::NAN)), Err(Error::InvalidTubeRadius(_))));
     assert!(matches!(prepare(&batch, &options.with_spacing(0.1), &tube), Err(Error::NotOnGpu(_))));
-    let too_fine = options.with_samples(cardinal_tess::gpu::tube_mesh::MAX_SEGMENT_SAMPLES);
+    let too_fine = options.with_samples(cardinal_tess::gpu::MAX_TUBE_SEGMENT_SAMPLES);
     assert!(matches!(prepare(&batch, &too_fine, &tube), Err(Error::GpuTubeLimit { .. })));
 }
 

@@ -3,8 +3,8 @@
 
 use std::ops::Range;
 
-use crate::gpu::chunks::Chunk;
-use crate::gpu::grow_buffer::GrowBuffer;
+use crate::gpu::device::chunks::Chunk;
+use crate::gpu::device::grow_buffer::GrowBuffer;
 use crate::gpu_types::DRAW_ARGS_BUFFER_SIZE;
 use crate::layout::Layout;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
@@ -107,7 +107,7 @@ pub(crate) struct PreparedChunk {
     pub params_stride: u64,
     pub points: Range<u64>,
     /// Its inputs with each parameter slot.
-    pub inputs: [wgpu::BindGroup; crate::gpu::chunks::SLOTS],
+    pub inputs: [wgpu::BindGroup; crate::gpu::device::chunks::SLOTS],
 }
 
 /// What a batch can be recorded with once its rebuild completed.
@@ -120,7 +120,7 @@ pub(crate) struct Ready {
     /// and for adaptive ones (whose outputs hold their own).
     pub draw: Option<DrawState>,
     /// An adaptive batch's GPU side (its `chunks` are then empty).
-    pub adaptive: Option<Box<crate::gpu::adaptive::AdaptiveBatch>>,
+    pub adaptive: Option<Box<crate::gpu::points::adaptive::AdaptiveBatch>>,
 }
 
 /// The index count and the bind group that writes the indirect draw arguments.
@@ -190,7 +190,7 @@ impl PreparedBatch {
                 indices: GrowBuffer::new("cardinal-tess line-strip indices", U::INDEX | U::COPY_DST),
                 counts: GrowBuffer::new("cardinal-tess draw counts", U::UNIFORM | U::COPY_DST),
                 draw_args: GrowBuffer::new("cardinal-tess draw args", U::STORAGE | U::INDIRECT | U::COPY_SRC),
-                segment_points: crate::gpu::adaptive::segment_points_buffer(),
+                segment_points: crate::gpu::points::adaptive::segment_points_buffer(),
                 tile_sums: GrowBuffer::new("cardinal-tess scan tile sums", U::STORAGE),
                 tables: GrowBuffer::new("cardinal-tess adaptive tables", U::STORAGE | U::COPY_DST),
             },

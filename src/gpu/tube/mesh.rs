@@ -50,23 +50,23 @@
 //! [`Error::OutputMismatch`].
 
 use crate::error::{Error, Result};
-use crate::gpu::chunks::dispatch_size;
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::grow_buffer::GrowBuffer;
-use crate::gpu::mesh_buffers::DRAW_BYTES;
-use crate::gpu::pipeline::{
+use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::grow_buffer::GrowBuffer;
+use crate::gpu::device::mesh_buffers::DRAW_BYTES;
+use crate::gpu::points::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, bind_group_at, bind_group_layout, compute_pipeline, entry, pipeline_layout,
     wgsl_module,
 };
 use crate::gpu::tessellator::Tessellator;
-use crate::gpu::tube_output::GpuTubeMesh;
+use crate::gpu::tube::output::GpuTubeMesh;
 use crate::layout::{Layout, window_starts};
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::tube::{Along, TubeCap, TubeOptions};
 
 /// The WGSL of the tube passes: cardinal.wgsl's spline math, then the passes.
 pub const TUBE_SOURCE: &str =
-    concat!(include_str!("../../shaders/cardinal.wgsl"), "\n", include_str!("../../shaders/tube_mesh.wgsl"));
+    concat!(include_str!("../../../shaders/cardinal.wgsl"), "\n", include_str!("../../../shaders/tube_mesh.wgsl"));
 
 /// The most samples a segment may have on the GPU (its end point included).
 pub const MAX_SEGMENT_SAMPLES: u32 = 16385;
@@ -285,8 +285,8 @@ impl Tables {
 impl Tessellator {
     /// Prepares the tube of `batch` (2D curves at z = 0; shaped by `options`' tension, alpha,
     /// end modes and samples, or in tolerance mode as [`TubeOptions::centre_line`] says) into
-    /// `output`: the same mesh as [`crate::tube::tessellate`]. See [`crate::gpu::tube_mesh`]
-    /// for what runs where.
+    /// `output`: the same mesh as [`crate::tube::tessellate`]. What runs on the CPU and what on the
+    /// GPU is in the repository's docs/ALGORITHMS.md (Tubes).
     ///
     /// Per frame: [`PreparedTube::update_points`] moves the points (no GPU object made; in
     /// tolerance mode it lays the tube out again when the counts change and the buffers hold

@@ -4,7 +4,7 @@
 use std::sync::{Arc, Mutex};
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::from_wgpu;
+use crate::gpu::device::errors::from_wgpu;
 
 /// Backends to try: `WGPU_BACKEND` (e.g. `vulkan`, `gl`) when set, else Vulkan and GL.
 pub fn preferred_backends() -> wgpu::Backends {

@@ -2,15 +2,15 @@
 //! the example of drawing straight from the output, and what the pixel tests look at.
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{pipeline_layout, wgsl_module};
-use crate::gpu::prepared::PreparedBatch;
-use crate::gpu::readback::map_and_wait;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::readback::map_and_wait;
+use crate::gpu::points::pipeline::{pipeline_layout, wgsl_module};
+use crate::gpu::points::prepared::PreparedBatch;
 use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
 use crate::spline::Dims;
 
 /// The preview shader.
-pub const PREVIEW_SOURCE: &str = include_str!("../../shaders/preview.wgsl");
+pub const PREVIEW_SOURCE: &str = include_str!("../../../shaders/preview.wgsl");
 
 /// The view uniform. Keep in sync with `View` in shaders/preview.wgsl.
 #[repr(C)]

@@ -1,4 +1,4 @@
-//! Spacing mode on the GPU, for the headless [`GpuTessellator`](super::GpuTessellator): two
+//! Spacing mode on the GPU, for the headless [`GpuTessellator`](crate::gpu::GpuTessellator): two
 //! passes of shaders/spacing.wgsl around the host's prefix sums, as [`crate::cpu::spacing`]'s
 //! steps (see its module docs):
 //!
@@ -18,26 +18,26 @@ use crate::cpu::spacing::{
     GAUSS_NODES, GAUSS_WEIGHTS, MAX_PANELS, MAX_STEPS, SegmentStart, TwoFloat, layout_from_lengths, refine_tolerance,
 };
 use crate::error::{Error, Result};
-use crate::gpu::chunks::dispatch_size;
-use crate::gpu::grow_buffer::GrowBuffer;
-use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, bind_group, entry};
-use crate::gpu::readback::map_and_wait;
-use crate::gpu::spacing_plan::{LENGTH_BYTES, RECORD_BYTES, point_chunks, segment_chunks};
+use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::grow_buffer::GrowBuffer;
+use crate::gpu::device::readback::map_and_wait;
+use crate::gpu::points::headless_spacing_plan::{LENGTH_BYTES, RECORD_BYTES, point_chunks, segment_chunks};
+use crate::gpu::points::pipeline::{READ, READ_WRITE, UNIFORM, bind_group, entry};
 use crate::gpu_types::FLAG_TANGENTS;
 use crate::layout::{Layout, fill_windows, window_starts};
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
 /// The WGSL of the `arc_lengths` and `spacing_points` entry points.
 pub const SPACING_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
+    include_str!("../../../shaders/cardinal.wgsl"),
     "\n",
-    include_str!("../../shaders/spacing_common.wgsl"),
+    include_str!("../../../shaders/spacing_common.wgsl"),
     "\n",
-    include_str!("../../shaders/spacing_arc.wgsl"),
+    include_str!("../../../shaders/spacing_arc.wgsl"),
     "\n",
-    include_str!("../../shaders/spacing.wgsl"),
+    include_str!("../../../shaders/spacing.wgsl"),
     "\n",
-    include_str!("../../shaders/window_points.wgsl")
+    include_str!("../../../shaders/window_points.wgsl")
 );
 
 /// The uniform of both passes. Keep in sync with `SpacingParams` in shaders/spacing.wgsl.

@@ -21,13 +21,13 @@
 use std::ops::Range;
 
 use crate::error::{Error, Result};
-use crate::gpu::adaptive_pipelines::AdaptivePipelines;
-use crate::gpu::adaptive_spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingPipelines};
-use crate::gpu::chunks::dispatch_size;
-use crate::gpu::grow_buffer::GrowBuffer;
-use crate::gpu::pipeline::bind_group;
-use crate::gpu::prepared::BatchBuffers;
-use crate::gpu::spacing::SpacingParams;
+use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::grow_buffer::GrowBuffer;
+use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::points::headless_spacing::SpacingParams;
+use crate::gpu::points::pipeline::bind_group;
+use crate::gpu::points::prepared::BatchBuffers;
+use crate::gpu::points::spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingPipelines};
 use crate::gpu_types::{
     AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, RECORD_CLOSED,
     RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams, WORKGROUP_SIZE,

@@ -4,9 +4,9 @@
 use std::ops::Range;
 
 use crate::error::{Error, Result};
-use crate::gpu::adaptive::AdaptiveOutput;
-use crate::gpu::pipeline::Stores;
-use crate::gpu::prepared::PreparedBatch;
+use crate::gpu::points::adaptive::AdaptiveOutput;
+use crate::gpu::points::pipeline::Stores;
+use crate::gpu::points::prepared::PreparedBatch;
 
 /// Where the tessellated points go: the crate's own buffer or a range of the caller's.
 #[derive(Debug)]

@@ -33,13 +33,13 @@
 //! the segments' lengths); on other GPUs a segment of very many marks is one slow invocation.
 
 use crate::error::Result;
-use crate::gpu::adaptive::{AdaptiveBatch, AdaptiveChunk};
-use crate::gpu::adaptive_pipelines::AdaptivePipelines;
-use crate::gpu::chunks::dispatch_size;
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
-use crate::gpu::prepared::BatchBuffers;
-use crate::gpu::spacing::{SpacingParams, base_params};
+use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::points::adaptive::{AdaptiveBatch, AdaptiveChunk};
+use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
+use crate::gpu::points::headless_spacing::{SpacingParams, base_params};
+use crate::gpu::points::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
+use crate::gpu::points::prepared::BatchBuffers;
 use crate::spline::{Dims, TessellateOptions};
 
 /// u32 words of spacing data per segment: L_i (then start_i's hi), start_i's lo, first mark,
@@ -53,13 +53,13 @@ pub const MARK_BLOCK: u32 = 4096;
 macro_rules! spacing_source {
     ($($file:literal),*) => {
         concat!(
-            include_str!("../../shaders/cardinal.wgsl"), "\n",
-            include_str!("../../shaders/spacing_common.wgsl"), "\n",
-            include_str!("../../shaders/spacing_arc.wgsl"), "\n",
-            include_str!("../../shaders/adaptive_records.wgsl"), "\n",
-            include_str!("../../shaders/window_points.wgsl"), "\n",
-            include_str!("../../shaders/spacing_embedded.wgsl")
-            $(, "\n", include_str!(concat!("../../shaders/", $file)))*
+            include_str!("../../../shaders/cardinal.wgsl"), "\n",
+            include_str!("../../../shaders/spacing_common.wgsl"), "\n",
+            include_str!("../../../shaders/spacing_arc.wgsl"), "\n",
+            include_str!("../../../shaders/adaptive_records.wgsl"), "\n",
+            include_str!("../../../shaders/window_points.wgsl"), "\n",
+            include_str!("../../../shaders/spacing_embedded.wgsl")
+            $(, "\n", include_str!(concat!("../../../shaders/", $file)))*
         )
     };
 }
@@ -67,8 +67,11 @@ macro_rules! spacing_source {
 /// The arc-length pass.
 pub const LENGTHS_SOURCE: &str = spacing_source!("spacing_lengths.wgsl");
 /// The per-curve prefix sums and marks.
-pub const MARKS_SOURCE: &str =
-    concat!(include_str!("../../shaders/spacing_common.wgsl"), "\n", include_str!("../../shaders/spacing_marks.wgsl"));
+pub const MARKS_SOURCE: &str = concat!(
+    include_str!("../../../shaders/spacing_common.wgsl"),
+    "\n",
+    include_str!("../../../shaders/spacing_marks.wgsl")
+);
 /// The evaluate pass (points or tangents).
 pub const SPACING_EVALUATE_SOURCE: &str = spacing_source!("spacing_evaluate.wgsl");
 

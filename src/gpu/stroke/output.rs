@@ -2,7 +2,7 @@
 //! fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::mesh_buffers::{MeshBuffers, mesh_output_methods};
+use crate::gpu::device::mesh_buffers::{MeshBuffers, mesh_output_methods};
 use crate::stroke::{StrokeMesh, StrokeVertex};
 
 /// What a stroke record made, read back by [`GpuStrokeMesh::read`].

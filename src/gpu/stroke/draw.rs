@@ -4,14 +4,14 @@
 //! (what `cardinal-tess render` draws with).
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::pipeline::{pipeline_layout, wgsl_module};
-use crate::gpu::preview::Image;
-use crate::gpu::readback::map_and_wait;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::readback::map_and_wait;
+use crate::gpu::points::pipeline::{pipeline_layout, wgsl_module};
+use crate::gpu::points::preview::Image;
 use crate::stroke::{StrokeMesh, StrokeVertex};
 
 /// The stroke shader (flat colour; coverage from the triangles and MSAA).
-pub const STROKE_DRAW_SOURCE: &str = include_str!("../../shaders/stroke_draw.wgsl");
+pub const STROKE_DRAW_SOURCE: &str = include_str!("../../../shaders/stroke_draw.wgsl");
 
 /// The sample count the canvas renders with.
 pub const STROKE_SAMPLES: u32 = 4;

@@ -7,9 +7,9 @@
 //! groups too).
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::stroke_mesh::{GpuStroker, NEVER_PREPARED, PreparedStroke, segment_topology};
-use crate::gpu::stroke_output::GpuStrokeMesh;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::stroke::mesh::{GpuStroker, NEVER_PREPARED, PreparedStroke, segment_topology};
+use crate::gpu::stroke::output::GpuStrokeMesh;
 use crate::gpu::tessellator::Tessellator;
 use crate::layout;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions, check_moved};

@@ -24,7 +24,7 @@ pub fn read_prefix<T: bytemuck::Pod>(
     buffer: &wgpu::Buffer,
     bytes: u64,
 ) -> Result<Vec<T>> {
-    use crate::gpu::errors::{Probe, scoped};
+    use crate::gpu::device::errors::{Probe, scoped};
     if bytes == 0 {
         return Ok(Vec::new());
     }

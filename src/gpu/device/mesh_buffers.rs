@@ -3,8 +3,8 @@
 //! share.
 
 use crate::error::{Error, Result};
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::readback::read_prefix;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::readback::read_prefix;
 
 /// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
 pub(crate) const DRAW_BYTES: u64 = 64;

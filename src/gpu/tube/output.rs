@@ -2,7 +2,7 @@
 //! with fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::mesh_buffers::{MeshBuffers, mesh_output_methods};
+use crate::gpu::device::mesh_buffers::{MeshBuffers, mesh_output_methods};
 use crate::tube::TubeMesh;
 
 /// One vertex of the GPU tube mesh: what [`TubeMesh`]'s parallel arrays hold, interleaved.

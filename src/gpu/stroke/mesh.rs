@@ -33,34 +33,37 @@
 
 use crate::bezier::Beziers;
 use crate::error::{Error, Result};
-use crate::gpu::adaptive_pipelines::SCAN_SOURCE;
-use crate::gpu::chunks::dispatch_size;
-use crate::gpu::errors::{Probe, scoped};
-use crate::gpu::grow_buffer::GrowBuffer;
-use crate::gpu::mesh_buffers::DRAW_BYTES;
-use crate::gpu::pipeline::{
+use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::grow_buffer::GrowBuffer;
+use crate::gpu::device::mesh_buffers::DRAW_BYTES;
+use crate::gpu::device::readback::read_prefix;
+use crate::gpu::points::adaptive_pipelines::SCAN_SOURCE;
+use crate::gpu::points::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
 };
-use crate::gpu::readback::read_prefix;
-use crate::gpu::stroke_engine::ControlTopology;
-use crate::gpu::stroke_output::GpuStrokeMesh;
-use crate::gpu::stroke_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
+use crate::gpu::stroke::engine::ControlTopology;
+use crate::gpu::stroke::output::GpuStrokeMesh;
+use crate::gpu::stroke::types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
 use crate::gpu_types::{SCAN_TILE, ScanParams};
 use crate::spline::{Dims, TessellateOptions};
 use crate::stroke::{LineCap, LineJoin, StrokeOptions, Stroker};
 
 /// The WGSL of the stroke passes.
-pub const STROKE_SOURCE: &str =
-    concat!(include_str!("../../shaders/stroke_segment.wgsl"), "\n", include_str!("../../shaders/stroke_mesh.wgsl"));
+pub const STROKE_SOURCE: &str = concat!(
+    include_str!("../../../shaders/stroke_segment.wgsl"),
+    "\n",
+    include_str!("../../../shaders/stroke_mesh.wgsl")
+);
 /// The WGSL of the pass that makes the Béziers from the control points.
 pub const STROKE_CONTROLS_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
+    include_str!("../../../shaders/cardinal.wgsl"),
     "\n",
-    include_str!("../../shaders/stroke_segment.wgsl"),
+    include_str!("../../../shaders/stroke_segment.wgsl"),
     "\n",
-    include_str!("../../shaders/stroke_controls.wgsl"),
+    include_str!("../../../shaders/stroke_controls.wgsl"),
     "\n",
-    include_str!("../../shaders/window_points.wgsl")
+    include_str!("../../../shaders/window_points.wgsl")
 );
 
 const MAX_SCAN_TILES: u64 = 65535;
