@@ -1,7 +1,7 @@
 //! The CPU paths: the f64 reference and the fast f32 path with the same output layout.
 //!
 //! The reference evaluates every point with [`sample_point`] and [`sample_tangent`], which mirror
-//! shaders/cardinal.wgsl function by function with the same order of arithmetic, so it tests the
+//! shaders/shared/cardinal.wgsl function by function with the same order of arithmetic, so it tests the
 //! shader's method and not just its result. The fast f32 path ([`tessellate`],
 //! [`Prepared::evaluate_into`]) is a private SIMD optimisation of the same arithmetic, tested to
 //! give the scalar functions' bits.
@@ -116,7 +116,7 @@ impl Real for f64 {
 pub type Window<T, const D: usize> = [[T; D]; 4];
 
 /// The cardinal basis eta(u) for tension k: weights of P_{i-1}, P_i, P_{i+1}, P_{i+2}.
-/// Mirrors `cardinal_basis` in shaders/cardinal.wgsl.
+/// Mirrors `cardinal_basis` in shaders/shared/cardinal.wgsl.
 pub fn cardinal_basis<T: Real>(u: T, k: T) -> [T; 4] {
     let (one, two, three) = (T::from(1.0), T::from(2.0), T::from(3.0));
     let u2 = u * u;
@@ -156,7 +156,7 @@ pub fn hermite_basis_derivative<T: Real>(u: T) -> [T; 4] {
     [six * u2 - six * u, three * u2 - four * u + one, -six * u2 + six * u, three * u2 - two * u]
 }
 
-/// One component of sum w_j q_j. Mirrors `weighted` in shaders/cardinal.wgsl.
+/// One component of sum w_j q_j. Mirrors `weighted` in shaders/shared/cardinal.wgsl.
 #[inline(always)]
 pub fn weighted<T: Real>(q: [T; 4], w: [T; 4]) -> T {
     w[0] * q[0] + w[1] * q[1] + w[2] * q[2] + w[3] * q[3]
@@ -220,7 +220,7 @@ pub fn segment_tangents<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha: 
 }
 
 /// What a segment's basis weights multiply: its window for the cardinal basis (alpha = 0), else
-/// P_i, T_i, P_{i+1}, T_{i+1} for the Hermite basis. Mirrors `basis_inputs` in shaders/cardinal.wgsl.
+/// P_i, T_i, P_{i+1}, T_{i+1} for the Hermite basis. Mirrors `basis_inputs` in shaders/shared/cardinal.wgsl.
 pub fn basis_inputs<T: Real, const D: usize>(w: &Window<T, D>, t: &[[T; D]; 2], alpha: T) -> Window<T, D> {
     if alpha == T::default() { *w } else { [w[1], t[0], w[2], t[1]] }
 }
@@ -232,7 +232,7 @@ fn weighted_inputs<T: Real, const D: usize>(q: &Window<T, D>, basis: [T; 4]) -> 
 
 /// Sample j of a segment: the control points themselves at u = 0 and u = 1 (bit for bit); in
 /// between the cardinal basis over the window (alpha = 0) or the Hermite cubic with the
-/// segment's tangents `t` (alpha > 0). Mirrors `sample_point` in shaders/cardinal.wgsl.
+/// segment's tangents `t` (alpha > 0). Mirrors `sample_point` in shaders/shared/cardinal.wgsl.
 pub fn sample_point<T: Real, const D: usize>(
     w: &Window<T, D>,
     t: &[[T; D]; 2],
@@ -252,7 +252,7 @@ pub fn sample_point<T: Real, const D: usize>(
     weighted_inputs(&basis_inputs(w, t, alpha), basis)
 }
 
-/// dF/du at sample j, zeros as +0. Mirrors `sample_tangent` in shaders/cardinal.wgsl.
+/// dF/du at sample j, zeros as +0. Mirrors `sample_tangent` in shaders/shared/cardinal.wgsl.
 pub fn sample_tangent<T: Real, const D: usize>(
     w: &Window<T, D>,
     t: &[[T; D]; 2],
@@ -301,7 +301,7 @@ fn unsigned_zeros<T: Real>(values: &mut [T]) {
 }
 
 /// The per-segment step: the window of `record` and, for alpha > 0, its tangents (zero
-/// otherwise, unused). Mirrors `load_segment` in shaders/tessellate.wgsl.
+/// otherwise, unused). Mirrors `load_segment` in shaders/points/tessellate.wgsl.
 fn segment_step<T: Real, const D: usize>(
     windows: &[T],
     record: &SegmentRecord,

@@ -1,11 +1,11 @@
 //! Structs shared byte for byte between Rust and WGSL.
 //!
-//! Keep in sync with `shaders/tessellate.wgsl`; `tests/shader_layout.rs` checks sizes and
+//! Keep in sync with `shaders/points/tessellate.wgsl`; `tests/shader_layout.rs` checks sizes and
 //! offsets against naga's layouter.
 
 use bytemuck::{Pod, Zeroable};
 
-/// One segment to tessellate. Keep in sync with `SegmentRecord` in shaders/tessellate.wgsl.
+/// One segment to tessellate. Keep in sync with `SegmentRecord` in shaders/points/tessellate.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct SegmentRecord {
@@ -17,7 +17,7 @@ pub struct SegmentRecord {
     pub count: u32,
 }
 
-/// Per-chunk parameters (a uniform). Keep in sync with `Params` in shaders/tessellate.wgsl.
+/// Per-chunk parameters (a uniform). Keep in sync with `Params` in shaders/points/tessellate.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Params {
@@ -55,7 +55,7 @@ pub struct Params {
 pub const FLAG_TANGENTS: u32 = 1;
 
 /// Where a chunk's points go in the bound output. Keep in sync with `OutputParams` in
-/// shaders/tessellate.wgsl.
+/// shaders/points/tessellate.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct OutputParams {
@@ -68,7 +68,7 @@ pub struct OutputParams {
 }
 
 /// Counts the draw arguments are written from. Keep in sync with `DrawCounts` in
-/// shaders/draw_args.wgsl.
+/// shaders/points/draw_args.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct DrawCounts {
@@ -87,14 +87,14 @@ pub const DRAW_ARGS_OFFSET: u64 = 20;
 /// Size of a prepared batch's indirect buffer.
 pub const DRAW_ARGS_BUFFER_SIZE: u64 = 36;
 
-/// Workgroup size of the tessellate entry point. Keep in sync with shaders/tessellate.wgsl.
+/// Workgroup size of the tessellate entry point. Keep in sync with shaders/points/tessellate.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Consecutive samples of one segment that one invocation evaluates (a block; the workgroup's y
 /// picks it, so the whole workgroup shares its samples). Keep in sync with the shader.
 pub const BLOCK_POINTS: u32 = 16;
 
 /// Per-chunk parameters of an adaptive batch's passes (a uniform). Keep in sync with
-/// `AdaptiveParams` in shaders/adaptive_common.wgsl.
+/// `AdaptiveParams` in shaders/points/adaptive_common.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct AdaptiveParams {
@@ -117,7 +117,7 @@ pub struct AdaptiveParams {
 }
 
 /// One segment of an adaptive batch. Keep in sync with `AdaptiveRecord` in
-/// shaders/adaptive_common.wgsl.
+/// shaders/points/adaptive_common.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct AdaptiveRecord {
@@ -140,7 +140,7 @@ pub const RECORD_CURVE_LAST: u32 = 2;
 pub const RECORD_CLOSED: u32 = 4;
 
 /// Where an adaptive output's points go (a uniform). Keep in sync with `AdaptiveTarget` in
-/// shaders/adaptive_eval.wgsl and adaptive_indices.wgsl.
+/// shaders/points/adaptive_eval.wgsl and adaptive_indices.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct AdaptiveTarget {
@@ -152,7 +152,7 @@ pub struct AdaptiveTarget {
     pub _pad: [u32; 2],
 }
 
-/// The uniform of shaders/adaptive_draw.wgsl (`DrawParams`).
+/// The uniform of shaders/points/adaptive_draw.wgsl (`DrawParams`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct AdaptiveDrawParams {
@@ -170,7 +170,7 @@ pub struct AdaptiveDrawParams {
 /// `write_indices`, `tessellate_variable`) takes: a segment of more (up to 65537 in tolerance
 /// mode, 2^24 in spacing mode) takes several, one per block, because lavapipe ends an invocation
 /// after 65535 loop iterations in all (a spacing mark costs up to about 70 in its inversion).
-/// Keep in sync with `SEGMENT_BLOCK` in shaders/evaluate_points.wgsl, adaptive_draw.wgsl,
+/// Keep in sync with `SEGMENT_BLOCK` in shaders/points/evaluate_points.wgsl, adaptive_draw.wgsl,
 /// adaptive_indices.wgsl and spacing_evaluate.wgsl.
 pub const SEGMENT_BLOCK: u32 = 512;
 
@@ -178,7 +178,7 @@ pub const SEGMENT_BLOCK: u32 = 512;
 /// the largest point count of a segment (which sizes the per-segment passes' blocks) and padding.
 pub const STATUS_BUFFER_SIZE: u64 = 32;
 
-/// The uniform of shaders/scan.wgsl (`ScanParams`).
+/// The uniform of shaders/shared/scan.wgsl (`ScanParams`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct ScanParams {
@@ -190,13 +190,13 @@ pub struct ScanParams {
     pub _pad: [u32; 2],
 }
 
-/// Counts a scan workgroup sums (a tile). Keep in sync with `TILE` in shaders/scan.wgsl.
+/// Counts a scan workgroup sums (a tile). Keep in sync with `TILE` in shaders/shared/scan.wgsl.
 pub const SCAN_TILE: u32 = 1024;
 
 /// What an adaptive output's record found, as the GPU writes it to the output's
 /// [status buffer](crate::gpu::GpuOutput::status_buffer) (its first 16 bytes, four `u32` in this
 /// order; the buffer holds private words after them).
-/// Keep in sync with shaders/adaptive_draw.wgsl.
+/// Keep in sync with shaders/points/adaptive_draw.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct AdaptiveStatus {

@@ -140,6 +140,7 @@ pub mod gpu;
 pub(crate) mod gpu_types;
 pub(crate) mod layout;
 pub mod output;
+pub(crate) mod shaders;
 pub mod spline;
 pub mod stroke;
 pub mod tube;
@@ -157,6 +158,8 @@ pub mod internals {
     pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
     pub use crate::gpu::tube_mesh::{CURVE_BLOCK, CURVE_WORDS, TubeParams};
+    /// Every composed shader (its `*_SOURCE` const's name, its WGSL), for tests that check them all.
+    pub use crate::shaders::ALL as SHADER_SOURCES;
     /// Structs shared byte for byte between Rust and WGSL.
     pub mod gpu_types {
         pub use crate::gpu::stroke_types::*;

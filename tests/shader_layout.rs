@@ -127,7 +127,7 @@ fn embedded_spacing_shaders_validate_and_share_the_headless_params() {
     assert_eq!(validate(LENGTHS_SOURCE), ["segment_lengths"]);
     assert_eq!(validate(MARKS_SOURCE), ["spacing_totals", "spacing_marks"]);
     assert_eq!(validate(SPACING_EVALUATE_SOURCE), ["spacing_evaluate"]);
-    // One SpacingParams (shaders/spacing_common.wgsl) in all three, as in the headless passes.
+    // One SpacingParams (shaders/points/spacing_common.wgsl) in all three, as in the headless passes.
     let (size, members) = wgsl_layout(&parse(MARKS_SOURCE), "SpacingParams");
     for source in [LENGTHS_SOURCE, SPACING_EVALUATE_SOURCE] {
         assert_eq!(wgsl_layout(&parse(source), "SpacingParams"), (size, members.clone()));

@@ -27,7 +27,7 @@
 //!    speed at control points); at most [`MAX_STEPS`] steps, stopping when a step moves u by at
 //!    most `T::EPSILON` or the bracket is that narrow.
 //!
-//! The GPU (src/gpu/spacing.rs, shaders/spacing.wgsl) runs steps 1 and 4 in kernels that
+//! The GPU (src/gpu/spacing.rs, shaders/points/spacing.wgsl) runs steps 1 and 4 in kernels that
 //! mirror these functions op for op, and steps 2 and 3 on the host with these very functions
 //! (`prefix_marks`, via `layout_from_lengths`) from its L_i, so its prefix sums and marks
 //! are the CPU's given the same L_i.

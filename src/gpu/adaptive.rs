@@ -3,7 +3,7 @@
 //! A record runs, all in one compute pass with nothing read back:
 //! 1. `clear_status`, then `count_samples` per chunk: each segment's n_i (mirroring
 //!    `tolerance_samples`), written as its point count into a batch-wide table;
-//! 2. the scan (shaders/scan.wgsl): reduce-then-scan of that table in place into exclusive
+//! 2. the scan (shaders/shared/scan.wgsl): reduce-then-scan of that table in place into exclusive
 //!    offsets, the total after them;
 //! 3. `evaluate` per chunk, a segment per invocation (again into the tangents for batches with
 //!    tangents), then `write_indices` per chunk: the points and line strips below the capacity;

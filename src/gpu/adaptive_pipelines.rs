@@ -5,38 +5,8 @@
 use crate::error::Result;
 use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
+pub use crate::shaders::{COUNT_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCAN_SOURCE};
 use crate::spline::Dims;
-
-/// An adaptive pass's WGSL: cardinal math, the shared records and window points, then `$pass`.
-macro_rules! adaptive_source {
-    ($($pass:literal),+) => {
-        concat!(
-            include_str!("../../shaders/cardinal.wgsl"),
-            "\n",
-            include_str!("../../shaders/adaptive_records.wgsl"),
-            "\n",
-            include_str!("../../shaders/adaptive_common.wgsl"),
-            "\n",
-            include_str!("../../shaders/window_points.wgsl"),
-            $("\n", include_str!($pass)),+
-        )
-    };
-}
-
-/// The count pass.
-pub const COUNT_SOURCE: &str = adaptive_source!("../../shaders/adaptive_count.wgsl");
-/// The evaluate pass (points or tangents).
-pub const EVALUATE_SOURCE: &str = adaptive_source!(
-    "../../shaders/evaluate_points.wgsl",
-    "../../shaders/adaptive_stores.wgsl",
-    "../../shaders/adaptive_eval.wgsl"
-);
-/// The line-strip indices pass.
-pub const INDICES_SOURCE: &str = adaptive_source!("../../shaders/adaptive_indices.wgsl");
-/// The status and the draw arguments.
-pub const DRAW_SOURCE: &str = include_str!("../../shaders/adaptive_draw.wgsl");
-/// The prefix scan.
-pub const SCAN_SOURCE: &str = include_str!("../../shaders/scan.wgsl");
 
 /// Bind group layouts and pipelines of adaptive batches. Group 0 of count, evaluate and indices
 /// is the engine's inputs layout (params, window points, records).

@@ -2,9 +2,9 @@
 //! come from arc lengths, all on the GPU with nothing read back. Its record replaces tolerance
 //! mode's count pass by two:
 //!
-//! 1. `segment_lengths` per chunk (shaders/spacing_lengths.wgsl): each segment's L_i and the
-//!    log2 of its panels, by the functions the headless pass runs (shaders/spacing_arc.wgsl);
-//! 2. `spacing_totals`, then `spacing_marks`, one invocation per curve (shaders/spacing_marks.wgsl):
+//! 1. `segment_lengths` per chunk (shaders/points/spacing_lengths.wgsl): each segment's L_i and the
+//!    log2 of its panels, by the functions the headless pass runs (shaders/points/spacing_arc.wgsl);
+//! 2. `spacing_totals`, then `spacing_marks`, one invocation per curve (shaders/points/spacing_marks.wgsl):
 //!    the curve's L_i summed in order in two-float and `first_mark` of each start, as the CPU's
 //!    `prefix_marks`, so the counts are the CPU's and the headless path's given the same L_i.
 //!    It writes each segment's point count (the scan's input) and its start_i and first mark.
@@ -16,7 +16,7 @@
 //!    overflowed), which the CPU refuses with `Error::TooManySpacingPoints`, gets no points and
 //!    is counted in the status's `clamped_segments`.
 //!
-//! then the scan, and `spacing_evaluate` per chunk (shaders/spacing_evaluate.wgsl: a segment per
+//! then the scan, and `spacing_evaluate` per chunk (shaders/points/spacing_evaluate.wgsl: a segment per
 //! invocation, its marks inverted in order as the headless `spacing_points` does), then tolerance
 //! mode's own indices and finish passes.
 //!
@@ -40,37 +40,16 @@ use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
 use crate::gpu::prepared::BatchBuffers;
 use crate::gpu::spacing::{SpacingParams, base_params};
+pub use crate::shaders::{LENGTHS_SOURCE, MARKS_SOURCE, SPACING_EVALUATE_SOURCE};
 use crate::spline::{Dims, TessellateOptions};
 
 /// u32 words of spacing data per segment: L_i (then start_i's hi), start_i's lo, first mark,
-/// log2 of its panels. Keep in sync with `SPACING_WORDS` in shaders/spacing_common.wgsl.
+/// log2 of its panels. Keep in sync with `SPACING_WORDS` in shaders/points/spacing_common.wgsl.
 pub const SPACING_WORDS: u64 = 4;
 
 /// Segments of a curve one `spacing_totals` or `spacing_marks` invocation walks (a block): about
 /// 5 loop iterations each, well within lavapipe's 65535 per invocation.
 pub const MARK_BLOCK: u32 = 4096;
-
-macro_rules! spacing_source {
-    ($($file:literal),*) => {
-        concat!(
-            include_str!("../../shaders/cardinal.wgsl"), "\n",
-            include_str!("../../shaders/spacing_common.wgsl"), "\n",
-            include_str!("../../shaders/spacing_arc.wgsl"), "\n",
-            include_str!("../../shaders/adaptive_records.wgsl"), "\n",
-            include_str!("../../shaders/window_points.wgsl"), "\n",
-            include_str!("../../shaders/spacing_embedded.wgsl")
-            $(, "\n", include_str!(concat!("../../shaders/", $file)))*
-        )
-    };
-}
-
-/// The arc-length pass.
-pub const LENGTHS_SOURCE: &str = spacing_source!("spacing_lengths.wgsl");
-/// The per-curve prefix sums and marks.
-pub const MARKS_SOURCE: &str =
-    concat!(include_str!("../../shaders/spacing_common.wgsl"), "\n", include_str!("../../shaders/spacing_marks.wgsl"));
-/// The evaluate pass (points or tangents).
-pub const SPACING_EVALUATE_SOURCE: &str = spacing_source!("spacing_evaluate.wgsl");
 
 /// The pipelines of spacing batches, compiled with the first one a tessellator prepares. The
 /// chunk passes' group 0 is the engine's inputs layout (with a [`SpacingParams`] uniform);

@@ -2,37 +2,8 @@
 
 use crate::error::Result;
 use crate::gpu::errors::{Probe, scoped};
+pub use crate::shaders::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE};
 use crate::spline::Dims;
-
-/// The WGSL of the `tessellate` and `tessellate_variable` (tolerance mode) entry points with
-/// 16-byte stores: shared helpers, the stores, then the entry points.
-pub const SHADER_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/stores_vec4.wgsl"),
-    "\n",
-    include_str!("../../shaders/tessellate.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/evaluate_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/tessellate_variable.wgsl")
-);
-/// The same with f32 stores, for outputs whose buffer ends inside their last 16-byte vector.
-pub const SCALAR_STORES_SHADER_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/stores_f32.wgsl"),
-    "\n",
-    include_str!("../../shaders/tessellate.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/evaluate_points.wgsl"),
-    "\n",
-    include_str!("../../shaders/tessellate_variable.wgsl")
-);
 
 /// How a chunk's kernel stores its output: 16-byte vectors (the fast path) or f32s.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,8 +13,6 @@ pub enum Stores {
     /// One f32 at a time: the buffer ends inside the last vector.
     Scalars,
 }
-/// The WGSL of the `write_draw_args` entry point.
-pub const DRAW_ARGS_SOURCE: &str = include_str!("../../shaders/draw_args.wgsl");
 
 /// Bind group layouts and pipelines: `tessellate` per dimension and store width, and
 /// `write_draw_args`.

@@ -7,12 +7,10 @@ use crate::gpu::pipeline::{pipeline_layout, wgsl_module};
 use crate::gpu::prepared::PreparedBatch;
 use crate::gpu::readback::map_and_wait;
 use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
+pub use crate::shaders::PREVIEW_SOURCE;
 use crate::spline::Dims;
 
-/// The preview shader.
-pub const PREVIEW_SOURCE: &str = include_str!("../../shaders/preview.wgsl");
-
-/// The view uniform. Keep in sync with `View` in shaders/preview.wgsl.
+/// The view uniform. Keep in sync with `View` in shaders/points/preview.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct View {

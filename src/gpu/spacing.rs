@@ -1,5 +1,5 @@
 //! Spacing mode on the GPU, for the headless [`GpuTessellator`](super::GpuTessellator): two
-//! passes of shaders/spacing.wgsl around the host's prefix sums, as [`crate::cpu::spacing`]'s
+//! passes of shaders/points/spacing.wgsl around the host's prefix sums, as [`crate::cpu::spacing`]'s
 //! steps (see its module docs):
 //!
 //! 1. `arc_lengths`: every segment's L_i (and its panels), one per invocation, read back;
@@ -25,22 +25,10 @@ use crate::gpu::readback::map_and_wait;
 use crate::gpu::spacing_plan::{LENGTH_BYTES, RECORD_BYTES, point_chunks, segment_chunks};
 use crate::gpu_types::FLAG_TANGENTS;
 use crate::layout::{Layout, fill_windows, window_starts};
+pub use crate::shaders::SPACING_SOURCE;
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
-/// The WGSL of the `arc_lengths` and `spacing_points` entry points.
-pub const SPACING_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/spacing_common.wgsl"),
-    "\n",
-    include_str!("../../shaders/spacing_arc.wgsl"),
-    "\n",
-    include_str!("../../shaders/spacing.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl")
-);
-
-/// The uniform of both passes. Keep in sync with `SpacingParams` in shaders/spacing.wgsl.
+/// The uniform of both passes. Keep in sync with `SpacingParams` in shaders/points/spacing.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct SpacingParams {

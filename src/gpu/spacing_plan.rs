@@ -7,7 +7,7 @@ use crate::gpu_types::SegmentRecord;
 
 /// Bytes per segment of the arc-length pass's output: L_i and its panels' log2.
 pub const LENGTH_BYTES: u64 = 8;
-/// Bytes per segment record of the points pass (eight u32, see shaders/spacing.wgsl).
+/// Bytes per segment record of the points pass (eight u32, see shaders/points/spacing.wgsl).
 pub const RECORD_BYTES: u64 = 32;
 
 /// Runs of whole segments for the arc-length pass: each run's window points, first points

@@ -4,9 +4,7 @@
 use crate::error::Result;
 use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::bind_group;
-
-/// The WGSL of the `store_limit` entry point.
-pub const STORE_LIMIT_SOURCE: &str = include_str!("../../shaders/store_limit.wgsl");
+pub use crate::shaders::STORE_LIMIT_SOURCE;
 
 /// The pipeline for one shape: invocations per workgroup and vectors per invocation.
 #[derive(Debug)]

@@ -8,10 +8,8 @@ use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::pipeline::{pipeline_layout, wgsl_module};
 use crate::gpu::preview::Image;
 use crate::gpu::readback::map_and_wait;
+pub use crate::shaders::STROKE_DRAW_SOURCE;
 use crate::stroke::{StrokeMesh, StrokeVertex};
-
-/// The stroke shader (flat colour; coverage from the triangles and MSAA).
-pub const STROKE_DRAW_SOURCE: &str = include_str!("../../shaders/stroke_draw.wgsl");
 
 /// The sample count the canvas renders with.
 pub const STROKE_SAMPLES: u32 = 4;
@@ -31,7 +29,7 @@ pub fn stroke_vertex_buffer_layout() -> wgpu::VertexBufferLayout<'static> {
     }
 }
 
-/// The view uniform. Keep in sync with `View` in shaders/stroke_draw.wgsl.
+/// The view uniform. Keep in sync with `View` in shaders/stroke/draw.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 struct StrokeView {

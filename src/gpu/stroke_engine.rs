@@ -1,7 +1,7 @@
 //! The engine's strokes, from the control points: [`Tessellator::prepare_stroke`] uploads a 2D
 //! batch's window points (src/layout.rs `windows`, as the engine uploads a batch's) and each
 //! segment's topology (curve, first, last, flags); every record then makes the segments' Béziers
-//! on the GPU (shaders/stroke_controls.wgsl, one segment per invocation, no loop) before stroking
+//! on the GPU (shaders/stroke/controls.wgsl, one segment per invocation, no loop) before stroking
 //! them (`gpu::stroke_mesh`). Moving the points writes only the window points; a new tension,
 //! alpha, stroke or output on the same curves writes only parameters (a new output: two bind
 //! groups too).

@@ -4,14 +4,14 @@
 //!
 //! Where the Béziers come from:
 //! - the engine, [`Tessellator::prepare_stroke`](crate::gpu::Tessellator::prepare_stroke): from
-//!   the control points, on the GPU at each record (shaders/stroke_controls.wgsl, one segment per
+//!   the control points, on the GPU at each record (shaders/stroke/controls.wgsl, one segment per
 //!   invocation, in f32; see `gpu::stroke_engine`), so moving points only writes them;
 //! - [`GpuStroker::prepare`]: the caller's own Béziers (such as [`crate::bezier::to_bezier`]'s,
 //!   or ones mapped to pixels), uploaded once.
 //!
-//! Then one compute pass, one Bézier segment per invocation (shaders/stroke_mesh.wgsl):
+//! Then one compute pass, one Bézier segment per invocation (shaders/stroke/mesh.wgsl):
 //! 1. `count_stroke`: each segment's vertex and index counts;
-//! 2. the scan of both (shaders/scan.wgsl, reduce-then-scan) into offsets;
+//! 2. the scan of both (shaders/shared/scan.wgsl, reduce-then-scan) into offsets;
 //! 3. `write_stroke`: each segment's block, in the CPU mesh's order: the join before it, its
 //!    ribbon (two vertices per sample, halved like the CPU's), and for a curve's last stroked
 //!    segment its closing join or both caps;
@@ -46,22 +46,9 @@ use crate::gpu::stroke_engine::ControlTopology;
 use crate::gpu::stroke_output::GpuStrokeMesh;
 use crate::gpu::stroke_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
 use crate::gpu_types::{SCAN_TILE, ScanParams};
+pub use crate::shaders::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
 use crate::spline::{Dims, TessellateOptions};
 use crate::stroke::{LineCap, LineJoin, StrokeOptions, Stroker};
-
-/// The WGSL of the stroke passes.
-pub const STROKE_SOURCE: &str =
-    concat!(include_str!("../../shaders/stroke_segment.wgsl"), "\n", include_str!("../../shaders/stroke_mesh.wgsl"));
-/// The WGSL of the pass that makes the Béziers from the control points.
-pub const STROKE_CONTROLS_SOURCE: &str = concat!(
-    include_str!("../../shaders/cardinal.wgsl"),
-    "\n",
-    include_str!("../../shaders/stroke_segment.wgsl"),
-    "\n",
-    include_str!("../../shaders/stroke_controls.wgsl"),
-    "\n",
-    include_str!("../../shaders/window_points.wgsl")
-);
 
 const MAX_SCAN_TILES: u64 = 65535;
 /// Where the uniforms sit in the params buffer: 256 bytes apart, a multiple of every device's

@@ -3,7 +3,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-/// `StrokeParams` of shaders/stroke_mesh.wgsl: the stroke's constants, the batch's size and the
+/// `StrokeParams` of shaders/stroke/mesh.wgsl: the stroke's constants, the batch's size and the
 /// output's capacities.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -40,7 +40,7 @@ pub struct StrokeParams {
     pub _pad: [u32; 2],
 }
 
-/// `Segment` of shaders/stroke_segment.wgsl: one cubic Bézier of a stroke and its place.
+/// `Segment` of shaders/stroke/segment.wgsl: one cubic Bézier of a stroke and its place.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct StrokeSegment {
@@ -56,10 +56,10 @@ pub struct StrokeSegment {
     pub flags: u32,
 }
 
-/// The flag of a closed curve's segment (`CLOSED` in shaders/stroke_segment.wgsl).
+/// The flag of a closed curve's segment (`CLOSED` in shaders/stroke/segment.wgsl).
 pub const SEGMENT_CLOSED: u32 = 1;
 
-/// `ControlParams` of shaders/stroke_controls.wgsl: the spline's shape and the dispatch.
+/// `ControlParams` of shaders/stroke/controls.wgsl: the spline's shape and the dispatch.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct ControlParams {

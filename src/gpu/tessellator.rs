@@ -931,7 +931,7 @@ fn read_buffer(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer
 
 /// The records of `segments` as the kernel reads them: the layout's own, except that in tolerance
 /// mode the third u32 is each segment's n_i (its points run to the next record's out_offset;
-/// see shaders/tessellate_variable.wgsl).
+/// see shaders/points/tessellate_variable.wgsl).
 fn gpu_records(layout: &Layout, segments: Range<usize>) -> Cow<'_, [SegmentRecord]> {
     let own = &layout.segments()[segments.clone()];
     match layout.segment_samples() {

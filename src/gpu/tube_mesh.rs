@@ -11,9 +11,9 @@
 //! at [`PreparedTube::update_points`]: the window points; in tolerance mode also the moved
 //! points' counts (a walk over the segments, into a copy of the batch kept for it) and, where
 //! one changed, the layout again (written into the buffers when they hold it). On the GPU, at
-//! each record, one compute pass (shaders/tube_mesh.wgsl):
+//! each record, one compute pass (shaders/tube/mesh.wgsl):
 //! 1. the centre line, a segment per invocation, from the window points with the f32 math of
-//!    [`crate::cpu`] (shaders/cardinal.wgsl): positions and unit tangents;
+//!    [`crate::cpu`] (shaders/shared/cardinal.wgsl): positions and unit tangents;
 //! 2. zero tangents (tension 0 stops at every control point) take the bisector of the nearest
 //!    non-zero ones before and after, wrapping round closed curves: a curve per invocation finds
 //!    each segment's neighbours over its segments, then a segment per invocation fixes its own;
@@ -61,12 +61,9 @@ use crate::gpu::pipeline::{
 use crate::gpu::tessellator::Tessellator;
 use crate::gpu::tube_output::GpuTubeMesh;
 use crate::layout::{Layout, window_starts};
+pub use crate::shaders::TUBE_SOURCE;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::tube::{Along, TubeCap, TubeOptions};
-
-/// The WGSL of the tube passes: cardinal.wgsl's spline math, then the passes.
-pub const TUBE_SOURCE: &str =
-    concat!(include_str!("../../shaders/cardinal.wgsl"), "\n", include_str!("../../shaders/tube_mesh.wgsl"));
 
 /// The most samples a segment may have on the GPU (its end point included).
 pub const MAX_SEGMENT_SAMPLES: u32 = 16385;
@@ -80,7 +77,7 @@ pub const CURVE_WORDS: u64 = 5;
 /// The most curves a batch may have on the GPU (one x dimension of workgroups of 64).
 const MAX_CURVES: u64 = 65535 * 64;
 
-/// `TubeParams` of shaders/tube_mesh.wgsl (public for tests/shader_layout.rs only).
+/// `TubeParams` of shaders/tube/mesh.wgsl (public for tests/shader_layout.rs only).
 #[doc(hidden)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]

@@ -1,3 +1,5 @@
+// #import points/adaptive_common
+
 // Entry point: each segment's tolerance sample count n_i, written as its output point count
 // (n_i, plus one for an open curve's end point) for the scan. Mirrors `tolerance_samples` in
 // src/cpu/tolerance.rs operation for operation (see its comment on why the counts agree).

@@ -1,8 +1,11 @@
+// #import shared/cardinal
+// #import stroke/segment
+// #import shared/window_points
+
 // Entry point: each stroke segment's Bézier B0..B3 from its window of control points, in f32,
 // one segment per invocation and no loop (src/gpu/stroke_engine.rs). Mirrors `controls_of` in
 // src/bezier.rs: B0 = P_i and B3 = P_{i+1} bit for bit, B1 = P_i + T_i / 3,
 // B2 = P_{i+1} - T_{i+1} / 3 with the segment's own tangents (`segment_tangents` in src/cpu.rs).
-// Appended to cardinal.wgsl and stroke_segment.wgsl; window_points.wgsl is appended to it.
 
 struct ControlParams {
     tension: f32,

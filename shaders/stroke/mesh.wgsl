@@ -1,3 +1,5 @@
+// #import stroke/segment
+
 // Entry points: the stroke mesh on the GPU (src/gpu/stroke_mesh.rs), one Bézier segment per
 // invocation, counted, scanned (scan.wgsl) and written with nothing read back.
 //
@@ -10,8 +12,7 @@
 //
 // The walk mirrors `Stroker` in src/stroke/mesh.rs operation for operation (same f32 constants,
 // same halving, same order of vertices), so the counts and the vertex order equal the CPU mesh's.
-// Structs are kept in sync with src/gpu/stroke_types.rs; Segment is in stroke_segment.wgsl,
-// which this file is appended to.
+// Structs are kept in sync with src/gpu/stroke_types.rs; Segment is in stroke/segment.wgsl.
 
 struct StrokeParams {
     h: f32,

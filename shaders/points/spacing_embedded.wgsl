@@ -1,11 +1,15 @@
+// #import shared/cardinal
+// #import points/spacing_common
+// #import points/spacing_arc
+// #import points/adaptive_records
+// #import shared/window_points
+
 // Spacing mode in the embedding engine (src/gpu/adaptive_spacing.rs): the group 0 of its
 // per-chunk passes (segment_lengths, spacing_evaluate), a chunk of an adaptive batch's window
 // points and records with `SpacingParams` read as:
 //   count: the chunk's records; groups_x: workgroups in x of its dispatches; point_base: the
 //   window point at index 0 of `points`; out_base: the batch's index of the chunk's first
 //   segment; info_base: the word of segment 0's spacing data in the segment-data binding.
-// Needs cardinal.wgsl, spacing_common.wgsl, spacing_arc.wgsl, adaptive_records.wgsl and
-// window_points.wgsl.
 
 // Components per point (2, 3 or 4), set when the pipeline is created.
 override DIMS: u32 = 2u;

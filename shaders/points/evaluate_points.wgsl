@@ -1,3 +1,5 @@
+// #import shared/cardinal
+
 // The evaluation shared by the kernels whose segments have their own sample counts (tolerance
 // mode: tessellate_variable with host-made offsets, evaluate with GPU-made ones): one
 // invocation per segment (per block of SEGMENT_BLOCK of its points) loads it once (window,

@@ -1,7 +1,10 @@
+// #import shared/cardinal
+// #import points/spacing_common
+
 // Equal arc-length spacing on the GPU, shared by the headless and the embedding engine's passes:
 // a segment's arc length (GL8 on doubling panels) and its inversion by guarded Newton/bisection,
-// mirroring `SegmentArc` in src/cpu/spacing.rs op for op. Needs cardinal.wgsl, spacing_common.wgsl,
-// and from the including file `params: SpacingParams` and `override DIMS`.
+// mirroring `SegmentArc` in src/cpu/spacing.rs op for op. Needs from the
+// importing module `params: SpacingParams` and `override DIMS`.
 
 // |v| over DIMS components, scaled by 2^-64 (2^64) past 2^60 (below 2^-60) so the squares
 // neither overflow nor underflow. Mirrors `length` in src/cpu/spacing.rs.

@@ -1,4 +1,6 @@
-// Reading window points from the `points` binding (declared by the file it is appended to,
+// #import shared/cardinal
+
+// Reading window points from the `points` binding (declared by the module that imports this,
 // with DIMS components per point).
 
 fn load_point(i: u32) -> vec4<f32> {

@@ -1,6 +1,10 @@
+// #import shared/cardinal
+// #import points/spacing_common
+// #import points/spacing_arc
+// #import shared/window_points
+
 // Equal arc-length spacing: the two passes of src/gpu/spacing.rs, mirroring src/cpu/spacing.rs
-// step for step (its module docs; the same order of arithmetic). cardinal.wgsl,
-// spacing_common.wgsl and spacing_arc.wgsl are prepended and window_points.wgsl appended.
+// step for step (its module docs; the same order of arithmetic).
 // Structs are kept in sync with src/gpu/spacing.rs.
 //
 // `arc_lengths`: one segment per invocation, L_i and its panel count (step 1).

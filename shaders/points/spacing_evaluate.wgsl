@@ -1,3 +1,5 @@
+// #import points/spacing_embedded
+
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of a spacing batch,
 // one segment per invocation after the scan: its marks in order, each inverted to u exactly as
 // the headless `spacing_points` does (r = m D - start_i in two-float, the same panel, guarded

@@ -1,5 +1,9 @@
-// Entry point: tessellate a chunk of segments. Helpers come from cardinal.wgsl and the output's
-// stores from stores_vec4.wgsl or stores_f32.wgsl (prepended). Structs are kept in sync with
+// #import shared/cardinal
+// #import shared/window_points
+
+// Entry point: tessellate a chunk of segments. Helpers come from shared/cardinal.wgsl and the
+// output's stores from stores_vec4.wgsl or stores_f32.wgsl (imported by tessellate_vec4.wgsl
+// and tessellate_f32.wgsl). Structs are kept in sync with
 // src/gpu_types.rs; tests/shader_layout.rs checks them.
 //
 // An invocation evaluates one block of BLOCK_POINTS consecutive samples of one segment. The
@@ -69,7 +73,7 @@ const BLOCK_POINTS: u32 = 16u;
 // write them, come from stores_vec4.wgsl or stores_f32.wgsl.
 @group(1) @binding(1) var<uniform> output: OutputParams;
 
-// load_point and load_window come from window_points.wgsl (appended).
+// load_point and load_window come from shared/window_points.wgsl.
 
 // A segment: what its basis weights multiply, its end points, and its record.
 struct Segment {

@@ -1,6 +1,9 @@
+// #import points/tessellate
+// #import points/evaluate_points
+
 // Entry point: tessellate a chunk of segments in tolerance mode, where each segment has its own
 // sample count n_i, made on the host (the headless path, after reading the GPU's counts back).
-// Appended to tessellate.wgsl (its params, bindings and stores) and evaluate_points.wgsl, which
+// Uses tessellate.wgsl's params, bindings and stores and evaluate_points.wgsl, which
 // evaluates one segment per invocation.
 //
 // In these chunks a record's third u32 is n_i, not its point count: a segment's points run to

@@ -1,3 +1,5 @@
+// #import points/adaptive_common
+
 // Entry point: the line-strip indices of a chunk of an adaptive batch, one block of a segment's
 // points per invocation (the dispatch's y, as evaluate's): its points below the capacity, and
 // (block 0) after a curve that fits whole its closing index (closed curves) and the restart.

@@ -1,3 +1,7 @@
+// #import points/adaptive_common
+// #import points/evaluate_points
+// #import points/adaptive_stores
+
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of an adaptive
 // batch, one segment per invocation (evaluate_points.wgsl), after the scan has turned the counts
 // into offsets: the points below the output's capacity, so nothing is written past it.
@@ -5,7 +9,7 @@
 
 // The batch's exclusive prefix sums of segment point counts, the total at [segments].
 @group(1) @binding(0) var<storage, read> offsets: array<u32>;
-// Binding 1, the output, and its stores come from adaptive_stores_vec4.wgsl or _f32.wgsl.
+// Binding 1, the output, and its stores come from adaptive_stores.wgsl.
 @group(1) @binding(2) var<uniform> destination: AdaptiveTarget;
 
 // This pipeline writes dF/du instead of F (the same pass bound to the tangents buffer).

@@ -1,7 +1,10 @@
+// #import shared/cardinal
+// #import points/adaptive_records
+// #import shared/window_points
+
 // Tolerance mode with the sample counts made on the GPU (the embedding engine's adaptive
 // batches): the parameters and segment records the count, evaluate and index passes share.
-// Appended to cardinal.wgsl and adaptive_records.wgsl. Structs are kept in sync with
-// src/gpu_types.rs.
+// Structs are kept in sync with src/gpu_types.rs.
 
 struct AdaptiveParams {
     tension: f32,

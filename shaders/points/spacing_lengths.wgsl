@@ -1,3 +1,5 @@
+// #import points/spacing_embedded
+
 // Entry point: each segment's L_i and the log2 of its panels (step 1 of src/cpu/spacing.rs, the
 // very functions the headless `arc_lengths` runs), into words 0 and 3 of its spacing data for
 // the per-curve pass (spacing_marks.wgsl).

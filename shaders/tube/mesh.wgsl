@@ -1,4 +1,6 @@
-// Entry points: the tube mesh on the GPU (src/gpu/tube_mesh.rs), appended to cardinal.wgsl.
+// #import shared/cardinal
+
+// Entry points: the tube mesh on the GPU (src/gpu/tube_mesh.rs).
 // Every pass is recorded into one compute pass with nothing read back:
 //
 // 1. clear_status: the degenerate-curve words of the status;

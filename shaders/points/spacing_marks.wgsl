@@ -1,3 +1,5 @@
+// #import points/spacing_common
+
 // Entry points: steps 2 and 3 of src/cpu/spacing.rs on the GPU, one invocation per curve: its
 // segments' L_i summed in order in two-float and `first_mark` of each start, exactly as the
 // CPU's `prefix_marks` (so the counts are the CPU's and the headless path's given the same L_i).
@@ -10,7 +12,7 @@
 // a record runs `spacing_totals` once per block (the curve's total, to refuse it before any mark
 // is searched for: `prefix_marks`' check), then `spacing_marks` once per block. A curve past
 // MAX_SPACING_POINTS (or whose length overflowed), which the CPU refuses, is written as no points
-// at all and counted in status[3]. Needs spacing_common.wgsl.
+// at all and counted in status[3].
 //
 // SpacingParams here: count: the curves; groups_x: workgroups in x; spacing: D; zero;
 // info_base: as in spacing_embedded.wgsl; point_base: the word of curve 0's carry; out_base: the
