@@ -51,7 +51,8 @@ pub struct Params {
     pub _pad: [u32; 3],
 }
 
-/// `Params::flags` bit: write tangents. Keep in sync with the shader.
+/// `Params::flags` bit: write tangents. `FLAG_TANGENTS` in shaders/points/flags.wgsl
+/// (tests/shader_layout.rs checks the shaders' constants against these).
 pub const FLAG_TANGENTS: u32 = 1;
 
 /// Where a chunk's points go in the bound output. Keep in sync with `OutputParams` in
@@ -87,7 +88,7 @@ pub const DRAW_ARGS_OFFSET: u64 = 20;
 /// Size of a prepared batch's indirect buffer.
 pub const DRAW_ARGS_BUFFER_SIZE: u64 = 36;
 
-/// Workgroup size of the tessellate entry point. Keep in sync with shaders/points/tessellate.wgsl.
+/// Workgroup size of the per-item passes: `WORKGROUP_SIZE` in shaders/shared/dispatch.wgsl.
 pub const WORKGROUP_SIZE: u32 = 64;
 /// Consecutive samples of one segment that one invocation evaluates (a block; the workgroup's y
 /// picks it, so the whole workgroup shares its samples). Keep in sync with the shader.
@@ -133,6 +134,7 @@ pub struct AdaptiveRecord {
 }
 
 /// [`AdaptiveRecord::flags`]: the segment emits its open curve's end point after its samples.
+/// These flags are shaders/points/flags.wgsl's.
 pub const RECORD_END_POINT: u32 = 1;
 /// [`AdaptiveRecord::flags`]: the last segment of its curve.
 pub const RECORD_CURVE_LAST: u32 = 2;
@@ -170,8 +172,7 @@ pub struct AdaptiveDrawParams {
 /// `write_indices`, `tessellate_variable`) takes: a segment of more (up to 65537 in tolerance
 /// mode, 2^24 in spacing mode) takes several, one per block, because lavapipe ends an invocation
 /// after 65535 loop iterations in all (a spacing mark costs up to about 70 in its inversion).
-/// Keep in sync with `SEGMENT_BLOCK` in shaders/points/evaluate_points.wgsl, adaptive_draw.wgsl,
-/// adaptive_indices.wgsl and spacing_evaluate.wgsl.
+/// `SEGMENT_BLOCK` in shaders/shared/dispatch.wgsl.
 pub const SEGMENT_BLOCK: u32 = 512;
 
 /// Bytes of an adaptive output's status buffer on the GPU: the public [`AdaptiveStatus`], then
@@ -190,7 +191,7 @@ pub struct ScanParams {
     pub _pad: [u32; 2],
 }
 
-/// Counts a scan workgroup sums (a tile). Keep in sync with `TILE` in shaders/shared/scan.wgsl.
+/// Counts a scan workgroup sums (a tile): `SCAN_TILE` in shaders/shared/scan.wgsl.
 pub const SCAN_TILE: u32 = 1024;
 
 /// What an adaptive output's record found, as the GPU writes it to the output's

@@ -157,7 +157,9 @@ pub mod internals {
     pub use crate::gpu::chunks::{Chunk, dispatch_size, plan_chunks};
     pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
-    pub use crate::gpu::tube_mesh::{CURVE_BLOCK, CURVE_WORDS, TubeParams};
+    pub use crate::gpu::tube_mesh::{
+        CURVE_BLOCK, CURVE_CLOSED, CURVE_DEGENERATE, CURVE_WORDS, SEGMENT_LAST_OPEN, TubeParams,
+    };
     /// Every composed shader (its `*_SOURCE` const's name, its WGSL), for tests that check them all.
     pub use crate::shaders::ALL as SHADER_SOURCES;
     /// Structs shared byte for byte between Rust and WGSL.

@@ -13,7 +13,7 @@ use cardinal_tess::internals::{
     COUNT_SOURCE, DRAW_ARGS_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCALAR_STORES_SHADER_SOURCE,
     SCAN_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE,
 };
-use cardinal_tess::internals::{LENGTHS_SOURCE, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS};
+use cardinal_tess::internals::{LENGTHS_SOURCE, MARKS_SOURCE, SHADER_SOURCES, SPACING_EVALUATE_SOURCE, SPACING_WORDS};
 use wgpu::naga;
 
 fn parse(source: &str) -> naga::Module {
@@ -106,20 +106,6 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
     check(DRAW_SOURCE, "DrawParams", size_of::<AdaptiveDrawParams>(), &d);
     let s = [offset_of!(ScanParams, n), offset_of!(ScanParams, tile_base), 8, 12];
     check(SCAN_SOURCE, "ScanParams", size_of::<ScanParams>(), &s);
-    // The constants the shaders spell out.
-    for (source, constant) in [
-        (COUNT_SOURCE, format!("const END_POINT: u32 = {RECORD_END_POINT}u;")),
-        (COUNT_SOURCE, format!("const CURVE_LAST: u32 = {RECORD_CURVE_LAST}u;")),
-        (COUNT_SOURCE, format!("const CLOSED: u32 = {RECORD_CLOSED}u;")),
-        (SCAN_SOURCE, format!("const TILE: u32 = {SCAN_TILE}u;")),
-        (EVALUATE_SOURCE, format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")),
-        (EVALUATE_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
-        (DRAW_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
-        (INDICES_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
-        (SHADER_SOURCE, format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")),
-    ] {
-        assert!(source.contains(&constant), "{constant}");
-    }
 }
 
 #[test]
@@ -135,9 +121,6 @@ fn embedded_spacing_shaders_validate_and_share_the_headless_params() {
     assert_eq!(size, 96);
     let (_, record) = wgsl_layout(&parse(SPACING_EVALUATE_SOURCE), "AdaptiveRecord");
     assert_eq!(record.len(), size_of::<AdaptiveRecord>() / 4);
-    assert!(MARKS_SOURCE.contains(&format!("const SPACING_WORDS: u32 = {SPACING_WORDS}u;")));
-    assert!(SPACING_EVALUATE_SOURCE.contains(&format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")));
-    assert!(SPACING_EVALUATE_SOURCE.contains(&format!("const SEGMENT_BLOCK: u32 = {SEGMENT_BLOCK}u;")));
 }
 
 #[test]
@@ -202,24 +185,91 @@ fn segment_records_are_three_u32_words_as_the_shader_reads_them() {
     assert!(SHADER_SOURCE.contains("let r = record * 3u;"));
 }
 
+/// The WGSL constants that have a Rust copy, with the Rust value.
+fn shared_constants() -> Vec<(&'static str, u64)> {
+    use cardinal_tess::internals::gpu_types::{FLAG_TANGENTS, SEGMENT_CLOSED};
+    use cardinal_tess::internals::{CURVE_BLOCK, CURVE_CLOSED, CURVE_DEGENERATE, CURVE_WORDS, SEGMENT_LAST_OPEN};
+    vec![
+        ("WORKGROUP_SIZE", WORKGROUP_SIZE.into()),
+        ("SEGMENT_BLOCK", SEGMENT_BLOCK.into()),
+        ("BLOCK_POINTS", BLOCK_POINTS.into()),
+        ("FLAG_TANGENTS", FLAG_TANGENTS.into()),
+        ("RECORD_END_POINT", RECORD_END_POINT.into()),
+        ("RECORD_CURVE_LAST", RECORD_CURVE_LAST.into()),
+        ("RECORD_CLOSED", RECORD_CLOSED.into()),
+        ("MAX_SAMPLES", cardinal_tess::spline::TessellateOptions::MAX_SAMPLES.into()),
+        ("SPACING_WORDS", SPACING_WORDS),
+        ("MAX_SPACING_POINTS", cardinal_tess::cpu::spacing::MAX_SPACING_POINTS.into()),
+        ("SCAN_TILE", SCAN_TILE.into()),
+        ("SEGMENT_CLOSED", SEGMENT_CLOSED.into()),
+        ("CURVE_CLOSED", CURVE_CLOSED.into()),
+        ("SEGMENT_LAST_OPEN", SEGMENT_LAST_OPEN.into()),
+        ("CURVE_DEGENERATE", CURVE_DEGENERATE.into()),
+        ("CURVE_BLOCK", CURVE_BLOCK),
+        ("CURVE_WORDS", CURVE_WORDS),
+    ]
+}
+
 #[test]
-fn shader_constants_match_rust() {
-    let module = module();
-    let value = |name: &str| {
-        let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).expect(name);
-        match module.global_expressions[c.init] {
-            naga::Expression::Literal(naga::Literal::U32(v)) => v,
-            ref other => panic!("{name} is {other:?}"),
+fn every_composed_shader_validates() {
+    for (name, source) in SHADER_SOURCES {
+        assert!(!validate(source).is_empty(), "{name} has entry points");
+    }
+}
+
+#[test]
+fn shared_constants_match_rust_in_every_shader() {
+    let rust = shared_constants();
+    let mut found = std::collections::BTreeSet::new();
+    for (shader, source) in SHADER_SOURCES {
+        let module = parse(source);
+        for (_, c) in module.constants.iter() {
+            let Some(name) = c.name.as_deref() else { continue };
+            let Some(&(name, value)) = rust.iter().find(|(n, _)| *n == name) else { continue };
+            match module.global_expressions[c.init] {
+                naga::Expression::Literal(naga::Literal::U32(v)) => {
+                    assert_eq!(u64::from(v), value, "{name} in {shader}")
+                }
+                ref other => panic!("{name} in {shader} is {other:?}"),
+            }
+            found.insert(name);
         }
-    };
-    assert_eq!(value("WORKGROUP_SIZE"), WORKGROUP_SIZE);
-    assert_eq!(value("BLOCK_POINTS"), BLOCK_POINTS);
+    }
+    for (name, _) in &rust {
+        assert!(found.contains(name), "no shader holds {name}");
+    }
+}
+
+#[test]
+fn shared_constants_are_defined_by_one_module() {
+    // Composition includes a module once, so one definition in shaders/ is one in every shader.
+    let mut files = Vec::new();
+    let mut dirs = vec![std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("shaders")];
+    while let Some(dir) = dirs.pop() {
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else {
+                files.push((path.display().to_string(), std::fs::read_to_string(&path).unwrap()));
+            }
+        }
+    }
+    for (name, _) in shared_constants() {
+        let declaration = format!("const {name}:");
+        let defining: Vec<&str> = files
+            .iter()
+            .filter(|(_, text)| text.lines().any(|l| l.starts_with(&declaration)))
+            .map(|(p, _)| p.as_str())
+            .collect();
+        assert_eq!(defining.len(), 1, "{name} is defined in {defining:?}");
+    }
 }
 
 #[test]
 fn stroke_shaders_validate_and_their_structs_match_rust() {
     use cardinal_tess::gpu::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
-    use cardinal_tess::internals::gpu_types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
+    use cardinal_tess::internals::gpu_types::{ControlParams, StrokeParams, StrokeSegment};
     use std::mem::offset_of;
     assert_eq!(validate(STROKE_SOURCE), ["count_stroke", "write_stroke", "finish_stroke"]);
     assert_eq!(validate(STROKE_CONTROLS_SOURCE), ["stroke_controls"]);
@@ -263,10 +313,6 @@ fn stroke_shaders_validate_and_their_structs_match_rust() {
         offset_of!(ControlParams, groups_x),
     ];
     check(STROKE_CONTROLS_SOURCE, "ControlParams", size_of::<ControlParams>(), &c);
-    for source in [STROKE_SOURCE, STROKE_CONTROLS_SOURCE] {
-        assert!(source.contains(&format!("const CLOSED: u32 = {SEGMENT_CLOSED}u;")));
-        assert!(source.contains(&format!("const WORKGROUP_SIZE: u32 = {WORKGROUP_SIZE}u;")));
-    }
     // The controls pass reads 2D window points.
     assert!(STROKE_CONTROLS_SOURCE.contains("const DIMS: u32 = 2u;"));
 }
@@ -322,16 +368,6 @@ fn tube_shader_validates_and_its_params_match_rust() {
     let members: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
     assert_eq!(members, rust);
     assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");
-    let module = parse(TUBE_SOURCE);
-    let constant = |name: &str| {
-        let (_, c) = module.constants.iter().find(|(_, c)| c.name.as_deref() == Some(name)).expect(name);
-        match module.global_expressions[c.init] {
-            naga::Expression::Literal(naga::Literal::U32(v)) => u64::from(v),
-            ref other => panic!("{name} is {other:?}"),
-        }
-    };
-    assert_eq!(constant("CURVE_BLOCK"), cardinal_tess::internals::CURVE_BLOCK);
-    assert_eq!(constant("CURVE_WORDS"), cardinal_tess::internals::CURVE_WORDS);
     // The vertex the shader writes as two vec4 is TubeVertex's 32 bytes.
     assert_eq!(size_of::<cardinal_tess::gpu::TubeVertex>(), 32);
 }

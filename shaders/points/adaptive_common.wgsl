@@ -1,6 +1,7 @@
 // #import shared/cardinal
 // #import points/adaptive_records
 // #import shared/window_points
+// #import shared/dispatch
 
 // Tolerance mode with the sample counts made on the GPU (the embedding engine's adaptive
 // batches): the parameters and segment records the count, evaluate and index passes share.
@@ -24,7 +25,6 @@ struct AdaptiveParams {
 
 // Components per point (2, 3 or 4), set when the pipeline is created.
 override DIMS: u32 = 2u;
-const WORKGROUP_SIZE: u32 = 64u;
 
 @group(0) @binding(0) var<uniform> params: AdaptiveParams;
 @group(0) @binding(1) var<storage, read> points: array<f32>;
@@ -32,7 +32,7 @@ const WORKGROUP_SIZE: u32 = 64u;
 
 // The invocation's record in a per-record dispatch (x and z over the records).
 fn record_index(group: vec3<u32>, local: u32) -> u32 {
-    return (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.z, params.groups_x, local);
 }
 
 // The segment's window and its tangents.

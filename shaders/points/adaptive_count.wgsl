@@ -1,4 +1,5 @@
 // #import points/adaptive_common
+// #import points/flags
 
 // Entry point: each segment's tolerance sample count n_i, written as its output point count
 // (n_i, plus one for an open curve's end point) for the scan. Mirrors `tolerance_samples` in
@@ -77,7 +78,7 @@ fn count_samples(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
     }
     let r = records[i];
     let n = tolerance_samples(record_window(r));
-    let points = n.x + select(0u, 1u, (r.flags & END_POINT) != 0u);
+    let points = n.x + select(0u, 1u, (r.flags & RECORD_END_POINT) != 0u);
     segment_points[params.segment_base + i] = points;
     atomicMax(&status[4], points);
     if n.y != 0u {

@@ -1,3 +1,5 @@
+// #import shared/dispatch
+
 // Entry points of an adaptive batch's record that run on few invocations: clearing the status,
 // sizing the per-segment passes' indirect dispatches (blocks of SEGMENT_BLOCK points, by the
 // largest segment), and finally the status and the indirect draw arguments, which cover only the
@@ -23,10 +25,6 @@ struct DrawParams {
 @group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 8>;
 // finish: DrawIndexedIndirectArgs then DrawIndirectArgs. write_dispatch_args: (x, y, z) per chunk.
 @group(0) @binding(4) var<storage, read_write> args: array<u32>;
-
-// Points per invocation of the per-segment passes: lavapipe ends an invocation after 65535 loop
-// iterations, and a segment emits up to 65537 points. Keep in sync with src/gpu_types.rs.
-const SEGMENT_BLOCK: u32 = 512u;
 
 @compute @workgroup_size(1)
 fn clear_status() {

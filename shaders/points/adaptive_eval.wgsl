@@ -1,6 +1,7 @@
 // #import points/adaptive_common
 // #import points/evaluate_points
 // #import points/adaptive_stores
+// #import points/flags
 
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of an adaptive
 // batch, one segment per invocation (evaluate_points.wgsl), after the scan has turned the counts
@@ -22,7 +23,7 @@ fn point_first(r: u32) -> u32 {
 
 // n_i: the segment's points less its curve's end point (sample j = n_i, returned as P_{i+1}).
 fn point_samples(r: u32) -> u32 {
-    let end_point = select(0u, 1u, (records[r].flags & END_POINT) != 0u);
+    let end_point = select(0u, 1u, (records[r].flags & RECORD_END_POINT) != 0u);
     return point_first(r + 1u) - point_first(r) - end_point;
 }
 

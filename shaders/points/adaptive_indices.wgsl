@@ -1,4 +1,6 @@
 // #import points/adaptive_common
+// #import shared/dispatch
+// #import points/flags
 
 // Entry point: the line-strip indices of a chunk of an adaptive batch, one block of a segment's
 // points per invocation (the dispatch's y, as evaluate's): its points below the capacity, and
@@ -10,8 +12,6 @@
 @group(1) @binding(2) var<uniform> destination: AdaptiveTarget;
 
 const PRIMITIVE_RESTART: u32 = 0xffffffffu;
-// Points per invocation, as evaluate's (lavapipe's loop limit; see evaluate_points.wgsl).
-const SEGMENT_BLOCK: u32 = 512u;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn write_indices(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
@@ -27,9 +27,9 @@ fn write_indices(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
     for (var q = first; q < stop; q++) {
         indices[q + r.index_base] = q;
     }
-    if group.y == 0u && (r.flags & CURVE_LAST) != 0u && end <= destination.capacity {
+    if group.y == 0u && (r.flags & RECORD_CURVE_LAST) != 0u && end <= destination.capacity {
         var k = end + r.index_base;
-        if (r.flags & CLOSED) != 0u {
+        if (r.flags & RECORD_CLOSED) != 0u {
             indices[k] = offsets[r.curve_first_segment];
             k += 1u;
         }

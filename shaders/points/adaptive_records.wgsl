@@ -1,3 +1,5 @@
+// #import points/flags
+
 // The segment records of an adaptive batch (tolerance or spacing mode in the embedding engine),
 // shared by their passes. Kept in sync with `AdaptiveRecord` in src/gpu_types.rs.
 
@@ -7,18 +9,11 @@ struct AdaptiveRecord {
     // Added to an output point's index to place it in the line-strip indices: its curve's index
     // plus the closed curves before it (one restart each, one closing index each).
     index_base: u32,
-    // END_POINT, CURVE_LAST, CLOSED.
+    // RECORD_END_POINT, RECORD_CURVE_LAST, RECORD_CLOSED (points/flags.wgsl).
     flags: u32,
     // The batch's index of the first segment of the segment's curve.
     curve_first_segment: u32,
 }
-
-// The segment emits its curve's end point after its samples (the last segment of an open curve).
-const END_POINT: u32 = 1u;
-// The last segment of its curve.
-const CURVE_LAST: u32 = 2u;
-// Its curve is closed.
-const CLOSED: u32 = 4u;
 
 // Where an adaptive output's points go (owned by the output).
 struct AdaptiveTarget {

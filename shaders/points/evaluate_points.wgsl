@@ -1,4 +1,5 @@
 // #import shared/cardinal
+// #import shared/dispatch
 
 // The evaluation shared by the kernels whose segments have their own sample counts (tolerance
 // mode: tessellate_variable with host-made offsets, evaluate with GPU-made ones): one
@@ -32,11 +33,6 @@ fn load_record(r: u32, k: f32, alpha: f32) -> Loaded {
     }
     return Loaded(basis_inputs(w, t, alpha), w.p1, w.p2, point_first(r), point_first(r + 1u), point_samples(r));
 }
-
-// Points per invocation: a segment of more (up to 65537) takes several, one per block (the
-// dispatch's y), because lavapipe ends an invocation after 65535 loop iterations in all. Keep in
-// sync with SEGMENT_BLOCK in src/gpu_types.rs.
-const SEGMENT_BLOCK: u32 = 512u;
 
 // Block `block` of record r's points below `end`, with tension k and exponent alpha: its
 // positions from binding float `point_base + index * DIMS` when `points`, its tangents from

@@ -2,6 +2,8 @@
 // #import points/spacing_common
 // #import points/spacing_arc
 // #import shared/window_points
+// #import shared/dispatch
+// #import points/flags
 
 // Equal arc-length spacing: the two passes of src/gpu/spacing.rs, mirroring src/cpu/spacing.rs
 // step for step (its module docs; the same order of arithmetic).
@@ -12,7 +14,6 @@
 // chunk's records, r = m D - start_i in two-float, u by guarded Newton/bisection (step 4), then
 // the point (and tangent) at u.
 
-const WORKGROUP_SIZE: u32 = 64u;
 // Words per record of spacing_points: first_point, out_offset, marks, first_mark, start_hi,
 // start_lo (f32 bits), panels, unused.
 const RECORD_WORDS: u32 = 8u;
@@ -31,7 +32,7 @@ override DIMS: u32 = 2u;
 
 // The invocation's index over the chunk.
 fn invocation(group: vec3<u32>, local: u32) -> u32 {
-    return (group.y * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.y, params.groups_x, local);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)

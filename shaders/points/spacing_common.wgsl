@@ -1,3 +1,5 @@
+// #import points/flags
+
 // Equal arc-length spacing on the GPU, shared by the headless passes (shaders/spacing.wgsl) and
 // the embedding engine's (shaders/spacing_embedded.wgsl, spacing_marks.wgsl): the parameters,
 // the two-float sums, exact marks and `first_mark`, mirroring src/cpu/spacing.rs op for op. The
@@ -38,7 +40,6 @@ struct SpacingParams {
     _pad2: u32,
 }
 
-const FLAG_TANGENTS: u32 = 1u;
 // f32::EPSILON.
 const EPSILON: f32 = 0x1p-23f;
 // MAX_SPACING_POINTS of src/cpu/spacing.rs: the most points of one curve (mark indices exact).

@@ -3,6 +3,7 @@
 // #import points/spacing_arc
 // #import points/adaptive_records
 // #import shared/window_points
+// #import shared/dispatch
 
 // Spacing mode in the embedding engine (src/gpu/adaptive_spacing.rs): the group 0 of its
 // per-chunk passes (segment_lengths, spacing_evaluate), a chunk of an adaptive batch's window
@@ -13,7 +14,6 @@
 
 // Components per point (2, 3 or 4), set when the pipeline is created.
 override DIMS: u32 = 2u;
-const WORKGROUP_SIZE: u32 = 64u;
 
 @group(0) @binding(0) var<uniform> params: SpacingParams;
 @group(0) @binding(1) var<storage, read> points: array<f32>;
@@ -21,7 +21,7 @@ const WORKGROUP_SIZE: u32 = 64u;
 
 // The invocation's record in a per-record dispatch (x and z over the records).
 fn record_index(group: vec3<u32>, local: u32) -> u32 {
-    return (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.z, params.groups_x, local);
 }
 
 // The first word of batch segment s's spacing data (SPACING_WORDS words, see spacing_common.wgsl).

@@ -1,4 +1,6 @@
 // #import points/spacing_embedded
+// #import shared/dispatch
+// #import points/flags
 
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of a spacing batch,
 // one segment per invocation after the scan: its marks in order, each inverted to u exactly as
@@ -16,9 +18,6 @@
 
 // This pipeline writes dF/du instead of F (the same pass bound to the tangents buffer).
 override WRITE_TANGENTS: bool = false;
-
-// Keep in sync with SEGMENT_BLOCK in src/gpu_types.rs.
-const SEGMENT_BLOCK: u32 = 512u;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
@@ -45,7 +44,7 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
     let first_mark = segment_data[at + 2u];
     let log2 = segment_data[at + 3u];
     // A curve written empty (spacing_marks) has no end point either.
-    let marks = next - first - select(0u, 1u, (r.flags & END_POINT) != 0u && next > first);
+    let marks = next - first - select(0u, 1u, (r.flags & RECORD_END_POINT) != 0u && next > first);
     // The marks in order: each one's panel search goes on from the last one's (its r is no
     // smaller), which gives the same panel as a search from panel 0 (find_panel) at a fraction of
     // the work; a smaller r (never expected) starts from panel 0 again.

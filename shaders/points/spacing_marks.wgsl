@@ -1,4 +1,5 @@
 // #import points/spacing_common
+// #import shared/dispatch
 
 // Entry points: steps 2 and 3 of src/cpu/spacing.rs on the GPU, one invocation per curve: its
 // segments' L_i summed in order in two-float and `first_mark` of each start, exactly as the
@@ -17,8 +18,6 @@
 // SpacingParams here: count: the curves; groups_x: workgroups in x; spacing: D; zero;
 // info_base: as in spacing_embedded.wgsl; point_base: the word of curve 0's carry; out_base: the
 // block's first segment (from each curve's first); record_count: segments a block.
-
-const WORKGROUP_SIZE: u32 = 64u;
 
 @group(0) @binding(0) var<uniform> params: SpacingParams;
 // The curve table (adaptive_draw.wgsl): per curve its end segment and the index base of the
@@ -42,7 +41,7 @@ struct Block {
 
 // The invocation's curve (past the last when params.count or more).
 fn curve_index(group: vec3<u32>, local: u32) -> u32 {
-    return (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.z, params.groups_x, local);
 }
 
 fn block_of(c: u32) -> Block {

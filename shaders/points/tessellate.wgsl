@@ -1,5 +1,7 @@
 // #import shared/cardinal
 // #import shared/window_points
+// #import shared/dispatch
+// #import points/flags
 
 // Entry point: tessellate a chunk of segments. Helpers come from shared/cardinal.wgsl and the
 // output's stores from stores_vec4.wgsl or stores_f32.wgsl (imported by tessellate_vec4.wgsl
@@ -43,8 +45,6 @@ struct Params {
     _pad2: u32,
 }
 
-const FLAG_TANGENTS: u32 = 1u;
-
 // Where this chunk's points go in the bound output (owned by the output, not the batch).
 struct OutputParams {
     // f32 index in the binding of the chunk's first point's first coordinate.
@@ -61,8 +61,7 @@ override DIMS: u32 = 2u;
 // samples, the last segment's end point apart) and in 2D (4D) its points start on 2 (4)
 // floats. The general form stores point by point; one shader holding both ran at half speed.
 override WHOLE_BLOCKS: bool = true;
-// Keep in sync with WORKGROUP_SIZE and BLOCK_POINTS in src/gpu_types.rs.
-const WORKGROUP_SIZE: u32 = 64u;
+// Keep in sync with BLOCK_POINTS in src/gpu_types.rs.
 const BLOCK_POINTS: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: Params;
@@ -230,7 +229,7 @@ fn write_block(s: Segment, record: u32, j0: u32, n: u32, f0: u32, segment_last: 
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let index = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    let index = dispatch_index(group.x, group.z, params.groups_x, local);
     if index >= params.record_count {
         return;
     }

@@ -1,5 +1,7 @@
 // #import points/tessellate
 // #import points/evaluate_points
+// #import shared/dispatch
+// #import points/flags
 
 // Entry point: tessellate a chunk of segments in tolerance mode, where each segment has its own
 // sample count n_i, made on the host (the headless path, after reading the GPU's counts back).
@@ -28,7 +30,7 @@ fn segment_window(r: u32) -> Window {
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate_variable(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let r = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    let r = dispatch_index(group.x, group.z, params.groups_x, local);
     if r >= params.chunk_records {
         return;
     }

@@ -2,7 +2,7 @@
 // number of elements a binding holds. Adds saturate at 0xffffffff (a total past u32 reads as
 // "at least that"), which keeps them associative.
 //
-// 1. reduce_tiles: each workgroup sums one tile of TILE = 1024 counts into sums[tile].
+// 1. reduce_tiles: each workgroup sums one tile of SCAN_TILE = 1024 counts into sums[tile].
 // 2. scan_tile_sums: one workgroup scans the tile sums in place, 1024 at a time with a running
 //    carry, so any number of tiles works in one dispatch (ceil(tiles / 1024) rounds).
 // 3. add_tile_sums: each workgroup scans its tile and adds the tile's base; the invocation
@@ -22,7 +22,7 @@ struct ScanParams {
 // 64 invocations (the engine's required workgroup size) of 16 counts: a tile of 1024.
 const SCAN_THREADS: u32 = 64u;
 const PER_THREAD: u32 = 16u;
-const TILE: u32 = 1024u;
+const SCAN_TILE: u32 = 1024u;
 
 @group(0) @binding(0) var<uniform> scan: ScanParams;
 @group(0) @binding(1) var<storage, read_write> data: array<u32>;
@@ -62,7 +62,7 @@ fn workgroup_exclusive_scan(local: u32, value: u32, total: ptr<function, u32>) -
 @compute @workgroup_size(SCAN_THREADS)
 fn reduce_tiles(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
     let tile = scan.tile_base + group.x;
-    let first = tile * TILE + local * PER_THREAD;
+    let first = tile * SCAN_TILE + local * PER_THREAD;
     var sum = 0u;
     for (var i = 0u; i < PER_THREAD; i++) {
         sum = saturating_add(sum, element(first + i));
@@ -76,9 +76,9 @@ fn reduce_tiles(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocati
 
 @compute @workgroup_size(SCAN_THREADS)
 fn scan_tile_sums(@builtin(local_invocation_index) local: u32) {
-    let tiles = (scan.n + TILE - 1u) / TILE;
+    let tiles = (scan.n + SCAN_TILE - 1u) / SCAN_TILE;
     var carry = 0u;
-    for (var base = 0u; base < tiles; base += TILE) {
+    for (var base = 0u; base < tiles; base += SCAN_TILE) {
         let first = base + local * PER_THREAD;
         var values: array<u32, PER_THREAD>;
         var sum = 0u;
@@ -101,7 +101,7 @@ fn scan_tile_sums(@builtin(local_invocation_index) local: u32) {
 @compute @workgroup_size(SCAN_THREADS)
 fn add_tile_sums(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
     let tile = scan.tile_base + group.x;
-    let first = tile * TILE + local * PER_THREAD;
+    let first = tile * SCAN_TILE + local * PER_THREAD;
     var values: array<u32, PER_THREAD>;
     var sum = 0u;
     for (var i = 0u; i < PER_THREAD; i++) {

@@ -1,6 +1,7 @@
 // #import shared/cardinal
 // #import stroke/segment
 // #import shared/window_points
+// #import shared/dispatch
 
 // Entry point: each stroke segment's Bézier B0..B3 from its window of control points, in f32,
 // one segment per invocation and no loop (src/gpu/stroke_engine.rs). Mirrors `controls_of` in
@@ -15,7 +16,6 @@ struct ControlParams {
 }
 
 const DIMS: u32 = 2u;
-const WORKGROUP_SIZE: u32 = 64u;
 
 @group(0) @binding(0) var<uniform> controls: ControlParams;
 // Every curve's window points (src/layout.rs `windows`), curve after curve.
@@ -33,7 +33,7 @@ fn segment_tangents(w: Window, k: f32, alpha: f32) -> array<vec4<f32>, 2> {
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn stroke_controls(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let s = (group.z * controls.groups_x + group.x) * WORKGROUP_SIZE + local;
+    let s = dispatch_index(group.x, group.z, controls.groups_x, local);
     if s >= controls.segments {
         return;
     }

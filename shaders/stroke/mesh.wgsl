@@ -1,4 +1,5 @@
 // #import stroke/segment
+// #import shared/dispatch
 
 // Entry points: the stroke mesh on the GPU (src/gpu/stroke_mesh.rs), one Bézier segment per
 // invocation, counted, scanned (scan.wgsl) and written with nothing read back.
@@ -38,7 +39,6 @@ struct StrokeParams {
 const MAX_DEPTH: u32 = 14u;
 const STACK: u32 = 17u;
 const PI: f32 = 3.14159265358979323846;
-const WORKGROUP_SIZE: u32 = 64u;
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var<storage, read> segments: array<Segment>;
@@ -291,7 +291,7 @@ fn stroke_segment(s: u32) {
     let g = segments[s];
     seg_id = s;
     curve_id = g.curve;
-    let closed = (g.flags & CLOSED) != 0u;
+    let closed = (g.flags & SEGMENT_CLOSED) != 0u;
     let k = cubic(s);
     if is_point(k) {
         // A curve of points only: a dot of both caps (open curves), made by its first segment.
@@ -408,7 +408,7 @@ fn stroke_segment(s: u32) {
 }
 
 fn segment_index(group: vec3<u32>, local: u32) -> u32 {
-    return (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.z, params.groups_x, local);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)

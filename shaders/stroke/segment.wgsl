@@ -4,11 +4,12 @@
 struct Segment {
     b01: vec4<f32>,
     b23: vec4<f32>,
-    // The curve, its first and last segment, flags (CLOSED).
+    // The curve, its first and last segment, flags (SEGMENT_CLOSED).
     curve: u32,
     first: u32,
     last: u32,
     flags: u32,
 }
 
-const CLOSED: u32 = 1u;
+// `Segment::flags`: its curve is closed. `SEGMENT_CLOSED` in src/gpu/stroke_types.rs.
+const SEGMENT_CLOSED: u32 = 1u;

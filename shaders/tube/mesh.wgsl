@@ -1,4 +1,5 @@
 // #import shared/cardinal
+// #import shared/dispatch
 
 // Entry points: the tube mesh on the GPU (src/gpu/tube_mesh.rs).
 // Every pass is recorded into one compute pass with nothing read back:
@@ -73,11 +74,12 @@ struct TubeParams {
 // [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (see STATUS_* below).
 @group(0) @binding(5) var<storage, read_write> draw: array<atomic<u32>>;
 
-const WORKGROUP_SIZE: u32 = 64u;
 const NONE: u32 = 0xffffffffu;
-const CLOSED: u32 = 1u;
-const LAST_OPEN: u32 = 2u;
-const DEGENERATE: u32 = 4u;
+// The host records' flags (src/gpu/tube_mesh.rs): a curve's CURVE_CLOSED (1, which write_rings
+// adds to count the seam ring) and CURVE_DEGENERATE, a segment's SEGMENT_LAST_OPEN.
+const CURVE_CLOSED: u32 = 1u;
+const SEGMENT_LAST_OPEN: u32 = 2u;
+const CURVE_DEGENERATE: u32 = 4u;
 const STATUS_VERTICES_NEEDED: u32 = 8u;
 const STATUS_INDICES_NEEDED: u32 = 9u;
 const STATUS_VERTICES_DRAWN: u32 = 10u;
@@ -397,7 +399,7 @@ fn carry_tangents(c: u32, curve: CurveRecord, b: u32, backward: bool) {
     let start = select(0u, last_block(curve), backward);
     if b == start {
         var carried = vec4<f32>(0.0);
-        if (curve.flags & CLOSED) != 0u {
+        if (curve.flags & CURVE_CLOSED) != 0u {
             carried = vec4<f32>(load_work(curve_word(c, select(1u, 0u, backward))).xyz, 1.0);
         }
         store_work(curve_word(c, 2u), carried);
@@ -427,7 +429,7 @@ fn tangents_before(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wo
     let b = block();
     if b == 0u {
         let words = work[curve_word(c, 3u)];
-        let degenerate = (curve.flags & DEGENERATE) != 0u || curve.segments == 0u || words.z == 1u
+        let degenerate = (curve.flags & CURVE_DEGENERATE) != 0u || curve.segments == 0u || words.z == 1u
             || !has_tangent(load_work(curve_word(c, 0u)));
         if degenerate {
             atomicMin(&draw[STATUS_FIRST_DEGENERATE], c);
@@ -546,7 +548,7 @@ fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wor
         t = t1;
     }
     var delta = vec2<f32>(1.0, 0.0);
-    if (g.flags & LAST_OPEN) == 0u {
+    if (g.flags & SEGMENT_LAST_OPEN) == 0u {
         let n = next_first_sample(g);
         let x1 = sample_position(n);
         let t1 = sample_tangent_unit(n);
@@ -638,7 +640,7 @@ fn frame_at(i: u32, curve: CurveRecord, curve_index: u32) -> Frame {
     let segment = load_work(segment_word(s, 4u));
     let arc = segment.z + local.w;
     var z = segment.xy;
-    if (curve.flags & CLOSED) != 0u {
+    if (curve.flags & CURVE_CLOSED) != 0u {
         let whole = load_work(curve_word(curve_index, 4u));
         if whole.y > 0.0 {
             let spread = whole.x * (arc / whole.y);
@@ -727,7 +729,7 @@ fn write_rings(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     }
     let curve = curve_record(g.curve);
     let ring = params.radial + 1u;
-    let rings = curve.samples + (curve.flags & CLOSED);
+    let rings = curve.samples + (curve.flags & CURVE_CLOSED);
     let k = i - curve.first_sample;
     let base = curve.vertex_base + k * ring;
     let f = frame_at(i, curve, g.curve);
@@ -816,7 +818,7 @@ fn write_ends(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let curve = curve_record(c);
     let ring = params.radial + 1u;
-    if (curve.flags & CLOSED) != 0u {
+    if (curve.flags & CURVE_CLOSED) != 0u {
         if job != 0u {
             return;
         }

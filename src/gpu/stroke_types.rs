@@ -56,7 +56,7 @@ pub struct StrokeSegment {
     pub flags: u32,
 }
 
-/// The flag of a closed curve's segment (`CLOSED` in shaders/stroke/segment.wgsl).
+/// The flag of a closed curve's segment (`SEGMENT_CLOSED` in shaders/stroke/segment.wgsl).
 pub const SEGMENT_CLOSED: u32 = 1;
 
 /// `ControlParams` of shaders/stroke/controls.wgsl: the spline's shape and the dispatch.

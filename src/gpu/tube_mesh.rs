@@ -105,9 +105,13 @@ pub struct TubeParams {
     pub _pad: u32,
 }
 
-const CLOSED: u32 = 1;
-const LAST_OPEN: u32 = 2;
-const DEGENERATE: u32 = 4;
+/// A curve record's flag: the curve is closed (1: the shader adds it to count the seam ring).
+/// The tube's flags are shaders/tube/mesh.wgsl's (tests/shader_layout.rs checks them).
+pub const CURVE_CLOSED: u32 = 1;
+/// A segment record's flag: the last segment of an open curve.
+pub const SEGMENT_LAST_OPEN: u32 = 2;
+/// A curve record's flag: the curve has no segments.
+pub const CURVE_DEGENERATE: u32 = 4;
 
 /// The tube pipelines, compiled once per device (with the first tube prepared).
 #[derive(Debug)]
@@ -527,7 +531,7 @@ fn tables(
         for (k, r) in records[first..last].iter().enumerate() {
             let last_open = ends.is_open() && first + k + 1 == last;
             let samples = r.count - u32::from(last_open);
-            let flags = if last_open { LAST_OPEN } else { 0 };
+            let flags = if last_open { SEGMENT_LAST_OPEN } else { 0 };
             inputs.push([r.first_point, c as u32, r.out_offset, r.count]);
             inputs.push([samples, k as u32, flags, 0]);
         }
@@ -540,9 +544,9 @@ fn tables(
         let segments = (curve_segments[c + 1] - curve_segments[c]) as u32;
         let samples = (curve_out[c + 1] - curve_out[c]) as u64;
         let rings = samples + u64::from(closed);
-        let mut flags = if closed { CLOSED } else { 0 };
+        let mut flags = if closed { CURVE_CLOSED } else { 0 };
         if segments == 0 {
-            flags |= DEGENERATE;
+            flags |= CURVE_DEGENERATE;
         }
         inputs.push([curve_segments[c] as u32, segments, curve_out[c] as u32, samples as u32]);
         inputs.push([vertices as u32, indices as u32, flags, 0]);
