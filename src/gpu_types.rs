@@ -176,7 +176,8 @@ pub struct AdaptiveDrawParams {
 pub const SEGMENT_BLOCK: u32 = 512;
 
 /// Bytes of an adaptive output's status buffer on the GPU: the public [`AdaptiveStatus`], then
-/// the largest point count of a segment (which sizes the per-segment passes' blocks) and padding.
+/// the largest point count of a segment (which sizes the per-segment passes' blocks) and padding:
+/// `AdaptiveStatus` in shaders/points/status.wgsl.
 pub const STATUS_BUFFER_SIZE: u64 = 32;
 
 /// The uniform of shaders/shared/scan.wgsl (`ScanParams`).
@@ -197,7 +198,7 @@ pub const SCAN_TILE: u32 = 1024;
 /// What an adaptive output's record found, as the GPU writes it to the output's
 /// [status buffer](crate::gpu::GpuOutput::status_buffer) (its first 16 bytes, four `u32` in this
 /// order; the buffer holds private words after them).
-/// Keep in sync with shaders/points/adaptive_draw.wgsl.
+/// Keep in sync with `AdaptiveStatus` in shaders/points/status.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct AdaptiveStatus {

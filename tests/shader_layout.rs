@@ -176,13 +176,39 @@ fn params_layout_matches_rust() {
 }
 
 #[test]
-fn segment_records_are_three_u32_words_as_the_shader_reads_them() {
-    // The shader reads a record as records[3 r], records[3 r + 1], records[3 r + 2].
+fn segment_records_match_rust() {
+    use std::mem::offset_of;
+    let r = [
+        offset_of!(SegmentRecord, first_point),
+        offset_of!(SegmentRecord, out_offset),
+        offset_of!(SegmentRecord, count),
+    ];
+    for source in [SHADER_SOURCE, SCALAR_STORES_SHADER_SOURCE] {
+        check_struct(source, "SegmentRecord", size_of::<SegmentRecord>(), &r);
+    }
+    // An array of them has Rust's stride (12 bytes: no padding).
     assert_eq!(size_of::<SegmentRecord>(), 12);
-    assert_eq!(std::mem::offset_of!(SegmentRecord, first_point), 0);
-    assert_eq!(std::mem::offset_of!(SegmentRecord, out_offset), 4);
-    assert_eq!(std::mem::offset_of!(SegmentRecord, count), 8);
-    assert!(SHADER_SOURCE.contains("let r = record * 3u;"));
+}
+
+#[test]
+fn the_adaptive_status_words_match_rust() {
+    use cardinal_tess::internals::gpu_types::{AdaptiveStatus, STATUS_BUFFER_SIZE};
+    use std::mem::offset_of;
+    // The public AdaptiveStatus, then the largest segment's points and padding.
+    let rust = [
+        ("needed_points", offset_of!(AdaptiveStatus, needed_points)),
+        ("drawn_points", offset_of!(AdaptiveStatus, drawn_points)),
+        ("drawn_curves", offset_of!(AdaptiveStatus, drawn_curves)),
+        ("clamped_segments", offset_of!(AdaptiveStatus, clamped_segments)),
+        ("largest_segment", size_of::<AdaptiveStatus>()),
+    ];
+    for source in [COUNT_SOURCE, DRAW_SOURCE, MARKS_SOURCE] {
+        let (size, members) = wgsl_layout(&parse(source), "AdaptiveStatus");
+        assert_eq!(u64::from(size), STATUS_BUFFER_SIZE);
+        let named: Vec<(String, u32)> = members.into_iter().filter(|(n, _)| !n.starts_with('_')).collect();
+        let rust: Vec<(String, u32)> = rust.iter().map(|(n, o)| (n.to_string(), *o as u32)).collect();
+        assert_eq!(named, rust);
+    }
 }
 
 /// The WGSL constants that have a Rust copy, with the Rust value.

@@ -1,14 +1,13 @@
 // #import points/adaptive_common
 // #import points/flags
+// #import points/status
 
 // Entry point: each segment's tolerance sample count n_i, written as its output point count
 // (n_i, plus one for an open curve's end point) for the scan. Mirrors `tolerance_samples` in
 // src/cpu/tolerance.rs operation for operation (see its comment on why the counts agree).
 
 @group(1) @binding(0) var<storage, read_write> segment_points: array<u32>;
-// [0] points needed, [1] points drawn, [2] curves drawn, [3] segments clamped, [4] the most points
-// a segment emits (adaptive_draw.wgsl).
-@group(1) @binding(1) var<storage, read_write> status: array<atomic<u32>, 8>;
+@group(1) @binding(1) var<storage, read_write> status: AdaptiveStatus;
 
 const MAX_SAMPLES: u32 = 65536u;
 
@@ -80,8 +79,8 @@ fn count_samples(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
     let n = tolerance_samples(record_window(r));
     let points = n.x + select(0u, 1u, (r.flags & RECORD_END_POINT) != 0u);
     segment_points[params.segment_base + i] = points;
-    atomicMax(&status[4], points);
+    atomicMax(&status.largest_segment, points);
     if n.y != 0u {
-        atomicAdd(&status[3], 1u);
+        atomicAdd(&status.clamped_segments, 1u);
     }
 }

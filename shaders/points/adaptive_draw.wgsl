@@ -1,4 +1,5 @@
 // #import shared/dispatch
+// #import points/status
 
 // Entry points of an adaptive batch's record that run on few invocations: clearing the status,
 // sizing the per-segment passes' indirect dispatches (blocks of SEGMENT_BLOCK points, by the
@@ -19,17 +20,14 @@ struct DrawParams {
 // finish: per curve its end segment and the index base of the curve after it (adaptive_common.wgsl's
 // index_base). write_dispatch_args: per chunk its per-record workgroups in x and z.
 @group(0) @binding(2) var<storage, read> table: array<u32>;
-// [0] points needed (saturated at 0xffffffff), [1] points drawn, [2] curves drawn, [3] segments
-// whose count was clamped (`AdaptiveStatus` in src/gpu_types.rs, the public part); [4] the most
-// points a segment emits.
-@group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 8>;
+@group(0) @binding(3) var<storage, read_write> status: AdaptiveStatus;
 // finish: DrawIndexedIndirectArgs then DrawIndirectArgs. write_dispatch_args: (x, y, z) per chunk.
 @group(0) @binding(4) var<storage, read_write> args: array<u32>;
 
 @compute @workgroup_size(1)
 fn clear_status() {
-    atomicStore(&status[3], 0u);
-    atomicStore(&status[4], 0u);
+    atomicStore(&status.clamped_segments, 0u);
+    atomicStore(&status.largest_segment, 0u);
 }
 
 // Chunk c's evaluate and indices dispatch: its records in x and z, the blocks of its largest
@@ -40,7 +38,7 @@ fn write_dispatch_args(@builtin(global_invocation_id) id: vec3<u32>) {
     if c >= draw.chunks {
         return;
     }
-    let blocks = max((atomicLoad(&status[4]) + SEGMENT_BLOCK - 1u) / SEGMENT_BLOCK, 1u);
+    let blocks = max((atomicLoad(&status.largest_segment) + SEGMENT_BLOCK - 1u) / SEGMENT_BLOCK, 1u);
     args[3u * c] = table[2u * c];
     args[3u * c + 1u] = blocks;
     args[3u * c + 2u] = table[2u * c + 1u];
@@ -65,9 +63,9 @@ fn finish() {
         points = offsets[table[2u * (lo - 1u)]];
         indices = points + table[2u * (lo - 1u) + 1u];
     }
-    atomicStore(&status[0], offsets[draw.segments]);
-    atomicStore(&status[1], points);
-    atomicStore(&status[2], lo);
+    atomicStore(&status.needed_points, offsets[draw.segments]);
+    atomicStore(&status.drawn_points, points);
+    atomicStore(&status.drawn_curves, lo);
     args[0] = indices;
     args[1] = 1u;
     args[2] = 0u;

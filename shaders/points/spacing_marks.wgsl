@@ -1,5 +1,6 @@
 // #import points/spacing_common
 // #import shared/dispatch
+// #import points/status
 
 // Entry points: steps 2 and 3 of src/cpu/spacing.rs on the GPU, one invocation per curve: its
 // segments' L_i summed in order in two-float and `first_mark` of each start, exactly as the
@@ -13,7 +14,7 @@
 // a record runs `spacing_totals` once per block (the curve's total, to refuse it before any mark
 // is searched for: `prefix_marks`' check), then `spacing_marks` once per block. A curve past
 // MAX_SPACING_POINTS (or whose length overflowed), which the CPU refuses, is written as no points
-// at all and counted in status[3].
+// at all and counted in the status's clamped_segments.
 //
 // SpacingParams here: count: the curves; groups_x: workgroups in x; spacing: D; zero;
 // info_base: as in spacing_embedded.wgsl; point_base: the word of curve 0's carry; out_base: the
@@ -26,8 +27,8 @@
 // Per segment its point count, from params.info_base its spacing data, from params.point_base
 // each curve's carry: the total (spacing_totals), then start, mark and whether it fits.
 @group(0) @binding(2) var<storage, read_write> segment_data: array<u32>;
-// [3]: spacing mode's curves written empty (adaptive_draw.wgsl).
-@group(0) @binding(3) var<storage, read_write> status: array<atomic<u32>, 8>;
+// Its clamped_segments counts spacing mode's curves written empty.
+@group(0) @binding(3) var<storage, read_write> status: AdaptiveStatus;
 
 // A curve's block: its segments (empty past the curve's end), the curve's end segment, whether
 // it is open, and the word of its carry.
@@ -104,7 +105,7 @@ fn spacing_marks(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
         if fits {
             m = first_mark(start, d);
         } else {
-            atomicAdd(&status[3], 1u);
+            atomicAdd(&status.clamped_segments, 1u);
         }
     } else {
         start = TwoFloat(bitcast<f32>(segment_data[b.carry]), bitcast<f32>(segment_data[b.carry + 1u]));
@@ -126,7 +127,7 @@ fn spacing_marks(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
         let points = next_mark - m + select(0u, 1u, b.open && s + 1u == b.end);
         segment_data[s] = points;
         // The evaluate and index passes split a segment's points in blocks by the largest.
-        atomicMax(&status[4], points);
+        atomicMax(&status.largest_segment, points);
         start = next;
         m = next_mark;
     }

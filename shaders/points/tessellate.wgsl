@@ -45,6 +45,17 @@ struct Params {
     _pad2: u32,
 }
 
+// One segment to tessellate (`SegmentRecord` in src/gpu_types.rs).
+struct SegmentRecord {
+    // Index of the segment's first window point P_{i-1}; it reads four consecutive points.
+    first_point: u32,
+    // The batch's output index of its first point.
+    out_offset: u32,
+    // Points the segment emits: S, or S + 1 for the last segment of an open curve
+    // (tessellate_variable's chunks: n_i).
+    count: u32,
+}
+
 // Where this chunk's points go in the bound output (owned by the output, not the batch).
 struct OutputParams {
     // f32 index in the binding of the chunk's first point's first coordinate.
@@ -66,8 +77,8 @@ const BLOCK_POINTS: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> points: array<f32>;
-// The chunk's segment records: first_point, out_offset, count (three u32 each).
-@group(0) @binding(2) var<storage, read> records: array<u32>;
+// The chunk's segment records.
+@group(0) @binding(2) var<storage, read> records: array<SegmentRecord>;
 // The positions (binding 0), the tangents (binding 2) and `store_vector` / `store_float`, which
 // write them, come from stores_vec4.wgsl or stores_f32.wgsl.
 @group(1) @binding(1) var<uniform> output: OutputParams;
@@ -86,14 +97,13 @@ struct Segment {
 
 // The per-segment step: the window and, for non-uniform knots, its tangents.
 fn load_segment(record: u32) -> Segment {
-    let r = record * 3u;
-    let first = records[r] - params.point_base;
-    let w = load_window(first);
+    let r = records[record];
+    let w = load_window(r.first_point - params.point_base);
     var t = array<vec4<f32>, 2>(vec4<f32>(), vec4<f32>());
     if params.alpha != 0.0 {
         t = nonuniform_tangents(w, params.tension, params.alpha);
     }
-    return Segment(basis_inputs(w, t, params.alpha), w.p1, w.p2, records[r + 1u], records[r + 2u]);
+    return Segment(basis_inputs(w, t, params.alpha), w.p1, w.p2, r.out_offset, r.count);
 }
 
 // F (or dF/du) at sample j of segment s: sample_point (sample_tangent) with the segment's part
@@ -123,7 +133,7 @@ fn next_point(s: Segment, record: u32, j0: u32, segment_last: bool, tangent: boo
     if tangent {
         return sample(load_segment(next), 0u, true);
     }
-    return load_point(records[3u * next] - params.point_base + 1u);
+    return load_point(records[next].first_point - params.point_base + 1u);
 }
 
 // Writes samples j0 .. j0 + n of segment s from binding float f0 on, point by point. Beside whole

@@ -8,7 +8,7 @@
 // Uses tessellate.wgsl's params, bindings and stores and evaluate_points.wgsl, which
 // evaluates one segment per invocation.
 //
-// In these chunks a record's third u32 is n_i, not its point count: a segment's points run to
+// In these chunks a record's count is n_i, not its point count: a segment's points run to
 // the next record's out_offset (the chunk's last, to params.record_count, the chunk's points),
 // so an open curve's end point is sample j = n_i, which sample_point_from returns as P_{i+1}.
 
@@ -17,15 +17,15 @@ fn point_first(r: u32) -> u32 {
     if r >= params.chunk_records {
         return params.record_count;
     }
-    return records[3u * r + 1u] - params.out_base;
+    return records[r].out_offset - params.out_base;
 }
 
 fn point_samples(r: u32) -> u32 {
-    return records[3u * r + 2u];
+    return records[r].count;
 }
 
 fn segment_window(r: u32) -> Window {
-    return load_window(records[3u * r] - params.point_base);
+    return load_window(records[r].first_point - params.point_base);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
