@@ -155,6 +155,7 @@ pub mod internals {
         LENGTHS_SOURCE, MARK_BLOCK, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS,
     };
     pub use crate::gpu::chunks::{Chunk, dispatch_size, plan_chunks};
+    pub use crate::gpu::mesh_buffers::{DRAW_BYTES, STATUS_OFFSET};
     pub use crate::gpu::pipeline::{DRAW_ARGS_SOURCE, SCALAR_STORES_SHADER_SOURCE, SHADER_SOURCE, TessellatePipelines};
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
     pub use crate::gpu::tube_mesh::{

@@ -215,6 +215,9 @@ fn the_adaptive_status_words_match_rust() {
 fn shared_constants() -> Vec<(&'static str, u64)> {
     use cardinal_tess::internals::gpu_types::{FLAG_TANGENTS, SEGMENT_CLOSED};
     use cardinal_tess::internals::{CURVE_BLOCK, CURVE_CLOSED, CURVE_DEGENERATE, CURVE_WORDS, SEGMENT_LAST_OPEN};
+    use cardinal_tess::internals::{DRAW_BYTES, STATUS_OFFSET};
+    let status = STATUS_OFFSET / 4;
+    assert!(status + 8 <= DRAW_BYTES / 4, "the status fits the draw buffer");
     vec![
         ("WORKGROUP_SIZE", WORKGROUP_SIZE.into()),
         ("SEGMENT_BLOCK", SEGMENT_BLOCK.into()),
@@ -233,6 +236,15 @@ fn shared_constants() -> Vec<(&'static str, u64)> {
         ("CURVE_DEGENERATE", CURVE_DEGENERATE.into()),
         ("CURVE_BLOCK", CURVE_BLOCK),
         ("CURVE_WORDS", CURVE_WORDS),
+        // The mesh status words in the order the stroke's and the tube's read_status read them.
+        ("STATUS_VERTICES_NEEDED", status),
+        ("STATUS_INDICES_NEEDED", status + 1),
+        ("STATUS_VERTICES_DRAWN", status + 2),
+        ("STATUS_INDICES_DRAWN", status + 3),
+        ("STATUS_CURVES_DRAWN", status + 4),
+        ("STATUS_FIRST_DEGENERATE", status + 5),
+        ("STATUS_DEGENERATE", status + 6),
+        ("STATUS_UNUSED", status + 7),
     ]
 }
 

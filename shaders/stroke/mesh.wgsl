@@ -1,5 +1,6 @@
 // #import stroke/segment
 // #import shared/dispatch
+// #import shared/mesh_draw
 
 // Entry points: the stroke mesh on the GPU (src/gpu/stroke_mesh.rs), one Bézier segment per
 // invocation, counted, scanned (scan.wgsl) and written with nothing read back.
@@ -47,7 +48,7 @@ const PI: f32 = 3.14159265358979323846;
 // StrokeVertex as three vec2<u32>: (x, y) and (distance, u) as f32 bits, (segment, curve).
 @group(0) @binding(3) var<storage, read_write> vertices: array<vec2<u32>>;
 @group(0) @binding(4) var<storage, read_write> indices: array<u32>;
-// finish_stroke only: [0, 5) DrawIndexedIndirectArgs, [8, 16) the status.
+// finish_stroke only: [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (shared/mesh_draw.wgsl).
 @group(0) @binding(5) var<storage, read_write> draw: array<u32>;
 
 // The emitter: counts in both passes, writes below `v_end` / `i_end` in write_stroke only.
@@ -478,12 +479,12 @@ fn finish_stroke() {
     draw[2] = 0u;
     draw[3] = 0u;
     draw[4] = 0u;
-    draw[8] = offsets[n];
-    draw[9] = offsets[params.index_table + n];
-    draw[10] = offsets[drawn];
-    draw[11] = index_count;
-    draw[12] = curves;
-    draw[13] = 0u;
-    draw[14] = 0u;
-    draw[15] = 0u;
+    draw[STATUS_VERTICES_NEEDED] = offsets[n];
+    draw[STATUS_INDICES_NEEDED] = offsets[params.index_table + n];
+    draw[STATUS_VERTICES_DRAWN] = offsets[drawn];
+    draw[STATUS_INDICES_DRAWN] = index_count;
+    draw[STATUS_CURVES_DRAWN] = curves;
+    draw[STATUS_FIRST_DEGENERATE] = 0u;
+    draw[STATUS_DEGENERATE] = 0u;
+    draw[STATUS_UNUSED] = 0u;
 }

@@ -1,5 +1,6 @@
 // #import shared/cardinal
 // #import shared/dispatch
+// #import shared/mesh_draw
 
 // Entry points: the tube mesh on the GPU (src/gpu/tube_mesh.rs).
 // Every pass is recorded into one compute pass with nothing read back:
@@ -71,7 +72,7 @@ struct TubeParams {
 // A vertex as two vec4: (position, normal.x), (normal.yz, texcoord).
 @group(0) @binding(3) var<storage, read_write> vertices: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> indices: array<u32>;
-// [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (see STATUS_* below).
+// [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (STATUS_* in shared/mesh_draw.wgsl).
 @group(0) @binding(5) var<storage, read_write> draw: array<atomic<u32>>;
 
 const NONE: u32 = 0xffffffffu;
@@ -80,13 +81,6 @@ const NONE: u32 = 0xffffffffu;
 const CURVE_CLOSED: u32 = 1u;
 const SEGMENT_LAST_OPEN: u32 = 2u;
 const CURVE_DEGENERATE: u32 = 4u;
-const STATUS_VERTICES_NEEDED: u32 = 8u;
-const STATUS_INDICES_NEEDED: u32 = 9u;
-const STATUS_VERTICES_DRAWN: u32 = 10u;
-const STATUS_INDICES_DRAWN: u32 = 11u;
-const STATUS_CURVES_DRAWN: u32 = 12u;
-const STATUS_FIRST_DEGENERATE: u32 = 13u;
-const STATUS_DEGENERATE: u32 = 14u;
 
 // The invocation's item: x then z (a dispatch of more than 65535 workgroups).
 fn item(id: vec3<u32>, groups: vec3<u32>) -> u32 {

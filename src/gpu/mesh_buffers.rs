@@ -7,9 +7,10 @@ use crate::gpu::errors::{Probe, scoped};
 use crate::gpu::readback::read_prefix;
 
 /// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
-pub(crate) const DRAW_BYTES: u64 = 64;
-/// Where the status (eight u32) is in the draw buffer.
-pub(crate) const STATUS_OFFSET: u64 = 32;
+pub const DRAW_BYTES: u64 = 64;
+/// Where the status (eight u32) is in the draw buffer: `STATUS_*` in shaders/shared/mesh_draw.wgsl,
+/// in the order `read_status` reads them.
+pub const STATUS_OFFSET: u64 = 32;
 
 /// Vertex, index and draw buffers; nothing is written past the capacities.
 #[derive(Debug)]

@@ -10,7 +10,7 @@ mod context;
 pub(crate) mod errors;
 mod grow_buffer;
 mod headless;
-mod mesh_buffers;
+pub(crate) mod mesh_buffers;
 mod output;
 pub(crate) mod pipeline;
 mod prepared;
