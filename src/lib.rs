@@ -99,6 +99,7 @@ pub mod gpu;
 pub(crate) mod gpu_types;
 pub(crate) mod layout;
 pub mod output;
+pub(crate) mod shaders;
 pub mod spline;
 pub mod stroke;
 pub mod tube;
@@ -109,6 +110,7 @@ pub mod tube;
 pub mod internals {
     pub use crate::cpu::scalar_tessellate;
     pub use crate::gpu::device::chunks::{Chunk, dispatch_size, plan_chunks};
+    pub use crate::gpu::device::mesh_buffers::{DRAW_BYTES, STATUS_OFFSET};
     pub use crate::gpu::points::adaptive_pipelines::{
         COUNT_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCAN_SOURCE,
     };
@@ -119,7 +121,11 @@ pub mod internals {
         LENGTHS_SOURCE, MARK_BLOCK, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS,
     };
     pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
-    pub use crate::gpu::tube::mesh::{CURVE_BLOCK, CURVE_WORDS, TubeParams};
+    pub use crate::gpu::tube::mesh::{
+        CURVE_BLOCK, CURVE_CLOSED, CURVE_DEGENERATE, CURVE_WORDS, SEGMENT_LAST_OPEN, TubeParams,
+    };
+    /// Every composed shader (its `*_SOURCE` const's name, its WGSL), for tests that check them all.
+    pub use crate::shaders::ALL as SHADER_SOURCES;
     /// Structs shared byte for byte between Rust and WGSL.
     pub mod gpu_types {
         pub use crate::gpu::stroke::types::*;

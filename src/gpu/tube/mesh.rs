@@ -11,9 +11,9 @@
 //! at [`PreparedTube::update_points`]: the window points; in tolerance mode also the moved
 //! points' counts (a walk over the segments, into a copy of the batch kept for it) and, where
 //! one changed, the layout again (written into the buffers when they hold it). On the GPU, at
-//! each record, one compute pass (shaders/tube_mesh.wgsl):
+//! each record, one compute pass (shaders/tube/mesh.wgsl):
 //! 1. the centre line, a segment per invocation, from the window points with the f32 math of
-//!    [`crate::cpu`] (shaders/cardinal.wgsl): positions and unit tangents;
+//!    [`crate::cpu`] (shaders/shared/cardinal.wgsl): positions and unit tangents;
 //! 2. zero tangents (tension 0 stops at every control point) take the bisector of the nearest
 //!    non-zero ones before and after, wrapping round closed curves: a curve per invocation finds
 //!    each segment's neighbours over its segments, then a segment per invocation fixes its own;
@@ -61,12 +61,9 @@ use crate::gpu::points::pipeline::{
 use crate::gpu::tessellator::Tessellator;
 use crate::gpu::tube::output::GpuTubeMesh;
 use crate::layout::{Layout, window_starts};
+pub use crate::shaders::TUBE_SOURCE;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::tube::{Along, TubeCap, TubeOptions};
-
-/// The WGSL of the tube passes: cardinal.wgsl's spline math, then the passes.
-pub const TUBE_SOURCE: &str =
-    concat!(include_str!("../../../shaders/cardinal.wgsl"), "\n", include_str!("../../../shaders/tube_mesh.wgsl"));
 
 /// The most samples a segment may have on the GPU (its end point included).
 pub const MAX_SEGMENT_SAMPLES: u32 = 16385;
@@ -80,7 +77,7 @@ pub const CURVE_WORDS: u64 = 5;
 /// The most curves a batch may have on the GPU (one x dimension of workgroups of 64).
 const MAX_CURVES: u64 = 65535 * 64;
 
-/// `TubeParams` of shaders/tube_mesh.wgsl (public for tests/shader_layout.rs only).
+/// `TubeParams` of shaders/tube/mesh.wgsl (public for tests/cpu/shader_layout.rs only).
 #[doc(hidden)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
@@ -108,9 +105,13 @@ pub struct TubeParams {
     pub _pad: u32,
 }
 
-const CLOSED: u32 = 1;
-const LAST_OPEN: u32 = 2;
-const DEGENERATE: u32 = 4;
+/// A curve record's flag: the curve is closed (1: the shader adds it to count the seam ring).
+/// The tube's flags are shaders/tube/mesh.wgsl's (tests/cpu/shader_layout.rs checks them).
+pub const CURVE_CLOSED: u32 = 1;
+/// A segment record's flag: the last segment of an open curve.
+pub const SEGMENT_LAST_OPEN: u32 = 2;
+/// A curve record's flag: the curve has no segments.
+pub const CURVE_DEGENERATE: u32 = 4;
 
 /// The tube pipelines, compiled once per device (with the first tube prepared).
 #[derive(Debug)]
@@ -530,7 +531,7 @@ fn tables(
         for (k, r) in records[first..last].iter().enumerate() {
             let last_open = ends.is_open() && first + k + 1 == last;
             let samples = r.count - u32::from(last_open);
-            let flags = if last_open { LAST_OPEN } else { 0 };
+            let flags = if last_open { SEGMENT_LAST_OPEN } else { 0 };
             inputs.push([r.first_point, c as u32, r.out_offset, r.count]);
             inputs.push([samples, k as u32, flags, 0]);
         }
@@ -543,9 +544,9 @@ fn tables(
         let segments = (curve_segments[c + 1] - curve_segments[c]) as u32;
         let samples = (curve_out[c + 1] - curve_out[c]) as u64;
         let rings = samples + u64::from(closed);
-        let mut flags = if closed { CLOSED } else { 0 };
+        let mut flags = if closed { CURVE_CLOSED } else { 0 };
         if segments == 0 {
-            flags |= DEGENERATE;
+            flags |= CURVE_DEGENERATE;
         }
         inputs.push([curve_segments[c] as u32, segments, curve_out[c] as u32, samples as u32]);
         inputs.push([vertices as u32, indices as u32, flags, 0]);

@@ -1,14 +1,19 @@
-// Equal arc-length spacing: the two passes of src/gpu/spacing.rs, mirroring src/cpu/spacing.rs
-// step for step (its module docs; the same order of arithmetic). cardinal.wgsl,
-// spacing_common.wgsl and spacing_arc.wgsl are prepended and window_points.wgsl appended.
-// Structs are kept in sync with src/gpu/spacing.rs.
+// #import shared/cardinal
+// #import points/spacing_common
+// #import points/spacing_arc
+// #import shared/window_points
+// #import shared/dispatch
+// #import points/flags
+
+// Equal arc-length spacing: the two passes of src/gpu/points/headless_spacing.rs, mirroring src/cpu/spacing.rs
+// step for step (its module docs; the same order of arithmetic).
+// Structs are kept in sync with src/gpu/points/headless_spacing.rs.
 //
 // `arc_lengths`: one segment per invocation, L_i and its panel count (step 1).
 // `spacing_points`: one output point per invocation: its segment by binary search over the
 // chunk's records, r = m D - start_i in two-float, u by guarded Newton/bisection (step 4), then
 // the point (and tangent) at u.
 
-const WORKGROUP_SIZE: u32 = 64u;
 // Words per record of spacing_points: first_point, out_offset, marks, first_mark, start_hi,
 // start_lo (f32 bits), panels, unused.
 const RECORD_WORDS: u32 = 8u;
@@ -27,7 +32,7 @@ override DIMS: u32 = 2u;
 
 // The invocation's index over the chunk.
 fn invocation(group: vec3<u32>, local: u32) -> u32 {
-    return (group.y * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.y, params.groups_x, local);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)

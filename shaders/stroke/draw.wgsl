@@ -1,7 +1,7 @@
 // Draws a stroke mesh (cardinal_tess::stroke::StrokeVertex, see gpu::stroke_vertex_buffer_layout)
 // in one flat colour: ndc = position * scale + offset. Coverage comes from the triangles (with
 // MSAA for antialiasing), so overlapping triangles (the inner side of tight bends) never darken.
-// Keep `View` in sync with `StrokeView` in src/gpu/stroke_draw.rs.
+// Keep `View` in sync with `StrokeView` in src/gpu/stroke/draw.rs.
 
 struct View {
     scale: vec2<f32>,

@@ -1,9 +1,14 @@
+// #import points/tessellate
+// #import points/evaluate_points
+// #import shared/dispatch
+// #import points/flags
+
 // Entry point: tessellate a chunk of segments in tolerance mode, where each segment has its own
 // sample count n_i, made on the host (the headless path, after reading the GPU's counts back).
-// Appended to tessellate.wgsl (its params, bindings and stores) and evaluate_points.wgsl, which
+// Uses tessellate.wgsl's params, bindings and stores and evaluate_points.wgsl, which
 // evaluates one segment per invocation.
 //
-// In these chunks a record's third u32 is n_i, not its point count: a segment's points run to
+// In these chunks a record's count is n_i, not its point count: a segment's points run to
 // the next record's out_offset (the chunk's last, to params.record_count, the chunk's points),
 // so an open curve's end point is sample j = n_i, which sample_point_from returns as P_{i+1}.
 
@@ -12,20 +17,20 @@ fn point_first(r: u32) -> u32 {
     if r >= params.chunk_records {
         return params.record_count;
     }
-    return records[3u * r + 1u] - params.out_base;
+    return records[r].out_offset - params.out_base;
 }
 
 fn point_samples(r: u32) -> u32 {
-    return records[3u * r + 2u];
+    return records[r].count;
 }
 
 fn segment_window(r: u32) -> Window {
-    return load_window(records[3u * r] - params.point_base);
+    return load_window(records[r].first_point - params.point_base);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate_variable(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let r = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    let r = dispatch_index(group.x, group.z, params.groups_x, local);
     if r >= params.chunk_records {
         return;
     }

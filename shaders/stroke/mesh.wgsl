@@ -1,4 +1,8 @@
-// Entry points: the stroke mesh on the GPU (src/gpu/stroke_mesh.rs), one Bézier segment per
+// #import stroke/segment
+// #import shared/dispatch
+// #import shared/mesh_draw
+
+// Entry points: the stroke mesh on the GPU (src/gpu/stroke/mesh.rs), one Bézier segment per
 // invocation, counted, scanned (scan.wgsl) and written with nothing read back.
 //
 // 1. count_stroke: each segment's vertex and index counts, into offsets[s] and
@@ -10,8 +14,7 @@
 //
 // The walk mirrors `Stroker` in src/stroke/mesh.rs operation for operation (same f32 constants,
 // same halving, same order of vertices), so the counts and the vertex order equal the CPU mesh's.
-// Structs are kept in sync with src/gpu/stroke_types.rs; Segment is in stroke_segment.wgsl,
-// which this file is appended to.
+// Structs are kept in sync with src/gpu/stroke/types.rs; Segment is in stroke/segment.wgsl.
 
 struct StrokeParams {
     h: f32,
@@ -37,7 +40,6 @@ struct StrokeParams {
 const MAX_DEPTH: u32 = 14u;
 const STACK: u32 = 17u;
 const PI: f32 = 3.14159265358979323846;
-const WORKGROUP_SIZE: u32 = 64u;
 
 @group(0) @binding(0) var<uniform> params: StrokeParams;
 @group(0) @binding(1) var<storage, read> segments: array<Segment>;
@@ -46,7 +48,7 @@ const WORKGROUP_SIZE: u32 = 64u;
 // StrokeVertex as three vec2<u32>: (x, y) and (distance, u) as f32 bits, (segment, curve).
 @group(0) @binding(3) var<storage, read_write> vertices: array<vec2<u32>>;
 @group(0) @binding(4) var<storage, read_write> indices: array<u32>;
-// finish_stroke only: [0, 5) DrawIndexedIndirectArgs, [8, 16) the status.
+// finish_stroke only: [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (shared/mesh_draw.wgsl).
 @group(0) @binding(5) var<storage, read_write> draw: array<u32>;
 
 // The emitter: counts in both passes, writes below `v_end` / `i_end` in write_stroke only.
@@ -290,7 +292,7 @@ fn stroke_segment(s: u32) {
     let g = segments[s];
     seg_id = s;
     curve_id = g.curve;
-    let closed = (g.flags & CLOSED) != 0u;
+    let closed = (g.flags & SEGMENT_CLOSED) != 0u;
     let k = cubic(s);
     if is_point(k) {
         // A curve of points only: a dot of both caps (open curves), made by its first segment.
@@ -407,7 +409,7 @@ fn stroke_segment(s: u32) {
 }
 
 fn segment_index(group: vec3<u32>, local: u32) -> u32 {
-    return (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    return dispatch_index(group.x, group.z, params.groups_x, local);
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -477,12 +479,12 @@ fn finish_stroke() {
     draw[2] = 0u;
     draw[3] = 0u;
     draw[4] = 0u;
-    draw[8] = offsets[n];
-    draw[9] = offsets[params.index_table + n];
-    draw[10] = offsets[drawn];
-    draw[11] = index_count;
-    draw[12] = curves;
-    draw[13] = 0u;
-    draw[14] = 0u;
-    draw[15] = 0u;
+    draw[STATUS_VERTICES_NEEDED] = offsets[n];
+    draw[STATUS_INDICES_NEEDED] = offsets[params.index_table + n];
+    draw[STATUS_VERTICES_DRAWN] = offsets[drawn];
+    draw[STATUS_INDICES_DRAWN] = index_count;
+    draw[STATUS_CURVES_DRAWN] = curves;
+    draw[STATUS_FIRST_DEGENERATE] = 0u;
+    draw[STATUS_DEGENERATE] = 0u;
+    draw[STATUS_UNUSED] = 0u;
 }

@@ -1,8 +1,10 @@
-// Equal arc-length spacing on the GPU, shared by the headless passes (shaders/spacing.wgsl) and
-// the embedding engine's (shaders/spacing_embedded.wgsl, spacing_marks.wgsl): the parameters,
+// #import points/flags
+
+// Equal arc-length spacing on the GPU, shared by the headless passes (shaders/points/spacing.wgsl) and
+// the embedding engine's (shaders/points/spacing_embedded.wgsl, spacing_marks.wgsl): the parameters,
 // the two-float sums, exact marks and `first_mark`, mirroring src/cpu/spacing.rs op for op. The
 // including file declares `params: SpacingParams` (its `zero` hides the sums from the compiler).
-// Structs are kept in sync with src/gpu/spacing.rs.
+// Structs are kept in sync with src/gpu/points/headless_spacing.rs.
 
 struct SpacingParams {
     // The 8-point Gauss-Legendre nodes (positive half) and weights, rounded to f32 on the host.
@@ -32,18 +34,17 @@ struct SpacingParams {
     max_panels: u32,
     max_steps: u32,
     // The embedding engine's passes: the word of segment 0's spacing data in the segment-data
-    // binding (shaders/spacing_embedded.wgsl); 0 in the headless passes.
+    // binding (shaders/points/spacing_embedded.wgsl); 0 in the headless passes.
     info_base: u32,
     _pad1: u32,
     _pad2: u32,
 }
 
-const FLAG_TANGENTS: u32 = 1u;
 // f32::EPSILON.
 const EPSILON: f32 = 0x1p-23f;
 // MAX_SPACING_POINTS of src/cpu/spacing.rs: the most points of one curve (mark indices exact).
 const MAX_SPACING_POINTS: u32 = 0x1000000u;
-// Words of a segment's spacing data in the embedding engine (shaders/spacing_embedded.wgsl):
+// Words of a segment's spacing data in the embedding engine (shaders/points/spacing_embedded.wgsl):
 // L_i (f32 bits, replaced by start_i's hi by spacing_marks), start_i's lo, its first mark, and
 // the log2 of its panels.
 const SPACING_WORDS: u32 = 4u;

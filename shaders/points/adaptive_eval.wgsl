@@ -1,3 +1,8 @@
+// #import points/adaptive_common
+// #import points/evaluate_points
+// #import points/adaptive_stores
+// #import points/flags
+
 // Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of an adaptive
 // batch, one segment per invocation (evaluate_points.wgsl), after the scan has turned the counts
 // into offsets: the points below the output's capacity, so nothing is written past it.
@@ -5,7 +10,7 @@
 
 // The batch's exclusive prefix sums of segment point counts, the total at [segments].
 @group(1) @binding(0) var<storage, read> offsets: array<u32>;
-// Binding 1, the output, and its stores come from adaptive_stores_vec4.wgsl or _f32.wgsl.
+// Binding 1, the output, and its stores come from adaptive_stores.wgsl.
 @group(1) @binding(2) var<uniform> destination: AdaptiveTarget;
 
 // This pipeline writes dF/du instead of F (the same pass bound to the tangents buffer).
@@ -18,7 +23,7 @@ fn point_first(r: u32) -> u32 {
 
 // n_i: the segment's points less its curve's end point (sample j = n_i, returned as P_{i+1}).
 fn point_samples(r: u32) -> u32 {
-    let end_point = select(0u, 1u, (records[r].flags & END_POINT) != 0u);
+    let end_point = select(0u, 1u, (records[r].flags & RECORD_END_POINT) != 0u);
     return point_first(r + 1u) - point_first(r) - end_point;
 }
 

@@ -1,6 +1,12 @@
-// Entry point: tessellate a chunk of segments. Helpers come from cardinal.wgsl and the output's
-// stores from stores_vec4.wgsl or stores_f32.wgsl (prepended). Structs are kept in sync with
-// src/gpu_types.rs; tests/shader_layout.rs checks them.
+// #import shared/cardinal
+// #import shared/window_points
+// #import shared/dispatch
+// #import points/flags
+
+// Entry point: tessellate a chunk of segments. Helpers come from shared/cardinal.wgsl and the
+// output's stores from stores_vec4.wgsl or stores_f32.wgsl (imported by tessellate_vec4.wgsl
+// and tessellate_f32.wgsl). Structs are kept in sync with
+// src/gpu_types.rs; tests/cpu/shader_layout.rs checks them.
 //
 // An invocation evaluates one block of BLOCK_POINTS consecutive samples of one segment. The
 // block index is the workgroup's y, so every invocation of a workgroup evaluates the same
@@ -39,7 +45,16 @@ struct Params {
     _pad2: u32,
 }
 
-const FLAG_TANGENTS: u32 = 1u;
+// One segment to tessellate (`SegmentRecord` in src/gpu_types.rs).
+struct SegmentRecord {
+    // Index of the segment's first window point P_{i-1}; it reads four consecutive points.
+    first_point: u32,
+    // The batch's output index of its first point.
+    out_offset: u32,
+    // Points the segment emits: S, or S + 1 for the last segment of an open curve
+    // (tessellate_variable's chunks: n_i).
+    count: u32,
+}
 
 // Where this chunk's points go in the bound output (owned by the output, not the batch).
 struct OutputParams {
@@ -57,19 +72,18 @@ override DIMS: u32 = 2u;
 // samples, the last segment's end point apart) and in 2D (4D) its points start on 2 (4)
 // floats. The general form stores point by point; one shader holding both ran at half speed.
 override WHOLE_BLOCKS: bool = true;
-// Keep in sync with WORKGROUP_SIZE and BLOCK_POINTS in src/gpu_types.rs.
-const WORKGROUP_SIZE: u32 = 64u;
+// Keep in sync with BLOCK_POINTS in src/gpu_types.rs.
 const BLOCK_POINTS: u32 = 16u;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> points: array<f32>;
-// The chunk's segment records: first_point, out_offset, count (three u32 each).
-@group(0) @binding(2) var<storage, read> records: array<u32>;
+// The chunk's segment records.
+@group(0) @binding(2) var<storage, read> records: array<SegmentRecord>;
 // The positions (binding 0), the tangents (binding 2) and `store_vector` / `store_float`, which
 // write them, come from stores_vec4.wgsl or stores_f32.wgsl.
 @group(1) @binding(1) var<uniform> output: OutputParams;
 
-// load_point and load_window come from window_points.wgsl (appended).
+// load_point and load_window come from shared/window_points.wgsl.
 
 // A segment: what its basis weights multiply, its end points, and its record.
 struct Segment {
@@ -83,14 +97,13 @@ struct Segment {
 
 // The per-segment step: the window and, for non-uniform knots, its tangents.
 fn load_segment(record: u32) -> Segment {
-    let r = record * 3u;
-    let first = records[r] - params.point_base;
-    let w = load_window(first);
+    let r = records[record];
+    let w = load_window(r.first_point - params.point_base);
     var t = array<vec4<f32>, 2>(vec4<f32>(), vec4<f32>());
     if params.alpha != 0.0 {
         t = nonuniform_tangents(w, params.tension, params.alpha);
     }
-    return Segment(basis_inputs(w, t, params.alpha), w.p1, w.p2, records[r + 1u], records[r + 2u]);
+    return Segment(basis_inputs(w, t, params.alpha), w.p1, w.p2, r.out_offset, r.count);
 }
 
 // F (or dF/du) at sample j of segment s: sample_point (sample_tangent) with the segment's part
@@ -120,7 +133,7 @@ fn next_point(s: Segment, record: u32, j0: u32, segment_last: bool, tangent: boo
     if tangent {
         return sample(load_segment(next), 0u, true);
     }
-    return load_point(records[3u * next] - params.point_base + 1u);
+    return load_point(records[next].first_point - params.point_base + 1u);
 }
 
 // Writes samples j0 .. j0 + n of segment s from binding float f0 on, point by point. Beside whole
@@ -226,7 +239,7 @@ fn write_block(s: Segment, record: u32, j0: u32, n: u32, f0: u32, segment_last: 
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn tessellate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
-    let index = (group.z * params.groups_x + group.x) * WORKGROUP_SIZE + local;
+    let index = dispatch_index(group.x, group.z, params.groups_x, local);
     if index >= params.record_count {
         return;
     }

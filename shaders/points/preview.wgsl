@@ -1,5 +1,5 @@
 // Entry points: draw tessellated curves as lines, (x, y) mapped from a view rectangle to clip
-// space. Used by the headless preview (src/gpu/preview.rs); keep View in sync with it.
+// space. Used by the headless preview (src/gpu/points/preview.rs); keep View in sync with it.
 
 struct View {
     // (min x, min y, max x, max y) of the rectangle that fills the target.

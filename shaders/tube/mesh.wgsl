@@ -1,4 +1,8 @@
-// Entry points: the tube mesh on the GPU (src/gpu/tube_mesh.rs), appended to cardinal.wgsl.
+// #import shared/cardinal
+// #import shared/dispatch
+// #import shared/mesh_draw
+
+// Entry points: the tube mesh on the GPU (src/gpu/tube/mesh.rs).
 // Every pass is recorded into one compute pass with nothing read back:
 //
 // 1. clear_status: the degenerate-curve words of the status;
@@ -24,7 +28,7 @@
 // with M t0 = t1, so a frame turned by theta about t0 comes out turned by theta about t1. Each
 // segment therefore runs its own frames from perpendicular(t) and is turned by the sum of the
 // earlier segments' angles. Vertex order and counts are the CPU mesh's (src/tube/mesh.rs).
-// Structs are kept in sync with src/gpu/tube_mesh.rs.
+// Structs are kept in sync with src/gpu/tube/mesh.rs.
 
 struct TubeParams {
     radius: f32,
@@ -68,21 +72,15 @@ struct TubeParams {
 // A vertex as two vec4: (position, normal.x), (normal.yz, texcoord).
 @group(0) @binding(3) var<storage, read_write> vertices: array<vec4<f32>>;
 @group(0) @binding(4) var<storage, read_write> indices: array<u32>;
-// [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (see STATUS_* below).
+// [0, 5) DrawIndexedIndirectArgs, [8, 16) the status (STATUS_* in shared/mesh_draw.wgsl).
 @group(0) @binding(5) var<storage, read_write> draw: array<atomic<u32>>;
 
-const WORKGROUP_SIZE: u32 = 64u;
 const NONE: u32 = 0xffffffffu;
-const CLOSED: u32 = 1u;
-const LAST_OPEN: u32 = 2u;
-const DEGENERATE: u32 = 4u;
-const STATUS_VERTICES_NEEDED: u32 = 8u;
-const STATUS_INDICES_NEEDED: u32 = 9u;
-const STATUS_VERTICES_DRAWN: u32 = 10u;
-const STATUS_INDICES_DRAWN: u32 = 11u;
-const STATUS_CURVES_DRAWN: u32 = 12u;
-const STATUS_FIRST_DEGENERATE: u32 = 13u;
-const STATUS_DEGENERATE: u32 = 14u;
+// The host records' flags (src/gpu/tube/mesh.rs): a curve's CURVE_CLOSED (1, which write_rings
+// adds to count the seam ring) and CURVE_DEGENERATE, a segment's SEGMENT_LAST_OPEN.
+const CURVE_CLOSED: u32 = 1u;
+const SEGMENT_LAST_OPEN: u32 = 2u;
+const CURVE_DEGENERATE: u32 = 4u;
 
 // The invocation's item: x then z (a dispatch of more than 65535 workgroups).
 fn item(id: vec3<u32>, groups: vec3<u32>) -> u32 {
@@ -395,7 +393,7 @@ fn carry_tangents(c: u32, curve: CurveRecord, b: u32, backward: bool) {
     let start = select(0u, last_block(curve), backward);
     if b == start {
         var carried = vec4<f32>(0.0);
-        if (curve.flags & CLOSED) != 0u {
+        if (curve.flags & CURVE_CLOSED) != 0u {
             carried = vec4<f32>(load_work(curve_word(c, select(1u, 0u, backward))).xyz, 1.0);
         }
         store_work(curve_word(c, 2u), carried);
@@ -425,7 +423,7 @@ fn tangents_before(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wo
     let b = block();
     if b == 0u {
         let words = work[curve_word(c, 3u)];
-        let degenerate = (curve.flags & DEGENERATE) != 0u || curve.segments == 0u || words.z == 1u
+        let degenerate = (curve.flags & CURVE_DEGENERATE) != 0u || curve.segments == 0u || words.z == 1u
             || !has_tangent(load_work(curve_word(c, 0u)));
         if degenerate {
             atomicMin(&draw[STATUS_FIRST_DEGENERATE], c);
@@ -544,7 +542,7 @@ fn segment_frames(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_wor
         t = t1;
     }
     var delta = vec2<f32>(1.0, 0.0);
-    if (g.flags & LAST_OPEN) == 0u {
+    if (g.flags & SEGMENT_LAST_OPEN) == 0u {
         let n = next_first_sample(g);
         let x1 = sample_position(n);
         let t1 = sample_tangent_unit(n);
@@ -636,7 +634,7 @@ fn frame_at(i: u32, curve: CurveRecord, curve_index: u32) -> Frame {
     let segment = load_work(segment_word(s, 4u));
     let arc = segment.z + local.w;
     var z = segment.xy;
-    if (curve.flags & CLOSED) != 0u {
+    if (curve.flags & CURVE_CLOSED) != 0u {
         let whole = load_work(curve_word(curve_index, 4u));
         if whole.y > 0.0 {
             let spread = whole.x * (arc / whole.y);
@@ -725,7 +723,7 @@ fn write_rings(@builtin(global_invocation_id) id: vec3<u32>, @builtin(num_workgr
     }
     let curve = curve_record(g.curve);
     let ring = params.radial + 1u;
-    let rings = curve.samples + (curve.flags & CLOSED);
+    let rings = curve.samples + (curve.flags & CURVE_CLOSED);
     let k = i - curve.first_sample;
     let base = curve.vertex_base + k * ring;
     let f = frame_at(i, curve, g.curve);
@@ -814,7 +812,7 @@ fn write_ends(@builtin(global_invocation_id) id: vec3<u32>) {
     }
     let curve = curve_record(c);
     let ring = params.radial + 1u;
-    if (curve.flags & CLOSED) != 0u {
+    if (curve.flags & CURVE_CLOSED) != 0u {
         if job != 0u {
             return;
         }
