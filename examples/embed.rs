@@ -5,8 +5,8 @@
 //!
 //! `cargo run --release --example embed`
 
-use cardinal_tess::gpu::preview::{LineRenderer, begin_clear_pass};
 use cardinal_tess::gpu::{GpuContext, Tessellator};
+use cardinal_tess::gpu::{LineRenderer, begin_clear_pass};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
 /// Waving strands at time t, written into `coords` (curve c's point i at 16 c + 2 i).

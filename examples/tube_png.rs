@@ -10,7 +10,6 @@ use std::f32::consts::TAU;
 use std::path::PathBuf;
 
 use cardinal_tess::gpu::GpuContext;
-use cardinal_tess::gpu::preview::read_buffer;
 use cardinal_tess::tube::{self, TubeCap, TubeOptions};
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
 use glam::{Mat4, Vec3};
@@ -189,6 +188,20 @@ fn camera() -> [f32; 24] {
     uniform
 }
 
+/// Maps a MAP_READ buffer and waits for it (blocking: one image, not a frame).
+fn read_back(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>, Box<dyn std::error::Error>> {
+    let slice = buffer.slice(..);
+    let (sender, receiver) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |mapped| {
+        let _ = sender.send(mapped);
+    });
+    device.poll(wgpu::PollType::wait_indefinitely())?;
+    receiver.recv()??;
+    let bytes = slice.get_mapped_range()?.to_vec();
+    buffer.unmap();
+    Ok(bytes)
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = PathBuf::from(std::env::args().nth(1).ok_or("usage: tube_png OUT.png")?);
     let context = GpuContext::new()?;
@@ -276,7 +289,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     queue.submit([encoder.finish()]);
     // Opaque: RGB only, the row padding dropped.
-    let rgb: Vec<u8> = read_buffer(device, &readback)?
+    let rgb: Vec<u8> = read_back(device, &readback)?
         .chunks_exact(row as usize)
         .flat_map(|r| r[..SIZE[0] as usize * 4].chunks_exact(4).flat_map(|p| [p[0], p[1], p[2]]).collect::<Vec<_>>())
         .collect();

@@ -28,7 +28,7 @@ pub enum Error {
     #[error("tolerance and spacing are two ways to place the points: set one of them")]
     ToleranceWithSpacing,
     /// A curve would get more points at this spacing than
-    /// [`crate::cpu::spacing::MAX_SPACING_POINTS`] (or its arc length overflows f32).
+    /// [`crate::cpu::MAX_SPACING_POINTS`] (or its arc length overflows f32).
     #[error(
         "curve {curve} needs more than {max} points at spacing {spacing} (use a larger spacing or split the curve)"
     )]

@@ -194,6 +194,9 @@ pub struct ScanParams {
 
 /// Counts a scan workgroup sums (a tile): `SCAN_TILE` in shaders/shared/scan.wgsl.
 pub const SCAN_TILE: u32 = 1024;
+/// Tiles one scan dispatch covers at most: a workgroup per tile, within the 65535 workgroups of
+/// one dispatch dimension.
+pub const MAX_SCAN_TILES: u32 = 65535;
 
 /// What an adaptive output's record found, as the GPU writes it to the output's
 /// [status buffer](crate::gpu::GpuOutput::status_buffer) (its first 16 bytes, four `u32` in this
@@ -210,12 +213,18 @@ pub struct AdaptiveStatus {
     pub drawn_curves: u32,
     /// Tolerance mode: segments whose count was clamped to `TessellateOptions::MAX_SAMPLES`.
     /// Spacing mode: curves written with no points, as they would pass
-    /// [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS) (which the CPU refuses
+    /// [`MAX_SPACING_POINTS`](crate::cpu::MAX_SPACING_POINTS) (which the CPU refuses
     /// with `Error::TooManySpacingPoints`).
     pub clamped_segments: u32,
 }
 
 impl AdaptiveStatus {
+    /// Whether the whole batch was drawn: every point fit the output and no segment's count (no
+    /// curve's marks) was clamped.
+    pub fn is_complete(&self) -> bool {
+        self.needed_points != u32::MAX && self.drawn_points == self.needed_points && self.clamped_segments == 0
+    }
+
     /// Whether the output held every point (the picture is whole).
     pub fn fits(&self, capacity: usize) -> bool {
         self.needed_points as usize <= capacity && self.needed_points != u32::MAX

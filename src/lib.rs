@@ -104,11 +104,27 @@ pub mod spline;
 pub mod stroke;
 pub mod tube;
 
-/// Internals for this crate's tests and benches (shader sources, the byte layouts shared with
-/// WGSL, chunk planning, the CPU's scalar mirror): not a stable API.
+/// Internals for this crate's tests, benches and command line (shader sources, the byte layouts
+/// shared with WGSL, chunk planning, the CPU's scalar math, readback, the headless canvases):
+/// not a stable API.
 #[doc(hidden)]
 pub mod internals {
+    pub use crate::cpu::basis::*;
     pub use crate::cpu::scalar_tessellate;
+    pub use crate::cpu::tolerance::{tolerance_samples, tolerance_scale};
+    pub use crate::gpu::device::readback::{read_mapped, read_prefix};
+    pub use crate::gpu::points::preview::{Image, PREVIEW_SOURCE, render_frame};
+    pub use crate::gpu::stroke::draw::StrokeCanvas;
+    pub use crate::gpu::stroke::mesh::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
+    pub use crate::gpu::tube::mesh::TUBE_SOURCE;
+    /// Rotation-minimizing frames of the tube sweep.
+    pub mod frames {
+        pub use crate::tube::frames::*;
+    }
+    /// Spacing mode's arc lengths, marks and long sums on the CPU.
+    pub mod spacing {
+        pub use crate::cpu::spacing::*;
+    }
     pub use crate::gpu::device::chunks::{Chunk, dispatch_size, plan_chunks};
     pub use crate::gpu::device::mesh_buffers::{DRAW_BYTES, STATUS_OFFSET};
     pub use crate::gpu::points::adaptive_pipelines::{

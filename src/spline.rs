@@ -407,18 +407,18 @@ pub struct TessellateOptions {
     /// Default value: false.
     pub tangents: bool,
     /// Adaptive sampling: when set, each segment gets its own sample count n_i (see
-    /// [`crate::cpu::tolerance_samples`]) so that the polyline strays at most this far (in the
+    /// docs/CURVES.md) so that the polyline strays at most this far (in the
     /// curve's own units) from the curve, and `samples` is not used. The GPU runs it too, with
     /// the counts computed on the host.
     ///
     /// Default value: None (every segment has `samples`).
     pub tolerance: Option<f32>,
     /// Equal arc-length spacing: when set, points every this much arc length along each curve
-    /// (in the curve's own units) from its first point, as [`crate::cpu::spacing`] computes them;
+    /// (in the curve's own units) from its first point, as docs/CURVES.md defines them;
     /// `samples` is not used. An open curve ends with its end point; a closed curve's last gap
     /// (to its first point) is what remains, in (0, spacing]. On the CPU and the headless
     /// [`crate::gpu::GpuTessellator`] (whose counts may differ from the CPU's by one per curve
-    /// where f32 rounding decides, see [`crate::cpu::spacing`]), and in the embedding
+    /// where f32 rounding decides, see docs/CURVES.md), and in the embedding
     /// [`crate::gpu::Tessellator`], whose records make the counts on the GPU with nothing read
     /// back and give the headless path's points bit for bit.
     ///

@@ -1,7 +1,7 @@
 //! Choosing where to tessellate: `--backend auto|gpu|cpu`.
 
-use cardinal_tess::cpu::spacing::TwoFloat;
 use cardinal_tess::gpu::{GpuContext, GpuTessellator, Pending};
+use cardinal_tess::internals::spacing::TwoFloat;
 use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
 
 use crate::formats::InputChunk;

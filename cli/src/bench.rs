@@ -150,7 +150,7 @@ impl KernelTimer {
         device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
         let wall = start.elapsed();
         let Some((_, _, read)) = &self.queries else { return Ok(wall) };
-        let bytes = cardinal_tess::gpu::preview::read_buffer(device, read).map_err(|e| e.to_string())?;
+        let bytes = cardinal_tess::internals::read_mapped(device, read).map_err(|e| e.to_string())?;
         let ticks: [u64; 2] = bytemuck::pod_read_unaligned(&bytes[..16]);
         let nanos = ticks[1].saturating_sub(ticks[0]) as f64 * f64::from(queue.get_timestamp_period());
         Ok(Duration::from_secs_f64(nanos * 1e-9))

@@ -10,8 +10,8 @@ use std::io::{Seek, Write};
 use std::path::{Path, PathBuf};
 
 use cardinal_tess::bezier::to_bezier;
-use cardinal_tess::gpu::preview::Image;
-use cardinal_tess::gpu::{GpuContext, StrokeCanvas};
+use cardinal_tess::gpu::GpuContext;
+use cardinal_tess::internals::{Image, StrokeCanvas};
 use cardinal_tess::stroke::{StrokeMesh, StrokeOptions};
 use cardinal_tess::{Dims, Ends, TessellateOptions};
 

@@ -20,16 +20,17 @@ pub use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET,
 };
 pub use device::context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
+pub use device::mesh_buffers::MeshStatus;
 pub use device::requirements;
 pub use headless::{GpuTessellator, Pending};
 pub use points::output::GpuOutput;
 pub use points::prepared::{PRIMITIVE_RESTART, PreparedBatch};
-pub use points::preview;
-pub use stroke::draw::{StrokeCanvas, StrokeRenderer, stroke_vertex_buffer_layout};
-pub use stroke::mesh::{GpuStroker, PreparedStroke, STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
-pub use stroke::output::{GpuStrokeMesh, StrokeStatus};
+pub use points::preview::{LineRenderer, begin_clear_pass};
+pub use stroke::draw::{StrokeRenderer, stroke_vertex_buffer_layout};
+pub use stroke::mesh::{GpuStroker, PreparedStroke};
+pub use stroke::output::GpuStrokeMesh;
 pub use tessellator::{
     LineStripDraw, Tessellator, draw_line_strips, line_strip_draw, vertex_buffer_layout, vertex_buffer_layout_xy,
 };
-pub use tube::mesh::{MAX_SEGMENT_SAMPLES as MAX_TUBE_SEGMENT_SAMPLES, PreparedTube, TUBE_SOURCE};
-pub use tube::output::{GpuTubeMesh, TubeStatus, TubeVertex, tube_vertex_buffer_layout};
+pub use tube::mesh::{MAX_SEGMENT_SAMPLES as MAX_TUBE_SEGMENT_SAMPLES, PreparedTube};
+pub use tube::output::{GpuTubeMesh, TubeVertex, tube_vertex_buffer_layout};

@@ -11,6 +11,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use crate::error::{Error, Result};
 use crate::gpu::device::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::device::errors::{Probe, scoped};
+use crate::gpu::device::readback::read_prefix;
 use crate::gpu::points::adaptive::{self, AdaptiveDestination};
 use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
 pub(crate) use crate::gpu::points::output::GpuOutput;
@@ -22,7 +23,7 @@ use crate::gpu::points::spacing::SpacingPipelines;
 use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord,
 };
-use crate::layout::{self, Layout};
+use crate::layout::Layout;
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
 
 /// Gives every tessellator, prepared batch and output an identity, to catch mixed-up use.
@@ -337,8 +338,7 @@ impl Tessellator {
         if topology.variable() {
             return Err(Error::OutputMismatch("its sample counts were made on the host for other points"));
         }
-        let held = topology.offsets.last().copied().unwrap_or(0) * topology.dims.count();
-        crate::spline::check_moved(&topology.offsets, topology.dims.count(), held, coords)?;
+        topology.curves.check_moved(coords)?;
         scoped(device, Probe::OnError, || write_points(queue, prepared, coords, None))
     }
 
@@ -632,7 +632,7 @@ impl Tessellator {
                 "only outputs of batches prepared in tolerance or spacing mode have a status",
             ));
         };
-        let bytes = read_buffer(device, queue, status, ADAPTIVE_STATUS_SIZE)?;
+        let bytes = read_prefix::<u8>(device, queue, status, ADAPTIVE_STATUS_SIZE)?;
         Ok(*bytemuck::from_bytes(&bytes))
     }
 
@@ -664,9 +664,9 @@ impl Tessellator {
         }
         queue.submit([encoder.finish()]);
         let segments = u64::from(gpu.segments);
-        let points = read_buffer(device, queue, prepared.buffers.segment_points.get(), segments * 4)?;
+        let points = read_prefix::<u8>(device, queue, prepared.buffers.segment_points.get(), segments * 4)?;
         let status: AdaptiveStatus =
-            *bytemuck::from_bytes(&read_buffer(device, queue, &out.status, ADAPTIVE_STATUS_SIZE)?);
+            *bytemuck::from_bytes(&read_prefix::<u8>(device, queue, &out.status, ADAPTIVE_STATUS_SIZE)?);
         let counts = bytemuck::cast_slice::<u8, u32>(&points)
             .iter()
             .zip(&gpu.end_points)
@@ -709,7 +709,7 @@ impl Tessellator {
             return Err(Error::OutputTooSmall { needed: bytes_needed(&tangent_bindings, 0), available: t.size() });
         }
         let points: usize = ready.chunks[chunks.clone()].iter().map(|c| c.chunk.out.len()).sum();
-        let size = (points * ready.topology.dims.count() * 4) as u64;
+        let size = (points * ready.topology.curves.dims.count() * 4) as u64;
         let params_stride = uniform_stride(&limits, size_of::<OutputParams>());
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cardinal-tess output params"),
@@ -745,7 +745,7 @@ impl Tessellator {
                 let entries =
                     [(buffer, b.bind, size), (&params, params_offset, size_of::<OutputParams>() as u64), tangent_entry];
                 // Whole-vector blocks need 2D (4D) points to start on 2 (4) floats.
-                let starts_on = |float_offset: u32| match ready.topology.dims {
+                let starts_on = |float_offset: u32| match ready.topology.curves.dims {
                     Dims::D2 => float_offset % 2 == 0,
                     Dims::D3 => true,
                     Dims::D4 => float_offset % 4 == 0,
@@ -761,7 +761,7 @@ impl Tessellator {
             buffer: buffer.clone(),
             offset,
             size,
-            point_bytes: ready.topology.dims.count() * 4,
+            point_bytes: ready.topology.curves.dims.count() * 4,
             tangents: tangents.cloned(),
             chunks,
             groups,
@@ -804,10 +804,10 @@ impl Tessellator {
     /// The dispatches of the chunks `output` holds, then the indirect arguments' pass.
     fn record_ready(&self, pass: &mut wgpu::ComputePass<'_>, ready: &Ready, output: &GpuOutput) {
         if let (Some(gpu), Some(out), Some(pipelines)) = (&ready.adaptive, &output.adaptive, self.adaptive.get()) {
-            adaptive::record(pass, pipelines, self.spacing.get(), gpu, out, ready.topology.dims, false);
+            adaptive::record(pass, pipelines, self.spacing.get(), gpu, out, ready.topology.curves.dims, false);
             return;
         }
-        let (dims, samples, variable) = (ready.topology.dims, ready.topology.samples, ready.topology.variable());
+        let (dims, samples, variable) = (ready.topology.curves.dims, ready.topology.samples, ready.topology.variable());
         let mut pipeline = None;
         for (chunk, (output_group, stores, whole_allowed)) in
             ready.chunks[output.chunks.clone()].iter().zip(&output.groups)
@@ -871,8 +871,7 @@ fn write_chunk_points(
     options: Option<&TessellateOptions>,
 ) {
     let topology = &ready.topology;
-    let d = topology.dims.count();
-    let curves = (topology.offsets.as_slice(), topology.ends.as_slice(), topology.window_starts.as_slice());
+    let d = topology.curves.dims.count();
     for c in &ready.chunks {
         if let Some(options) = options {
             // Every slot's parameters in one write per chunk (each write_buffer allocates in wgpu).
@@ -891,7 +890,7 @@ fn write_chunk_points(
         if windows.len() < len {
             windows.resize(len, 0.0);
         }
-        layout::fill_windows(coords, d, curves, c.chunk.points.clone(), &mut windows[..len]);
+        topology.curves.fill_windows(coords, c.chunk.points.clone(), &mut windows[..len]);
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
     }
     if let (Some(adaptive), Some(options)) = (&ready.adaptive, options) {
@@ -905,28 +904,9 @@ fn write_chunk_points(
         if windows.len() < len {
             windows.resize(len, 0.0);
         }
-        layout::fill_windows(coords, d, curves, c.points.clone(), &mut windows[..len]);
+        topology.curves.fill_windows(coords, c.points.clone(), &mut windows[..len]);
         queue.write_buffer(buffers.points.get(), c.point_bytes.start, bytemuck::cast_slice(&windows[..len]));
     }
-}
-
-/// Copies the first `bytes` of `buffer` (COPY_SRC) out and waits for them.
-fn read_buffer(device: &wgpu::Device, queue: &wgpu::Queue, buffer: &wgpu::Buffer, bytes: u64) -> Result<Vec<u8>> {
-    let size = bytes.next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT).max(4);
-    let staging = device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("cardinal-tess readback"),
-        size,
-        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-        mapped_at_creation: false,
-    });
-    let mut encoder = device.create_command_encoder(&Default::default());
-    encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size.min(buffer.size()));
-    queue.submit([encoder.finish()]);
-    let slice = staging.slice(..);
-    crate::gpu::device::readback::map_and_wait(device, &slice)?;
-    let data = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?[..bytes as usize].to_vec();
-    staging.unmap();
-    Ok(data)
 }
 
 /// The records of `segments` as the kernel reads them: the layout's own, except that in tolerance

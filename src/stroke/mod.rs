@@ -78,12 +78,6 @@ macro_rules! named {
                 }
             }
         }
-        impl $ty {
-            /// The name used on the command line.
-            pub const fn name(self) -> &'static str {
-                match self { $(<$ty>::$variant => $name,)* }
-            }
-        }
     };
 }
 named!(LineJoin, "join", [Miter = "miter", Bevel = "bevel", Round = "round"]);

@@ -2,7 +2,7 @@
 //!
 //! [`TubeOptions`] says how thick and how fine; [`tessellate`] samples every curve of a batch
 //! (positions and tangents from [`crate::cpu::tessellate`]), runs rotation-minimizing frames
-//! along it ([`frames`]) and puts a ring of N vertices at distance R around each sample
+//! along it (double reflection) and puts a ring of N vertices at distance R around each sample
 //! ([`TubeMesh`]: positions, unit normals, texture coordinates, `u32` triangles wound so their
 //! front faces look outward). [`Sweeper`] is the lower-level builder that sweeps one curve's
 //! samples (what `cardinal-tess mesh` uses on curves that arrive in pieces).
@@ -32,9 +32,9 @@
 //! R (1 - cos(pi / N)) <= tolerance (a ring's chords stray at most that far from the circle).
 //!
 //! The same mesh is made on the GPU by [`crate::gpu::Tessellator::prepare_tube`] into a
-//! [`crate::gpu::GpuTubeMesh`] (see `gpu::tube_mesh` for what runs where).
+//! [`crate::gpu::GpuTubeMesh`] (docs/ALGORITHMS.md says what runs where).
 
-pub mod frames;
+pub(crate) mod frames;
 mod mesh;
 
 pub use mesh::{Sample, Sweeper, TubeMesh, tessellate, tessellate_into};

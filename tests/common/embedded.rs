@@ -1,8 +1,8 @@
 //! Recording an adaptive (tolerance or spacing) batch through the embedding API and reading
 //! everything back: positions, tangents, status, draw arguments and line-strip indices.
 
-use cardinal_tess::gpu::preview::read_buffer;
 use cardinal_tess::gpu::{AdaptiveStatus, GpuContext, GpuOutput, PRIMITIVE_RESTART, PreparedBatch, Tessellator};
+use cardinal_tess::internals::read_mapped;
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, Tessellation};
 
 /// What an embedded record left: positions and tangents (the capacity's worth), the status,
@@ -29,7 +29,7 @@ pub fn read_bytes(context: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Vec
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_buffer_to_buffer(buffer, 0, &readback, 0, size);
     context.queue().submit([encoder.finish()]);
-    read_buffer(device, &readback).unwrap()[..size as usize].to_vec()
+    read_mapped(device, &readback).unwrap()[..size as usize].to_vec()
 }
 
 /// Records `prepared` into `output`, submits, and reads everything back.

@@ -2,7 +2,7 @@
 //! measured in f64 by adaptive Simpson on the segment cubic built here (not the library's
 //! quadrature).
 
-use cardinal_tess::cpu::{self, Window};
+use cardinal_tess::internals::Window;
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation};
 
 /// A deterministic generator (64-bit LCG), values in [0, 1).
@@ -71,7 +71,7 @@ pub fn cubic(w: &[Vec<f64>], k: f64, alpha: f64) -> [Vec<f64>; 4] {
     }
     fn of<const D: usize>(w: &[Vec<f64>], k: f64, alpha: f64) -> [Vec<f64>; 2] {
         let win: Window<f64, D> = std::array::from_fn(|r| std::array::from_fn(|c| w[r][c]));
-        cpu::nonuniform_tangents(&win, k, alpha).map(|t| t.to_vec())
+        cardinal_tess::internals::nonuniform_tangents(&win, k, alpha).map(|t| t.to_vec())
     }
     let t = match d {
         2 => of::<2>(w, k, alpha),

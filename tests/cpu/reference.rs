@@ -1,8 +1,9 @@
 //! The CPU reference and the f32 path: interpolation, continuity, layout, validation.
 
 use crate::common::{golden_batch, sample_batch};
-use cardinal_tess::cpu::{self, cardinal_basis, weighted};
+use cardinal_tess::cpu;
 use cardinal_tess::internals::layout::{Layout, windows};
+use cardinal_tess::internals::{cardinal_basis, weighted};
 use cardinal_tess::internals::{plan_chunks, scalar_tessellate};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions};
 

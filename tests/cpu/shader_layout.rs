@@ -1,6 +1,6 @@
 //! Shader validation and Rust/WGSL struct layout through naga, with no GPU.
 
-use cardinal_tess::gpu::preview::PREVIEW_SOURCE;
+use cardinal_tess::internals::PREVIEW_SOURCE;
 use cardinal_tess::internals::gpu_types::{
     AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, RECORD_CLOSED, RECORD_CURVE_LAST,
     RECORD_END_POINT, SCAN_TILE, SEGMENT_BLOCK, ScanParams,
@@ -228,7 +228,7 @@ fn shared_constants() -> Vec<(&'static str, u64)> {
         ("RECORD_CLOSED", RECORD_CLOSED.into()),
         ("MAX_SAMPLES", cardinal_tess::spline::TessellateOptions::MAX_SAMPLES.into()),
         ("SPACING_WORDS", SPACING_WORDS),
-        ("MAX_SPACING_POINTS", cardinal_tess::cpu::spacing::MAX_SPACING_POINTS.into()),
+        ("MAX_SPACING_POINTS", cardinal_tess::internals::spacing::MAX_SPACING_POINTS.into()),
         ("SCAN_TILE", SCAN_TILE.into()),
         ("SEGMENT_CLOSED", SEGMENT_CLOSED.into()),
         ("CURVE_CLOSED", CURVE_CLOSED.into()),
@@ -306,8 +306,8 @@ fn shared_constants_are_defined_by_one_module() {
 
 #[test]
 fn stroke_shaders_validate_and_their_structs_match_rust() {
-    use cardinal_tess::gpu::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
     use cardinal_tess::internals::gpu_types::{ControlParams, StrokeParams, StrokeSegment};
+    use cardinal_tess::internals::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
     use std::mem::offset_of;
     assert_eq!(validate(STROKE_SOURCE), ["count_stroke", "write_stroke", "finish_stroke"]);
     assert_eq!(validate(STROKE_CONTROLS_SOURCE), ["stroke_controls"]);
@@ -357,7 +357,7 @@ fn stroke_shaders_validate_and_their_structs_match_rust() {
 
 #[test]
 fn tube_shader_validates_and_its_params_match_rust() {
-    use cardinal_tess::gpu::TUBE_SOURCE;
+    use cardinal_tess::internals::TUBE_SOURCE;
     use cardinal_tess::internals::TubeParams;
     let entries = [
         "clear_status",

@@ -2,9 +2,10 @@
 //! output; several batches in one encoder; bad use as typed errors.
 
 use crate::common::{assert_control_points_exact, gpu, sample_batch};
-use cardinal_tess::gpu::preview::{LineRenderer, read_buffer, render_frame};
+use cardinal_tess::gpu::LineRenderer;
 use cardinal_tess::gpu::{DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET};
 use cardinal_tess::gpu::{GpuContext, GpuOutput, PreparedBatch, Tessellator};
+use cardinal_tess::internals::{read_mapped, render_frame};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 
 /// A buffer for a test.
@@ -18,7 +19,7 @@ fn read_bytes(device: &wgpu::Device, queue: &wgpu::Queue, source: &wgpu::Buffer,
     let mut encoder = device.create_command_encoder(&Default::default());
     encoder.copy_buffer_to_buffer(source, offset, &readback, 0, size);
     queue.submit([encoder.finish()]);
-    read_buffer(device, &readback).unwrap()[..size as usize].to_vec()
+    read_mapped(device, &readback).unwrap()[..size as usize].to_vec()
 }
 
 /// Copies `output`'s points out.

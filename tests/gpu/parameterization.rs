@@ -3,7 +3,8 @@
 
 use crate::common::{extent, gpu, sample_batch};
 use cardinal_tess::bezier::to_bezier;
-use cardinal_tess::cpu::{self, hermite_basis, nonuniform_tangents, weighted};
+use cardinal_tess::cpu;
+use cardinal_tess::internals::{hermite_basis, nonuniform_tangents, weighted};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, Parameterization, TessellateOptions, Tessellation};
 use proptest::prelude::*;
 
@@ -165,7 +166,8 @@ fn at_alpha_zero_the_hermite_form_is_the_cardinal_basis() {
         for j in 0..=16 {
             let u = f64::from(j) / 16.0;
             let hermite = weighted([w[1][0], t1[0], w[2][0], t2[0]], hermite_basis(u));
-            let cardinal = weighted([w[0][0], w[1][0], w[2][0], w[3][0]], cpu::cardinal_basis(u, k));
+            let cardinal =
+                weighted([w[0][0], w[1][0], w[2][0], w[3][0]], cardinal_tess::internals::cardinal_basis(u, k));
             assert!((hermite - cardinal).abs() < 1e-12, "k {k} u {u}");
         }
     }

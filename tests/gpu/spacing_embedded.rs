@@ -259,6 +259,7 @@ fn a_curve_past_the_point_cap_is_written_empty_and_reported() {
     let expected = headless.tessellate(&without, &options).unwrap();
     let got = embedded(&tessellator, &context, &scaled, &options, expected.len() + 10);
     assert_eq!(got.status.clamped_segments, 1, "one curve refused");
+    assert!(!got.status.is_complete(), "a refused curve is not drawn");
     assert_eq!(got.status.needed_points as usize, expected.len(), "and none of its points");
     assert_eq!(bits(&got.positions[..expected.positions().len()]), bits(expected.positions()));
     assert_eq!(got.status.drawn_curves, 3);

@@ -8,7 +8,7 @@
 use std::sync::OnceLock;
 
 use cardinal_tess::bezier::to_bezier;
-use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker, PreparedStroke, StrokeStatus, Tessellator};
+use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker, MeshStatus, PreparedStroke, Tessellator};
 use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
 use cardinal_tess::{CurveBatch, Ends, Error, TessellateOptions};
 
@@ -77,7 +77,7 @@ fn record_and_read(
     queue: &wgpu::Queue,
     prepared: &PreparedStroke,
     output: &GpuStrokeMesh,
-) -> (StrokeMesh, StrokeStatus) {
+) -> (StrokeMesh, MeshStatus) {
     let mut encoder = device.create_command_encoder(&Default::default());
     prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
@@ -90,7 +90,7 @@ fn gpu_mesh(
     options: &TessellateOptions,
     stroke: &StrokeOptions,
     capacity: Option<(u32, u32)>,
-) -> (StrokeMesh, StrokeStatus) {
+) -> (StrokeMesh, MeshStatus) {
     let gpu = crate::common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let cpu = stroke::tessellate(batch, options, stroke).unwrap();
@@ -139,6 +139,7 @@ fn assert_cpu_mesh(
     assert_eq!(status.vertices_needed as usize, cpu.vertices.len(), "{what}");
     assert_eq!(status.indices_needed as usize, cpu.indices.len(), "{what}");
     assert_eq!(status.curves_drawn as usize, batch.len(), "{what}");
+    assert!(status.is_complete() && status.first_degenerate.is_none(), "{what}: {status:?}");
 }
 
 /// An output that holds the CPU mesh of every shape and stroke of `batch`.
@@ -328,6 +329,7 @@ fn a_small_output_holds_whole_curves_and_reports_the_need() {
     assert_eq!(status.vertices_needed as usize, cpu.vertices.len());
     assert_eq!(status.indices_needed as usize, cpu.indices.len());
     assert!(status.curves_drawn > 0 && (status.curves_drawn as usize) < batch.len(), "{status:?}");
+    assert!(!status.is_complete());
     // The drawn part is the CPU mesh of the first curves_drawn curves, whole.
     let drawn = cpu.vertices.iter().take_while(|v| v.curve < status.curves_drawn).count();
     assert_eq!(status.vertices_drawn as usize, drawn);
@@ -349,7 +351,7 @@ fn a_small_output_holds_whole_curves_and_reports_the_need() {
 fn an_empty_batch_draws_nothing() {
     let batch = CurveBatch::new(cardinal_tess::Dims::D2);
     let (gpu, status) = gpu_mesh(&batch, &TessellateOptions::DEFAULT, &strokes()[0], Some((16, 16)));
-    assert_eq!((gpu.vertices.len(), status), (0, StrokeStatus::default()));
+    assert_eq!((gpu.vertices.len(), status), (0, MeshStatus::default()));
 }
 
 const SIZE: u32 = 256;

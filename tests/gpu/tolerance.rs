@@ -9,8 +9,8 @@
 
 use crate::common::embedded::{embedded, expected_indices, read_bytes, record_and_read};
 use crate::common::{gpu, sample_batch};
-use cardinal_tess::gpu::preview::read_buffer;
 use cardinal_tess::gpu::{AdaptiveStatus, GpuTessellator, Tessellator};
+use cardinal_tess::internals::read_mapped;
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 
 /// Chunk caps: none, and a few hundred bytes (many chunks, some of one segment).
@@ -148,7 +148,7 @@ fn embedded_tolerance_mode_counts_scans_and_draws_on_the_gpu_as_the_cpu_f32_path
                         clamped_segments: 0,
                     };
                     assert_eq!(got.status, status, "{what}: status");
-                    assert!(got.status.fits(expected.len()));
+                    assert!(got.status.fits(expected.len()) && got.status.is_complete(), "{what}");
                     let indices = expected_indices(&expected, &batch, batch.len());
                     assert_eq!(got.args, [indices.len() as u32, 1, 0, 0, 0, n, 1, 0, 0], "{what}: draw arguments");
                     assert_eq!(got.indices, indices, "{what}: indices");
@@ -183,7 +183,7 @@ fn update_points_moves_an_adaptive_batch_and_each_record_recounts() {
     assert!(after.len() > before.len());
     let got = record_and_read(&tessellator, &context, &prepared, &output);
     assert_eq!(got.status.needed_points as usize, after.len(), "the status tells the new need");
-    assert!(!got.status.fits(output.capacity()));
+    assert!(!got.status.fits(output.capacity()) && !got.status.is_complete());
     // Grown to the need: the whole picture.
     let grown = tessellator.create_output_with_capacity(device, queue, &prepared, after.len()).unwrap();
     let got = record_and_read(&tessellator, &context, &prepared, &grown);
@@ -361,7 +361,7 @@ fn tolerance_mode_into_a_tight_buffer_at_an_offset() {
         let mut encoder = device.create_command_encoder(&Default::default());
         encoder.copy_buffer_to_buffer(&buffer, 0, &readback, 0, size);
         queue.submit([encoder.finish()]);
-        let floats: Vec<f32> = bytemuck::pod_collect_to_vec(&read_buffer(device, &readback).unwrap());
+        let floats: Vec<f32> = bytemuck::pod_collect_to_vec(&read_mapped(device, &readback).unwrap());
         assert_eq!(floats[0], 0.0, "{dims}D: nothing before the offset");
         assert_eq!(first_difference(&floats[1..], expected.positions()), None, "{dims}D");
     }

@@ -2,7 +2,8 @@
 //! in f64 independently of the library, the counts are the least that guarantee it (within one),
 //! rows carry each segment's own u, endpoints are exact, and bad tolerances are refused.
 
-use cardinal_tess::cpu::{self, Window};
+use cardinal_tess::cpu;
+use cardinal_tess::internals::{Window, tolerance_samples, tolerance_scale};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation};
 
 /// A deterministic generator (64-bit LCG), values in [0, 1).
@@ -78,7 +79,7 @@ fn coefficients(w: &[Vec<f64>], k: f64, alpha: f64) -> [Vec<f64>; 4] {
 fn tangents(w: &[Vec<f64>], k: f64, alpha: f64) -> [Vec<f64>; 2] {
     fn of<const D: usize>(w: &[Vec<f64>], k: f64, alpha: f64) -> [Vec<f64>; 2] {
         let win: Window<f64, D> = std::array::from_fn(|r| std::array::from_fn(|c| w[r][c]));
-        cpu::nonuniform_tangents(&win, k, alpha).map(|t| t.to_vec())
+        cardinal_tess::internals::nonuniform_tangents(&win, k, alpha).map(|t| t.to_vec())
     }
     match w[0].len() {
         2 => of::<2>(w, k, alpha),
@@ -211,9 +212,9 @@ fn f32_counts_are_never_below_f64_counts() {
         let scale = 10f64.powf(rng.next() * 12.0 - 6.0);
         let w: Window<f32, 3> = std::array::from_fn(|_| std::array::from_fn(|_| ((rng.next() - 0.5) * scale) as f32));
         let t = (10f64.powf(rng.next() * 8.0 - 6.0) * scale) as f32;
-        let (n32, _) = cpu::tolerance_samples(&w, k, alpha, cpu::tolerance_scale(t));
+        let (n32, _) = tolerance_samples(&w, k, alpha, tolerance_scale(t));
         let w64: Window<f64, 3> = w.map(|p| p.map(f64::from));
-        let (n64, _) = cpu::tolerance_samples(&w64, f64::from(k), f64::from(alpha), 1.0 / (8.0 * f64::from(t)));
+        let (n64, _) = tolerance_samples(&w64, f64::from(k), f64::from(alpha), 1.0 / (8.0 * f64::from(t)));
         assert!(n32 >= n64, "{w:?} k {k} alpha {alpha} T {t}: f32 {n32} < f64 {n64}");
         total += 1;
         differ += usize::from(n32 != n64);

@@ -6,7 +6,7 @@
 use std::sync::OnceLock;
 
 use crate::common::tube::{angle, check_watertight, closed_loop, dot, f64s, helix, len, rings, straight_then_s, sub};
-use cardinal_tess::gpu::{GpuTubeMesh, PreparedTube, Tessellator, TubeStatus};
+use cardinal_tess::gpu::{GpuTubeMesh, MeshStatus, PreparedTube, Tessellator};
 use cardinal_tess::tube::{self, Along, TubeCap, TubeMesh, TubeOptions};
 use cardinal_tess::{CurveBatch, Ends, Error, TessellateOptions};
 
@@ -22,7 +22,7 @@ fn gpu_mesh(
     options: &TessellateOptions,
     tube: &TubeOptions,
     capacity: Option<(u32, u32)>,
-) -> (TubeMesh, TubeStatus) {
+) -> (TubeMesh, MeshStatus) {
     let gpu = crate::common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let cpu = tube::tessellate(batch, options, tube).unwrap_or_default();
@@ -30,7 +30,7 @@ fn gpu_mesh(
     let output = GpuTubeMesh::new(device, v, i).unwrap();
     let prepared = tessellator(device).prepare_tube(device, queue, batch, options, tube, &output).unwrap();
     let mut encoder = device.create_command_encoder(&Default::default());
-    prepared.record(&mut encoder);
+    prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
     output.read(device, queue).unwrap()
 }
@@ -327,7 +327,7 @@ fn an_undersized_output_draws_the_whole_curves_that_fit_and_writes_nothing_past_
         assert_eq!((blank.first_degenerate, blank.curves_drawn), (None, 0));
         let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &tube, &output).unwrap();
         let mut encoder = device.create_command_encoder(&Default::default());
-        prepared.record(&mut encoder);
+        prepared.record(&mut encoder).unwrap();
         queue.submit([encoder.finish()]);
         let (mesh, status) = output.read(device, queue).unwrap();
         assert_eq!(status.curves_drawn, drawn);
@@ -430,7 +430,7 @@ fn moved_points_give_the_cpus_mesh_of_the_moved_batch() {
         prepared.update_points(queue, &coords).unwrap();
         batch.set_coords(&coords).unwrap();
         let mut encoder = device.create_command_encoder(&Default::default());
-        prepared.record(&mut encoder);
+        prepared.record(&mut encoder).unwrap();
         queue.submit([encoder.finish()]);
         let (mesh, _) = output.read(device, queue).unwrap();
         let moved = tube::tessellate(&batch, &options, &tube).unwrap();
@@ -446,9 +446,9 @@ fn record_and_read(
     (device, queue): (&wgpu::Device, &wgpu::Queue),
     prepared: &PreparedTube,
     output: &GpuTubeMesh,
-) -> (TubeMesh, TubeStatus) {
+) -> (TubeMesh, MeshStatus) {
     let mut encoder = device.create_command_encoder(&Default::default());
-    prepared.record(&mut encoder);
+    prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
     output.read(device, queue).unwrap()
 }
@@ -599,5 +599,5 @@ fn an_empty_batch_draws_nothing() {
     let (mesh, status) =
         gpu_mesh(&CurveBatch::new(cardinal_tess::Dims::D3), &TessellateOptions::DEFAULT, &TubeOptions::DEFAULT, None);
     assert!(mesh.is_empty() && mesh.indices.is_empty());
-    assert_eq!(status, TubeStatus::default());
+    assert_eq!(status, MeshStatus::default());
 }

@@ -58,18 +58,13 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
             gpu_record_s = Some(median(|| {
                 let start = Instant::now();
                 let mut encoder = device.create_command_encoder(&Default::default());
-                prepared.record(&mut encoder);
+                prepared.record(&mut encoder).map_err(err)?;
                 queue.submit([encoder.finish()]);
                 device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| e.to_string())?;
                 Ok(start.elapsed())
             })?);
             let timer = KernelTimer::new(device);
-            gpu_kernel_s = Some(median(|| {
-                timer.measure(context, |pass| {
-                    prepared.record_in_pass(pass);
-                    Ok(())
-                })
-            })?);
+            gpu_kernel_s = Some(median(|| timer.measure(context, |pass| prepared.record_in_pass(pass).map_err(err)))?);
             // The mesh it made is the CPU's size, all drawn (the timed work is the real one).
             let status = output.read_status(device, queue).map_err(err)?;
             if status.vertices_drawn as usize != vertices || status.indices_drawn as usize != indices {

@@ -1,4 +1,5 @@
-//! Mapping a buffer for reading and waiting for it, with failures as errors.
+//! Reading GPU buffers back, blocking, with failures as errors: the one place every readback
+//! (headless results, statuses, meshes, images) goes through.
 
 use crate::error::{Error, Result};
 
@@ -16,8 +17,18 @@ pub fn map_and_wait(device: &wgpu::Device, slice: &wgpu::BufferSlice<'_>) -> Res
     }
 }
 
-/// The first `bytes` of `buffer` as `T`s: copied to a staging buffer, submitted and mapped
-/// (blocking: for tests and tools, not frames).
+/// Maps a MAP_READ buffer, waits, and copies its bytes out.
+pub fn read_mapped(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+    let slice = buffer.slice(..);
+    map_and_wait(device, &slice)?;
+    let bytes = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?.to_vec();
+    buffer.unmap();
+    Ok(bytes)
+}
+
+/// The first `bytes` of `buffer` (COPY_SRC) as `T`s: copied to a staging buffer (the copy
+/// rounded up to wgpu's copy alignment, within the buffer), submitted and mapped (blocking: for
+/// statuses, tests and tools, not frames).
 pub fn read_prefix<T: bytemuck::Pod>(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
@@ -28,22 +39,23 @@ pub fn read_prefix<T: bytemuck::Pod>(
     if bytes == 0 {
         return Ok(Vec::new());
     }
+    let size = bytes.next_multiple_of(wgpu::COPY_BUFFER_ALIGNMENT);
     let staging = scoped(device, Probe::Always, || {
         let staging = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("cardinal-tess mesh readback"),
-            size: bytes,
+            label: Some("cardinal-tess readback"),
+            size,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         let mut encoder = device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, bytes);
+        encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size.min(buffer.size()));
         queue.submit([encoder.finish()]);
         Ok(staging)
     })?;
     let slice = staging.slice(..);
     map_and_wait(device, &slice)?;
     let data = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?;
-    let values = bytemuck::cast_slice(&data).to_vec();
+    let values = bytemuck::cast_slice(&data[..bytes as usize]).to_vec();
     drop(data);
     staging.unmap();
     Ok(values)

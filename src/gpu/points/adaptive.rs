@@ -29,14 +29,11 @@ use crate::gpu::points::pipeline::bind_group;
 use crate::gpu::points::prepared::BatchBuffers;
 use crate::gpu::points::spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingPipelines};
 use crate::gpu_types::{
-    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, RECORD_CLOSED,
-    RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams, WORKGROUP_SIZE,
+    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, MAX_SCAN_TILES,
+    RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams, WORKGROUP_SIZE,
 };
 use crate::layout::window_len;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
-
-/// Workgroups of one scan dispatch at most (the x limit).
-const MAX_SCAN_TILES: u32 = 65535;
 
 /// The GPU side of an adaptive batch, made when its topology is uploaded.
 #[derive(Debug)]

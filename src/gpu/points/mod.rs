@@ -11,5 +11,5 @@ pub(crate) mod headless_spacing_plan;
 pub(crate) mod output;
 pub(crate) mod pipeline;
 pub(crate) mod prepared;
-pub mod preview;
+pub(crate) mod preview;
 pub(crate) mod spacing;

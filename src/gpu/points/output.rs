@@ -124,7 +124,7 @@ pub(crate) fn chunk_bindings(
     storage_align: u64,
 ) -> Vec<ChunkBinding> {
     let Some(ready) = prepared.ready() else { return Vec::new() };
-    let point_bytes = (ready.topology.dims.count() * 4) as u64;
+    let point_bytes = (ready.topology.curves.dims.count() * 4) as u64;
     let first_out = ready.chunks.get(chunks.start).map_or(0, |c| c.chunk.out.start);
     ready.chunks[chunks]
         .iter()

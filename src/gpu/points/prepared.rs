@@ -4,6 +4,7 @@
 use std::ops::Range;
 
 use crate::gpu::device::chunks::Chunk;
+use crate::gpu::device::curves::Curves;
 use crate::gpu::device::grow_buffer::GrowBuffer;
 use crate::gpu_types::DRAW_ARGS_BUFFER_SIZE;
 use crate::layout::Layout;
@@ -15,14 +16,10 @@ pub const PRIMITIVE_RESTART: u32 = u32::MAX;
 /// What decides segment records, chunks and indices; positions and tension do not.
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Topology {
-    pub dims: Dims,
+    pub curves: Curves,
     pub samples: u32,
     /// Outputs hold a tangents buffer or not.
     pub tangents: bool,
-    pub offsets: Vec<usize>,
-    pub ends: Vec<Ends>,
-    /// Derived: each curve's first window point (see `layout::window_starts`).
-    pub window_starts: Vec<usize>,
     /// Tolerance mode's n_i per segment when counted on the host (they depend on the points,
     /// so only a layout tells).
     pub segment_samples: Option<Vec<u32>>,
@@ -64,13 +61,9 @@ impl Topology {
             }
     }
 
-    /// The same dimension, S, tangents and curves.
+    /// The same curves, S and tangents.
     fn same_shape(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
-        self.dims == batch.dims()
-            && self.samples == options.samples
-            && self.tangents == options.tangents
-            && self.offsets == batch.offsets()
-            && self.ends == batch.ends()
+        self.samples == options.samples && self.tangents == options.tangents && self.curves.matches(batch)
     }
 
     /// Whether chunks run tolerance mode's variable kernel.
@@ -80,7 +73,7 @@ impl Topology {
 
     pub fn of(batch: &CurveBatch, options: &TessellateOptions, layout: Option<&Layout>) -> Self {
         Topology {
-            dims: batch.dims(),
+            curves: Curves::of(batch),
             // Host-counted tolerance mode: the largest n_i, which sizes the variable kernel's
             // blocks (its `matches_layout` ignores the options' S).
             samples: match layout {
@@ -88,9 +81,6 @@ impl Topology {
                 _ => options.samples,
             },
             tangents: options.tangents,
-            offsets: batch.offsets().to_vec(),
-            ends: batch.ends().to_vec(),
-            window_starts: crate::layout::window_starts(batch.offsets(), batch.ends()),
             segment_samples: layout.and_then(|l| l.segment_samples()).map(<[u32]>::to_vec),
             adaptive: layout.is_none(),
             spacing: layout.is_none() && options.spacing.is_some(),
@@ -209,7 +199,7 @@ impl PreparedBatch {
 
     /// Components per point (2 while a failed update leaves the batch unprepared).
     pub fn dims(&self) -> Dims {
-        self.ready().map_or(Dims::D2, |r| r.topology.dims)
+        self.ready().map_or(Dims::D2, |r| r.topology.curves.dims)
     }
     /// The options it was prepared with.
     pub fn options(&self) -> TessellateOptions {

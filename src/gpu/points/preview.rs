@@ -3,7 +3,7 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::device::errors::{Probe, scoped};
-use crate::gpu::device::readback::map_and_wait;
+use crate::gpu::device::readback::read_mapped;
 use crate::gpu::points::pipeline::{pipeline_layout, wgsl_module};
 use crate::gpu::points::prepared::PreparedBatch;
 use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
@@ -198,19 +198,10 @@ pub fn render_frame(
         queue.submit([encoder.finish()]);
         Ok(())
     })?;
-    let bytes = read_buffer(device, &readback)?;
+    let bytes = read_mapped(device, &readback)?;
     let mut rgba = Vec::with_capacity((width * height * 4) as usize);
     for row in bytes.chunks_exact(bytes_per_row as usize) {
         rgba.extend_from_slice(&row[..(width * 4) as usize]);
     }
     Ok(Image { width, height, rgba })
-}
-
-/// Maps a MAP_READ buffer, waits, and copies its bytes out.
-pub fn read_buffer(device: &wgpu::Device, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
-    let slice = buffer.slice(..);
-    map_and_wait(device, &slice)?;
-    let bytes = slice.get_mapped_range().map_err(|e| Error::Readback(e.to_string()))?.to_vec();
-    buffer.unmap();
-    Ok(bytes)
 }

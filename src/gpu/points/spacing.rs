@@ -12,7 +12,7 @@
 //!    the sums carried between them): lavapipe ends an invocation after 65535 loop iterations.
 //!    So a record has twice as many of these dispatches as its longest curve has blocks, and a
 //!    long curve's sums are one invocation's sequential work. A curve past
-//!    [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS) (or whose length
+//!    [`MAX_SPACING_POINTS`](crate::cpu::MAX_SPACING_POINTS) (or whose length
 //!    overflowed), which the CPU refuses with `Error::TooManySpacingPoints`, gets no points and
 //!    is counted in the status's `clamped_segments`.
 //!

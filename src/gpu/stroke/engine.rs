@@ -7,42 +7,25 @@
 //! groups too).
 
 use crate::error::{Error, Result};
+use crate::gpu::device::curves::Curves;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::stroke::mesh::{GpuStroker, NEVER_PREPARED, PreparedStroke, segment_topology};
 use crate::gpu::stroke::output::GpuStrokeMesh;
 use crate::gpu::tessellator::Tessellator;
-use crate::layout;
-use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions, check_moved};
+use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::stroke::StrokeOptions;
 
 /// The curves a stroke was prepared for, which moving points keeps.
 #[derive(Debug)]
 pub(crate) struct ControlTopology {
-    offsets: Vec<usize>,
-    ends: Vec<Ends>,
-    /// Each curve's first window point, and the total.
-    window_starts: Vec<usize>,
+    curves: Curves,
     /// The window points, rebuilt by each move (kept to reuse the allocation).
     windows: Vec<f32>,
 }
 
 impl ControlTopology {
     fn of(batch: &CurveBatch) -> Self {
-        ControlTopology {
-            offsets: batch.offsets().to_vec(),
-            ends: batch.ends().to_vec(),
-            window_starts: layout::window_starts(batch.offsets(), batch.ends()),
-            windows: Vec::new(),
-        }
-    }
-
-    /// The same curves: as many, each as long, with the same ends (compared in place).
-    fn matches(&self, batch: &CurveBatch) -> bool {
-        self.offsets == batch.offsets() && self.ends == batch.ends()
-    }
-
-    fn window_points(&self) -> usize {
-        self.window_starts.last().copied().unwrap_or(0)
+        ControlTopology { curves: Curves::of(batch), windows: Vec::new() }
     }
 }
 
@@ -142,7 +125,7 @@ impl Tessellator {
         options.validate()?;
         stroke.validate()?;
         let stroker = self.stroker(device)?;
-        let same = prepared.is_ready() && prepared.controls.as_ref().is_some_and(|t| t.matches(batch));
+        let same = prepared.is_ready() && prepared.controls.as_ref().is_some_and(|t| t.curves.matches(batch));
         if same {
             stroker.bind_output(device, prepared, output)?;
         } else {
@@ -157,7 +140,7 @@ impl Tessellator {
             let segments = segment_topology(&segment_offsets, closed, |_| [0.0; 8]);
             let topology = ControlTopology::of(batch);
             prepared.controls = None;
-            stroker.rebuild(device, queue, prepared, &segments, Some(topology.window_points()), output)?;
+            stroker.rebuild(device, queue, prepared, &segments, Some(topology.curves.window_points()), output)?;
             prepared.controls = Some(topology);
         }
         scoped(device, Probe::OnError, || {
@@ -187,8 +170,7 @@ impl PreparedStroke {
         let Some(topology) = self.controls.as_ref() else {
             return Err(if self.is_ready() { Error::StrokeFromBeziers } else { NEVER_PREPARED });
         };
-        let held = topology.offsets.last().copied().unwrap_or(0) * 2;
-        check_moved(&topology.offsets, 2, held, coords)?;
+        topology.curves.check_moved(coords)?;
         self.write_points(queue, coords);
         Ok(())
     }
@@ -196,10 +178,10 @@ impl PreparedStroke {
     /// Builds the window points of `coords` and writes them (an engine stroke's).
     fn write_points(&mut self, queue: &wgpu::Queue, coords: &[f32]) {
         let (Some(t), Some(buffer)) = (self.controls.as_mut(), self.buffers.points.buffer()) else { return };
-        let len = t.window_points() * 2;
-        t.windows.resize(len, 0.0);
-        let curves = (t.offsets.as_slice(), t.ends.as_slice(), t.window_starts.as_slice());
-        layout::fill_windows(coords, 2, curves, 0..t.window_points(), &mut t.windows);
+        let points = t.curves.window_points();
+        t.windows.resize(points * 2, 0.0);
+        t.curves.fill_windows(coords, 0..points, &mut t.windows);
+        let len = t.windows.len();
         if len > 0 {
             queue.write_buffer(buffer, 0, bytemuck::cast_slice(&t.windows));
         }

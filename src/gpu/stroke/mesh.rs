@@ -45,12 +45,11 @@ use crate::gpu::points::pipeline::{
 use crate::gpu::stroke::engine::ControlTopology;
 use crate::gpu::stroke::output::GpuStrokeMesh;
 use crate::gpu::stroke::types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
-use crate::gpu_types::{SCAN_TILE, ScanParams};
+use crate::gpu_types::{MAX_SCAN_TILES, SCAN_TILE, ScanParams};
 pub use crate::shaders::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
 use crate::spline::{Dims, TessellateOptions};
 use crate::stroke::{LineCap, LineJoin, StrokeOptions, Stroker};
 
-const MAX_SCAN_TILES: u64 = 65535;
 /// Where the uniforms sit in the params buffer: 256 bytes apart, a multiple of every device's
 /// uniform offset alignment.
 const SCAN_PARAMS_AT: u64 = 256;
@@ -242,8 +241,12 @@ impl GpuStroker {
         let point_bytes = window_points.map(|w| (w.max(2) * 2 * 4) as u64);
         too_large("window points", point_bytes.unwrap_or(0))?;
         let tiles = n.div_ceil(u64::from(SCAN_TILE)).max(1);
-        if tiles > MAX_SCAN_TILES {
-            return Err(Error::StrokeTooLarge { what: "segments", bytes: n * 4, max: MAX_SCAN_TILES * 4096 });
+        if tiles > u64::from(MAX_SCAN_TILES) {
+            return Err(Error::StrokeTooLarge {
+                what: "segments",
+                bytes: n * 4,
+                max: u64::from(MAX_SCAN_TILES) * 4096,
+            });
         }
         // Two tables of n + 1 counts, the second at a storage offset boundary.
         let align = u64::from(limits.min_storage_buffer_offset_alignment) / 4;

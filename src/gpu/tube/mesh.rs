@@ -37,7 +37,7 @@
 //! counts and indices; positions, normals and texture coordinates within f32 noise (the CPU
 //! runs its frames in f64, one sample after another; the GPU in f32, per segment and turned).
 //! A curve whose samples all coincide or whose tangents all vanish, which the CPU refuses, is
-//! reported in [`TubeStatus::first_degenerate`](crate::gpu::TubeStatus::first_degenerate), and
+//! reported in [`MeshStatus::first_degenerate`](crate::gpu::MeshStatus::first_degenerate), and
 //! neither it nor the curves after it are drawn.
 //!
 //! Limits: equal arc-length spacing is not on the GPU ([`Error::NotOnGpu`]); at most
@@ -59,8 +59,10 @@ use crate::gpu::points::pipeline::{
     wgsl_module,
 };
 use crate::gpu::tessellator::Tessellator;
+
+const NEVER_PREPARED: Error = Error::OutputMismatch("the tube was never prepared, or its last rebuild failed");
 use crate::gpu::tube::output::GpuTubeMesh;
-use crate::layout::{Layout, window_starts};
+use crate::layout::Layout;
 pub use crate::shaders::TUBE_SOURCE;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::tube::{Along, TubeCap, TubeOptions};
@@ -234,10 +236,7 @@ struct Sizes {
 /// The curves prepared, which moving points keeps, and what re-laying them out needs.
 #[derive(Debug)]
 struct Curves {
-    offsets: Vec<usize>,
-    ends: Vec<Ends>,
-    window_starts: Vec<usize>,
-    dims: usize,
+    shape: crate::gpu::device::curves::Curves,
     tube: TubeOptions,
     radial: u32,
     /// The output's capacities the parameters hold.
@@ -345,10 +344,7 @@ impl Tessellator {
             bound: None,
             sizes: Sizes::default(),
             curves: Curves {
-                offsets: Vec::new(),
-                ends: Vec::new(),
-                window_starts: Vec::new(),
-                dims: 0,
+                shape: crate::gpu::device::curves::Curves::none(),
                 tube: *tube,
                 radial: 0,
                 capacity: (0, 0),
@@ -395,16 +391,13 @@ impl Tessellator {
         }
         let pipelines = self.tube_pipelines(device)?;
         let curves = &mut prepared.curves;
-        if curves.offsets != batch.offsets() || curves.ends != batch.ends() || curves.dims != batch.dims().count() {
-            curves.offsets = batch.offsets().to_vec();
-            curves.ends = batch.ends().to_vec();
-            curves.window_starts = window_starts(batch.offsets(), batch.ends());
-            curves.dims = batch.dims().count();
+        if !curves.shape.matches(batch) {
+            curves.shape = crate::gpu::device::curves::Curves::of(batch);
         }
         (curves.tube, curves.radial, curves.capacity) = (*tube, radial, capacity);
         curves.host_counts = match (layout.segment_samples(), curves.host_counts.take()) {
             (None, _) => None,
-            (Some(counts), Some(mut host)) if same_curves(&host.batch, batch) => {
+            (Some(counts), Some(mut host)) if curves.shape.matches(&host.batch) => {
                 host.batch.set_coords(batch.coords())?;
                 host.centre = centre;
                 host.counts.clear();
@@ -449,11 +442,6 @@ impl Tessellator {
         }
         Ok(self.tube.get().expect("set above"))
     }
-}
-
-/// The same curves: as many, each as long, with the same ends and dimension.
-fn same_curves(a: &CurveBatch, b: &CurveBatch) -> bool {
-    a.dims() == b.dims() && a.offsets() == b.offsets() && a.ends() == b.ends()
 }
 
 /// The two bind groups over `buffers` (whole: the shader bounds its reads by the parameters)
@@ -615,19 +603,21 @@ fn widen(p: &[f32]) -> [u32; 4] {
 
 impl PreparedTube {
     /// Records the tube passes into `encoder` (one compute pass); submitting is the caller's.
-    /// A tube left unprepared by a failed update records nothing.
-    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) {
+    /// A tube left unprepared by a failed update records nothing and returns
+    /// [`Error::OutputMismatch`].
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder) -> Result<()> {
         let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
             label: Some("cardinal-tess tube"),
             timestamp_writes: None,
         });
-        self.record_in_pass(&mut pass);
+        self.record_in_pass(&mut pass)
     }
 
     /// Records the tube's dispatches into a compute pass the caller has open; it leaves the
-    /// pass's pipeline and bind group 0 changed.
-    pub fn record_in_pass(&self, pass: &mut wgpu::ComputePass<'_>) {
-        let Some(Bound { main, status, .. }) = &self.bound else { return };
+    /// pass's pipeline and bind group 0 changed. [`Error::OutputMismatch`] when the tube was
+    /// never prepared or its last rebuild failed (as a stroke's).
+    pub fn record_in_pass(&self, pass: &mut wgpu::ComputePass<'_>) -> Result<()> {
+        let Some(Bound { main, status, .. }) = &self.bound else { return Err(NEVER_PREPARED) };
         let sizes = &self.sizes;
         let dispatch = |pass: &mut wgpu::ComputePass<'_>, which: Pass, [x, y, z]: [u32; 3]| {
             pass.set_pipeline(&self.pipelines[which as usize]);
@@ -661,6 +651,7 @@ impl PreparedTube {
             dispatch(pass, Pass::Rings, sizes.sample_groups);
             dispatch(pass, Pass::Ends, sizes.end_groups);
         }
+        Ok(())
     }
 
     /// Moves the control points (the same curves, sizes and dimension; `coords` as
@@ -676,8 +667,7 @@ impl PreparedTube {
             return Err(Error::OutputMismatch("the tube is unprepared: update it with Tessellator::update_tube"));
         }
         let c = &mut self.curves;
-        let held = c.offsets.last().copied().unwrap_or(0) * c.dims;
-        crate::spline::check_moved(&c.offsets, c.dims, held, coords)?;
+        c.shape.check_moved(coords)?;
         if let Some(host) = c.host_counts.as_deref_mut() {
             host.batch.set_coords(coords)?;
             let t = host.centre.tolerance.expect("tolerance mode");
@@ -698,11 +688,11 @@ impl PreparedTube {
                 return Ok(());
             }
         }
-        let points = c.window_starts.last().copied().unwrap_or(0);
-        c.windows.resize(points * c.dims, 0.0);
-        crate::layout::fill_windows(coords, c.dims, (&c.offsets, &c.ends, &c.window_starts), 0..points, &mut c.windows);
+        let (points, d) = (c.shape.window_points(), c.shape.dims.count());
+        c.windows.resize(points * d, 0.0);
+        c.shape.fill_windows(coords, 0..points, &mut c.windows);
         c.widened.clear();
-        c.widened.extend(c.windows.chunks_exact(c.dims).map(widen));
+        c.widened.extend(c.windows.chunks_exact(d).map(widen));
         if !c.widened.is_empty() {
             queue.write_buffer(self.buffers.inputs.get(), 0, bytemuck::cast_slice(&c.widened));
         }

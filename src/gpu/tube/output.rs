@@ -2,7 +2,7 @@
 //! with fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::device::mesh_buffers::{MeshBuffers, mesh_output_methods};
+use crate::gpu::device::mesh_buffers::{MeshBuffers, MeshStatus, mesh_output_methods};
 use crate::tube::TubeMesh;
 
 /// One vertex of the GPU tube mesh: what [`TubeMesh`]'s parallel arrays hold, interleaved.
@@ -27,45 +27,6 @@ pub fn tube_vertex_buffer_layout() -> wgpu::VertexBufferLayout<'static> {
         array_stride: size_of::<TubeVertex>() as u64,
         step_mode: wgpu::VertexStepMode::Vertex,
         attributes: &TUBE_ATTRIBUTES,
-    }
-}
-
-/// What a tube record made, read back by [`GpuTubeMesh::read`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct TubeStatus {
-    /// Vertices the whole batch needs (degenerate curves included).
-    pub vertices_needed: u32,
-    /// Indices the whole batch needs.
-    pub indices_needed: u32,
-    /// Vertices of the whole curves drawn.
-    pub vertices_drawn: u32,
-    /// Indices drawn (the indirect draw's index count).
-    pub indices_drawn: u32,
-    /// Curves drawn: the first this many, whole. They stop at the capacities and before the
-    /// first degenerate curve.
-    pub curves_drawn: u32,
-    /// The first curve with no direction (all its points equal), which the CPU refuses with
-    /// [`Error::DegenerateTubeCurve`]; it and the curves after it are not drawn.
-    pub first_degenerate: Option<u32>,
-    /// How many curves are degenerate.
-    pub degenerate_curves: u32,
-}
-
-impl TubeStatus {
-    /// [`Error::DegenerateTubeCurve`] for the first degenerate curve, as the CPU reports it.
-    pub fn check(&self) -> Result<()> {
-        match self.first_degenerate {
-            Some(curve) => Err(Error::DegenerateTubeCurve { curve: curve as usize }),
-            None => Ok(()),
-        }
-    }
-
-    /// Whether the whole batch was drawn: no degenerate curve, and every vertex and index fit
-    /// the output's capacities (else make an output of `vertices_needed` and `indices_needed`).
-    pub fn is_complete(&self) -> bool {
-        self.first_degenerate.is_none()
-            && self.vertices_drawn == self.vertices_needed
-            && self.indices_drawn == self.indices_needed
     }
 }
 
@@ -95,7 +56,7 @@ impl GpuTubeMesh {
     );
 
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
-    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, TubeStatus)> {
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, MeshStatus)> {
         let status = self.read_status(device, queue)?;
         let (vertices, indices) =
             self.buffers.read::<TubeVertex>(device, queue, status.vertices_drawn, status.indices_drawn)?;
@@ -109,17 +70,7 @@ impl GpuTubeMesh {
     }
 
     /// Reads the status back (blocking).
-    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<TubeStatus> {
-        let s = self.buffers.read_status_words(device, queue)?;
-        Ok(TubeStatus {
-            vertices_needed: s[0],
-            indices_needed: s[1],
-            vertices_drawn: s[2],
-            indices_drawn: s[3],
-            curves_drawn: s[4],
-            // A count of none: also the zeroed words of an output not yet recorded into.
-            first_degenerate: (s[5] != u32::MAX && s[6] > 0).then_some(s[5]),
-            degenerate_curves: s[6],
-        })
+    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<MeshStatus> {
+        self.buffers.read_status(device, queue)
     }
 }
