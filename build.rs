@@ -14,11 +14,7 @@ use std::path::{Path, PathBuf};
 
 /// The composed shaders: the const the crate reads it as, its entry module, its doc.
 const SHADERS: &[(&str, &str, &str)] = &[
-    (
-        "SHADER_SOURCE",
-        "points/tessellate_vec4",
-        "The `tessellate` and `tessellate_variable` (tolerance mode) entry points with 16-byte stores.",
-    ),
+    ("SHADER_SOURCE", "points/tessellate_vec4", "The `tessellate` entry point (uniform mode) with 16-byte stores."),
     (
         "SCALAR_STORES_SHADER_SOURCE",
         "points/tessellate_f32",

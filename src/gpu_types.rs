@@ -142,16 +142,19 @@ pub const RECORD_CURVE_LAST: u32 = 2;
 pub const RECORD_CLOSED: u32 = 4;
 
 /// Where an adaptive output's points go (a uniform). Keep in sync with `AdaptiveTarget` in
-/// shaders/points/adaptive_eval.wgsl and adaptive_indices.wgsl.
+/// shaders/points/adaptive_records.wgsl.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
 pub struct AdaptiveTarget {
-    /// f32 index in the binding of output point 0.
+    /// f32 index in the binding of output point `first_point`.
     pub float_offset: u32,
-    /// Output points the output holds.
+    /// Output points the output holds, from `first_point`.
     pub capacity: u32,
+    /// The batch's index of the output's first point: 0 for an output of the whole batch, further
+    /// on for a window of it (the headless tessellator's readback of a large batch).
+    pub first_point: u32,
     /// Pads the uniform to 16 bytes.
-    pub _pad: [u32; 2],
+    pub _pad: u32,
 }
 
 /// The uniform of shaders/points/adaptive_draw.wgsl (`DrawParams`).
@@ -169,7 +172,7 @@ pub struct AdaptiveDrawParams {
 }
 
 /// Points one invocation of the per-segment passes (`evaluate`, `spacing_evaluate`,
-/// `write_indices`, `tessellate_variable`) takes: a segment of more (up to 65537 in tolerance
+/// `write_indices`) takes: a segment of more (up to 65537 in tolerance
 /// mode, 2^24 in spacing mode) takes several, one per block, because lavapipe ends an invocation
 /// after 65535 loop iterations in all (a spacing mark costs up to about 70 in its inversion).
 /// `SEGMENT_BLOCK` in shaders/shared/dispatch.wgsl.

@@ -42,7 +42,8 @@ fn evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_i
     evaluate_segment(
         i,
         group.y,
-        destination.capacity,
+        destination.first_point,
+        destination.first_point + destination.capacity,
         params.tension,
         params.alpha,
         base,

@@ -17,10 +17,12 @@ struct AdaptiveRecord {
 
 // Where an adaptive output's points go (owned by the output).
 struct AdaptiveTarget {
-    // f32 index in the binding of the batch's output point 0.
+    // f32 index in the binding of the batch's output point `first_point`.
     float_offset: u32,
-    // Output points the output holds.
+    // Output points the output holds, from `first_point`.
     capacity: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // The batch's index of the output's first point: 0 for an output of the whole batch, further
+    // on for a window of it (the headless tessellator reads a large batch back window by window).
+    first_point: u32,
+    _pad: u32,
 }

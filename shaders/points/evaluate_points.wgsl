@@ -1,10 +1,11 @@
 // #import shared/cardinal
 // #import shared/dispatch
 
-// The evaluation shared by the kernels whose segments have their own sample counts (tolerance
-// mode: tessellate_variable with host-made offsets, evaluate with GPU-made ones): one
-// invocation per segment (per block of SEGMENT_BLOCK of its points) loads it once (window,
-// tangents, basis inputs) and writes its points in order, float by float. Measured on lavapipe (8.8 M points of random walks, n_i up to 23):
+// The evaluation of tolerance mode, whose segments have their own sample counts (the evaluate
+// pass, after the GPU's counts and scan; embedded and headless alike): one invocation per
+// segment (per block of SEGMENT_BLOCK of its points) loads it once (window, tangents, basis
+// inputs) and writes its points in order, float by float. Measured on lavapipe (8.8 M points of
+// random walks, n_i up to 23):
 // twice the points per second of runs of 16 points per invocation found by binary search (whose
 // runs cross segments at different points, so every invocation waited on every segment load),
 // and four times one point per invocation; workgroup-shared records (barriers) and 16-byte
@@ -34,12 +35,13 @@ fn load_record(r: u32, k: f32, alpha: f32) -> Loaded {
     return Loaded(basis_inputs(w, t, alpha), w.p1, w.p2, point_first(r), point_first(r + 1u), point_samples(r));
 }
 
-// Block `block` of record r's points below `end`, with tension k and exponent alpha: its
-// positions from binding float `point_base + index * DIMS` when `points`, its tangents from
-// `tangent_base + index * DIMS` when `tangents`.
+// Block `block` of record r's points in [begin, end) of the batch's, with tension k and exponent
+// alpha: point p's position at binding float `point_base + (p - begin) * DIMS` when `points`, its
+// tangent at `tangent_base + (p - begin) * DIMS` when `tangents`.
 fn evaluate_segment(
     r: u32,
     block: u32,
+    begin: u32,
     end: u32,
     k: f32,
     alpha: f32,
@@ -51,18 +53,19 @@ fn evaluate_segment(
     let s = load_record(r, k, alpha);
     let first = s.start + block * SEGMENT_BLOCK;
     let stop = min(min(s.next, end), first + SEGMENT_BLOCK);
-    for (var p = first; p < stop; p++) {
+    for (var p = max(first, begin); p < stop; p++) {
         let j = p - s.start;
+        let at = (p - begin) * DIMS;
         if points {
             let v = sample_point_from(s.q, s.p1, s.p2, j, s.samples, k, alpha);
             for (var i = 0u; i < DIMS; i++) {
-                store_float(point_base + p * DIMS + i, v[i], false);
+                store_float(point_base + at + i, v[i], false);
             }
         }
         if tangents {
             let v = sample_tangent_from(s.q, j, s.samples, k, alpha);
             for (var i = 0u; i < DIMS; i++) {
-                store_float(tangent_base + p * DIMS + i, v[i], true);
+                store_float(tangent_base + at + i, v[i], true);
             }
         }
     }

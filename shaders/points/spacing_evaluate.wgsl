@@ -32,8 +32,10 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
     // The dispatch's y is the block of SEGMENT_BLOCK marks this invocation takes (lavapipe ends
     // an invocation after 65535 loop iterations, and a mark's inversion takes up to about 70).
     let block_first = first + group.y * SEGMENT_BLOCK;
-    let stop = min(min(next, destination.capacity), block_first + SEGMENT_BLOCK);
-    if block_first >= stop {
+    // The output's points: [window, window + capacity) of the batch's.
+    let window = destination.first_point;
+    let stop = min(min(next, window + destination.capacity), block_first + SEGMENT_BLOCK);
+    if max(block_first, window) >= stop {
         return;
     }
     let w = load_window(r.first_point - params.point_base);
@@ -92,8 +94,12 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
                 v = w.p2;
             }
         }
-        for (var k = 0u; k < DIMS; k++) {
-            out_words[destination.float_offset + p * DIMS + k] = bitcast<u32>(v[k]);
+        // The block's marks before the window are still inverted: each search goes on from the
+        // last (the same panels either way, as find_panel from 0 would give).
+        if p >= window {
+            for (var k = 0u; k < DIMS; k++) {
+                out_words[destination.float_offset + (p - window) * DIMS + k] = bitcast<u32>(v[k]);
+            }
         }
     }
 }

@@ -51,8 +51,7 @@ struct SegmentRecord {
     first_point: u32,
     // The batch's output index of its first point.
     out_offset: u32,
-    // Points the segment emits: S, or S + 1 for the last segment of an open curve
-    // (tessellate_variable's chunks: n_i).
+    // Points the segment emits: S, or S + 1 for the last segment of an open curve.
     count: u32,
 }
 

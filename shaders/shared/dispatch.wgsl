@@ -6,7 +6,7 @@
 const WORKGROUP_SIZE: u32 = 64u;
 
 // Points one invocation of the per-segment passes takes (evaluate, spacing_evaluate,
-// write_indices, tessellate_variable): a segment of more (up to 65537 in tolerance mode, 2^24 in
+// write_indices): a segment of more (up to 65537 in tolerance mode, 2^24 in
 // spacing mode) takes several, one per block (the dispatch's y), because lavapipe ends an
 // invocation after 65535 loop iterations in all. adaptive_draw.wgsl sizes the dispatches by it.
 const SEGMENT_BLOCK: u32 = 512u;

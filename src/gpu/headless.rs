@@ -7,8 +7,9 @@ use crate::gpu::device::context::GpuContext;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::map_and_wait;
 use crate::gpu::points::headless_spacing::SpacingEngine;
+use crate::gpu::points::output::GpuOutput;
 use crate::gpu::points::prepared::PreparedBatch;
-use crate::gpu::tessellator::{Target, Tessellator, Upload};
+use crate::gpu::tessellator::{Counted, Target, Tessellator, Upload};
 use crate::layout::Layout;
 use crate::output::Tessellation;
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
@@ -115,14 +116,10 @@ impl GpuTessellator {
         if options.spacing.is_some() {
             return self.start_spacing_piece(batch, options, None).map(|(pending, _)| pending);
         }
-        let layout = match options.tolerance {
-            // Counted on the GPU and read back (a few bytes a segment), then chunked as uniform mode.
-            Some(_) if !batch.is_empty() => {
-                let (counts, clamped) = self.gpu_counts(batch, options)?;
-                Layout::with_counts(batch, options.samples, Some(counts), clamped)?
-            }
-            _ => Layout::new(batch, options)?,
-        };
+        if options.tolerance.is_some() && !batch.is_empty() {
+            return self.start_tolerance(batch, options);
+        }
+        let layout = Layout::new(batch, options)?;
         let dims = batch.dims();
         let mut positions = vec![0.0f32; layout.point_count() * dims.count()];
         let mut tangents = options.tangents.then(|| vec![0.0f32; positions.len()]);
@@ -187,17 +184,101 @@ impl GpuTessellator {
         Ok((pending, spaced.end))
     }
 
-    /// Tolerance mode's n_i of every segment of `batch` and the number clamped, from the GPU's
-    /// count pass (the engine's adaptive batch, kept in `counting`).
-    fn gpu_counts(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<(Vec<u32>, usize)> {
+    /// Tolerance mode on the engine's adaptive batch (kept in `counting`): its count pass, read
+    /// back (the layout needs each segment's n_i: a few bytes a segment), then its scan and
+    /// evaluate passes window by window into readback buffers, each window read back while the
+    /// next one runs.
+    fn start_tolerance(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Pending> {
         self.context.check()?;
         let (device, queue) = (self.context.device().clone(), self.context.queue().clone());
-        let result = scoped(&device, Probe::Always, || {
+        let counted = scoped(&device, Probe::Always, || {
             self.engine.update(&device, &queue, &mut self.counting, batch, options)?;
             self.engine.read_counts(&device, &queue, &self.counting)
         });
         self.context.check()?;
-        result
+        let Counted { driver, counts, clamped } = counted?;
+        let layout = Layout::with_counts(batch, options.samples, Some(counts), clamped)?;
+        let dims = batch.dims();
+        let d = dims.count();
+        let total = layout.point_count();
+        let mut positions = vec![0.0f32; total * d];
+        let mut tangents = options.tangents.then(|| vec![0.0f32; positions.len()]);
+        let mut in_flight = None;
+        if total > 0 {
+            let window = self.window_points(d);
+            // Each adaptive chunk's first output point (and the total): a window evaluates the
+            // chunks whose points meet it.
+            let mut chunk_points: Vec<usize> = self
+                .engine
+                .adaptive_chunk_segments(&self.counting)
+                .iter()
+                .map(|s| layout.segments().get(s.start).map_or(total, |r| r.out_offset as usize))
+                .collect();
+            chunk_points.push(total);
+            let windows = windows(&layout, window);
+            let result = scoped(&device, Probe::Always, || {
+                for (k, points) in windows.into_iter().enumerate() {
+                    // Chunks c with chunk_points[c] < points.end and chunk_points[c + 1] > points.start.
+                    let from = chunk_points.partition_point(|&p| p <= points.start).saturating_sub(1);
+                    let to = chunk_points.partition_point(|&p| p < points.end).min(chunk_points.len() - 1);
+                    let next = self.submit_window(&driver, points, d, options.tangents, k == 0, from..to)?;
+                    if let Some(done) = in_flight.replace(next) {
+                        self.read_back(done, &mut positions, tangents.as_deref_mut())?;
+                    }
+                }
+                Ok(())
+            });
+            self.context.check()?;
+            result?;
+        }
+        Ok(Pending { dims, layout, positions, tangents, point_u: None, in_flight })
+    }
+
+    /// Points of `d` coordinates a readback window holds at most (or one segment's): within the device's binding and buffer
+    /// limits and the chunk cap, as the engine's chunks are.
+    fn window_points(&self, d: usize) -> usize {
+        let limits = self.context.device().limits();
+        let max_binding = limits.max_storage_buffer_binding_size.min(limits.max_buffer_size);
+        // Room for the readback set's growth past the window (a quarter, rounded to 256 bytes).
+        let bytes = (max_binding / 5 * 4).saturating_sub(256).min(self.max_chunk_bytes);
+        ((bytes / (d as u64 * 4)) as usize).max(1)
+    }
+
+    /// Records the evaluate passes of `points` of the counted batch into a free readback set
+    /// (with `scan`, the scan first), copies them out and submits, without waiting.
+    fn submit_window(
+        &mut self,
+        driver: &GpuOutput,
+        points: std::ops::Range<usize>,
+        d: usize,
+        tangents: bool,
+        scan: bool,
+        chunks: std::ops::Range<usize>,
+    ) -> Result<InFlight> {
+        let bytes = (points.len() * d * 4) as u64;
+        let readback = self.take_readback(bytes.next_multiple_of(16), tangents);
+        let (device, queue) = (self.context.device(), self.context.queue());
+        let tangent_buffer = readback.tangents.as_ref().filter(|_| tangents).map(|t| &t.output);
+        let (first, count) = (points.start as u32, points.len() as u32);
+        let window = self.engine.adaptive_window(
+            device,
+            queue,
+            &self.counting,
+            driver,
+            &readback.positions.output,
+            tangent_buffer,
+            first,
+            count,
+        )?;
+        let mut encoder = device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess headless encoder") });
+        self.engine.record_window(&mut encoder, &self.counting, driver, &window, scan, chunks)?;
+        readback.positions.copy_out(&mut encoder, bytes);
+        if let (Some(t), true) = (&readback.tangents, tangents) {
+            t.copy_out(&mut encoder, bytes);
+        }
+        queue.submit([encoder.finish()]);
+        Ok(InFlight { readback: Readback { bytes, ..readback }, range: points.start * d..points.end * d })
     }
 
     /// Waits for a started batch and reads its points back.
@@ -270,6 +351,24 @@ impl GpuTessellator {
             tangents: tangents.then(|| ReadableOutput::new(device, "cardinal-tess tangents", capacity, direct)),
         }
     }
+}
+
+/// The batch's points cut into windows of whole segments, each of at most `cap` points or one
+/// segment (as the engine's chunks are cut).
+fn windows(layout: &Layout, cap: usize) -> Vec<std::ops::Range<usize>> {
+    let mut windows = Vec::new();
+    let mut start = 0;
+    for record in layout.segments() {
+        let (first, end) = (record.out_offset as usize, (record.out_offset + record.count) as usize);
+        if end - start > cap && first > start {
+            windows.push(start..first);
+            start = first;
+        }
+    }
+    if layout.point_count() > start {
+        windows.push(start..layout.point_count());
+    }
+    windows
 }
 
 /// Output buffers the host reads: the points and, when asked for, the tangents.

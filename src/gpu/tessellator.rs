@@ -3,7 +3,6 @@
 //! submits, polls or writes through the queue while recording, and stores no Device or Queue.
 //! The headless [`GpuTessellator`](crate::gpu::GpuTessellator) is a client of it.
 
-use std::borrow::Cow;
 use std::ops::Range;
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -12,7 +11,7 @@ use crate::error::{Error, Result};
 use crate::gpu::device::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::read_prefix;
-use crate::gpu::points::adaptive::{self, AdaptiveDestination};
+use crate::gpu::points::adaptive::{self, AdaptiveDestination, AdaptiveWindow};
 use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
 pub(crate) use crate::gpu::points::output::GpuOutput;
 use crate::gpu::points::output::{bytes_needed, chunk_bindings};
@@ -333,12 +332,7 @@ impl Tessellator {
         let Some(ready) = prepared.ready() else {
             return Err(Error::OutputMismatch("the batch was never prepared"));
         };
-        let topology = &ready.topology;
-        // Host-counted tolerance batches (the headless tessellator's) follow their points' counts.
-        if topology.variable() {
-            return Err(Error::OutputMismatch("its sample counts were made on the host for other points"));
-        }
-        topology.curves.check_moved(coords)?;
+        ready.topology.curves.check_moved(coords)?;
         scoped(device, Probe::OnError, || write_points(queue, prepared, coords, None))
     }
 
@@ -352,8 +346,7 @@ impl Tessellator {
         upload: &Upload,
     ) -> Result<()> {
         let same = prepared.ready().is_some_and(|r| {
-            r.topology.matches_layout(upload.batch, upload.options, upload.layout)
-                && (r.draw.is_some() || !upload.drawable)
+            r.topology.matches_upload(upload.batch, upload.options) && (r.draw.is_some() || !upload.drawable)
         });
         if same {
             let (coords, options) = (upload.batch.coords(), Some(upload.options));
@@ -407,8 +400,8 @@ impl Tessellator {
             .into_iter()
             .enumerate()
             .map(|(i, (chunk, points, records))| {
-                let own = gpu_records(layout, chunk.segments.clone());
-                queue.write_buffer(b.records.get(), records.start, bytemuck::cast_slice(&own));
+                let own = &layout.segments()[chunk.segments.clone()];
+                queue.write_buffer(b.records.get(), records.start, bytemuck::cast_slice(own));
                 let params_offset = (SLOTS * i) as u64 * params_stride;
                 let inputs = std::array::from_fn(|slot| {
                     let offset = params_offset + slot as u64 * params_stride;
@@ -637,14 +630,15 @@ impl Tessellator {
     }
 
     /// The headless tessellator's counts of an adaptive batch: records the clear and count
-    /// passes into an output of no capacity, reads back each segment's n_i (a few bytes a
-    /// segment) and the number clamped.
+    /// passes into an output of no capacity (kept as the driver of its windows: its status and
+    /// dispatch arguments), reads back each segment's n_i (a few bytes a segment) and the number
+    /// clamped.
     pub(crate) fn read_counts(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         prepared: &PreparedBatch,
-    ) -> Result<(Vec<u32>, usize)> {
+    ) -> Result<Counted> {
         let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()).filter(|a| a.spacing.is_none()) else {
             return Err(Error::OutputMismatch("the batch was not prepared in tolerance mode"));
         };
@@ -654,8 +648,8 @@ impl Tessellator {
             usage: wgpu::BufferUsages::STORAGE,
             mapped_at_creation: false,
         });
-        let output = self.adaptive_output(device, queue, prepared, gpu, &buffer, 0, Some(0))?;
-        let out = output.adaptive.as_ref().expect("an adaptive output");
+        let driver = self.adaptive_output(device, queue, prepared, gpu, &buffer, 0, Some(0))?;
+        let out = driver.adaptive.as_ref().expect("an adaptive output");
         let mut encoder = device.create_command_encoder(&Default::default());
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
@@ -672,7 +666,74 @@ impl Tessellator {
             .zip(&gpu.end_points)
             .map(|(&points, &end)| points - u32::from(end))
             .collect();
-        Ok((counts, status.clamped_segments as usize))
+        Ok(Counted { driver, counts, clamped: status.clamped_segments as usize })
+    }
+
+    /// A window of `prepared`'s points for the headless tessellator: `capacity` points of the
+    /// batch from `first_point` into `buffer` (and `tangents`) from offset 0, driven by `driver`
+    /// (the output its counts were made with).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn adaptive_window(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+        driver: &GpuOutput,
+        buffer: &wgpu::Buffer,
+        tangents: Option<&wgpu::Buffer>,
+        first_point: u32,
+        capacity: u32,
+    ) -> Result<AdaptiveWindow> {
+        let (Some(gpu), Some(out)) = (prepared.ready().and_then(|r| r.adaptive.as_ref()), driver.adaptive.as_ref())
+        else {
+            return Err(Error::OutputMismatch("the batch was not prepared in tolerance or spacing mode"));
+        };
+        let dest = AdaptiveDestination { buffer, offset: 0, capacity, tangents };
+        let pipelines = self.adaptive_pipelines(device)?;
+        adaptive::window(device, queue, pipelines, &prepared.buffers, gpu, out, prepared.dims(), &dest, first_point)
+    }
+
+    /// The segments of each of `prepared`'s adaptive chunks (a window evaluates those whose
+    /// points it holds).
+    pub(crate) fn adaptive_chunk_segments(&self, prepared: &PreparedBatch) -> Vec<Range<usize>> {
+        let chunks = prepared.ready().and_then(|r| r.adaptive.as_ref()).map(|a| a.chunks.as_slice());
+        chunks.unwrap_or_default().iter().map(|c| c.segments.clone()).collect()
+    }
+
+    /// Records `window`'s evaluate passes over `chunks` after the counts `driver` holds (with
+    /// `scan`, the scan and dispatch arguments first: once per batch, in its first window's
+    /// submit).
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn record_window(
+        &self,
+        encoder: &mut wgpu::CommandEncoder,
+        prepared: &PreparedBatch,
+        driver: &GpuOutput,
+        window: &AdaptiveWindow,
+        scan: bool,
+        chunks: Range<usize>,
+    ) -> Result<()> {
+        let (Some(gpu), Some(out)) = (prepared.ready().and_then(|r| r.adaptive.as_ref()), driver.adaptive.as_ref())
+        else {
+            return Err(Error::OutputMismatch("the batch was not prepared in tolerance or spacing mode"));
+        };
+        let pipelines = self.adaptive.get().expect("compiled by the driver");
+        let mut pass = encoder.begin_compute_pass(&wgpu::ComputePassDescriptor {
+            label: Some("cardinal-tess headless window"),
+            timestamp_writes: None,
+        });
+        adaptive::record_window(
+            &mut pass,
+            pipelines,
+            self.spacing.get(),
+            gpu,
+            out,
+            window,
+            prepared.dims(),
+            scan,
+            chunks,
+        );
+        Ok(())
     }
 
     /// An output holding `chunks` of `prepared`, the first of them at the target's offset.
@@ -807,18 +868,15 @@ impl Tessellator {
             adaptive::record(pass, pipelines, self.spacing.get(), gpu, out, ready.topology.curves.dims, false);
             return;
         }
-        let (dims, samples, variable) = (ready.topology.curves.dims, ready.topology.samples, ready.topology.variable());
+        let (dims, samples) = (ready.topology.curves.dims, ready.topology.samples);
         let mut pipeline = None;
         for (chunk, (output_group, stores, whole_allowed)) in
             ready.chunks[output.chunks.clone()].iter().zip(&output.groups)
         {
             pass.set_bind_group(1, output_group, &[]);
-            for dispatch in chunk.chunk.dispatches(samples, *whole_allowed, variable).into_iter().flatten() {
+            for dispatch in chunk.chunk.dispatches(samples, *whole_allowed).into_iter().flatten() {
                 if pipeline != Some((*stores, dispatch.whole)) {
-                    pass.set_pipeline(match variable {
-                        true => self.pipelines.tessellate_variable(dims, *stores),
-                        false => self.pipelines.tessellate(dims, *stores, dispatch.whole),
-                    });
+                    pass.set_pipeline(self.pipelines.tessellate(dims, *stores, dispatch.whole));
                     pipeline = Some((*stores, dispatch.whole));
                 }
                 pass.set_bind_group(0, &chunk.inputs[dispatch.slot as usize], &[]);
@@ -909,15 +967,14 @@ fn write_chunk_points(
     }
 }
 
-/// The records of `segments` as the kernel reads them: the layout's own, except that in tolerance
-/// mode the third u32 is each segment's n_i (its points run to the next record's out_offset;
-/// see shaders/points/tessellate_variable.wgsl).
-fn gpu_records(layout: &Layout, segments: Range<usize>) -> Cow<'_, [SegmentRecord]> {
-    let own = &layout.segments()[segments.clone()];
-    match layout.segment_samples() {
-        Some(n) => own.iter().zip(&n[segments]).map(|(r, &n)| SegmentRecord { count: n, ..*r }).collect(),
-        None => Cow::Borrowed(own),
-    }
+/// An adaptive batch counted for the headless tessellator ([`Tessellator::read_counts`]).
+pub(crate) struct Counted {
+    /// The output of the counts-only record: its status and dispatch arguments drive the windows.
+    pub driver: GpuOutput,
+    /// Each segment's n_i.
+    pub counts: Vec<u32>,
+    /// Segments whose count was clamped.
+    pub clamped: usize,
 }
 
 /// Bytes between per-chunk uniforms of `size` bytes: the device's uniform offset alignment.

@@ -35,7 +35,7 @@ fn validate(source: &str) -> Vec<String> {
 
 #[test]
 fn shader_parses_and_validates() {
-    let entries = ["tessellate", "tessellate_variable"];
+    let entries = ["tessellate"];
     assert_eq!(validate(SHADER_SOURCE), entries, "the uniform and tolerance-mode entry points");
     assert_eq!(validate(SCALAR_STORES_SHADER_SOURCE), entries, "the f32-store variant");
     let module = module();
@@ -94,9 +94,15 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
         offset_of!(AdaptiveRecord, curve_first_segment),
     ];
     check(EVALUATE_SOURCE, "AdaptiveRecord", size_of::<AdaptiveRecord>(), &r);
-    let t = [offset_of!(AdaptiveTarget, float_offset), offset_of!(AdaptiveTarget, capacity), 8, 12];
+    let t = [
+        offset_of!(AdaptiveTarget, float_offset),
+        offset_of!(AdaptiveTarget, capacity),
+        offset_of!(AdaptiveTarget, first_point),
+        offset_of!(AdaptiveTarget, _pad),
+    ];
     check(EVALUATE_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
     check(INDICES_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
+    check(SPACING_EVALUATE_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
     let d = [
         offset_of!(AdaptiveDrawParams, segments),
         offset_of!(AdaptiveDrawParams, curves),

@@ -2,7 +2,7 @@
 
 use std::ops::Range;
 
-use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SEGMENT_BLOCK, SegmentRecord, WORKGROUP_SIZE};
+use crate::gpu_types::{BLOCK_POINTS, FLAG_TANGENTS, Params, SegmentRecord, WORKGROUP_SIZE};
 use crate::spline::TessellateOptions;
 
 /// The most workgroups of a dispatch in x (and in z).
@@ -22,7 +22,7 @@ pub struct Chunk {
 }
 
 /// Parameter slots per chunk: one per kind of dispatch (see [`Slot`]).
-pub const SLOTS: usize = 5;
+pub const SLOTS: usize = 4;
 
 /// The kinds of dispatch over a chunk, each with its parameter slot.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -35,15 +35,11 @@ pub enum Slot {
     WholeBlocks = 2,
     /// Every record's last, partial block (S not a multiple of the block), point by point.
     PartialBlocks = 3,
-    /// Tolerance mode: every output point of the chunk, one per invocation, each segment with
-    /// its own n_i (the `tessellate_variable` entry point).
-    Variable = 4,
 }
 
 impl Slot {
     /// Every slot, in the order of their parameter slots.
-    pub const ALL: [Slot; SLOTS] =
-        [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks, Slot::Variable];
+    pub const ALL: [Slot; SLOTS] = [Slot::AllPointByPoint, Slot::EdgeRecords, Slot::WholeBlocks, Slot::PartialBlocks];
 }
 
 /// One dispatch of a chunk: its slot, whole-block kernel or not, and its workgroups.
@@ -57,8 +53,7 @@ pub struct Dispatch {
     pub groups: [u32; 3],
 }
 
-/// The records and blocks a slot covers: (record base, stride, count, block base, blocks); for
-/// [`Slot::Variable`] the count is of the chunk's records, one block.
+/// The records and blocks a slot covers: (record base, stride, count, block base, blocks).
 fn slot_shape(slot: Slot, records: u32, samples: u32) -> (u32, u32, u32, u32, u32) {
     let whole = samples / BLOCK_POINTS;
     match slot {
@@ -66,9 +61,6 @@ fn slot_shape(slot: Slot, records: u32, samples: u32) -> (u32, u32, u32, u32, u3
         Slot::EdgeRecords => (0, records.saturating_sub(1).max(1), records.min(2), 0, whole),
         Slot::WholeBlocks => (1, 1, records.saturating_sub(2), 0, whole),
         Slot::PartialBlocks => (0, 1, records, whole, u32::from(samples % BLOCK_POINTS != 0)),
-        // One record per invocation, and in y the blocks of the largest segment's points
-        // (`samples` is the largest n_i here; evaluate_points.wgsl).
-        Slot::Variable => (0, 1, records, 0, (samples + 1).div_ceil(SEGMENT_BLOCK)),
     }
 }
 
@@ -76,10 +68,7 @@ impl Chunk {
     /// The uniform parameters of `slot` for this chunk under `options`.
     pub fn params(&self, options: &TessellateOptions, slot: Slot) -> Params {
         let records = self.segments.len() as u32;
-        let points = self.out.len() as u32;
-        let (record_base, record_stride, shape_count, block_base, _) = slot_shape(slot, records, options.samples);
-        // The variable kernel reads the chunk's points where the others read their record count.
-        let record_count = if slot == Slot::Variable { points } else { shape_count };
+        let (record_base, record_stride, record_count, block_base, _) = slot_shape(slot, records, options.samples);
         Params {
             tension: options.tension,
             samples: options.samples,
@@ -88,7 +77,7 @@ impl Chunk {
             point_base: self.points.start as u32,
             out_base: self.out.start as u32,
             chunk_records: records,
-            groups_x: dispatch_size(u64::from(shape_count), 1)[0],
+            groups_x: dispatch_size(u64::from(record_count), 1)[0],
             record_base,
             record_stride,
             record_count,
@@ -98,20 +87,17 @@ impl Chunk {
         }
     }
 
-    /// The dispatches that tessellate the chunk: with per-segment counts (`variable`, tolerance
-    /// mode) one point per invocation; else whole blocks of 16-byte vectors where the output
+    /// The dispatches that tessellate the chunk: whole blocks of 16-byte vectors where the output
     /// allows (`whole_allowed`) and S holds a whole block, the rest point by point; empty ones left
     /// out (`None`).
-    pub fn dispatches(&self, samples: u32, whole_allowed: bool, variable: bool) -> [Option<Dispatch>; 3] {
+    pub fn dispatches(&self, samples: u32, whole_allowed: bool) -> [Option<Dispatch>; 3] {
         let records = self.segments.len() as u32;
         let dispatch = |slot: Slot, whole: bool| {
             let (_, _, count, _, blocks) = slot_shape(slot, records, samples);
             let [x, _, z] = dispatch_size(u64::from(count), 1);
             (count > 0 && blocks > 0).then_some(Dispatch { slot, whole, groups: [x, blocks, z] })
         };
-        if variable {
-            [dispatch(Slot::Variable, false), None, None]
-        } else if whole_allowed && samples >= BLOCK_POINTS {
+        if whole_allowed && samples >= BLOCK_POINTS {
             [
                 dispatch(Slot::EdgeRecords, false),
                 dispatch(Slot::WholeBlocks, true),

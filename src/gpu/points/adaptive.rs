@@ -303,7 +303,8 @@ pub(crate) struct AdaptiveOutput {
     pub indices: wgpu::Buffer,
     pub draw_args: wgpu::Buffer,
     pub status: wgpu::Buffer,
-    _uniforms: wgpu::Buffer,
+    /// Draw params, then the points and the tangents targets (16 bytes each, aligned apart).
+    uniforms: wgpu::Buffer,
     /// clear_status and finish.
     finish_group: wgpu::BindGroup,
     /// The blocked per-segment passes' dispatches, (x, y, z) per chunk, written by
@@ -375,7 +376,7 @@ pub(crate) fn output(
     };
     queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&draw));
     let float_offset = ((dest.offset - bind) / 4) as u32;
-    let points_target = AdaptiveTarget { float_offset, capacity: dest.capacity, _pad: [0; 2] };
+    let points_target = AdaptiveTarget { float_offset, capacity: dest.capacity, first_point: 0, _pad: 0 };
     queue.write_buffer(&uniforms, stride, bytemuck::bytes_of(&points_target));
     let tangents_target = AdaptiveTarget { float_offset: 0, ..points_target };
     queue.write_buffer(&uniforms, 2 * stride, bytemuck::bytes_of(&tangents_target));
@@ -448,7 +449,7 @@ pub(crate) fn output(
         indices,
         draw_args,
         status,
-        _uniforms: uniforms,
+        uniforms,
         finish_group,
         dispatch_args,
         dispatch_group,
@@ -470,97 +471,233 @@ pub(crate) fn record(
     dims: Dims,
     counts_only: bool,
 ) {
+    record_counts(pass, pipelines, spacing_pipelines, adaptive, out, dims);
+    if counts_only {
+        return;
+    }
+    if adaptive.segments > 0 {
+        record_scan(pass, pipelines, adaptive, out);
+        let spacing_groups = out.spacing.as_ref().map(|s| s.evaluate_groups.as_slice());
+        let groups = Groups { points: &out.evaluate_groups, spacing: spacing_groups };
+        record_evaluate(pass, pipelines, spacing_pipelines, adaptive, out, groups, dims, 0..adaptive.chunks.len());
+        pass.set_pipeline(&pipelines.indices);
+        pass.set_bind_group(1, &out.indices_group, &[]);
+        blocked(pass, adaptive, out);
+    }
+    pass.set_pipeline(&pipelines.finish);
+    pass.set_bind_group(0, &out.finish_group, &[]);
+    pass.dispatch_workgroups(1, 1, 1);
+}
+
+/// The status clear and every segment's count (tolerance mode's count pass, or spacing mode's
+/// arc lengths, curve totals and marks), into `out`'s status.
+fn record_counts(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipelines: &AdaptivePipelines,
+    spacing_pipelines: Option<&SpacingPipelines>,
+    adaptive: &AdaptiveBatch,
+    out: &AdaptiveOutput,
+    dims: Dims,
+) {
     pass.set_pipeline(&pipelines.clear_status);
     pass.set_bind_group(0, &out.finish_group, &[]);
     pass.dispatch_workgroups(1, 1, 1);
-    let per_chunk = |pass: &mut wgpu::ComputePass<'_>| {
-        for chunk in &adaptive.chunks {
-            pass.set_bind_group(0, &chunk.inputs, &[]);
-            pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]);
-        }
-    };
-    // Spacing mode's own count and evaluate passes (its output has them when its batch does).
+    if adaptive.segments == 0 {
+        return;
+    }
+    // Spacing mode's own count passes (its output has them when its batch does).
     let spacing = out.spacing.as_ref().zip(spacing_pipelines).zip(adaptive.spacing.as_ref());
-    let spacing_chunks = |pass: &mut wgpu::ComputePass<'_>| {
+    if let Some(((so, sp), sb)) = spacing {
+        pass.set_pipeline(sp.lengths(dims));
+        pass.set_bind_group(1, &so.lengths_group, &[]);
         for chunk in &adaptive.chunks {
             if let Some((_, inputs)) = &chunk.spacing_inputs {
                 pass.set_bind_group(0, inputs, &[]);
                 pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]);
             }
         }
-    };
-    if adaptive.segments > 0 {
-        if let Some(((so, sp), sb)) = spacing {
-            pass.set_pipeline(sp.lengths(dims));
-            pass.set_bind_group(1, &so.lengths_group, &[]);
-            spacing_chunks(pass);
-            // Block after block, every curve's totals, then its marks (see adaptive_spacing).
-            let [x, y, z] = sb.marks_groups;
-            for pipeline in [&sp.totals, &sp.marks] {
-                pass.set_pipeline(pipeline);
-                for group in &so.marks_groups {
-                    pass.set_bind_group(0, group, &[]);
-                    pass.dispatch_workgroups(x, y, z);
-                }
+        // Block after block, every curve's totals, then its marks (see gpu::points::spacing).
+        let [x, y, z] = sb.marks_groups;
+        for pipeline in [&sp.totals, &sp.marks] {
+            pass.set_pipeline(pipeline);
+            for group in &so.marks_groups {
+                pass.set_bind_group(0, group, &[]);
+                pass.dispatch_workgroups(x, y, z);
             }
-        } else {
-            pass.set_pipeline(pipelines.count(dims));
-            pass.set_bind_group(1, &out.count_group, &[]);
-            per_chunk(pass);
         }
-        if counts_only {
-            return;
+    } else {
+        pass.set_pipeline(pipelines.count(dims));
+        pass.set_bind_group(1, &out.count_group, &[]);
+        for chunk in &adaptive.chunks {
+            pass.set_bind_group(0, &chunk.inputs, &[]);
+            pass.dispatch_workgroups(chunk.groups[0], chunk.groups[1], chunk.groups[2]);
         }
-        pass.set_pipeline(&pipelines.reduce_tiles);
-        for (group, tiles) in &adaptive.scans {
-            pass.set_bind_group(0, group, &[]);
-            pass.dispatch_workgroups(*tiles, 1, 1);
-        }
-        pass.set_pipeline(&pipelines.scan_tile_sums);
-        pass.set_bind_group(0, &adaptive.scans[0].0, &[]);
-        pass.dispatch_workgroups(1, 1, 1);
-        pass.set_pipeline(&pipelines.add_tile_sums);
-        for (group, tiles) in &adaptive.scans {
-            pass.set_bind_group(0, group, &[]);
-            pass.dispatch_workgroups(*tiles, 1, 1);
-        }
-        // The blocked passes' dispatches, from the largest segment's points (status[4]).
-        pass.set_pipeline(&pipelines.dispatch_args);
-        pass.set_bind_group(0, &out.dispatch_group, &[]);
-        pass.dispatch_workgroups((adaptive.chunks.len() as u32).div_ceil(64), 1, 1);
-        let blocked = |pass: &mut wgpu::ComputePass<'_>| {
-            for (k, chunk) in adaptive.chunks.iter().enumerate() {
-                pass.set_bind_group(0, &chunk.inputs, &[]);
-                pass.dispatch_workgroups_indirect(&out.dispatch_args, 12 * k as u64);
-            }
-        };
-        if let Some(((so, sp), _)) = spacing {
-            for (tangents, group) in so.evaluate_groups.iter().enumerate() {
+    }
+}
+
+/// The scan of the counts into offsets, then the blocked passes' dispatches from the largest
+/// segment's points (in `out`'s status).
+fn record_scan(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipelines: &AdaptivePipelines,
+    adaptive: &AdaptiveBatch,
+    out: &AdaptiveOutput,
+) {
+    pass.set_pipeline(&pipelines.reduce_tiles);
+    for (group, tiles) in &adaptive.scans {
+        pass.set_bind_group(0, group, &[]);
+        pass.dispatch_workgroups(*tiles, 1, 1);
+    }
+    pass.set_pipeline(&pipelines.scan_tile_sums);
+    pass.set_bind_group(0, &adaptive.scans[0].0, &[]);
+    pass.dispatch_workgroups(1, 1, 1);
+    pass.set_pipeline(&pipelines.add_tile_sums);
+    for (group, tiles) in &adaptive.scans {
+        pass.set_bind_group(0, group, &[]);
+        pass.dispatch_workgroups(*tiles, 1, 1);
+    }
+    pass.set_pipeline(&pipelines.dispatch_args);
+    pass.set_bind_group(0, &out.dispatch_group, &[]);
+    pass.dispatch_workgroups((adaptive.chunks.len() as u32).div_ceil(64), 1, 1);
+}
+
+/// Every chunk's blocked dispatch (evaluate or indices), its size from `out`'s dispatch args.
+fn blocked(pass: &mut wgpu::ComputePass<'_>, adaptive: &AdaptiveBatch, out: &AdaptiveOutput) {
+    blocked_chunks(pass, adaptive, out, 0..adaptive.chunks.len());
+}
+
+/// The blocked dispatch of `chunks` (their indices) only.
+fn blocked_chunks(
+    pass: &mut wgpu::ComputePass<'_>,
+    adaptive: &AdaptiveBatch,
+    out: &AdaptiveOutput,
+    chunks: Range<usize>,
+) {
+    for k in chunks {
+        pass.set_bind_group(0, &adaptive.chunks[k].inputs, &[]);
+        pass.dispatch_workgroups_indirect(&out.dispatch_args, 12 * k as u64);
+    }
+}
+
+/// Where the evaluate passes write: their group 1 for points, then tangents (tolerance mode's),
+/// and spacing mode's when the batch is a spacing one.
+#[derive(Clone, Copy)]
+struct Groups<'a> {
+    points: &'a [wgpu::BindGroup],
+    spacing: Option<&'a [wgpu::BindGroup]>,
+}
+
+/// The evaluate passes (points, then tangents) of `chunks` into `groups`, sized by `out`'s
+/// dispatch args.
+#[allow(clippy::too_many_arguments)]
+fn record_evaluate(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipelines: &AdaptivePipelines,
+    spacing_pipelines: Option<&SpacingPipelines>,
+    adaptive: &AdaptiveBatch,
+    out: &AdaptiveOutput,
+    groups: Groups<'_>,
+    dims: Dims,
+    chunks: Range<usize>,
+) {
+    match (groups.spacing, spacing_pipelines, adaptive.spacing.is_some()) {
+        (Some(spacing_groups), Some(sp), true) => {
+            for (tangents, group) in spacing_groups.iter().enumerate() {
                 pass.set_pipeline(sp.evaluate(dims, tangents == 1));
                 pass.set_bind_group(1, group, &[]);
-                for (k, chunk) in adaptive.chunks.iter().enumerate() {
-                    if let Some((_, inputs)) = &chunk.spacing_inputs {
+                for k in chunks.clone() {
+                    if let Some((_, inputs)) = &adaptive.chunks[k].spacing_inputs {
                         pass.set_bind_group(0, inputs, &[]);
                         pass.dispatch_workgroups_indirect(&out.dispatch_args, 12 * k as u64);
                     }
                 }
             }
-        } else {
-            for (tangents, group) in out.evaluate_groups.iter().enumerate() {
+        }
+        _ => {
+            for (tangents, group) in groups.points.iter().enumerate() {
                 pass.set_pipeline(pipelines.evaluate(dims, tangents == 1));
                 pass.set_bind_group(1, group, &[]);
-                blocked(pass);
+                blocked_chunks(pass, adaptive, out, chunks.clone());
             }
         }
-        pass.set_pipeline(&pipelines.indices);
-        pass.set_bind_group(1, &out.indices_group, &[]);
-        blocked(pass);
-    } else if counts_only {
+    }
+}
+
+/// A window of an adaptive batch's points for the headless tessellator: the evaluate passes'
+/// group 1 over a buffer of its own (points `first_point..first_point + capacity` of the batch),
+/// recorded after a driver output's counts, scan and dispatch args.
+#[derive(Debug)]
+pub(crate) struct AdaptiveWindow {
+    points: Vec<wgpu::BindGroup>,
+    spacing: Option<Vec<wgpu::BindGroup>>,
+}
+
+/// Makes the window of `dest` (its buffer from offset 0, the tangents' too), its targets written
+/// into the driver's uniforms: queue writes land between submits, so one driver serves every
+/// window of a batch in turn.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn window(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    pipelines: &AdaptivePipelines,
+    buffers: &BatchBuffers,
+    adaptive: &AdaptiveBatch,
+    driver: &AdaptiveOutput,
+    dims: Dims,
+    dest: &AdaptiveDestination,
+    first_point: u32,
+) -> Result<AdaptiveWindow> {
+    let limits = device.limits();
+    let stride = 16u64.next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment));
+    let bytes = (u64::from(dest.capacity) * (dims.count() * 4) as u64).max(4);
+    check_binding("output", bytes, limits.max_storage_buffer_binding_size)?;
+    let uniforms = &driver.uniforms;
+    let target = AdaptiveTarget { float_offset: 0, capacity: dest.capacity, first_point, _pad: 0 };
+    queue.write_buffer(uniforms, stride, bytemuck::bytes_of(&target));
+    queue.write_buffer(uniforms, 2 * stride, bytemuck::bytes_of(&target));
+    let targets = [Some((dest.buffer, stride)), dest.tangents.map(|t| (t, 2 * stride))];
+    let groups = |data: (&wgpu::Buffer, u64, u64), label| -> Vec<wgpu::BindGroup> {
+        targets
+            .into_iter()
+            .flatten()
+            .map(|(buffer, uniform)| {
+                let entries = [data, (buffer, 0, bytes.min(buffer.size())), (uniforms, uniform, 16)];
+                bind_group(device, label, &pipelines.target_layout, &entries)
+            })
+            .collect()
+    };
+    let offsets = (buffers.segment_points.get(), 0, (u64::from(adaptive.segments) + 1) * 4);
+    let points = groups(offsets, "cardinal-tess evaluate window");
+    let spacing = adaptive
+        .spacing
+        .as_ref()
+        .map(|s| groups((buffers.segment_points.get(), 0, s.data_bytes), "cardinal-tess spacing evaluate window"));
+    Ok(AdaptiveWindow { points, spacing })
+}
+
+/// The headless tessellator's passes after a counts-only record with `driver`: with `scan`, the
+/// scan and dispatch args first (once per batch), then the evaluate passes of `chunks` (those
+/// whose points meet the window's) into `window`.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn record_window(
+    pass: &mut wgpu::ComputePass<'_>,
+    pipelines: &AdaptivePipelines,
+    spacing_pipelines: Option<&SpacingPipelines>,
+    adaptive: &AdaptiveBatch,
+    driver: &AdaptiveOutput,
+    window: &AdaptiveWindow,
+    dims: Dims,
+    scan: bool,
+    chunks: Range<usize>,
+) {
+    if adaptive.segments == 0 {
         return;
     }
-    pass.set_pipeline(&pipelines.finish);
-    pass.set_bind_group(0, &out.finish_group, &[]);
-    pass.dispatch_workgroups(1, 1, 1);
+    if scan {
+        record_scan(pass, pipelines, adaptive, driver);
+    }
+    let groups = Groups { points: &window.points, spacing: window.spacing.as_deref() };
+    record_evaluate(pass, pipelines, spacing_pipelines, adaptive, driver, groups, dims, chunks);
 }
 
 /// A buffer kept by adaptive batches (segment point counts, then offsets).

@@ -27,8 +27,6 @@ pub struct TessellatePipelines {
     /// Per [`Stores`] (vectors, scalars), per kernel (whole blocks, point by point), per
     /// dimension (2, 3, 4).
     by_dims: [[[wgpu::ComputePipeline; 3]; 2]; 2],
-    /// `tessellate_variable` (tolerance mode) per [`Stores`] and per dimension.
-    variable: [[wgpu::ComputePipeline; 3]; 2],
     draw_args: wgpu::ComputePipeline,
     /// Bound as the tangents output when a batch asks for none (the shader never writes it).
     pub no_tangents: wgpu::Buffer,
@@ -96,21 +94,6 @@ impl TessellatePipelines {
             let by_dims = [&vector_module, &scalar_module].map(|module| {
                 [true, false].map(|whole| [Dims::D2, Dims::D3, Dims::D4].map(|dims| pipeline(module, whole, dims)))
             });
-            let variable_pipeline = |module: &wgpu::ShaderModule, dims: Dims| {
-                device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&format!("cardinal-tess tessellate_variable {}D", dims.count())),
-                    layout: Some(&tessellate_layout),
-                    module,
-                    entry_point: Some("tessellate_variable"),
-                    compilation_options: wgpu::PipelineCompilationOptions {
-                        constants: &[("DIMS", dims.count() as f64)],
-                        ..Default::default()
-                    },
-                    cache: None,
-                })
-            };
-            let variable = [&vector_module, &scalar_module]
-                .map(|module| [Dims::D2, Dims::D3, Dims::D4].map(|dims| variable_pipeline(module, dims)));
             let draw_args = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some("cardinal-tess write_draw_args"),
                 layout: Some(&pipeline_layout("cardinal-tess draw args layout", &[Some(&draw_args_layout)])),
@@ -125,15 +108,7 @@ impl TessellatePipelines {
                 usage: wgpu::BufferUsages::STORAGE,
                 mapped_at_creation: false,
             });
-            Ok(TessellatePipelines {
-                inputs_layout,
-                output_layout,
-                draw_args_layout,
-                by_dims,
-                variable,
-                draw_args,
-                no_tangents,
-            })
+            Ok(TessellatePipelines { inputs_layout, output_layout, draw_args_layout, by_dims, draw_args, no_tangents })
         })
     }
 
@@ -141,12 +116,6 @@ impl TessellatePipelines {
     /// blocks or point by point.
     pub fn tessellate(&self, dims: Dims, stores: Stores, whole: bool) -> &wgpu::ComputePipeline {
         &self.by_dims[usize::from(stores == Stores::Scalars)][usize::from(!whole)][dims.count() - 2]
-    }
-
-    /// The `tessellate_variable` pipeline (tolerance mode) for `dims`-component points stored as
-    /// `stores` says (it stores float by float either way).
-    pub fn tessellate_variable(&self, dims: Dims, stores: Stores) -> &wgpu::ComputePipeline {
-        &self.variable[usize::from(stores == Stores::Scalars)][dims.count() - 2]
     }
 
     /// The `write_draw_args` pipeline.

@@ -20,9 +20,6 @@ pub(crate) struct Topology {
     pub samples: u32,
     /// Outputs hold a tangents buffer or not.
     pub tangents: bool,
-    /// Tolerance mode's n_i per segment when counted on the host (they depend on the points,
-    /// so only a layout tells).
-    pub segment_samples: Option<Vec<u32>>,
     /// Tolerance mode with the counts made on the GPU at each record (an adaptive batch): the
     /// topology is the curves' alone, as in uniform mode.
     pub adaptive: bool,
@@ -32,10 +29,9 @@ pub(crate) struct Topology {
 }
 
 impl Topology {
-    /// Whether `batch` with `options` has this topology (compared in place, no allocation).
-    /// Never in host-counted tolerance mode, whose counts need a new layout: see
-    /// [`Topology::matches_layout`]. An adaptive batch matches any tolerance (or, prepared in
-    /// spacing mode, any spacing), tension and alpha: its counts are made when recorded.
+    /// Whether `batch` with `options` has this topology (compared in place, no allocation). An
+    /// adaptive batch matches any tolerance (or, prepared in spacing mode, any spacing), tension
+    /// and alpha: its counts are made when recorded.
     pub fn matches(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
         if self.adaptive {
             let same_mode = match self.spacing {
@@ -44,21 +40,13 @@ impl Topology {
             };
             return same_mode && self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options });
         }
-        options.tolerance.is_none()
-            && options.spacing.is_none()
-            && self.segment_samples.is_none()
-            && self.same_shape(batch, options)
+        options.tolerance.is_none() && options.spacing.is_none() && self.same_shape(batch, options)
     }
 
-    /// Whether `batch` with `options`, laid out as `layout`, has this topology (in tolerance mode
-    /// the same n_i on every segment).
-    pub fn matches_layout(&self, batch: &CurveBatch, options: &TessellateOptions, layout: &Layout) -> bool {
-        !self.adaptive
-            && self.segment_samples.as_deref() == layout.segment_samples()
-            && match options.tolerance {
-                Some(_) => self.same_shape(batch, &TessellateOptions { samples: self.samples, ..*options }),
-                None => self.same_shape(batch, options),
-            }
+    /// Whether a uniform-mode upload of `batch` with `options` (the headless tessellator's, with
+    /// its own layout) has this topology.
+    pub fn matches_upload(&self, batch: &CurveBatch, options: &TessellateOptions) -> bool {
+        !self.adaptive && self.same_shape(batch, options)
     }
 
     /// The same curves, S and tangents.
@@ -66,22 +54,11 @@ impl Topology {
         self.samples == options.samples && self.tangents == options.tangents && self.curves.matches(batch)
     }
 
-    /// Whether chunks run tolerance mode's variable kernel.
-    pub fn variable(&self) -> bool {
-        self.segment_samples.is_some()
-    }
-
     pub fn of(batch: &CurveBatch, options: &TessellateOptions, layout: Option<&Layout>) -> Self {
         Topology {
             curves: Curves::of(batch),
-            // Host-counted tolerance mode: the largest n_i, which sizes the variable kernel's
-            // blocks (its `matches_layout` ignores the options' S).
-            samples: match layout {
-                Some(l) if l.segment_samples().is_some() => l.samples(),
-                _ => options.samples,
-            },
+            samples: options.samples,
             tangents: options.tangents,
-            segment_samples: layout.and_then(|l| l.segment_samples()).map(<[u32]>::to_vec),
             adaptive: layout.is_none(),
             spacing: layout.is_none() && options.spacing.is_some(),
         }
