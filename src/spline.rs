@@ -409,7 +409,7 @@ pub struct TessellateOptions {
     /// Adaptive sampling: when set, each segment gets its own sample count n_i (see
     /// docs/CURVES.md) so that the polyline strays at most this far (in the
     /// curve's own units) from the curve, and `samples` is not used. The GPU runs it too, with
-    /// the counts computed on the host.
+    /// the counts made on the GPU by the same rule.
     ///
     /// Default value: None (every segment has `samples`).
     pub tolerance: Option<f32>,
@@ -420,7 +420,7 @@ pub struct TessellateOptions {
     /// [`crate::gpu::GpuTessellator`] (whose counts may differ from the CPU's by one per curve
     /// where f32 rounding decides, see docs/CURVES.md), and in the embedding
     /// [`crate::gpu::Tessellator`], whose records make the counts on the GPU with nothing read
-    /// back and give the headless path's points bit for bit.
+    /// back (the headless tessellator runs the same passes and reads them back).
     ///
     /// Default value: None.
     pub spacing: Option<f32>,

@@ -4,7 +4,7 @@
 // the embedding engine's (shaders/points/spacing_embedded.wgsl, spacing_marks.wgsl): the parameters,
 // the two-float sums, exact marks and `first_mark`, mirroring src/cpu/spacing.rs op for op. The
 // including file declares `params: SpacingParams` (its `zero` hides the sums from the compiler).
-// Structs are kept in sync with src/gpu/points/headless_spacing.rs.
+// Structs are kept in sync with src/gpu/points/spacing.rs.
 
 struct SpacingParams {
     // The 8-point Gauss-Legendre nodes (positive half) and weights, rounded to f32 on the host.
@@ -16,7 +16,7 @@ struct SpacingParams {
     spacing: f32,
     // refine_tolerance::<f32>().
     refine: f32,
-    // Invocations that run: the chunk's segments (arc_lengths) or output points (spacing_points).
+    // Invocations that run: the chunk's segments, or the curves (spacing_marks).
     count: u32,
     // Workgroups in x: invocation (y * groups_x + x) * WORKGROUP_SIZE + the local index.
     groups_x: u32,
@@ -33,11 +33,13 @@ struct SpacingParams {
     // MAX_PANELS and MAX_STEPS of src/cpu/spacing.rs.
     max_panels: u32,
     max_steps: u32,
-    // The embedding engine's passes: the word of segment 0's spacing data in the segment-data
-    // binding (shaders/points/spacing_embedded.wgsl); 0 in the headless passes.
+    // The word of segment 0's spacing data in the segment-data binding
+    // (shaders/points/spacing_embedded.wgsl).
     info_base: u32,
-    _pad1: u32,
-    _pad2: u32,
+    // The arc length curve 0 starts at, hi and lo (spacing_marks and spacing_totals): 0, or where
+    // the piece before ended when the headless tessellator is given a long curve in pieces.
+    start_hi: f32,
+    start_lo: f32,
 }
 
 // f32::EPSILON.

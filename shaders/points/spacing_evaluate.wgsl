@@ -2,13 +2,12 @@
 // #import shared/dispatch
 // #import points/flags
 
-// Entry point: the points (or, with WRITE_TANGENTS, the tangents) of a chunk of a spacing batch,
-// one segment per invocation after the scan: its marks in order, each inverted to u exactly as
-// the headless `spacing_points` does (r = m D - start_i in two-float, the same panel, guarded
-// Newton/bisection; the panel search goes on from the last mark's),
-// then its open curve's end point (u = 1); the points below the output's capacity only. Stored
-// as bits, as the headless pass does, so no store can flush or canonicalize them. A segment of
-// many marks is one invocation's loop.
+// Entry point: the points (or, with WRITE_TANGENTS, the tangents; with WRITE_U, each point's u)
+// of a chunk of a spacing batch, one segment per invocation after the scan: its marks in order,
+// each inverted to u as `SegmentArc::invert` does (r = m D - start_i in two-float, the panel,
+// guarded Newton/bisection; the panel search goes on from the last mark's), then its open
+// curve's end point (u = 1); the points of the output's window only. Stored as bits, so no store
+// can flush or canonicalize them. A segment of many marks is one invocation's loop.
 
 // The batch's exclusive prefix sums of segment point counts (the total at [segments]), then from
 // params.info_base each segment's spacing data.
@@ -18,6 +17,9 @@
 
 // This pipeline writes dF/du instead of F (the same pass bound to the tangents buffer).
 override WRITE_TANGENTS: bool = false;
+// This pipeline writes each point's u instead (one word a point: the headless tessellator
+// reports them).
+override WRITE_U: bool = false;
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocation_index) local: u32) {
@@ -97,8 +99,12 @@ fn spacing_evaluate(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invo
         // The block's marks before the window are still inverted: each search goes on from the
         // last (the same panels either way, as find_panel from 0 would give).
         if p >= window {
-            for (var k = 0u; k < DIMS; k++) {
-                out_words[destination.float_offset + (p - window) * DIMS + k] = bitcast<u32>(v[k]);
+            if WRITE_U {
+                out_words[destination.float_offset + (p - window)] = bitcast<u32>(u);
+            } else {
+                for (var k = 0u; k < DIMS; k++) {
+                    out_words[destination.float_offset + (p - window) * DIMS + k] = bitcast<u32>(v[k]);
+                }
             }
         }
     }

@@ -1,8 +1,8 @@
 // #import points/spacing_embedded
 
-// Entry point: each segment's L_i and the log2 of its panels (step 1 of src/cpu/spacing.rs, the
-// very functions the headless `arc_lengths` runs), into words 0 and 3 of its spacing data for
-// the per-curve pass (spacing_marks.wgsl).
+// Entry point: each segment's L_i and the log2 of its panels (step 1 of src/cpu/spacing.rs, by
+// spacing_arc.wgsl's functions), into words 0 and 3 of its spacing data for the per-curve pass
+// (spacing_marks.wgsl).
 
 // Per segment its point count (written by spacing_marks), then from params.info_base its
 // spacing data. Binding 1 (the status) is the count layout's, unused here.

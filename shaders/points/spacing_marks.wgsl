@@ -59,6 +59,15 @@ fn block_of(c: u32) -> Block {
     return Block(begin, to, end, open, params.point_base + 4u * c);
 }
 
+// Where curve c's arc length starts: curve 0 at params' start (a piece of a longer curve), the
+// others at 0.
+fn curve_start(c: u32) -> TwoFloat {
+    if c == 0u {
+        return TwoFloat(params.start_hi, params.start_lo);
+    }
+    return TwoFloat(0.0, 0.0);
+}
+
 fn length_of(s: u32) -> f32 {
     return bitcast<f32>(segment_data[params.info_base + SPACING_WORDS * s]);
 }
@@ -73,7 +82,7 @@ fn spacing_totals(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invoca
     if b.begin == b.to && params.out_base > 0u {
         return;
     }
-    var total = TwoFloat(0.0, 0.0);
+    var total = curve_start(c);
     if params.out_base > 0u {
         total = TwoFloat(bitcast<f32>(segment_data[b.carry]), bitcast<f32>(segment_data[b.carry + 1u]));
     }
@@ -95,7 +104,7 @@ fn spacing_marks(@builtin(workgroup_id) group: vec3<u32>, @builtin(local_invocat
         return;
     }
     let d = params.spacing;
-    var start = TwoFloat(0.0, 0.0);
+    var start = curve_start(c);
     var m = 0u;
     var fits = true;
     if params.out_base == 0u {

@@ -27,10 +27,10 @@
 //!    speed at control points); at most [`MAX_STEPS`] steps, stopping when a step moves u by at
 //!    most `T::EPSILON` or the bracket is that narrow.
 //!
-//! The GPU (src/gpu/points/headless_spacing.rs, shaders/points/spacing.wgsl) runs steps 1 and 4 in kernels that
-//! mirror these functions op for op, and steps 2 and 3 on the host with these very functions
-//! (`prefix_marks`, via `layout_from_lengths`) from its L_i, so its prefix sums and marks
-//! are the CPU's given the same L_i.
+//! The GPU (src/gpu/points/spacing.rs, headless and embedded alike) runs every step in passes
+//! that mirror these functions op for op: step 1 per segment (shaders/points/spacing_lengths.wgsl),
+//! steps 2 and 3 per curve (spacing_marks.wgsl, `prefix_marks` step for step), step 4 per
+//! segment (spacing_evaluate.wgsl), so its prefix sums and marks are the CPU's given the same L_i.
 //!
 //! Where f32 can differ (the GPU from this f32 path, or the f32 path from the f64 one): L_i by
 //! a few ulps (the GPU's sqrt and division need not be correctly rounded, and its compiler may
@@ -516,47 +516,6 @@ fn layout_in<T: SpacingReal, const D: usize>(
     Ok((layout, u, end))
 }
 
-/// Where one segment's marks start, for a GPU pass that inverts them: start_i and its first mark.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct SegmentStart {
-    /// start_i, the curve's arc length at the segment's start.
-    pub start: TwoFloat,
-    /// The index of its first mark (mark m is at m D); it holds `marks` from there.
-    pub first_mark: u32,
-    /// Its marks (its output points, less an open curve's end point).
-    pub marks: u32,
-}
-
-/// Steps 2 and 3 of `batch` (f32, two-float sums) from every segment's L_i (`lengths`, curve
-/// after curve, as step 1 made them elsewhere: on the GPU): the spacing-mode layout, each
-/// segment's [`SegmentStart`], and the arc length at the end of the last curve. The first curve
-/// starts at `start` (a piece of a longer curve), the others at 0: as [`layout`] does.
-pub(crate) fn layout_from_lengths(
-    batch: &CurveBatch,
-    options: &TessellateOptions,
-    lengths: &[f32],
-    start: Option<TwoFloat>,
-) -> Result<(Layout, Vec<SegmentStart>, TwoFloat)> {
-    let d = options.spacing.expect("spacing mode");
-    let (mut counts, mut segments, mut end) = (Vec::new(), Vec::with_capacity(lengths.len()), TwoFloat::ZERO);
-    let mut first = 0;
-    for (c, &ends) in batch.ends().iter().enumerate() {
-        let k = ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]);
-        let from = if c == 0 { start.unwrap_or(TwoFloat::ZERO) } else { TwoFloat::ZERO };
-        let own = &lengths[first..first + k];
-        let (starts, firsts) = prefix_marks::<f32>(own.iter().copied(), from, d, c)?;
-        for i in 0..k {
-            let marks = firsts[i + 1] - firsts[i];
-            counts.push(marks);
-            segments.push(SegmentStart { start: starts[i], first_mark: firsts[i], marks });
-        }
-        end = starts[k];
-        first += k;
-    }
-    let layout = Layout::with_counts(batch, 1, Some(counts), 0)?;
-    Ok((layout, segments, end))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -583,37 +542,6 @@ mod tests {
         }
         let got = f64::from(long.hi) + f64::from(long.lo);
         assert!((got - exact).abs() <= exact * 1e-12, "{got} vs {exact}");
-    }
-
-    #[test]
-    fn the_layout_from_lengths_is_the_cpus_given_its_lengths() {
-        use crate::spline::Ends;
-        let mut batch = CurveBatch::new(Dims::D2);
-        for (c, ends) in Ends::ALL.into_iter().enumerate() {
-            let coords: Vec<f32> = (0..2 * (5 + c)).map(|v| (v as f32 * 0.71 + c as f32).sin() * 4.0).collect();
-            batch.push_curve_flat(&coords, ends).unwrap();
-        }
-        let options = TessellateOptions::DEFAULT.with_alpha(0.5).with_spacing(0.3);
-        let windows: Vec<f32> = crate::layout::windows(&batch);
-        let starts = crate::layout::window_starts(batch.offsets(), batch.ends());
-        let mut lengths = Vec::new();
-        for (c, &ends) in batch.ends().iter().enumerate() {
-            for i in 0..ends.segments(batch.offsets()[c + 1] - batch.offsets()[c]) {
-                let first = (starts[c] + i) * 2;
-                let w: Window<f32, 2> = std::array::from_fn(|r| std::array::from_fn(|k| windows[first + r * 2 + k]));
-                lengths.push(SegmentArc::<f32, 2>::new(&w, 0.5, 0.5).length());
-            }
-        }
-        let start = Some(TwoFloat { hi: 0.1, lo: 0.0 });
-        let (expected, _, end) = layout::<f32>(&batch, &options, &windows, start).unwrap();
-        let (got, segments, got_end) = layout_from_lengths(&batch, &options, &lengths, start).unwrap();
-        assert_eq!((got, got_end), (expected.clone(), end));
-        let marks: Vec<u32> = segments.iter().map(|s| s.marks).collect();
-        assert_eq!(Some(&marks[..]), expected.segment_samples());
-        // Each segment's first mark follows the one before's.
-        for w in segments.windows(2) {
-            assert!(w[1].first_mark == w[0].first_mark + w[0].marks || w[1].first_mark == 0);
-        }
     }
 
     #[test]

@@ -1,12 +1,11 @@
 //! Tessellating a whole batch on the GPU and reading it back, chunk by chunk: a client of the
 //! [`Tessellator`] engine (upload, record, copy out, submit) with buffers kept between calls.
 
-use crate::cpu::spacing::TwoFloat;
+use crate::cpu::spacing::{LongSum, MAX_SPACING_POINTS, TwoFloat};
 use crate::error::{Error, Result};
 use crate::gpu::device::context::GpuContext;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::map_and_wait;
-use crate::gpu::points::headless_spacing::SpacingEngine;
 use crate::gpu::points::output::GpuOutput;
 use crate::gpu::points::prepared::PreparedBatch;
 use crate::gpu::tessellator::{Counted, Target, Tessellator, Upload};
@@ -22,9 +21,9 @@ use crate::spline::{CurveBatch, Dims, TessellateOptions};
 /// two, so that a stream of batches keeps the GPU busy: start the next batch (its upload and
 /// dispatch) before finishing the previous one (waiting for it and copying its points out).
 ///
-/// Spacing mode runs its own two passes ([`crate::gpu`]'s `spacing` module: arc lengths, then
-/// every point's u and position, with the host's two-float prefix sums between them), chunked
-/// the same way; its `start` returns with every chunk read back.
+/// Tolerance and spacing mode run the engine's passes as embedding does: the counts (tolerance
+/// mode's count pass, or spacing mode's arc lengths and marks), read back for the layout; then
+/// the scan and evaluate passes window by window, each window read back while the next runs.
 ///
 /// GPU memory: the batch's inputs (window points and records, a fraction of its output) plus
 /// readback buffers of about a chunk each (grown a quarter past the largest chunk and kept): two
@@ -35,12 +34,10 @@ pub struct GpuTessellator {
     engine: Tessellator,
     /// The engine's batch, reused by every call (its buffers grow and are kept).
     prepared: PreparedBatch,
-    /// Tolerance mode's count pass runs on this adaptive batch of the engine.
-    counting: PreparedBatch,
+    /// Tolerance and spacing mode run on this adaptive batch of the engine.
+    adaptive: PreparedBatch,
     /// Readback buffers not in use, kept for the next chunks (at most [`POOL`]).
     pool: Vec<Readback>,
-    /// Spacing mode's passes, compiled with its first batch.
-    spacing: Option<SpacingEngine>,
     /// The cap of [`GpuTessellator::with_max_chunk_bytes`] (`u64::MAX`: the device's limits).
     max_chunk_bytes: u64,
 }
@@ -67,6 +64,18 @@ struct InFlight {
     readback: Readback,
     /// Output floats of the chunk in the batch's positions (and tangents).
     range: std::ops::Range<usize>,
+    /// Its points (spacing mode's u; empty without).
+    points: std::ops::Range<usize>,
+}
+
+/// What a readback set holds besides the positions.
+#[derive(Clone, Copy, Debug)]
+struct Outputs {
+    tangents: bool,
+    /// Spacing mode's u of every point.
+    u: bool,
+    /// Coordinates a point (the u buffer holds a word for each point's `dims`).
+    dims: usize,
 }
 
 impl GpuTessellator {
@@ -74,14 +83,13 @@ impl GpuTessellator {
     pub fn new(context: &GpuContext) -> Result<Self> {
         context.check()?;
         let engine = Tessellator::new(context.device())?;
-        let (prepared, counting) = (engine.empty_batch(), engine.empty_batch());
+        let (prepared, adaptive) = (engine.empty_batch(), engine.empty_batch());
         Ok(GpuTessellator {
             context: context.clone(),
             engine,
             prepared,
-            counting,
+            adaptive,
             pool: Vec::new(),
-            spacing: None,
             max_chunk_bytes: u64::MAX,
         })
     }
@@ -91,10 +99,8 @@ impl GpuTessellator {
     pub fn with_max_chunk_bytes(mut self, bytes: u64) -> Self {
         self.engine = self.engine.with_max_chunk_bytes(bytes);
         self.prepared = self.engine.empty_batch();
-        self.counting = self.engine.empty_batch();
+        self.adaptive = self.engine.empty_batch();
         self.max_chunk_bytes = bytes.max(4);
-        // Made again with the next batch, for the new cap.
-        self.spacing = None;
         self
     }
 
@@ -117,7 +123,7 @@ impl GpuTessellator {
             return self.start_spacing_piece(batch, options, None).map(|(pending, _)| pending);
         }
         if options.tolerance.is_some() && !batch.is_empty() {
-            return self.start_tolerance(batch, options);
+            return self.start_adaptive(batch, options, None).map(|(pending, _)| pending);
         }
         let layout = Layout::new(batch, options)?;
         let dims = batch.dims();
@@ -134,7 +140,7 @@ impl GpuTessellator {
                 for chunk in 0..self.prepared.chunk_count() {
                     let next = self.submit_chunk(chunk, dims, options.tangents)?;
                     if let Some(done) = in_flight.replace(next) {
-                        self.read_back(done, &mut positions, tangents.as_deref_mut())?;
+                        self.read_back(done, (&mut positions, tangents.as_deref_mut(), None))?;
                     }
                 }
                 Ok(())
@@ -160,70 +166,75 @@ impl GpuTessellator {
         if options.spacing.is_none() {
             return Err(Error::InvalidSpacing(f32::NAN));
         }
-        self.context.check()?;
-        let (device, queue) = (self.context.device().clone(), self.context.queue().clone());
-        let cap = self.max_chunk_bytes;
-        if self.spacing.is_none() {
-            // Kept only once it compiled.
-            let engine = scoped(&device, Probe::Always, || Ok(SpacingEngine::new(&device, cap)));
-            self.context.check()?;
-            self.spacing = Some(engine?);
+        if batch.is_empty() {
+            let layout = Layout::with_counts(batch, 1, Some(Vec::new()), 0)?;
+            let (dims, point_u) = (batch.dims(), Some(Vec::new()));
+            let tangents = options.tangents.then(Vec::new);
+            let pending = Pending { dims, layout, positions: Vec::new(), tangents, point_u, in_flight: None };
+            return Ok((pending, TwoFloat::ZERO));
         }
-        let engine = self.spacing.as_mut().expect("made above");
-        let spaced = scoped(&device, Probe::Always, || engine.run(&device, &queue, batch, options, start));
-        self.context.check()?;
-        let spaced = spaced?;
-        let pending = Pending {
-            dims: batch.dims(),
-            layout: spaced.layout,
-            positions: spaced.positions,
-            tangents: spaced.tangents,
-            point_u: Some(spaced.u),
-            in_flight: None,
-        };
-        Ok((pending, spaced.end))
+        self.start_adaptive(batch, options, start)
     }
 
-    /// Tolerance mode on the engine's adaptive batch (kept in `counting`): its count pass, read
-    /// back (the layout needs each segment's n_i: a few bytes a segment), then its scan and
-    /// evaluate passes window by window into readback buffers, each window read back while the
-    /// next one runs.
-    fn start_tolerance(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> Result<Pending> {
+    /// Tolerance or spacing mode on the engine's adaptive batch (kept in `adaptive`): its counts
+    /// (tolerance mode's count pass, or spacing mode's arc lengths and marks, curve 0 from
+    /// `start`), read back (the layout needs each segment's count: a few bytes a segment), then
+    /// its scan and evaluate passes window by window into readback buffers, each window read back
+    /// while the next one runs. Also returns spacing mode's arc length at the last curve's end.
+    fn start_adaptive(
+        &mut self,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        start: Option<TwoFloat>,
+    ) -> Result<(Pending, TwoFloat)> {
         self.context.check()?;
         let (device, queue) = (self.context.device().clone(), self.context.queue().clone());
         let counted = scoped(&device, Probe::Always, || {
-            self.engine.update(&device, &queue, &mut self.counting, batch, options)?;
-            self.engine.read_counts(&device, &queue, &self.counting)
+            self.engine.update(&device, &queue, &mut self.adaptive, batch, options)?;
+            if options.spacing.is_some() {
+                self.engine.set_spacing_start(&queue, &self.adaptive, options, start.unwrap_or(TwoFloat::ZERO))?;
+            }
+            self.engine.read_counts(&device, &queue, &self.adaptive)
         });
         self.context.check()?;
-        let Counted { driver, counts, clamped } = counted?;
-        let layout = Layout::with_counts(batch, options.samples, Some(counts), clamped)?;
+        let Counted { driver, counts, clamped, refused, end } = counted?;
+        let layout = match options.spacing {
+            Some(spacing) => {
+                if let Some(curve) = refused {
+                    return Err(Error::TooManySpacingPoints { curve, spacing, max: MAX_SPACING_POINTS });
+                }
+                Layout::with_counts(batch, 1, Some(counts), 0)?
+            }
+            None => Layout::with_counts(batch, options.samples, Some(counts), clamped)?,
+        };
         let dims = batch.dims();
         let d = dims.count();
         let total = layout.point_count();
         let mut positions = vec![0.0f32; total * d];
         let mut tangents = options.tangents.then(|| vec![0.0f32; positions.len()]);
+        let mut point_u = options.spacing.map(|_| vec![0.0f32; total]);
         let mut in_flight = None;
         if total > 0 {
-            let window = self.window_points(d);
             // Each adaptive chunk's first output point (and the total): a window evaluates the
             // chunks whose points meet it.
             let mut chunk_points: Vec<usize> = self
                 .engine
-                .adaptive_chunk_segments(&self.counting)
+                .adaptive_chunk_segments(&self.adaptive)
                 .iter()
                 .map(|s| layout.segments().get(s.start).map_or(total, |r| r.out_offset as usize))
                 .collect();
             chunk_points.push(total);
-            let windows = windows(&layout, window);
+            let windows = windows(&layout, self.window_points(d));
+            let outputs = Outputs { tangents: options.tangents, u: point_u.is_some(), dims: d };
             let result = scoped(&device, Probe::Always, || {
                 for (k, points) in windows.into_iter().enumerate() {
                     // Chunks c with chunk_points[c] < points.end and chunk_points[c + 1] > points.start.
                     let from = chunk_points.partition_point(|&p| p <= points.start).saturating_sub(1);
                     let to = chunk_points.partition_point(|&p| p < points.end).min(chunk_points.len() - 1);
-                    let next = self.submit_window(&driver, points, d, options.tangents, k == 0, from..to)?;
+                    let next = self.submit_window(&driver, points, d, outputs, k == 0, from..to)?;
                     if let Some(done) = in_flight.replace(next) {
-                        self.read_back(done, &mut positions, tangents.as_deref_mut())?;
+                        let into = (&mut positions[..], tangents.as_deref_mut(), point_u.as_deref_mut());
+                        self.read_back(done, into)?;
                     }
                 }
                 Ok(())
@@ -231,7 +242,7 @@ impl GpuTessellator {
             self.context.check()?;
             result?;
         }
-        Ok(Pending { dims, layout, positions, tangents, point_u: None, in_flight })
+        Ok((Pending { dims, layout, positions, tangents, point_u, in_flight }, end))
     }
 
     /// Points of `d` coordinates a readback window holds at most (or one segment's): within the device's binding and buffer
@@ -244,49 +255,56 @@ impl GpuTessellator {
         ((bytes / (d as u64 * 4)) as usize).max(1)
     }
 
-    /// Records the evaluate passes of `points` of the counted batch into a free readback set
-    /// (with `scan`, the scan first), copies them out and submits, without waiting.
+    /// Records the evaluate passes of `points` of the adaptive batch into a free readback set
+    /// (with `scan`, the scan first; `chunks`, the adaptive chunks whose points meet them), copies
+    /// them out and submits, without waiting.
     fn submit_window(
         &mut self,
         driver: &GpuOutput,
         points: std::ops::Range<usize>,
         d: usize,
-        tangents: bool,
+        outputs: Outputs,
         scan: bool,
         chunks: std::ops::Range<usize>,
     ) -> Result<InFlight> {
         let bytes = (points.len() * d * 4) as u64;
-        let readback = self.take_readback(bytes.next_multiple_of(16), tangents);
+        let readback = self.take_readback(bytes.next_multiple_of(16), outputs);
         let (device, queue) = (self.context.device(), self.context.queue());
-        let tangent_buffer = readback.tangents.as_ref().filter(|_| tangents).map(|t| &t.output);
+        let tangent_buffer = readback.tangents.as_ref().filter(|_| outputs.tangents).map(|t| &t.output);
+        let u_buffer = readback.u.as_ref().filter(|_| outputs.u).map(|u| &u.output);
         let (first, count) = (points.start as u32, points.len() as u32);
         let window = self.engine.adaptive_window(
             device,
             queue,
-            &self.counting,
+            &self.adaptive,
             driver,
             &readback.positions.output,
-            tangent_buffer,
+            (tangent_buffer, u_buffer),
             first,
             count,
         )?;
         let mut encoder = device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess headless encoder") });
-        self.engine.record_window(&mut encoder, &self.counting, driver, &window, scan, chunks)?;
+        self.engine.record_window(&mut encoder, &self.adaptive, driver, &window, scan, chunks)?;
         readback.positions.copy_out(&mut encoder, bytes);
-        if let (Some(t), true) = (&readback.tangents, tangents) {
+        if let (Some(t), true) = (&readback.tangents, outputs.tangents) {
             t.copy_out(&mut encoder, bytes);
         }
+        if let (Some(u), true) = (&readback.u, outputs.u) {
+            u.copy_out(&mut encoder, points.len() as u64 * 4);
+        }
         queue.submit([encoder.finish()]);
-        Ok(InFlight { readback: Readback { bytes, ..readback }, range: points.start * d..points.end * d })
+        let range = points.start * d..points.end * d;
+        let points = if outputs.u { points } else { 0..0 };
+        Ok(InFlight { readback: Readback { bytes, ..readback }, range, points })
     }
 
     /// Waits for a started batch and reads its points back.
     pub fn finish(&mut self, mut pending: Pending) -> Result<Tessellation> {
         if let Some(done) = pending.in_flight.take() {
             let device = self.context.device().clone();
-            let (positions, tangents) = (&mut pending.positions, pending.tangents.as_deref_mut());
-            let result = scoped(&device, Probe::Always, || self.read_back(done, positions, tangents));
+            let into = (&mut pending.positions[..], pending.tangents.as_deref_mut(), pending.point_u.as_deref_mut());
+            let result = scoped(&device, Probe::Always, || self.read_back(done, into));
             self.context.check()?;
             result?;
         }
@@ -300,7 +318,7 @@ impl GpuTessellator {
         let out = self.prepared.ready().map(|r| r.chunks[index].chunk.out.clone()).unwrap_or_default();
         let d = dims.count();
         let bytes = (out.len() * d * 4) as u64;
-        let readback = self.take_readback(bytes.next_multiple_of(16), tangents);
+        let readback = self.take_readback(bytes.next_multiple_of(16), Outputs { tangents, u: false, dims: d });
         let (device, queue) = (self.context.device(), self.context.queue());
         let target = Target {
             buffer: &readback.positions.output,
@@ -316,16 +334,24 @@ impl GpuTessellator {
             t.copy_out(&mut encoder, bytes);
         }
         queue.submit([encoder.finish()]);
-        Ok(InFlight { readback: Readback { bytes, ..readback }, range: out.start * d..out.end * d })
+        Ok(InFlight { readback: Readback { bytes, ..readback }, range: out.start * d..out.end * d, points: 0..0 })
     }
 
-    /// Waits for a submitted chunk, copies its points into the batch's, and keeps its buffers.
-    fn read_back(&mut self, done: InFlight, positions: &mut [f32], tangents: Option<&mut [f32]>) -> Result<()> {
+    /// Waits for a submitted chunk, copies its points into the batch's (positions, tangents,
+    /// spacing mode's u), and keeps its buffers.
+    fn read_back(
+        &mut self,
+        done: InFlight,
+        (positions, tangents, u): (&mut [f32], Option<&mut [f32]>, Option<&mut [f32]>),
+    ) -> Result<()> {
         let device = self.context.device();
-        let InFlight { readback, range } = done;
+        let InFlight { readback, range, points } = done;
         read_into(device, readback.positions.readable(), readback.bytes, &mut positions[range.clone()])?;
         if let (Some(readable), Some(dst)) = (&readback.tangents, tangents) {
             read_into(device, readable.readable(), readback.bytes, &mut dst[range])?;
+        }
+        if let (Some(readable), Some(dst), false) = (&readback.u, u, points.is_empty()) {
+            read_into(device, readable.readable(), points.len() as u64 * 4, &mut dst[points])?;
         }
         if self.pool.len() < POOL {
             self.pool.push(readback);
@@ -333,10 +359,16 @@ impl GpuTessellator {
         Ok(())
     }
 
-    /// A readback set of at least `capacity` bytes: a kept one when one fits, else a new one
-    /// grown a quarter past it (a kept one is dropped first, to free its memory).
-    fn take_readback(&mut self, capacity: u64, tangents: bool) -> Readback {
-        let fits = |r: &Readback| r.capacity >= capacity && (!tangents || r.tangents.is_some());
+    /// A readback set of at least `capacity` bytes with `outputs`: a kept one when one fits,
+    /// else a new one grown a quarter past it (a kept one is dropped first, to free its memory).
+    fn take_readback(&mut self, capacity: u64, outputs: Outputs) -> Readback {
+        // A word a point: the positions' bytes over the dimension.
+        let u_bytes = |capacity: u64| (capacity / outputs.dims as u64).next_multiple_of(256);
+        let fits = |r: &Readback| {
+            r.capacity >= capacity
+                && (!outputs.tangents || r.tangents.is_some())
+                && (!outputs.u || r.u.as_ref().is_some_and(|u| u.output.size() >= u_bytes(capacity)))
+        };
         if let Some(i) = self.pool.iter().position(fits) {
             return self.pool.swap_remove(i);
         }
@@ -344,11 +376,15 @@ impl GpuTessellator {
         let capacity = old.max((capacity + capacity / 4).next_multiple_of(256));
         let device = self.context.device();
         let direct = maps_outputs_directly(device, self.context.adapter_info());
+        let output =
+            |wanted: bool, label, capacity| wanted.then(|| ReadableOutput::new(device, label, capacity, direct));
+        let u_capacity = u_bytes(capacity);
         Readback {
             capacity,
             bytes: 0,
             positions: ReadableOutput::new(device, "cardinal-tess output", capacity, direct),
-            tangents: tangents.then(|| ReadableOutput::new(device, "cardinal-tess tangents", capacity, direct)),
+            tangents: output(outputs.tangents, "cardinal-tess tangents", capacity),
+            u: output(outputs.u, "cardinal-tess point u", u_capacity),
         }
     }
 }
@@ -379,6 +415,8 @@ struct Readback {
     bytes: u64,
     positions: ReadableOutput,
     tangents: Option<ReadableOutput>,
+    /// Spacing mode's u (a word a point: the positions' capacity over the dimension).
+    u: Option<ReadableOutput>,
 }
 
 /// Maps the first `bytes` of `readback`, copies them into `dst` and unmaps.

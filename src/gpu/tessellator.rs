@@ -7,10 +7,11 @@ use std::ops::Range;
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
 
+use crate::cpu::spacing::{LongSum, TwoFloat};
 use crate::error::{Error, Result};
 use crate::gpu::device::chunks::{SLOTS, Slot, plan_chunks};
 use crate::gpu::device::errors::{Probe, scoped};
-use crate::gpu::device::readback::read_prefix;
+use crate::gpu::device::readback::{read_prefix, read_range};
 use crate::gpu::points::adaptive::{self, AdaptiveDestination, AdaptiveWindow};
 use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
 pub(crate) use crate::gpu::points::output::GpuOutput;
@@ -639,8 +640,8 @@ impl Tessellator {
         queue: &wgpu::Queue,
         prepared: &PreparedBatch,
     ) -> Result<Counted> {
-        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()).filter(|a| a.spacing.is_none()) else {
-            return Err(Error::OutputMismatch("the batch was not prepared in tolerance mode"));
+        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()) else {
+            return Err(Error::OutputMismatch("the batch was not prepared in tolerance or spacing mode"));
         };
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("cardinal-tess counts only"),
@@ -654,24 +655,47 @@ impl Tessellator {
         {
             let mut pass = encoder.begin_compute_pass(&Default::default());
             let pipelines = self.adaptive.get().expect("compiled by the output");
-            adaptive::record(&mut pass, pipelines, None, gpu, out, prepared.dims(), true);
+            adaptive::record(&mut pass, pipelines, self.spacing.get(), gpu, out, prepared.dims(), true);
         }
         queue.submit([encoder.finish()]);
-        let segments = u64::from(gpu.segments);
-        let points = read_prefix::<u8>(device, queue, prepared.buffers.segment_points.get(), segments * 4)?;
+        let data = prepared.buffers.segment_points.get();
+        let points: Vec<u32> = read_prefix(device, queue, data, u64::from(gpu.segments) * 4)?;
         let status: AdaptiveStatus =
             *bytemuck::from_bytes(&read_prefix::<u8>(device, queue, &out.status, ADAPTIVE_STATUS_SIZE)?);
-        let counts = bytemuck::cast_slice::<u8, u32>(&points)
-            .iter()
-            .zip(&gpu.end_points)
-            .map(|(&points, &end)| points - u32::from(end))
-            .collect();
-        Ok(Counted { driver, counts, clamped: status.clamped_segments as usize })
+        // Spacing mode: each curve's carry after its marks (its end's arc length, its last mark,
+        // whether it fit), four words a curve.
+        let carries: Vec<[u32; 4]> = match &gpu.spacing {
+            Some(s) => read_range(device, queue, data, u64::from(s.carry_base) * 4, u64::from(gpu.curves) * 16)?,
+            None => Vec::new(),
+        };
+        // An empty curve (its points written as none) counts no end point either.
+        let counts =
+            points.iter().zip(&gpu.end_points).map(|(&points, &end)| points.saturating_sub(u32::from(end))).collect();
+        let refused = carries.iter().position(|c| c[3] == 0);
+        let end =
+            carries.last().map_or(TwoFloat::ZERO, |c| TwoFloat { hi: f32::from_bits(c[0]), lo: f32::from_bits(c[1]) });
+        Ok(Counted { driver, counts, clamped: status.clamped_segments as usize, refused, end })
+    }
+
+    /// Curve 0 of a spacing batch starts at arc length `start` at its next record (a piece of a
+    /// longer curve, for the headless tessellator) under `options`.
+    pub(crate) fn set_spacing_start(
+        &self,
+        queue: &wgpu::Queue,
+        prepared: &PreparedBatch,
+        options: &TessellateOptions,
+        start: TwoFloat,
+    ) -> Result<()> {
+        let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()).filter(|a| a.spacing.is_some()) else {
+            return Err(Error::OutputMismatch("the batch was not prepared in spacing mode"));
+        };
+        crate::gpu::points::spacing::write_params(queue, &prepared.buffers, gpu, options, start);
+        Ok(())
     }
 
     /// A window of `prepared`'s points for the headless tessellator: `capacity` points of the
-    /// batch from `first_point` into `buffer` (and `tangents`) from offset 0, driven by `driver`
-    /// (the output its counts were made with).
+    /// batch from `first_point` into `buffer` (and `tangents`, and in spacing mode each point's
+    /// `u`) from offset 0, driven by `driver` (the output its counts were made with).
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn adaptive_window(
         &self,
@@ -680,7 +704,7 @@ impl Tessellator {
         prepared: &PreparedBatch,
         driver: &GpuOutput,
         buffer: &wgpu::Buffer,
-        tangents: Option<&wgpu::Buffer>,
+        (tangents, u): (Option<&wgpu::Buffer>, Option<&wgpu::Buffer>),
         first_point: u32,
         capacity: u32,
     ) -> Result<AdaptiveWindow> {
@@ -690,7 +714,7 @@ impl Tessellator {
         };
         let dest = AdaptiveDestination { buffer, offset: 0, capacity, tangents };
         let pipelines = self.adaptive_pipelines(device)?;
-        adaptive::window(device, queue, pipelines, &prepared.buffers, gpu, out, prepared.dims(), &dest, first_point)
+        adaptive::window(device, queue, pipelines, &prepared.buffers, gpu, out, prepared.dims(), &dest, u, first_point)
     }
 
     /// The segments of each of `prepared`'s adaptive chunks (a window evaluates those whose
@@ -952,7 +976,7 @@ fn write_chunk_points(
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
     }
     if let (Some(adaptive), Some(options)) = (&ready.adaptive, options) {
-        crate::gpu::points::spacing::write_params(queue, buffers, adaptive, options);
+        crate::gpu::points::spacing::write_params(queue, buffers, adaptive, options, TwoFloat::ZERO);
     }
     for c in ready.adaptive.iter().flat_map(|a| &a.chunks) {
         if let Some(options) = options {
@@ -975,6 +999,10 @@ pub(crate) struct Counted {
     pub counts: Vec<u32>,
     /// Segments whose count was clamped.
     pub clamped: usize,
+    /// Spacing mode: the first curve refused (past `MAX_SPACING_POINTS`, written as no points).
+    pub refused: Option<usize>,
+    /// Spacing mode: the arc length at the last curve's end.
+    pub end: TwoFloat,
 }
 
 /// Bytes between per-chunk uniforms of `size` bytes: the device's uniform offset alignment.

@@ -35,6 +35,17 @@ pub fn read_prefix<T: bytemuck::Pod>(
     buffer: &wgpu::Buffer,
     bytes: u64,
 ) -> Result<Vec<T>> {
+    read_range(device, queue, buffer, 0, bytes)
+}
+
+/// As [`read_prefix`], the `bytes` from byte `offset` (a multiple of 4).
+pub fn read_range<T: bytemuck::Pod>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    buffer: &wgpu::Buffer,
+    offset: u64,
+    bytes: u64,
+) -> Result<Vec<T>> {
     use crate::gpu::device::errors::{Probe, scoped};
     if bytes == 0 {
         return Ok(Vec::new());
@@ -48,7 +59,7 @@ pub fn read_prefix<T: bytemuck::Pod>(
             mapped_at_creation: false,
         });
         let mut encoder = device.create_command_encoder(&Default::default());
-        encoder.copy_buffer_to_buffer(buffer, 0, &staging, 0, size.min(buffer.size()));
+        encoder.copy_buffer_to_buffer(buffer, offset, &staging, 0, size.min(buffer.size() - offset));
         queue.submit([encoder.finish()]);
         Ok(staging)
     })?;

@@ -24,10 +24,9 @@ use crate::error::{Error, Result};
 use crate::gpu::device::chunks::dispatch_size;
 use crate::gpu::device::grow_buffer::GrowBuffer;
 use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
-use crate::gpu::points::headless_spacing::SpacingParams;
 use crate::gpu::points::pipeline::bind_group;
 use crate::gpu::points::prepared::BatchBuffers;
-use crate::gpu::points::spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingPipelines};
+use crate::gpu::points::spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingParams, SpacingPipelines};
 use crate::gpu_types::{
     AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, MAX_SCAN_TILES,
     RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams, WORKGROUP_SIZE,
@@ -478,7 +477,7 @@ pub(crate) fn record(
     if adaptive.segments > 0 {
         record_scan(pass, pipelines, adaptive, out);
         let spacing_groups = out.spacing.as_ref().map(|s| s.evaluate_groups.as_slice());
-        let groups = Groups { points: &out.evaluate_groups, spacing: spacing_groups };
+        let groups = Groups { points: &out.evaluate_groups, spacing: spacing_groups, u: None };
         record_evaluate(pass, pipelines, spacing_pipelines, adaptive, out, groups, dims, 0..adaptive.chunks.len());
         pass.set_pipeline(&pipelines.indices);
         pass.set_bind_group(1, &out.indices_group, &[]);
@@ -580,11 +579,12 @@ fn blocked_chunks(
 }
 
 /// Where the evaluate passes write: their group 1 for points, then tangents (tolerance mode's),
-/// and spacing mode's when the batch is a spacing one.
+/// and spacing mode's when the batch is a spacing one (and its u, for the headless windows).
 #[derive(Clone, Copy)]
 struct Groups<'a> {
     points: &'a [wgpu::BindGroup],
     spacing: Option<&'a [wgpu::BindGroup]>,
+    u: Option<&'a wgpu::BindGroup>,
 }
 
 /// The evaluate passes (points, then tangents) of `chunks` into `groups`, sized by `out`'s
@@ -602,8 +602,10 @@ fn record_evaluate(
 ) {
     match (groups.spacing, spacing_pipelines, adaptive.spacing.is_some()) {
         (Some(spacing_groups), Some(sp), true) => {
-            for (tangents, group) in spacing_groups.iter().enumerate() {
-                pass.set_pipeline(sp.evaluate(dims, tangents == 1));
+            let pipelines = (0..spacing_groups.len()).map(|tangents| sp.evaluate(dims, tangents == 1));
+            let u = groups.u.map(|group| (sp.evaluate_u(dims), group));
+            for (pipeline, group) in pipelines.zip(spacing_groups).chain(u) {
+                pass.set_pipeline(pipeline);
                 pass.set_bind_group(1, group, &[]);
                 for k in chunks.clone() {
                     if let Some((_, inputs)) = &adaptive.chunks[k].spacing_inputs {
@@ -630,11 +632,13 @@ fn record_evaluate(
 pub(crate) struct AdaptiveWindow {
     points: Vec<wgpu::BindGroup>,
     spacing: Option<Vec<wgpu::BindGroup>>,
+    /// Spacing mode: each point's u.
+    u: Option<wgpu::BindGroup>,
 }
 
-/// Makes the window of `dest` (its buffer from offset 0, the tangents' too), its targets written
-/// into the driver's uniforms: queue writes land between submits, so one driver serves every
-/// window of a batch in turn.
+/// Makes the window of `dest` (its buffer from offset 0, the tangents' too, and in spacing mode
+/// `u`, a word a point), its target written into the driver's uniforms: queue writes land
+/// between submits, so one driver serves every window of a batch in turn.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn window(
     device: &wgpu::Device,
@@ -645,6 +649,7 @@ pub(crate) fn window(
     driver: &AdaptiveOutput,
     dims: Dims,
     dest: &AdaptiveDestination,
+    u: Option<&wgpu::Buffer>,
     first_point: u32,
 ) -> Result<AdaptiveWindow> {
     let limits = device.limits();
@@ -652,27 +657,22 @@ pub(crate) fn window(
     let bytes = (u64::from(dest.capacity) * (dims.count() * 4) as u64).max(4);
     check_binding("output", bytes, limits.max_storage_buffer_binding_size)?;
     let uniforms = &driver.uniforms;
+    // Every output of the window starts at its binding's word 0.
     let target = AdaptiveTarget { float_offset: 0, capacity: dest.capacity, first_point, _pad: 0 };
     queue.write_buffer(uniforms, stride, bytemuck::bytes_of(&target));
-    queue.write_buffer(uniforms, 2 * stride, bytemuck::bytes_of(&target));
-    let targets = [Some((dest.buffer, stride)), dest.tangents.map(|t| (t, 2 * stride))];
-    let groups = |data: (&wgpu::Buffer, u64, u64), label| -> Vec<wgpu::BindGroup> {
-        targets
-            .into_iter()
-            .flatten()
-            .map(|(buffer, uniform)| {
-                let entries = [data, (buffer, 0, bytes.min(buffer.size())), (uniforms, uniform, 16)];
-                bind_group(device, label, &pipelines.target_layout, &entries)
-            })
-            .collect()
+    let group = |data: (&wgpu::Buffer, u64, u64), buffer: &wgpu::Buffer, bytes: u64, label| {
+        let entries = [data, (buffer, 0, bytes.max(4).min(buffer.size())), (uniforms, stride, 16)];
+        bind_group(device, label, &pipelines.target_layout, &entries)
     };
+    let targets = || [Some(dest.buffer), dest.tangents].into_iter().flatten();
     let offsets = (buffers.segment_points.get(), 0, (u64::from(adaptive.segments) + 1) * 4);
-    let points = groups(offsets, "cardinal-tess evaluate window");
-    let spacing = adaptive
-        .spacing
-        .as_ref()
-        .map(|s| groups((buffers.segment_points.get(), 0, s.data_bytes), "cardinal-tess spacing evaluate window"));
-    Ok(AdaptiveWindow { points, spacing })
+    let points = targets().map(|b| group(offsets, b, bytes, "cardinal-tess evaluate window")).collect();
+    let data = adaptive.spacing.as_ref().map(|s| (buffers.segment_points.get(), 0, s.data_bytes));
+    let spacing =
+        data.map(|data| targets().map(|b| group(data, b, bytes, "cardinal-tess spacing evaluate window")).collect());
+    let u_bytes = u64::from(dest.capacity) * 4;
+    let u = data.zip(u).map(|(data, b)| group(data, b, u_bytes, "cardinal-tess spacing u window"));
+    Ok(AdaptiveWindow { points, spacing, u })
 }
 
 /// The headless tessellator's passes after a counts-only record with `driver`: with `scan`, the
@@ -696,7 +696,7 @@ pub(crate) fn record_window(
     if scan {
         record_scan(pass, pipelines, adaptive, driver);
     }
-    let groups = Groups { points: &window.points, spacing: window.spacing.as_deref() };
+    let groups = Groups { points: &window.points, spacing: window.spacing.as_deref(), u: window.u.as_ref() };
     record_evaluate(pass, pipelines, spacing_pipelines, adaptive, driver, groups, dims, chunks);
 }
 

@@ -1,12 +1,14 @@
-//! Spacing mode in the embedding engine: an adaptive batch (see `gpu::adaptive`) whose counts
-//! come from arc lengths, all on the GPU with nothing read back. Its record replaces tolerance
-//! mode's count pass by two:
+//! Spacing mode on the GPU: an adaptive batch (see `gpu::points::adaptive`) whose counts come
+//! from arc lengths, all on the GPU (embedding reads nothing back; the headless tessellator reads
+//! the counts back for its layout, then reads its windows). Its record replaces tolerance mode's
+//! count pass by two:
 //!
 //! 1. `segment_lengths` per chunk (shaders/points/spacing_lengths.wgsl): each segment's L_i and the
-//!    log2 of its panels, by the functions the headless pass runs (shaders/points/spacing_arc.wgsl);
+//!    log2 of its panels (shaders/points/spacing_arc.wgsl);
 //! 2. `spacing_totals`, then `spacing_marks`, one invocation per curve (shaders/points/spacing_marks.wgsl):
 //!    the curve's L_i summed in order in two-float and `first_mark` of each start, as the CPU's
-//!    `prefix_marks`, so the counts are the CPU's and the headless path's given the same L_i.
+//!    `prefix_marks`, so the counts are the CPU's given the same L_i (curve 0 may start further
+//!    on: a piece of a longer curve, for the headless tessellator's `start_spacing_piece`).
 //!    It writes each segment's point count (the scan's input) and its start_i and first mark.
 //!    A curve is walked sequentially, in blocks of [`MARK_BLOCK`] segments (one dispatch each,
 //!    the sums carried between them): lavapipe ends an invocation after 65535 loop iterations.
@@ -17,8 +19,7 @@
 //!    is counted in the status's `clamped_segments`.
 //!
 //! then the scan, and `spacing_evaluate` per chunk (shaders/points/spacing_evaluate.wgsl: a segment per
-//! invocation, its marks inverted in order as the headless `spacing_points` does), then tolerance
-//! mode's own indices and finish passes.
+//! invocation, its marks inverted in order), then tolerance mode's own indices and finish passes.
 //!
 //! The segment data (each segment's point count, then offsets after the scan, the total; from an
 //! aligned word `info_base` [`SPACING_WORDS`] words per segment; then 4 words per curve carried
@@ -32,12 +33,14 @@
 //! loop iterations, a segment of very many marks may be cut short there (a spacing far below
 //! the segments' lengths); on other GPUs a segment of very many marks is one slow invocation.
 
+use bytemuck::{Pod, Zeroable};
+
+use crate::cpu::spacing::{GAUSS_NODES, GAUSS_WEIGHTS, MAX_PANELS, MAX_STEPS, TwoFloat, refine_tolerance};
 use crate::error::Result;
 use crate::gpu::device::chunks::dispatch_size;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::points::adaptive::{AdaptiveBatch, AdaptiveChunk};
 use crate::gpu::points::adaptive_pipelines::AdaptivePipelines;
-use crate::gpu::points::headless_spacing::{SpacingParams, base_params};
 use crate::gpu::points::pipeline::{READ, READ_WRITE, UNIFORM, compute_pipeline, entry, pipeline_layout, wgsl_module};
 use crate::gpu::points::prepared::BatchBuffers;
 pub use crate::shaders::{LENGTHS_SOURCE, MARKS_SOURCE, SPACING_EVALUATE_SOURCE};
@@ -51,6 +54,55 @@ pub const SPACING_WORDS: u64 = 4;
 /// 5 loop iterations each, well within lavapipe's 65535 per invocation.
 pub const MARK_BLOCK: u32 = 4096;
 
+/// The uniform of every spacing pass. Keep in sync with `SpacingParams` in
+/// shaders/points/spacing_common.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct SpacingParams {
+    /// The Gauss-Legendre nodes and weights, rounded to f32 here (as the CPU's `from_f64`), so
+    /// no shader compiler rounds a literal its own way.
+    pub nodes: [f32; 4],
+    pub weights: [f32; 4],
+    pub tension: f32,
+    pub alpha: f32,
+    pub spacing: f32,
+    pub refine: f32,
+    /// Invocations that run: a chunk's segments, or the curves.
+    pub count: u32,
+    pub groups_x: u32,
+    /// The chunk's first window point (the marks passes: the word of curve 0's carry).
+    pub point_base: u32,
+    /// The chunk's first segment (the marks passes: the block's first segment of each curve).
+    pub out_base: u32,
+    pub record_count: u32,
+    pub flags: u32,
+    /// 0: the shader's barrier against reassociating the two-float sums.
+    pub zero: u32,
+    pub max_panels: u32,
+    pub max_steps: u32,
+    /// The u32 word of segment 0's spacing data in the segment-data binding.
+    pub info_base: u32,
+    /// The arc length curve 0 starts at (hi, lo): 0, or where the piece before ended when the
+    /// headless tessellator is given a long curve in pieces.
+    pub start: [f32; 2],
+}
+
+/// The parameters every spacing pass shares under `options`, for `count` invocations.
+pub(crate) fn base_params(options: &TessellateOptions, count: u32) -> SpacingParams {
+    SpacingParams {
+        nodes: GAUSS_NODES.map(|x| x as f32),
+        weights: GAUSS_WEIGHTS.map(|w| w as f32),
+        tension: options.tension,
+        alpha: options.alpha,
+        spacing: options.spacing.expect("spacing mode"),
+        refine: refine_tolerance::<f32>(),
+        count,
+        max_panels: MAX_PANELS as u32,
+        max_steps: MAX_STEPS,
+        ..SpacingParams::default()
+    }
+}
+
 /// The pipelines of spacing batches, compiled with the first one a tessellator prepares. The
 /// chunk passes' group 0 is the engine's inputs layout (with a [`SpacingParams`] uniform);
 /// `segment_lengths` takes the count layout as group 1, `spacing_evaluate` the target layout.
@@ -63,6 +115,8 @@ pub struct SpacingPipelines {
     pub marks: wgpu::ComputePipeline,
     /// Per output (points, tangents), per dimension.
     evaluate: [[wgpu::ComputePipeline; 3]; 2],
+    /// Each point's u, per dimension (the headless tessellator reports them).
+    evaluate_u: [wgpu::ComputePipeline; 3],
 }
 
 impl SpacingPipelines {
@@ -100,7 +154,11 @@ impl SpacingPipelines {
                     pipeline(&evaluate_layout, &evaluate_module, "spacing_evaluate", &constants)
                 })
             });
-            Ok(SpacingPipelines { marks_layout, lengths, totals, marks, evaluate })
+            let evaluate_u = all_dims.map(|d| {
+                let constants = [("DIMS", dims(d)), ("WRITE_U", 1.0)];
+                pipeline(&evaluate_layout, &evaluate_module, "spacing_evaluate", &constants)
+            });
+            Ok(SpacingPipelines { marks_layout, lengths, totals, marks, evaluate, evaluate_u })
         })
     }
 
@@ -112,6 +170,11 @@ impl SpacingPipelines {
     /// The evaluate pass writing points, or with `tangents` dF/du.
     pub fn evaluate(&self, dims: Dims, tangents: bool) -> &wgpu::ComputePipeline {
         &self.evaluate[usize::from(tangents)][dims.count() - 2]
+    }
+
+    /// The evaluate pass writing each point's u.
+    pub fn evaluate_u(&self, dims: Dims) -> &wgpu::ComputePipeline {
+        &self.evaluate_u[dims.count() - 2]
     }
 }
 
@@ -162,12 +225,14 @@ pub(crate) fn chunk_params(chunk: &AdaptiveChunk, info_base: u32, options: &Tess
     }
 }
 
-/// Block `block`'s parameters of `spacing_totals` and `spacing_marks` under `options`.
+/// Block `block`'s parameters of `spacing_totals` and `spacing_marks` under `options`, curve 0
+/// starting at arc length `start`.
 fn block_params(
     adaptive: &AdaptiveBatch,
     spacing: &SpacingBatch,
     block: usize,
     options: &TessellateOptions,
+    start: TwoFloat,
 ) -> SpacingParams {
     SpacingParams {
         groups_x: spacing.marks_groups[0],
@@ -175,16 +240,19 @@ fn block_params(
         point_base: spacing.carry_base,
         out_base: block as u32 * MARK_BLOCK,
         record_count: MARK_BLOCK,
+        start: [start.hi, start.lo],
         ..base_params(options, adaptive.curves)
     }
 }
 
-/// Writes every spacing parameter of `adaptive` under `options` (an update: D, tension, alpha).
+/// Writes every spacing parameter of `adaptive` under `options` (an update: D, tension, alpha),
+/// curve 0 starting at arc length `start` (0 but for the headless tessellator's pieces).
 pub(crate) fn write_params(
     queue: &wgpu::Queue,
     buffers: &BatchBuffers,
     adaptive: &AdaptiveBatch,
     options: &TessellateOptions,
+    start: TwoFloat,
 ) {
     let Some(spacing) = &adaptive.spacing else { return };
     let params = buffers.params.get();
@@ -194,7 +262,8 @@ pub(crate) fn write_params(
         }
     }
     for (block, &offset) in spacing.block_params.iter().enumerate() {
-        queue.write_buffer(params, offset, bytemuck::bytes_of(&block_params(adaptive, spacing, block, options)));
+        let block = block_params(adaptive, spacing, block, options, start);
+        queue.write_buffer(params, offset, bytemuck::bytes_of(&block));
     }
 }
 
