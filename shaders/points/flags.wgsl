@@ -1,5 +1,5 @@
 // The flag words of the points passes, each bit named for its word (the stroke's and the tube's
-// flags are stroke/segment.wgsl's and tube/mesh.wgsl's). The Rust side's values are in
+// flags are stroke/segment.wgsl's and tube/common.wgsl's). The Rust side's values are in
 // src/gpu_types.rs; tests/cpu/shader_layout.rs checks them.
 
 // `Params::flags` (tessellate.wgsl) and `SpacingParams::flags` (spacing_common.wgsl): also write

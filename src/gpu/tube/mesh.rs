@@ -11,7 +11,7 @@
 //! at [`PreparedTube::update_points`]: the window points; in tolerance mode also the moved
 //! points' counts (a walk over the segments, into a copy of the batch kept for it) and, where
 //! one changed, the layout again (written into the buffers when they hold it). On the GPU, at
-//! each record, one compute pass (shaders/tube/mesh.wgsl):
+//! each record, one compute pass (shaders/tube/mesh.wgsl, which composes shaders/tube/'s stages):
 //! 1. the centre line, a segment per invocation, from the window points with the f32 math of
 //!    [`crate::cpu`] (shaders/shared/cardinal.wgsl): positions and unit tangents;
 //! 2. zero tangents (tension 0 stops at every control point) take the bisector of the nearest
@@ -68,16 +68,16 @@ use crate::tube::{Along, TubeCap, TubeOptions};
 /// The most samples a segment may have on the GPU (its end point included).
 pub const MAX_SEGMENT_SAMPLES: u32 = 16385;
 /// Segments of a curve one invocation of the curve walks takes (a dispatch a block); the
-/// shader's `CURVE_BLOCK`.
+/// shader's `CURVE_BLOCK` (shaders/tube/blocks.wgsl).
 #[doc(hidden)]
 pub const CURVE_BLOCK: u64 = 4096;
-/// Work words (vec4) a curve; the shader's `CURVE_WORDS`.
+/// Work words (vec4) a curve; the shader's `CURVE_WORDS` (shaders/tube/work.wgsl).
 #[doc(hidden)]
 pub const CURVE_WORDS: u64 = 5;
 /// The most curves a batch may have on the GPU (one x dimension of workgroups of 64).
 const MAX_CURVES: u64 = 65535 * 64;
 
-/// `TubeParams` of shaders/tube/mesh.wgsl (public for tests/cpu/shader_layout.rs only).
+/// `TubeParams` of shaders/tube/common.wgsl (public for tests/cpu/shader_layout.rs only).
 #[doc(hidden)]
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
@@ -106,7 +106,7 @@ pub struct TubeParams {
 }
 
 /// A curve record's flag: the curve is closed (1: the shader adds it to count the seam ring).
-/// The tube's flags are shaders/tube/mesh.wgsl's (tests/cpu/shader_layout.rs checks them).
+/// The tube's flags are shaders/tube/common.wgsl's (tests/cpu/shader_layout.rs checks them).
 pub const CURVE_CLOSED: u32 = 1;
 /// A segment record's flag: the last segment of an open curve.
 pub const SEGMENT_LAST_OPEN: u32 = 2;
