@@ -26,7 +26,7 @@ impl Layout {
     /// Spacing mode is refused with [`Error::NotOnGpu`]: its counts come from arc lengths in the
     /// precision of the path that runs it ([`crate::cpu::spacing`] makes the CPU's, and from the
     /// GPU's arc lengths the headless path's); the embedding engine makes them on the GPU at
-    /// each record (`gpu::adaptive_spacing`) and never lays spacing out here.
+    /// each record (`gpu::points::spacing`) and never lays spacing out here.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         options.validate()?;
         if options.spacing.is_some() {

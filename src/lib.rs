@@ -116,7 +116,7 @@ pub mod internals {
     pub use crate::gpu::points::preview::{Image, PREVIEW_SOURCE, render_frame};
     pub use crate::gpu::stroke::draw::StrokeCanvas;
     pub use crate::gpu::stroke::mesh::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
-    pub use crate::gpu::tube::mesh::TUBE_SOURCE;
+    pub use crate::gpu::tube::mesh::{SAMPLE_WORDS, SEGMENT_WORDS, TUBE_SOURCE};
     /// Rotation-minimizing frames of the tube sweep.
     pub mod frames {
         pub use crate::tube::frames::*;

@@ -124,7 +124,7 @@ pub struct Tessellator {
     spacing: OnceLock<SpacingPipelines>,
     /// The stroke passes (`gpu::stroke_engine`), compiled with the first stroke prepared.
     pub(super) stroke: OnceLock<crate::gpu::GpuStroker>,
-    /// The tube passes, compiled with the first tube prepared (`gpu::tube_mesh`).
+    /// The tube passes, compiled with the first tube prepared (`gpu::tube::mesh`).
     pub(crate) tube: OnceLock<crate::gpu::tube::mesh::TubePipelines>,
     max_chunk_bytes: u64,
 }
@@ -252,7 +252,7 @@ impl Tessellator {
     }
 
     /// Uploads a new topology in tolerance or spacing mode with GPU-made counts (see
-    /// `gpu::adaptive` and `gpu::adaptive_spacing`).
+    /// `gpu::points::adaptive` and `gpu::points::spacing`).
     fn upload_adaptive(
         &self,
         device: &wgpu::Device,

@@ -414,12 +414,12 @@ fn tube_shader_validates_and_its_params_match_rust() {
     assert_eq!(size % 16, 0, "a uniform's size is a multiple of 16");
     // The vertex the shader writes as two vec4 is TubeVertex's 32 bytes.
     assert_eq!(size_of::<cardinal_tess::gpu::TubeVertex>(), 32);
-    // The work words a sample and a segment (shaders/tube/work.wgsl) are the literals of the
-    // work layout in src/gpu/tube/mesh.rs (`3 * samples + 6 * segments + CURVE_WORDS * curves
-    // + 2`), and its two status words hold the shader's.
+    // The work words a sample and a segment (shaders/tube/work.wgsl) are the Rust work layout's
+    // (src/gpu/tube/mesh.rs), and its two status words hold the shader's.
     let module = parse(TUBE_SOURCE);
-    assert_eq!(wgsl_u32_const(&module, "SAMPLE_WORDS"), 3);
-    assert_eq!(wgsl_u32_const(&module, "SEGMENT_WORDS"), 6);
+    let (samples, segments) = (cardinal_tess::internals::SAMPLE_WORDS, cardinal_tess::internals::SEGMENT_WORDS);
+    assert_eq!(u64::from(wgsl_u32_const(&module, "SAMPLE_WORDS")), samples);
+    assert_eq!(u64::from(wgsl_u32_const(&module, "SEGMENT_WORDS")), segments);
     assert!(wgsl_u32_const(&module, "WORK_CURVES_DRAWN") < 2 && wgsl_u32_const(&module, "WORK_BLOCK") < 2);
 }
 

@@ -10,7 +10,7 @@
 //! 4. `finish`: the status (points needed, points and curves drawn, segments clamped) and the
 //!    indirect draw arguments, which cover the whole curves that fit.
 //!
-//! Spacing mode replaces step 1 by its arc-length and per-curve passes (`gpu::adaptive_spacing`).
+//! Spacing mode replaces step 1 by its arc-length and per-curve passes (`gpu::points::spacing`).
 //!
 //! Limits: the offsets (one u32 per segment, plus one) and the curve table (two per curve) are
 //! bound whole, as are the output and its indices, so each must fit one storage binding

@@ -2,7 +2,7 @@
 //! batch's window points (src/layout.rs `windows`, as the engine uploads a batch's) and each
 //! segment's topology (curve, first, last, flags); every record then makes the segments' Béziers
 //! on the GPU (shaders/stroke/controls.wgsl, one segment per invocation, no loop) before stroking
-//! them (`gpu::stroke_mesh`). Moving the points writes only the window points; a new tension,
+//! them (`gpu::stroke::mesh`). Moving the points writes only the window points; a new tension,
 //! alpha, stroke or output on the same curves writes only parameters (a new output: two bind
 //! groups too).
 

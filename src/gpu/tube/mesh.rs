@@ -76,6 +76,11 @@ pub const CURVE_BLOCK: u64 = 4096;
 /// Work words (vec4) a curve; the shader's `CURVE_WORDS` (shaders/tube/work.wgsl).
 #[doc(hidden)]
 pub const CURVE_WORDS: u64 = 5;
+/// Work words a sample and a segment; the shader's `SAMPLE_WORDS` and `SEGMENT_WORDS`.
+#[doc(hidden)]
+pub const SAMPLE_WORDS: u64 = 3;
+#[doc(hidden)]
+pub const SEGMENT_WORDS: u64 = 6;
 /// The most curves a batch may have on the GPU (one x dimension of workgroups of 64).
 const MAX_CURVES: u64 = 65535 * 64;
 
@@ -578,9 +583,9 @@ fn tables(
         segment_table: words(segment_table)?,
         curve_table: words(curve_table)?,
         around_table: words(around_table)?,
-        segment_work: words(3 * samples)?,
-        curve_work: words(3 * samples + 6 * segments)?,
-        status_work: words(3 * samples + 6 * segments + CURVE_WORDS * curves)?,
+        segment_work: words(SAMPLE_WORDS * samples)?,
+        curve_work: words(SAMPLE_WORDS * samples + SEGMENT_WORDS * segments)?,
+        status_work: words(SAMPLE_WORDS * samples + SEGMENT_WORDS * segments + CURVE_WORDS * curves)?,
         vertex_capacity,
         index_capacity,
         samples: words(samples)?,
@@ -591,7 +596,7 @@ fn tables(
         TubeCap::None | TubeCap::Flat => 2,
         TubeCap::Round => 2 * latitudes as u32,
     };
-    let work_words = 3 * samples + 6 * segments + CURVE_WORDS * curves + 2;
+    let work_words = SAMPLE_WORDS * samples + SEGMENT_WORDS * segments + CURVE_WORDS * curves + 2;
     let input_bytes = inputs.len() as u64 * 16;
     Ok(Tables { inputs, params, samples, jobs, input_bytes, work_bytes: work_words * 16 })
 }
