@@ -689,7 +689,7 @@ impl Tessellator {
         let Some(gpu) = prepared.ready().and_then(|r| r.adaptive.as_ref()).filter(|a| a.spacing.is_some()) else {
             return Err(Error::OutputMismatch("the batch was not prepared in spacing mode"));
         };
-        crate::gpu::points::spacing::write_params(queue, &prepared.buffers, gpu, options, start);
+        crate::gpu::points::spacing::write_block_params(queue, &prepared.buffers, gpu, options, start);
         Ok(())
     }
 
@@ -976,7 +976,7 @@ fn write_chunk_points(
         queue.write_buffer(buffers.points.get(), c.points.start, bytemuck::cast_slice(&windows[..len]));
     }
     if let (Some(adaptive), Some(options)) = (&ready.adaptive, options) {
-        crate::gpu::points::spacing::write_params(queue, buffers, adaptive, options, TwoFloat::ZERO);
+        crate::gpu::points::spacing::write_params(queue, buffers, adaptive, options);
     }
     for c in ready.adaptive.iter().flat_map(|a| &a.chunks) {
         if let Some(options) = options {

@@ -35,7 +35,7 @@
 
 use bytemuck::{Pod, Zeroable};
 
-use crate::cpu::spacing::{GAUSS_NODES, GAUSS_WEIGHTS, MAX_PANELS, MAX_STEPS, TwoFloat, refine_tolerance};
+use crate::cpu::spacing::{GAUSS_NODES, GAUSS_WEIGHTS, LongSum, MAX_PANELS, MAX_STEPS, TwoFloat, refine_tolerance};
 use crate::error::Result;
 use crate::gpu::device::chunks::dispatch_size;
 use crate::gpu::device::errors::{Probe, scoped};
@@ -246,13 +246,12 @@ fn block_params(
 }
 
 /// Writes every spacing parameter of `adaptive` under `options` (an update: D, tension, alpha),
-/// curve 0 starting at arc length `start` (0 but for the headless tessellator's pieces).
+/// curve 0 starting at arc length 0.
 pub(crate) fn write_params(
     queue: &wgpu::Queue,
     buffers: &BatchBuffers,
     adaptive: &AdaptiveBatch,
     options: &TessellateOptions,
-    start: TwoFloat,
 ) {
     let Some(spacing) = &adaptive.spacing else { return };
     let params = buffers.params.get();
@@ -261,6 +260,20 @@ pub(crate) fn write_params(
             queue.write_buffer(params, *offset, bytemuck::bytes_of(&chunk_params(c, spacing.info_base, options)));
         }
     }
+    write_block_params(queue, buffers, adaptive, options, TwoFloat::ZERO);
+}
+
+/// Writes the parameters of `spacing_totals` and `spacing_marks` (one set a block) under
+/// `options`, curve 0 starting at arc length `start` (the headless tessellator's pieces).
+pub(crate) fn write_block_params(
+    queue: &wgpu::Queue,
+    buffers: &BatchBuffers,
+    adaptive: &AdaptiveBatch,
+    options: &TessellateOptions,
+    start: TwoFloat,
+) {
+    let Some(spacing) = &adaptive.spacing else { return };
+    let params = buffers.params.get();
     for (block, &offset) in spacing.block_params.iter().enumerate() {
         let block = block_params(adaptive, spacing, block, options, start);
         queue.write_buffer(params, offset, bytemuck::bytes_of(&block));
