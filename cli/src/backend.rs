@@ -1,6 +1,6 @@
 //! Choosing where to tessellate: `--backend auto|gpu|cpu`.
 
-use cardinal_tess::gpu::{GpuContext, GpuTessellator, Pending};
+use cardinal_tess::gpu::{AutoChoice, GpuContext, GpuTessellator, JobSize, Pending};
 use cardinal_tess::internals::spacing::TwoFloat;
 use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
 
@@ -9,9 +9,10 @@ use crate::formats::InputChunk;
 /// Where to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Backend {
-    /// A GPU adapter when there is one (Vulkan first, then GL), else the CPU.
+    /// A hardware GPU for jobs big enough to pay for starting it, else the CPU (the library's
+    /// `AutoChoice`: software adapters such as lavapipe never pay).
     Auto,
-    /// A GPU adapter, or fail.
+    /// A GPU adapter (the best one, software or not), or fail.
     Gpu,
     /// The CPU path (f32 on all cores, the same layout as the GPU's).
     Cpu,
@@ -20,36 +21,43 @@ pub enum Backend {
 /// A chosen backend, ready to run.
 pub enum Runner {
     Gpu(Box<GpuTessellator>),
-    Cpu,
+    /// The CPU, with why `auto` chose it (`None` when asked for).
+    Cpu(Option<String>),
 }
 
 impl Runner {
-    /// Opens `backend`; `auto` falls back to the CPU when no GPU opens, and says why on stderr
-    /// (unless `quiet`).
-    pub fn open(backend: Backend, quiet: bool) -> Result<Runner, String> {
-        if backend == Backend::Cpu {
-            return Ok(Runner::Cpu);
-        }
-        match GpuContext::new().and_then(|c| GpuTessellator::new(&c)) {
+    /// Opens `backend` for a job of `size`; `auto` picks as [`AutoChoice::for_job`] does, and
+    /// falls back to the CPU when its GPU does not open, saying why on stderr (unless `quiet`).
+    pub fn open(backend: Backend, quiet: bool, size: JobSize) -> Result<Runner, String> {
+        let gpu = match backend {
+            Backend::Cpu => return Ok(Runner::Cpu(None)),
+            Backend::Gpu => GpuContext::new(),
+            Backend::Auto => match AutoChoice::for_job(size) {
+                AutoChoice::Cpu(why) => return Ok(Runner::Cpu(Some(why))),
+                AutoChoice::Gpu(adapter) => GpuContext::from_adapter(&adapter),
+            },
+        };
+        match gpu.and_then(|c| GpuTessellator::new(&c)) {
             Ok(gpu) => Ok(Runner::Gpu(Box::new(gpu))),
             Err(e) if backend == Backend::Auto => {
                 if !quiet {
                     eprintln!("cardinal-tess: {e}; using the CPU");
                 }
-                Ok(Runner::Cpu)
+                Ok(Runner::Cpu(Some(format!("the GPU did not open: {e}"))))
             }
             Err(e) => Err(e.to_string()),
         }
     }
 
-    /// Which backend this is, for messages.
+    /// Which backend this is, for messages: "GPU name (Vulkan)", "CPU", or "CPU (auto: why)".
     pub fn describe(&self) -> String {
         match self {
             Runner::Gpu(gpu) => {
                 let info = gpu.context().adapter_info();
                 format!("GPU {} ({:?})", info.name, info.backend)
             }
-            Runner::Cpu => "CPU".to_string(),
+            Runner::Cpu(None) => "CPU".to_string(),
+            Runner::Cpu(Some(why)) => format!("CPU (auto: {why})"),
         }
     }
 
@@ -75,7 +83,7 @@ impl Runner {
         debug_assert!(chunk.continues.is_none() || carry.is_some(), "a piece follows its predecessor");
         let start = if chunk.continues.is_some() { *carry } else { None };
         let (started, end) = match self {
-            Runner::Cpu => {
+            Runner::Cpu(_) => {
                 let (t, end) = cpu::tessellate_spacing_piece(&chunk.batch, options, start)?;
                 (Started::Done(t), end)
             }
@@ -92,7 +100,7 @@ impl Runner {
     pub fn start(&mut self, batch: &CurveBatch, options: &TessellateOptions) -> cardinal_tess::Result<Started> {
         match self {
             Runner::Gpu(gpu) => gpu.start(batch, options).map(|p| Started::Gpu(Box::new(p))),
-            Runner::Cpu => cpu::tessellate_parallel(batch, options).map(Started::Done),
+            Runner::Cpu(_) => cpu::tessellate_parallel(batch, options).map(Started::Done),
         }
     }
 
@@ -101,7 +109,7 @@ impl Runner {
         match (self, started) {
             (_, Started::Done(t)) => Ok(t),
             (Runner::Gpu(gpu), Started::Gpu(pending)) => gpu.finish(*pending),
-            (Runner::Cpu, Started::Gpu(_)) => unreachable!("the CPU runner starts nothing on a GPU"),
+            (Runner::Cpu(_), Started::Gpu(_)) => unreachable!("the CPU runner starts nothing on a GPU"),
         }
     }
 }

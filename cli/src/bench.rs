@@ -9,7 +9,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use cardinal_tess::gpu::{GpuContext, GpuTessellator, Tessellator};
+use cardinal_tess::gpu::{AUTO_MIN_CONTROL_POINTS, AutoChoice, GpuContext, GpuTessellator, JobSize, Tessellator};
 use cardinal_tess::internals::StoreLimit;
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 
@@ -49,6 +49,8 @@ struct Case {
     cpu_all_s: f64,
     fill_1t_s: f64,
     fill_all_s: f64,
+    /// Where `--backend auto` runs this job: "GPU" or "CPU".
+    auto: &'static str,
 }
 
 /// Median seconds of several calls after one warm-up (the machine is shared and noisy).
@@ -66,13 +68,29 @@ fn timed<T>(f: impl FnOnce() -> T) -> Duration {
     start.elapsed()
 }
 
-/// Open wavy curves of `CURVE_POINTS` points, enough for about `points` output points.
-fn batch(dims: Dims, points: usize) -> CurveBatch {
-    let curves = points.div_ceil(CURVE_POINTS * SAMPLES as usize - SAMPLES as usize + 1).max(1);
+/// Output points of one curve of [`batch`].
+const POINTS_PER_CURVE: usize = CURVE_POINTS * SAMPLES as usize - SAMPLES as usize + 1;
+
+/// The headless path's end to end is timed as the CLI streams a job: in chunks of at most this
+/// many output points (the CLI's are 16 MiB), the next started before the last is read back,
+/// so that no case holds more than a few chunks (the whole 16 M-point case read back at once
+/// took 2.3 GB).
+const END_TO_END_CHUNK_POINTS: usize = 1 << 20;
+
+/// The largest `--max-points` whose run stays under 512 MiB on a software adapter (.ci/memory);
+/// past it the mesh sections' largest meshes take more, and the run says so first.
+const BOUNDED_MAX_POINTS: usize = 2_000_000;
+
+/// The kernels of a case past this many output points are timed on a part of its curves run
+/// over again (the 16 M-point case: a quarter, four times).
+const KERNEL_CHUNK_POINTS: usize = 1 << 22;
+
+/// Curves `curves` of a batch of open wavy curves of `CURVE_POINTS` points.
+fn batch_of_curves(dims: Dims, curves: std::ops::Range<usize>) -> CurveBatch {
     let d = dims.count();
     let mut batch = CurveBatch::new(dims);
     let mut coords = vec![0.0f32; CURVE_POINTS * d];
-    for c in 0..curves {
+    for c in curves {
         for (i, v) in coords.iter_mut().enumerate() {
             *v = ((c * 31 + i * 17) % 97) as f32 * 0.25 + (i / d) as f32;
         }
@@ -191,42 +209,66 @@ impl Gpu {
     }
 }
 
-fn run_case(dims: Dims, target: usize, gpu: Option<&mut Gpu>) -> Result<Case, String> {
-    let batch = batch(dims, target);
+/// Runs one case; `auto_gpu` says whether `auto` has a hardware GPU to choose.
+fn run_case(dims: Dims, target: usize, gpu: Option<&mut Gpu>, auto_gpu: bool) -> Result<Case, String> {
+    let curves = target.div_ceil(POINTS_PER_CURVE).max(1);
+    // The kernels run on a chunk of the curves, `repeats` times over (the same work, a
+    // fraction of the memory: a 16 M-point output held twice took the bench past 512 MiB).
+    let repeats = (1..=curves).find(|&r| curves % r == 0 && curves / r * POINTS_PER_CURVE <= KERNEL_CHUNK_POINTS);
+    let repeats = repeats.unwrap_or(curves);
+    let batch = batch_of_curves(dims, 0..curves / repeats);
+    let small = JobSize::ControlPoints((batch.point_count() * repeats) as u64).is_small();
+    let auto = if auto_gpu && !small { "GPU" } else { "CPU" };
     let options = TessellateOptions::DEFAULT.with_samples(SAMPLES);
     let err = |e: cardinal_tess::Error| e.to_string();
     // The CPU path's kernel, like the GPU's: layout and windows prepared once, output reused.
     let cpu_prepared = cpu::Prepared::new(&batch, &options).map_err(err)?;
-    let points = cpu_prepared.point_count();
+    let points = cpu_prepared.point_count() * repeats;
     let floats = points * dims.count();
-    let mut out = vec![1.0f32; floats];
+    let mut out = vec![1.0f32; floats / repeats];
     cpu_prepared.evaluate_into(&mut out, None, false).map_err(err)?;
-    let mut cpu_kernel = |parallel| Ok(timed(|| cpu_prepared.evaluate_into(&mut out, None, parallel)));
+    let mut cpu_kernel =
+        |parallel| Ok(timed(|| (0..repeats).try_for_each(|_| cpu_prepared.evaluate_into(&mut out, None, parallel))));
     let (cpu_1t_s, cpu_all_s) = (median(|| cpu_kernel(false))?, median(|| cpu_kernel(true))?);
-    let (fill_1t_s, fill_all_s) = (median(|| Ok(fill(&mut out, false)))?, median(|| Ok(fill(&mut out, true)))?);
+    let mut fills = |all_cores| Ok((0..repeats).map(|_| fill(&mut out, all_cores)).sum());
+    let (fill_1t_s, fill_all_s) = (median(|| fills(false))?, median(|| fills(true))?);
+    // Freed before the GPU's turn: one output in memory at a time.
+    drop((out, cpu_prepared));
     let (mut gpu_kernel_s, mut gpu_store_limit_s, mut gpu_end_to_end_s) = (None, None, None);
     if let Some(Gpu { context, headless, tessellator, store_limits }) = gpu {
         let (device, queue) = (context.device(), context.queue());
         let prepared = tessellator.prepare(device, queue, &batch, &options).map_err(err)?;
         let output = tessellator.create_output(device, queue, &prepared).map_err(err)?;
         let timer = KernelTimer::new(device);
-        let kernel =
-            |pass: &mut wgpu::ComputePass<'_>| tessellator.record_in_pass(pass, &prepared, &output).map_err(err);
+        let kernel = |pass: &mut wgpu::ComputePass<'_>| {
+            (0..repeats).try_for_each(|_| tessellator.record_in_pass(pass, &prepared, &output)).map_err(err)
+        };
         gpu_kernel_s = Some(median(|| timer.measure(context, kernel))?);
         // Into the same buffer the kernel writes, so both see the same memory.
         let mut fastest = f64::INFINITY;
         for limit in &store_limits[dims.count() - 2] {
             let run = limit.bind(device, queue, output.buffer(), output.size());
             let record = |pass: &mut wgpu::ComputePass<'_>| {
-                limit.record(pass, &run);
+                (0..repeats).for_each(|_| limit.record(pass, &run));
                 Ok(())
             };
             fastest = fastest.min(median(|| timer.measure(context, record))?);
         }
         gpu_store_limit_s = Some(fastest);
+        drop((output, prepared));
+        let chunks = chunks_of(dims, curves);
         gpu_end_to_end_s = Some(median(|| {
             let start = Instant::now();
-            headless.tessellate(&batch, &options).map_err(err)?;
+            let mut on_gpu = None;
+            for chunk in &chunks {
+                let started = headless.start(chunk, &options).map_err(err)?;
+                if let Some(previous) = on_gpu.replace(started) {
+                    headless.finish(previous).map_err(err)?;
+                }
+            }
+            if let Some(last) = on_gpu {
+                headless.finish(last).map_err(err)?;
+            }
             Ok(start.elapsed())
         })?);
     }
@@ -241,7 +283,15 @@ fn run_case(dims: Dims, target: usize, gpu: Option<&mut Gpu>) -> Result<Case, St
         cpu_all_s,
         fill_1t_s,
         fill_all_s,
+        auto,
     })
+}
+
+/// The `curves` curves of [`batch_of_curves`] in chunks of whole curves of at most
+/// [`END_TO_END_CHUNK_POINTS`] output points.
+fn chunks_of(dims: Dims, curves: usize) -> Vec<CurveBatch> {
+    let per_chunk = (END_TO_END_CHUNK_POINTS / POINTS_PER_CURVE).max(1);
+    (0..curves).step_by(per_chunk).map(|first| batch_of_curves(dims, first..(first + per_chunk).min(curves))).collect()
 }
 
 /// "M points/s (GB/s)" for `points` in `seconds`.
@@ -271,15 +321,32 @@ pub fn run(args: Args) -> Result<(), String> {
         None => "-",
     };
     say!("adapter: {adapter}; cores: {cores}; S = {SAMPLES}, curves of {CURVE_POINTS} points")?;
+    let (auto_gpu, auto_why) = match AutoChoice::for_job(JobSize::Unknown) {
+        AutoChoice::Gpu(a) => {
+            (true, format!("the GPU {} from {AUTO_MIN_CONTROL_POINTS} control points", a.get_info().name))
+        }
+        AutoChoice::Cpu(why) => (false, why),
+    };
+    say!("--backend auto: {auto_why} (column auto: where it runs each case)")?;
+    if args.max_points > BOUNDED_MAX_POINTS {
+        say!(
+            "memory: --max-points {} times stroke and tube meshes of millions of vertices, each held on the CPU and \
+             then on the GPU (a software adapter's GPU memory is this process's): about 690 MiB at the default on \
+             lavapipe; --max-points {BOUNDED_MAX_POINTS} stays under 512 MiB",
+            args.max_points
+        )?;
+    }
     say!(
         "medians of {MIN_RUNS} to {MAX_RUNS} runs after a warm-up; M points/s (GB/s written); GPU kernel by {kernel_timing}"
     )?;
     say!(
         "kernels (GPU, CPU) write a reused output from prepared inputs; GPU store limit writes the same bytes in the \
-         same 16-byte vectors with no arithmetic (fastest shape); GPU end to end uploads, dispatches and reads back"
+         same 16-byte vectors with no arithmetic (fastest shape); GPU end to end uploads, dispatches and reads back, \
+         in chunks of {} points as the CLI streams",
+        END_TO_END_CHUNK_POINTS
     )?;
     say!(
-        "{:>4} {:>10} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15}",
+        "{:>4} {:>10} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>15} {:>5}",
         "dims",
         "points",
         "GPU kernel",
@@ -288,14 +355,15 @@ pub fn run(args: Args) -> Result<(), String> {
         "CPU 1 thread",
         "CPU all cores",
         "fill 1 thread",
-        "fill all cores"
+        "fill all cores",
+        "auto"
     )?;
     let mut cases = Vec::new();
     for dims in [Dims::D2, Dims::D3] {
         for &target in SIZES.iter().filter(|&&s| s <= args.max_points) {
-            let c = run_case(dims, target, gpu.as_mut())?;
+            let c = run_case(dims, target, gpu.as_mut(), auto_gpu)?;
             say!(
-                "{:>4} {:>10} {} {} {} {} {} {} {}",
+                "{:>4} {:>10} {} {} {} {} {} {} {} {:>5}",
                 format!("{}D", c.dims),
                 c.points,
                 rate(c.points, c.bytes, c.gpu_kernel_s),
@@ -305,6 +373,7 @@ pub fn run(args: Args) -> Result<(), String> {
                 rate(c.points, c.bytes, Some(c.cpu_all_s)),
                 rate(c.points, c.bytes, Some(c.fill_1t_s)),
                 rate(c.points, c.bytes, Some(c.fill_all_s)),
+                c.auto,
             )?;
             cases.push(c);
         }
@@ -370,7 +439,7 @@ fn write_json(
 impl serde::Serialize for Case {
     fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let mut case = serializer.serialize_struct("Case", 10)?;
+        let mut case = serializer.serialize_struct("Case", 11)?;
         case.serialize_field("dims", &self.dims)?;
         case.serialize_field("points", &self.points)?;
         case.serialize_field("bytes", &self.bytes)?;
@@ -381,6 +450,7 @@ impl serde::Serialize for Case {
         case.serialize_field("cpu_all_s", &self.cpu_all_s)?;
         case.serialize_field("fill_1t_s", &self.fill_1t_s)?;
         case.serialize_field("fill_all_s", &self.fill_all_s)?;
+        case.serialize_field("auto", &self.auto)?;
         case.end()
     }
 }

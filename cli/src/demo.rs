@@ -6,6 +6,7 @@ use std::io::{self, Write};
 use std::path::Path;
 use std::time::{Duration, Instant};
 
+use cardinal_tess::gpu::JobSize;
 use cardinal_tess::{CurveBatch, Dims, Ends, Parameterization, TessellateOptions, Tessellation, cpu};
 
 use crate::backend::{Backend, Runner};
@@ -162,7 +163,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
     )?;
     say!("  tension k = {}, {} samples per segment", options.tension, options.samples)?;
     say!("  points: {} control -> {} tessellated", batch.point_count(), on_cpu.len())?;
-    let mut runner = match Runner::open(Backend::Gpu, false) {
+    let mut runner = match Runner::open(Backend::Gpu, false, JobSize::Unknown) {
         Ok(mut gpu) => {
             say!("  adapter: {}", gpu.describe())?;
             let (gpu_time, result) = timed(runs, || gpu.run(&batch, &options));
@@ -179,7 +180,7 @@ pub fn run(svg_path: &Path) -> Result<(), String> {
         Err(e) => {
             say!("  adapter: none ({e}); ran on the CPU only")?;
             say!("  CPU time: {:.3} ms (f32, one thread; median of {runs})", ms(cpu_time))?;
-            Runner::Cpu
+            Runner::Cpu(None)
         }
     };
     say!("  max error CPU f32 vs f64 reference: {:.3e}", max_error(&on_cpu, &reference))?;

@@ -1,7 +1,10 @@
 //! `cardinal-tess info`: the adapters, the one chosen and its limits.
 
 use crate::stdout::say;
-use cardinal_tess::gpu::{GpuContext, adapter_candidates, create_instance, preferred_backends};
+use cardinal_tess::gpu::{
+    AUTO_MIN_CONTROL_POINTS, AUTO_MIN_INPUT_BYTES, AutoChoice, GpuContext, JobSize, adapter_candidates,
+    create_instance, preferred_backends,
+};
 
 pub fn run() -> Result<(), String> {
     let instance = create_instance();
@@ -34,6 +37,14 @@ pub fn run() -> Result<(), String> {
     let info = chosen.get_info();
     let limits = chosen.limits();
     say!("chosen: {} ({:?}, {:?})", info.name, info.backend, info.device_type)?;
+    match AutoChoice::for_job(JobSize::Unknown) {
+        AutoChoice::Gpu(adapter) => say!(
+            "auto: the GPU {} for jobs from {AUTO_MIN_CONTROL_POINTS} control points ({} KiB of input), the CPU below",
+            adapter.get_info().name,
+            AUTO_MIN_INPUT_BYTES >> 10
+        )?,
+        AutoChoice::Cpu(why) => say!("auto: the CPU ({why}; --backend gpu uses the chosen one)")?,
+    }
     say!("limits:")?;
     say!("  max_storage_buffer_binding_size: {}", limits.max_storage_buffer_binding_size)?;
     say!("  max_buffer_size: {}", limits.max_buffer_size)?;

@@ -8,6 +8,7 @@ mod formats;
 mod info;
 mod mesh;
 mod output_file;
+mod output_format;
 mod pipeline;
 mod progress;
 mod render;
@@ -22,7 +23,7 @@ pub fn count(n: impl Into<u64>, noun: &str) -> String {
     if n == 1 { format!("1 {noun}") } else { format!("{n} {noun}s") }
 }
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -342,6 +343,44 @@ fn bezier_output(output: &Option<PathBuf>, to: Option<Format>, backend: Backend)
     }
 }
 
+/// Each output flag of `command` with the extensions it writes and whether `--to` names the
+/// format (checked before anything runs: [`output_format::Outputs::check`]).
+fn outputs_of(command: &Command) -> output_format::Outputs<'_> {
+    use output_format::Outputs;
+    fn one<'a>(
+        command: &'static str,
+        path: Option<&'a Path>,
+        extensions: &'static [&'static str],
+        to: bool,
+    ) -> Outputs<'a> {
+        Outputs { command, flags: vec![(path, extensions, to)] }
+    }
+    match command {
+        Command::Demo { output } => one("demo", Some(output), &["svg"], false),
+        Command::Tessellate { output, to, .. } => {
+            one("tessellate", output.as_deref(), &["csv", "json", "npz", "svg"], to.is_some())
+        }
+        Command::Bezier { output, to, .. } => one("bezier", output.as_deref(), &["csv", "svg"], to.is_some()),
+        Command::Render { output, .. } => one("render", Some(output), &["png"], false),
+        Command::Mesh { output, to, .. } => one("mesh", Some(output), &["glb", "ply", "obj"], to.is_some()),
+        Command::Info => Outputs { command: "info", flags: Vec::new() },
+        Command::Bench { json, svg, .. } => Outputs {
+            command: "bench",
+            flags: vec![(json.as_deref(), &["json"], false), (svg.as_deref(), &["svg"], false)],
+        },
+    }
+}
+
+/// Stops with `message` as a usage error (exit 2) of `subcommand`, with its usage line.
+fn usage_error(subcommand: &str, message: impl std::fmt::Display) -> ! {
+    let mut cli = Cli::command();
+    cli.build();
+    match cli.find_subcommand_mut(subcommand) {
+        Some(command) => command.error(clap::error::ErrorKind::InvalidValue, message).exit(),
+        None => cli.error(clap::error::ErrorKind::InvalidValue, message).exit(),
+    }
+}
+
 /// Stops with a usage error (exit 2) when an input's extension names SVG and --from names nothing.
 fn check_input_format(input: &Option<PathBuf>, from: Option<Format>) {
     if from.is_none() && Format::choose(None, input.as_deref()) == Format::Svg {
@@ -372,7 +411,12 @@ fn main() -> ExitCode {
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     output_file::remove_unfinished_files_on_interrupt();
-    let result = match cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") }) {
+    let command = cli.command.unwrap_or(Command::Demo { output: PathBuf::from("demo.svg") });
+    let outputs = outputs_of(&command);
+    if let Err(message) = outputs.check() {
+        usage_error(outputs.command, message);
+    }
+    let result = match command {
         Command::Demo { output } => demo::run(&output),
         Command::Tessellate {
             input,
@@ -456,8 +500,7 @@ fn main() -> ExitCode {
             use cardinal_tess::tube::{Along, TubeOptions};
             check_input_format(&input, from);
             let Some(to) = mesh::MeshFormat::choose(to, &output) else {
-                let message = "mesh writes .glb, .ply or .obj: name the output so, or pass --to";
-                Cli::command().error(clap::error::ErrorKind::InvalidValue, message).exit();
+                usage_error("mesh", "mesh writes .glb, .ply or .obj: name the output so, or pass --to");
             };
             if width.is_none() {
                 refuse_stroke_style_without_width(&matches);

@@ -94,16 +94,24 @@ pub fn stream_to(
     let Some(path) = path.filter(|p| p.as_os_str() != "-") else {
         return write_stdout(fill);
     };
+    // /dev/stdout and its kin name a descriptor this process already has, whatever it is (a
+    // pipe, a terminal, a file the shell opened to append): written as `-` writes stdout.
+    match inherited_descriptor(path) {
+        Some(1) => return write_stdout(fill),
+        Some(fd) => return write_in_place(path, duplicate(fd), fill),
+        None => {}
+    }
     if path.file_name().is_none() {
         return Err(format!("{}: not a file path", path.display()));
     }
+    // A device, pipe or socket (/dev/null, a FIFO, /proc/PID/fd/N of a pipe) is written in
+    // place: renaming a file over it would replace the device itself. The kernel's own lookup
+    // tells, as it follows /proc's links to pipes, which name no file to replace.
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return write_in_place(path, std::fs::OpenOptions::new().write(true).open(path), fill);
+    }
     let target = through_links(path);
     let existing = std::fs::metadata(&target).ok();
-    // A device or pipe (/dev/null, /dev/stdout, a FIFO) is written in place: renaming a file
-    // over it would replace the device itself.
-    if existing.as_ref().is_some_and(|m| !m.is_file()) {
-        return write_special(path, fill);
-    }
     if let Some(meta) = &existing {
         refuse_read_only(path, &target, meta)?;
     }
@@ -194,18 +202,48 @@ fn copy_into(mut temp: File, target: &Path) -> std::io::Result<()> {
     out.sync_all()
 }
 
-/// Writes an existing device or pipe through `fill`, with scratch files in the temporary folder.
-fn write_special(path: &Path, fill: impl FnOnce(&mut dyn Write, &Path) -> Result<(), Failed>) -> Result<(), String> {
+/// Writes an open device, pipe or descriptor through `fill`, with scratch files in the
+/// temporary folder. A reader that stops early (`| head`) is not an error, as for stdout.
+fn write_in_place(
+    path: &Path,
+    file: std::io::Result<File>,
+    fill: impl FnOnce(&mut dyn Write, &Path) -> Result<(), Failed>,
+) -> Result<(), String> {
     let result = (|| {
-        let mut writer = BufWriter::with_capacity(1 << 16, std::fs::OpenOptions::new().write(true).open(path)?);
+        let mut writer = BufWriter::with_capacity(1 << 16, file?);
         fill(&mut writer, &std::env::temp_dir())?;
         writer.flush()?;
         Ok(())
     })();
-    result.map_err(|e| match e {
-        Failed::Write(e) => format!("cannot write {}: {e}", path.display()),
-        Failed::Other(message) => message,
-    })
+    match result {
+        Err(Failed::Write(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        Err(Failed::Write(e)) => Err(format!("cannot write {}: {e}", path.display())),
+        Err(Failed::Other(message)) => Err(message),
+        Ok(()) => Ok(()),
+    }
+}
+
+/// The descriptor `path` names when it is one of this process's own: /dev/stdout (1),
+/// /dev/stderr (2), /dev/fd/N or /proc/self/fd/N.
+fn inherited_descriptor(path: &Path) -> Option<i32> {
+    let text = path.to_str()?;
+    match text {
+        "/dev/stdout" => return Some(1),
+        "/dev/stderr" => return Some(2),
+        _ => {}
+    }
+    let n = text.strip_prefix("/dev/fd/").or_else(|| text.strip_prefix("/proc/self/fd/"))?;
+    n.bytes().all(|b| b.is_ascii_digit()).then(|| n.parse().ok()).flatten()
+}
+
+/// A new handle on descriptor `fd` (closing it leaves `fd` open).
+fn duplicate(fd: i32) -> std::io::Result<File> {
+    use std::os::fd::FromRawFd;
+    // SAFETY: dup makes a new descriptor, which the File then owns alone.
+    match unsafe { libc::dup(fd) } {
+        -1 => Err(std::io::Error::last_os_error()),
+        new => Ok(unsafe { File::from_raw_fd(new) }),
+    }
 }
 
 /// Writes to stdout through `fill`. A reader that stops early (`| head`) is not an error.

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use cardinal_tess::gpu::JobSize;
 use cardinal_tess::{Ends, TessellateOptions};
 
 use crate::backend::{Backend, Runner};
@@ -39,7 +40,10 @@ pub fn run(args: Args) -> Result<(), String> {
     let point_bytes = 16 * if args.options.tangents { 2 } else { 1 };
     let max_points = args.chunk_bytes.saturating_mul(2) / point_bytes;
     let reader = Box::new(OutputBounded::new(reader, args.options, max_points));
-    let runner = Runner::open(args.backend, args.quiet)?;
+    // A regular file's size (a pipe's says nothing) tells `auto` whether a GPU would pay.
+    let file = source.path.as_ref().and_then(|p| std::fs::metadata(p).ok()).filter(|m| m.is_file());
+    let size = file.map_or(JobSize::Unknown, |m| JobSize::InputBytes(m.len()));
+    let runner = Runner::open(args.backend, args.quiet, size)?;
     let backend = runner.describe();
     let mut progress = Progress::new(args.quiet, source.len());
     let mut summary = None;

@@ -70,8 +70,10 @@ def tessellate(
     alpha, param: the knot spacing, alpha in [0, 1] or "uniform" (0), "centripetal" (0.5),
         "chordal" (1).
     tangents: also output dF/du.
-    backend: "gpu" (a RuntimeError when there is none), "cpu" (all cores), or "auto" (the GPU
-        when there is one). The GPU device is created on first use and shared by the process.
+    backend: "gpu" (a RuntimeError when there is none), "cpu" (all cores), or "auto" (a
+        hardware GPU for jobs from 50 000 control points, else the CPU: software adapters such
+        as lavapipe never pay; info()["auto"] says which). The GPU device is created on first
+        use and shared by the process.
     tolerance: instead of samples (giving both is a ValueError), each segment gets its own count
         n_i = ceil(sqrt(max|F''| / (8 T))), clamped to 65536, so that the polyline strays at most
         T from the curve; rows then have u = j / n_i. Runs on either backend.
@@ -103,7 +105,8 @@ def bezier(
 def info() -> dict[str, Any]:
     """The GPU this process uses and where backend="auto" runs, as a dict:
 
-    backend: "gpu" or "cpu" (what "auto" picks); adapter: the device's adapter (name, backend,
+    backend: "gpu" or "cpu" (what "auto" picks for a big job); auto: that choice and why, a
+    sentence; adapter: the device's adapter (name, backend,
     device_type, driver, driver_info, vendor, device) or None; error: why there is no GPU, or
     None; adapters: every usable adapter wgpu sees, best first; wgpu_backends; version.
     Creates the process's GPU device if no call has yet.

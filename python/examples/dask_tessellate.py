@@ -69,13 +69,17 @@ def tessellate_partition(part: Partition, options: dict) -> str:
 
 
 def run(in_dir: Path, out_dir: Path, client, curves_per_partition: int = 10_000, **options) -> list[str]:
-    """Tessellates IN_DIR into OUT_DIR on `client`'s cluster; returns the outputs in order."""
+    """Tessellates IN_DIR into OUT_DIR on `client`'s cluster; returns the outputs in order.
+    Raises FileNotFoundError when IN_DIR is missing or holds no `.npz` file."""
     import dask.bag as db
 
-    out_dir.mkdir(parents=True, exist_ok=True)
+    if not in_dir.is_dir():
+        raise FileNotFoundError(f"{in_dir}: no such directory")
     parts = plan(in_dir, out_dir, curves_per_partition)
     if not parts:
-        return []
+        # An input that matches nothing is a mistake (a wrong path), not an empty success.
+        raise FileNotFoundError(f"{in_dir} holds no .npz files")
+    out_dir.mkdir(parents=True, exist_ok=True)
     bag = db.from_sequence(parts, npartitions=len(parts))
     return bag.map(tessellate_partition, options).compute(scheduler=client.get)
 
@@ -96,12 +100,17 @@ def main() -> None:
     parser.add_argument("--backend", default="auto")
     args = parser.parse_args()
     options = dict(samples=args.samples, tension=args.tension, ends=args.ends, tangents=args.tangents, backend=args.backend)
+    if not args.in_dir.is_dir():
+        raise SystemExit(f"dask_tessellate: {args.in_dir}: no such directory")
     if args.scheduler:
         client = Client(args.scheduler)
     else:
         client = Client(LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=False))
     with client:
-        outputs = run(args.in_dir, args.out_dir, client, args.curves_per_partition, **options)
+        try:
+            outputs = run(args.in_dir, args.out_dir, client, args.curves_per_partition, **options)
+        except FileNotFoundError as e:
+            raise SystemExit(f"dask_tessellate: {e}") from None
     print(f"{len(outputs)} partitions written to {args.out_dir}")
 
 

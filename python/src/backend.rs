@@ -3,7 +3,7 @@
 
 use std::sync::{Mutex, OnceLock};
 
-use cardinal_tess::gpu::{GpuContext, GpuTessellator};
+use cardinal_tess::gpu::{AUTO_MIN_CONTROL_POINTS, AutoChoice, GpuContext, GpuTessellator, JobSize};
 use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
 
 use crate::options::Backend;
@@ -26,15 +26,35 @@ pub enum Ran {
     Cpu,
 }
 
-/// Runs `job` on the GPU that `backend` picks, or on the CPU; `Err(message)` when `gpu` was
-/// asked for and there is none. With "auto", a job the GPU path cannot run (`NotOnGpu`; every
-/// mode runs on the GPU today) runs on the CPU.
+/// Where "auto" runs a big job, and why: found once (the adapters do not change), without a
+/// device.
+pub fn auto_choice() -> &'static (Ran, String) {
+    static CHOICE: OnceLock<(Ran, String)> = OnceLock::new();
+    CHOICE.get_or_init(|| match AutoChoice::for_job(JobSize::Unknown) {
+        AutoChoice::Gpu(adapter) => (
+            Ran::Gpu,
+            format!(
+                "the GPU {} for jobs from {AUTO_MIN_CONTROL_POINTS} control points, the CPU below",
+                adapter.get_info().name
+            ),
+        ),
+        AutoChoice::Cpu(why) => (Ran::Cpu, format!("the CPU: {why}")),
+    })
+}
+
+/// Runs `job` (of `control_points`) on the GPU that `backend` picks, or on the CPU;
+/// `Err(message)` when `gpu` was asked for and there is none. "auto" runs on the CPU where
+/// the library's rule says a GPU would not pay (no hardware adapter, or a small job), and a
+/// job the GPU path cannot run (`NotOnGpu`; every mode runs on the GPU today) on the CPU.
 pub fn run<T>(
     backend: Backend,
+    control_points: usize,
     job: impl Fn(Option<&mut GpuTessellator>) -> cardinal_tess::Result<T>,
 ) -> Result<(cardinal_tess::Result<T>, Ran), String> {
     let gpu = match backend {
         Backend::Cpu => None,
+        Backend::Auto if matches!(auto_choice().0, Ran::Cpu) => None,
+        Backend::Auto if JobSize::ControlPoints(control_points as u64).is_small() => None,
         Backend::Auto => gpu().ok(),
         Backend::Gpu => Some(gpu().map_err(|e| format!("{e} (backend=\"gpu\"; \"auto\" or \"cpu\" run on the CPU)"))?),
     };

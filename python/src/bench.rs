@@ -34,7 +34,7 @@ pub fn _library_seconds(
             let (coords, offsets) = (flat.coords.clone(), flat.offsets.clone());
             let start = Instant::now();
             let batch = CurveBatch::from_flat(flat.dims, coords, offsets, Ends::Reflect).map_err(to_py)?;
-            let (t, _) = backend::run(backend, |gpu| backend::tessellate(gpu, &batch, &options))
+            let (t, _) = backend::run(backend, batch.point_count(), |gpu| backend::tessellate(gpu, &batch, &options))
                 .map_err(PyRuntimeError::new_err)?;
             let t = t.map_err(to_py)?;
             seconds.push(start.elapsed().as_secs_f64());

@@ -35,7 +35,7 @@ macro_rules! adapter {
 }
 
 /// The GPU this process uses and where backend="auto" runs, as a dict: backend ("gpu" or
-/// "cpu", what "auto" picks), adapter (the device's name, backend, device_type, driver,
+/// "cpu", what "auto" picks for a big job), auto (the rule's choice and why, a sentence), adapter (the device's name, backend, device_type, driver,
 /// driver_info, vendor and device, or None), error (why there is no GPU, or None), adapters
 /// (every usable adapter wgpu sees, best first), wgpu_backends and version. Creates the
 /// process's GPU device if no call has yet.
@@ -63,7 +63,13 @@ pub fn info(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         Ok(d)
     };
     let out = PyDict::new(py);
-    out.set_item("backend", if device.is_ok() { "gpu" } else { "cpu" })?;
+    let (auto, why) = backend::auto_choice();
+    let auto = match (auto, &device) {
+        (backend::Ran::Gpu, Ok(_)) => "gpu",
+        _ => "cpu",
+    };
+    out.set_item("backend", auto)?;
+    out.set_item("auto", why)?;
     match &device {
         Ok(adapter) => {
             out.set_item("adapter", describe(adapter)?)?;

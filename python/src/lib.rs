@@ -87,8 +87,9 @@ fn tessellate(
         guarded(|| {
             let batch = CurveBatch::from_flat(flat.dims, std::mem::take(&mut flat.coords), flat.offsets.clone(), ends)
                 .map_err(|e| flat.explain(e))?;
-            let (result, ran) = backend::run(backend, |gpu| backend::tessellate(gpu, &batch, &options))
-                .map_err(PyRuntimeError::new_err)?;
+            let (result, ran) =
+                backend::run(backend, batch.point_count(), |gpu| backend::tessellate(gpu, &batch, &options))
+                    .map_err(PyRuntimeError::new_err)?;
             let parts = Parts::new(result.map_err(to_py)?, ends.is_open()).map_err(value_error)?;
             Ok((parts, ran))
         })

@@ -53,3 +53,17 @@ def test_directory_on_two_workers(example, client, tmp_path, rng, backend):
         sizes = np.concatenate([[0]] + [np.diff(p["offsets"]) for p in parts]).cumsum()
         np.testing.assert_array_equal(sizes, want.offsets)
         assert all(p["points"].dtype == np.float32 and p["curve"].dtype == np.int64 for p in parts)
+
+
+def test_an_input_that_matches_nothing_is_an_error(example, client, tmp_path):
+    for missing in [tmp_path / "no-such-dir", tmp_path]:  # absent, and present with no .npz
+        with pytest.raises(FileNotFoundError):
+            example.run(missing, tmp_path / "out", client)
+    assert not (tmp_path / "out").exists(), "nothing written"
+
+
+def test_the_script_run_as_written_without_inputs_exits_1(tmp_path):
+    import subprocess
+
+    o = subprocess.run([sys.executable, str(EXAMPLE), str(tmp_path / "curves"), str(tmp_path / "out")], capture_output=True, text=True)
+    assert o.returncode == 1 and "no such directory" in o.stderr, (o.returncode, o.stdout, o.stderr)

@@ -102,8 +102,12 @@ def test_repr_and_info(backend):
     info = cardinal_tess.info()
     assert set(info) >= {"backend", "adapter", "error", "adapters", "wgpu_backends", "version"}
     if backend == "gpu":
-        assert info["backend"] == "gpu" and info["adapter"]["name"] and info["error"] is None
-        assert cardinal_tess.tessellate(np.array([[0, 0], [1, 1]], np.float32)).backend == "gpu"  # auto
+        assert info["adapter"]["name"] and info["error"] is None
+    # "auto": a hardware GPU for big jobs only; software adapters (lavapipe) never pay.
+    hardware = any(a["device_type"] in ("DiscreteGpu", "IntegratedGpu", "VirtualGpu") for a in info["adapters"])
+    assert info["backend"] == ("gpu" if hardware and info["adapter"] else "cpu"), info
+    assert info["auto"].startswith("the GPU " if hardware else "the CPU: "), info["auto"]
+    assert cardinal_tess.tessellate(np.array([[0, 0], [1, 1]], np.float32)).backend == "cpu"  # auto, a small job
 
 
 def test_per_point_arrays_are_kept(backend, rng):

@@ -19,6 +19,7 @@ pub(crate) mod tube;
 pub use crate::gpu_types::{
     ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_ARGS_BUFFER_SIZE, DRAW_ARGS_OFFSET, DRAW_INDEXED_ARGS_OFFSET,
 };
+pub use device::auto::{AUTO_MIN_CONTROL_POINTS, AUTO_MIN_INPUT_BYTES, AutoChoice, JobSize};
 pub use device::context::{GpuContext, adapter_candidates, create_instance, preferred_backends};
 pub use device::mesh_buffers::MeshStatus;
 pub use device::requirements;

@@ -44,3 +44,14 @@ impl MeshRow {
         line
     }
 }
+
+/// The line for a batch of `curves` whose mesh, predicted from the last row (the batches are
+/// walks of one length, so the mesh grows with the curves), would pass `max_points` vertices:
+/// it and the larger are not timed. `None` for the first batch, always timed.
+pub(super) fn over_max_points(rows: &[MeshRow], curves: usize, max_points: usize) -> Option<String> {
+    let last = rows.last()?;
+    let predicted = last.vertices * curves / last.curves.max(1);
+    (predicted > max_points).then(|| {
+        format!("{curves:>7} {predicted:>10} not timed (about that many vertices, over --max-points), nor the larger")
+    })
+}

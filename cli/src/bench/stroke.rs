@@ -10,7 +10,7 @@ use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
 use cardinal_tess::{Dims, TessellateOptions};
 
 use super::adaptive::random_walks;
-use super::mesh_row::{MeshRow, header};
+use super::mesh_row::{MeshRow, header, over_max_points};
 use super::{Gpu, KernelTimer, median, timed};
 use crate::stdout::say;
 
@@ -32,17 +32,19 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
     )?;
     say!("{}", header(&["GPU kernel", "CPU 1 thread"]))?;
     let mut rows = Vec::new();
-    for (i, curves) in CURVES.into_iter().enumerate() {
+    for curves in CURVES {
+        // Walks of one length: the mesh grows with the curves. A batch predicted past
+        // --max-points is not even made (10 000 tubes' mesh alone took 1.9 GB).
+        if let Some(skip) = over_max_points(&rows, curves, max_points) {
+            say!("{skip}")?;
+            break;
+        }
         let batch = random_walks(Dims::D2, curves, WALK_POINTS, SEED);
         let beziers = to_bezier(&batch, &TessellateOptions::DEFAULT).map_err(err)?;
         let closed = vec![false; batch.len()];
         let mut mesh = StrokeMesh::new();
         stroke::stroke_beziers(&beziers, &closed, &STROKE, &mut mesh).map_err(err)?;
         let (vertices, indices) = (mesh.vertices.len(), mesh.indices.len());
-        if i > 0 && vertices > max_points {
-            say!("{curves:>7} {vertices:>10} not timed (vertices over --max-points), nor the larger")?;
-            break;
-        }
         let cpu_1t_s = median(|| {
             Ok(timed(|| {
                 mesh.clear();
@@ -50,6 +52,8 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
                 stroke::stroke_beziers(&beziers, &closed, &STROKE, &mut mesh)
             }))
         })?;
+        // Freed before the GPU's turn: one mesh in memory at a time.
+        drop((mesh, beziers));
         let mut gpu_kernel_s = None;
         if let Some(Gpu { context, tessellator, .. }) = gpu.as_deref_mut() {
             let (device, queue) = (context.device(), context.queue());

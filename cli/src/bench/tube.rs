@@ -11,7 +11,7 @@ use cardinal_tess::tube::{self, TubeMesh, TubeOptions};
 use cardinal_tess::{Dims, TessellateOptions};
 
 use super::adaptive::random_walks;
-use super::mesh_row::{MeshRow, header};
+use super::mesh_row::{MeshRow, header, over_max_points};
 use super::{Gpu, KernelTimer, median, timed};
 use crate::stdout::say;
 
@@ -35,15 +35,19 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
     let options = TessellateOptions::DEFAULT.with_samples(SAMPLES);
     let mut rows = Vec::new();
     for (i, curves) in CURVES.into_iter().enumerate() {
+        // Walks of one length: the mesh grows with the curves. A batch predicted past
+        // --max-points is not even made (10 000 tubes' mesh alone took 1.9 GB).
+        if let Some(skip) = over_max_points(&rows, curves, max_points) {
+            say!("{skip}")?;
+            break;
+        }
         let batch = random_walks(Dims::D3, curves, WALK_POINTS, SEED);
         let mut mesh = TubeMesh::new();
         tube::tessellate_into(&batch, &options, &TUBE, &mut mesh).map_err(err)?;
         let (vertices, indices) = (mesh.vertex_count(), mesh.indices.len());
-        if i > 0 && vertices > max_points {
-            say!("{curves:>7} {vertices:>10} not timed (vertices over --max-points), nor the larger")?;
-            break;
-        }
         let cpu_s = median(|| Ok(timed(|| tube::tessellate_into(&batch, &options, &TUBE, &mut mesh))))?;
+        // Freed before the GPU's turn: one mesh in memory at a time.
+        drop(mesh);
         let (mut gpu_record_s, mut gpu_kernel_s) = (None, None);
         if let Some(Gpu { context, tessellator, .. }) = gpu.as_deref_mut() {
             let (device, queue) = (context.device(), context.queue());

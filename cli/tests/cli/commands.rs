@@ -240,6 +240,41 @@ fn info_names_the_chosen_adapter() {
     assert!(out.contains("chosen: ") && out.contains("max_storage_buffer_binding_size"), "{out}");
 }
 
+/// `--backend auto` runs where it pays and says so: the CPU for a small file whatever the
+/// adapters (a device's start-up costs more than the job), and the CPU whenever the only
+/// adapters are software (lavapipe, llvmpipe); `info` states the rule's choice. Both give the
+/// bytes `--backend gpu` gives.
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn auto_runs_small_jobs_and_software_adapters_on_the_cpu_and_says_why() {
+    let dir = scratch("auto");
+    let input = dir.join("in.csv");
+    std::fs::write(&input, GOLDEN_CSV).unwrap();
+    let input = input.to_str().unwrap();
+    let auto = run(&["tessellate", input], "");
+    assert!(auto.status.success(), "{}", stderr(&auto));
+    let summary = stderr(&auto);
+    assert!(summary.contains("points on the CPU (auto: "), "{summary}");
+    let gpu = run(&["tessellate", input, "--backend", "gpu"], "");
+    assert!(gpu.status.success(), "{}; {NO_ADAPTER_FIX}", stderr(&gpu));
+    assert_eq!(auto.stdout, gpu.stdout, "the same bytes");
+    let info = stdout(&run(&["info"], ""));
+    let software_only = info
+        .lines()
+        .filter(|l| l.starts_with("  ") && l.contains(", driver "))
+        .all(|l| l.contains(", Cpu, ") || l.contains(", Other, "));
+    if software_only {
+        assert!(info.contains("\nauto: the CPU (the only adapters are software: "), "{info}");
+        assert!(summary.contains("(auto: the only adapters are software: "), "{summary}");
+        // Even a stream of unknown size (stdin) runs on the CPU then.
+        let o = run(&["tessellate"], GOLDEN_CSV);
+        assert!(stderr(&o).contains("points on the CPU (auto: the only adapters are software: "), "{}", stderr(&o));
+    } else {
+        assert!(info.contains("\nauto: the GPU "), "{info}");
+        assert!(summary.contains("too small") || summary.contains("is done before a GPU starts"), "{summary}");
+    }
+}
+
 #[test]
 fn tangents_add_derivative_columns() {
     let o = run(&["tessellate", "--samples", "4", "--tangents", "--backend", "cpu"], GOLDEN_CSV);
@@ -335,6 +370,7 @@ fn bench_writes_json_and_svg() {
         "cpu_all_s",
         "fill_1t_s",
         "fill_all_s",
+        "auto",
     ] {
         assert_eq!(text.matches(&format!("\"{key}\": ")).count(), 4, "{key} in each of 2 sizes x 2 dims: {text}");
     }

@@ -675,3 +675,45 @@ fn npz_from_stdin_leaves_no_copy_behind_even_on_error() {
         assert!(left.is_empty(), "-o {output}: {left:?}");
     }
 }
+
+/// An output extension that names no format the command writes is a usage error (exit 2, the
+/// command's usage line) naming the formats it writes, and nothing is written; `--to` (where
+/// the command has it) says which format instead. `-o out.png` used to write CSV.
+#[test]
+fn an_output_extension_the_command_does_not_write_is_a_usage_error() {
+    let dir = scratch("unknown-extensions");
+    let input = dir.join("in.csv");
+    std::fs::write(&input, sample_csv_2d()).unwrap();
+    let input = s(&input);
+    let cases: [(&[&str], &str, &str); 8] = [
+        (&["tessellate", input, "--backend", "cpu"], "-o", "tessellate writes .csv, .json, .npz or .svg, not .png"),
+        (&["tessellate", input, "--backend", "cpu"], "-o", "tessellate writes .csv, .json, .npz or .svg, not .xyz"),
+        (&["bezier", input], "-o", "bezier writes .csv or .svg, not .json"),
+        (&["render", input], "-o", "render writes .png, not .svg"),
+        (&["mesh", input], "-o", "mesh writes .glb, .ply or .obj, not .stl"),
+        (&["demo"], "-o", "demo writes .svg, not .png"),
+        (&["bench", "--max-points", "1000"], "--json", "bench writes .json, not .csv"),
+        (&["bench", "--max-points", "1000"], "--svg", "bench writes .svg, not .png"),
+    ];
+    for (args, flag, message) in cases {
+        let extension = message.rsplit_once('.').unwrap().1;
+        let out = dir.join(format!("out.{extension}"));
+        let o = run(&[args, &[flag, s(&out)]].concat());
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let command = args[0];
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(&format!("Usage: cardinal-tess {command}")), "{args:?}: {}", stderr(&o));
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+    // --to names the format: written, whatever the extension.
+    let out = dir.join("out.png");
+    ok(&run(&["tessellate", input, "-o", s(&out), "--to", "csv", "--backend", "cpu", "-q"]));
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with("curve,segment,u,x,y\n"));
+    let out = dir.join("out.xyz");
+    ok(&run(&["mesh", input, "-o", s(&out), "--to", "obj", "--radius", "0.1", "-q"]));
+    assert!(std::fs::read_to_string(&out).unwrap().contains("\nv "));
+    // No extension: the command's default format (CSV), as for stdout.
+    let out = dir.join("out");
+    ok(&run(&["tessellate", input, "-o", s(&out), "--backend", "cpu", "-q"]));
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with("curve,segment,u,x,y\n"));
+}

@@ -249,3 +249,88 @@ fn a_corrupt_deflate_stream_names_the_entry() {
         assert_eq!(message.trim().lines().count(), 1, "one sentence: {message:?}");
     }
 }
+
+/// Runs the binary with `args`, stdin empty, stdout into `stdout`.
+fn run_into(args: &[&str], stdout: Stdio) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
+        .args(args)
+        .stdin(Stdio::null())
+        .stdout(stdout)
+        .stderr(Stdio::piped())
+        .output()
+        .expect("binary starts")
+}
+
+/// `args` with `{out}` replaced by `out`.
+fn with_output(args: &[&str], out: &str) -> Vec<String> {
+    args.iter().map(|a| a.replace("{out}", out)).collect()
+}
+
+/// Every output flag of the CPU commands written to /dev/stdout as a pipe, as a file the
+/// caller opened to append, and as a terminal, and to /dev/null: the bytes a regular output
+/// file gets, nothing lost (`-o /dev/stdout | head` used to fail: the atomic replacement
+/// followed the link to a pipe, which no rename replaces).
+#[test]
+fn every_output_flag_writes_into_pipes_appended_files_dev_null_and_terminals() {
+    let dir = scratch("special-outputs");
+    let input = dir.join("in.csv");
+    std::fs::write(&input, GOLDEN_CSV).unwrap();
+    let input = s(&input);
+    // (command with `{out}` for the output path, whether its output is text a terminal keeps)
+    let commands: [(Vec<&str>, bool); 4] = [
+        (vec!["tessellate", input, "-o", "{out}", "--backend", "cpu", "-q"], true),
+        (vec!["bezier", input, "-o", "{out}", "-q"], true),
+        (vec!["mesh", input, "-o", "{out}", "--to", "obj", "--radius", "0.1", "-q"], true),
+        (vec!["mesh", input, "-o", "{out}", "--to", "ply", "--radius", "0.1", "-q"], false),
+    ];
+    for (args, text) in &commands {
+        let file = dir.join("regular");
+        let args_file = with_output(args, s(&file));
+        let args_file: Vec<&str> = args_file.iter().map(String::as_str).collect();
+        ok(run_into(&args_file, Stdio::null()));
+        let want = std::fs::read(&file).unwrap();
+        assert!(!want.is_empty(), "{args:?}");
+        for device in ["/dev/stdout", "/dev/fd/1", "/proc/self/fd/1"] {
+            let args_dev = with_output(args, device);
+            let args_dev: Vec<&str> = args_dev.iter().map(String::as_str).collect();
+            let piped = ok(run_into(&args_dev, Stdio::piped()));
+            assert_eq!(piped.stdout, want, "{args_dev:?} into a pipe");
+            // A file the caller opened to append keeps what it had.
+            let log = dir.join("appended");
+            std::fs::write(&log, "before\n").unwrap();
+            let append = std::fs::OpenOptions::new().append(true).open(&log).unwrap();
+            ok(run_into(&args_dev, Stdio::from(append)));
+            assert_eq!(std::fs::read(&log).unwrap(), [b"before\n".as_slice(), &want].concat(), "{args_dev:?} >> file");
+        }
+        let args_null = with_output(args, "/dev/null");
+        let args_null: Vec<&str> = args_null.iter().map(String::as_str).collect();
+        assert!(ok(run_into(&args_null, Stdio::piped())).stdout.is_empty(), "{args_null:?}");
+        use std::os::unix::fs::FileTypeExt;
+        assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device(), "/dev/null is still a device");
+        if *text {
+            // `script` (util-linux) gives the binary a terminal; it writes \n as \r\n.
+            let line = with_output(args, "/dev/stdout").join(" ");
+            let bin = env!("CARGO_BIN_EXE_cardinal-tess");
+            let o = Command::new("script")
+                .args(["-qec", &format!("{bin} {}", &line), "/dev/null"])
+                .stdin(Stdio::null())
+                .output()
+                .expect("`script` from util-linux runs (Debian: bsdutils)");
+            assert!(o.status.success(), "{line}: {}", String::from_utf8_lossy(&o.stdout));
+            let shown = String::from_utf8_lossy(&o.stdout).replace("\r\n", "\n");
+            assert_eq!(shown.as_bytes(), want, "{line} on a terminal");
+        }
+    }
+    // A reader that stops early is not an error, as for `-`.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cardinal-tess"))
+        .args(["tessellate", input, "-o", "/dev/stdout", "--samples", "65536", "--backend", "cpu", "-q"])
+        .stdin(Stdio::null())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap(); // then the pipe closes
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success(), "a closed pipe: {}", stderr(&o));
+}

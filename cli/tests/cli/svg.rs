@@ -128,7 +128,8 @@ fn bezier_has_to_quiet_and_backend_like_tessellate() {
     for args in [&["bezier", "--to", "json"][..], &["bezier", "-o", "out.npz"], &["bezier", "--to", "npz"]] {
         let o = run_binary(args, golden);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", text(&o.stderr));
-        assert!(text(&o.stderr).contains("csv or svg") || text(&o.stderr).contains("CSV or SVG"));
+        let message = text(&o.stderr);
+        assert!(message.contains("csv or svg") || message.contains(".csv or .svg"), "{args:?}: {message}");
     }
     // --to beats the extension.
     let dir = scratch("bezier-to");

@@ -12,10 +12,30 @@ pub fn preferred_backends() -> wgpu::Backends {
 }
 
 /// An instance over [`preferred_backends`], without a display.
+///
+/// Unless `NODEVICE_SELECT` is set already, this sets it to 1 for the process first (once):
+/// Mesa's device-select Vulkan layer otherwise prints "error: XDG_RUNTIME_DIR is invalid or not
+/// set" on stderr (it looks for a Wayland compositor) and picks nothing this crate uses, as it
+/// ranks adapters itself. An embedder that makes its own instance can do the same at start-up,
+/// before other threads run (or set `VK_LOADER_LAYERS_DISABLE=*device_select*`).
 pub fn create_instance() -> wgpu::Instance {
+    quiet_device_select();
     let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
     desc.backends = preferred_backends();
     wgpu::Instance::new(desc)
+}
+
+/// Turns Mesa's device-select layer off for this process, once, unless the user chose.
+fn quiet_device_select() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        if std::env::var_os("NODEVICE_SELECT").is_none() {
+            // SAFETY: environment writes race reads on other threads; this one happens once,
+            // before the Vulkan loader (the reader that matters) starts, and adds a variable
+            // that nothing else in a process using this crate is expected to write.
+            unsafe { std::env::set_var("NODEVICE_SELECT", "1") };
+        }
+    });
 }
 
 /// Rank of an adapter: Vulkan before GL, then real GPUs before software ones.
