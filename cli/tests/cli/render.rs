@@ -136,6 +136,48 @@ fn colours_background_and_antialiased_edges() {
     }
 }
 
+/// Translucent colours blend source-over onto the background, edges too; the strokes are one
+/// shape painted once, so overlaps (a crossing, the inside of a bend) do not darken; a
+/// transparent background stays transparent where nothing is drawn. `#ff000080` used to be
+/// written as (255, 0, 0, 128), and `#00000000` cut holes.
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn translucent_colours_blend_once_over_the_background() {
+    let _gpu = crate::common::gpu();
+    let dir = folder("blend");
+    let out = dir.join("b.png");
+    let o = out.to_str().unwrap();
+    let near = |got: [u8; 4], want: [u8; 4], at: &str| {
+        assert!(
+            got.iter().zip(want).all(|(&g, w)| (i32::from(g) - i32::from(w)).abs() <= 1),
+            "{at}: {got:?} vs {want:?}"
+        );
+    };
+    // A horizontal line and a vertical one crossing at (5, 5), 4 pixels wide, on 20x20.
+    let cross = b"curve,x,y\n0,0,5\n0,10,5\n1,5,0\n1,5,10\n";
+    let view = ["--view", "0,0,10,10", "--size", "20x20", "--width", "4", "--cap", "butt"];
+    ok(render(cross, &[&["-", "-o", o, "--color", "#ff000080"][..], &view].concat()));
+    let image = read_png(&out);
+    near(pixel(&image, 0, 0), [255, 255, 255, 255], "background");
+    near(pixel(&image, 2, 10), [255, 127, 127, 255], "the line");
+    near(pixel(&image, 10, 10), [255, 127, 127, 255], "the crossing, painted once");
+    // Half-covered edge rows: half the blend.
+    let line = b"curve,x,y\n0,0,5.25\n0,10,5.25\n";
+    ok(render(line, &["-", "-o", o, "--view", "0,0,10,10", "--size", "20x20", "--color", "#ff000080"]));
+    let image = read_png(&out);
+    near(pixel(&image, 5, 9), [255, 127, 127, 255], "the covered row");
+    near(pixel(&image, 5, 8), [255, 191, 191, 255], "a half-covered row");
+    // A transparent background: nothing drawn stays (0, 0, 0, 0), the stroke keeps its colour.
+    ok(render(cross, &[&["-", "-o", o, "--color", "#ff000080", "--background", "#00000000"][..], &view].concat()));
+    let image = read_png(&out);
+    near(pixel(&image, 0, 0), [0, 0, 0, 0], "transparent background");
+    near(pixel(&image, 10, 10), [255, 0, 0, 128], "the crossing over nothing");
+    // A transparent stroke draws nothing: no holes.
+    ok(render(cross, &[&["-", "-o", o, "--color", "#00000000"][..], &view].concat()));
+    let image = read_png(&out);
+    near(pixel(&image, 10, 10), [255, 255, 255, 255], "a transparent stroke");
+}
+
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn the_default_view_holds_every_curve_with_a_margin_at_1024_wide() {

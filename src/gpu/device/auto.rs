@@ -9,7 +9,7 @@
 //! so jobs below [`AUTO_MIN_CONTROL_POINTS`] (or [`AUTO_MIN_INPUT_BYTES`] of input file) run on
 //! the CPU. `--backend gpu` / `backend="gpu"` still force the adapter.
 
-use crate::gpu::device::context::{adapter_candidates, create_instance};
+use crate::gpu::device::context::{adapter_candidates, create_instance, no_adapter_reason};
 
 /// Jobs with fewer control points than this run on the CPU under "auto" (50 000 points are
 /// about 800 000 output points at 16 samples a segment: some 0.15 s on two cores, the order of
@@ -88,7 +88,7 @@ fn is_hardware(device_type: wgpu::DeviceType) -> bool {
 /// The rule, given the best hardware adapter (if any), every candidate's name and the job.
 fn choose(hardware: Option<wgpu::Adapter>, names: &[String], size: JobSize) -> AutoChoice {
     match hardware {
-        None if names.is_empty() => AutoChoice::Cpu("no GPU adapter".to_string()),
+        None if names.is_empty() => AutoChoice::Cpu(no_adapter_reason().to_string()),
         None => AutoChoice::Cpu(format!("the only adapters are software: {}", names.join(", "))),
         Some(_) if size.is_small() => AutoChoice::Cpu(match size {
             JobSize::ControlPoints(n) => {
@@ -115,7 +115,9 @@ mod tests {
                 AutoChoice::Gpu(_) => panic!("a software adapter chosen"),
             }
         }
-        assert!(matches!(choose(None, &[], JobSize::Unknown), AutoChoice::Cpu(why) if why == "no GPU adapter"));
+        assert!(
+            matches!(choose(None, &[], JobSize::Unknown), AutoChoice::Cpu(why) if why.starts_with("no GPU adapter"))
+        );
     }
 
     #[test]

@@ -157,7 +157,7 @@ impl GpuContext {
 }
 
 /// Why no adapter was found, with the fix.
-fn no_adapter_reason() -> Error {
+pub(crate) fn no_adapter_reason() -> Error {
     let name = std::env::var("WGPU_ADAPTER_NAME").ok();
     let backends = preferred_backends();
     if !backends.intersects(wgpu::Backends::VULKAN | wgpu::Backends::GL) {

@@ -46,9 +46,30 @@ pub struct StrokeRenderer {
     bind_group: wgpu::BindGroup,
 }
 
+/// How the canvas paints: premultiplied source-over, each sample once (a stencil of
+/// [`COVERAGE_FORMAT`]), so that translucent strokes blend once where they overlap.
+const PAINT_ONCE: (wgpu::BlendState, wgpu::TextureFormat) =
+    (wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING, COVERAGE_FORMAT);
+
+/// The canvas's stencil: which samples the strokes have painted.
+const COVERAGE_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Stencil8;
+
 impl StrokeRenderer {
-    /// A renderer into `format` targets with `sample_count` samples a pixel.
+    /// A renderer into `format` targets with `sample_count` samples a pixel. It writes its
+    /// colour as it is (no blending, no depth or stencil attachment).
     pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat, sample_count: u32) -> Result<Self> {
+        Self::build(device, format, sample_count, None)
+    }
+
+    /// A renderer that blends `paint.0` where the stencil (`paint.1`, cleared to 0 by the
+    /// caller) is 0 and marks the samples it paints, so each is painted once however many
+    /// triangles or meshes cover it.
+    fn build(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        sample_count: u32,
+        paint: Option<(wgpu::BlendState, wgpu::TextureFormat)>,
+    ) -> Result<Self> {
         scoped(device, Probe::Always, || {
             let module = wgsl_module(device, "cardinal-tess stroke shader", STROKE_DRAW_SOURCE);
             let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -78,13 +99,26 @@ impl StrokeRenderer {
                     topology: wgpu::PrimitiveTopology::TriangleList,
                     ..Default::default()
                 },
-                depth_stencil: None,
+                depth_stencil: paint.map(|(_, stencil)| {
+                    let once = wgpu::StencilFaceState {
+                        compare: wgpu::CompareFunction::Equal,
+                        fail_op: wgpu::StencilOperation::Keep,
+                        depth_fail_op: wgpu::StencilOperation::Keep,
+                        pass_op: wgpu::StencilOperation::IncrementClamp,
+                    };
+                    let faces = wgpu::StencilState { front: once, back: once, read_mask: 0xff, write_mask: 0xff };
+                    wgpu::DepthStencilState::stencil(stencil, faces)
+                }),
                 multisample: wgpu::MultisampleState { count: sample_count, ..Default::default() },
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some("fs_main"),
                     compilation_options: Default::default(),
-                    targets: &[Some(format.into())],
+                    targets: &[Some(wgpu::ColorTargetState {
+                        format,
+                        blend: paint.map(|(blend, _)| blend),
+                        write_mask: wgpu::ColorWrites::ALL,
+                    })],
                 }),
                 multiview_mask: None,
                 cache: None,
@@ -133,6 +167,8 @@ pub struct StrokeCanvas {
     width: u32,
     height: u32,
     msaa: wgpu::Texture,
+    /// Which samples are painted (each once: translucent strokes blend once).
+    coverage: wgpu::Texture,
     resolved: wgpu::Texture,
     renderer: StrokeRenderer,
     vertices: Option<wgpu::Buffer>,
@@ -148,8 +184,11 @@ impl StrokeCanvas {
     /// The largest image the canvas makes, in pixels (its MSAA target then takes 512 MiB).
     pub const MAX_PIXELS: u64 = 1 << 25;
 
-    /// A `width` x `height` canvas of `background`, strokes in `color` (RGBA in 0..=1); refuses
-    /// sizes past the device's texture limit or [`StrokeCanvas::MAX_PIXELS`].
+    /// A `width` x `height` canvas of `background`, strokes in `color` (RGBA in 0..=1, straight
+    /// alpha); refuses sizes past the device's texture limit or [`StrokeCanvas::MAX_PIXELS`].
+    /// The strokes are one shape painted once in `color`, blended source-over onto the
+    /// background (antialiased edges too): `#ff000080` over white reads (255, 127, 127, 255),
+    /// and overlaps do not darken. The image is straight (not premultiplied) RGBA.
     pub fn new(
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -166,10 +205,10 @@ impl StrokeCanvas {
             return Err(Error::ImageSize { width, height, max });
         }
         let format = wgpu::TextureFormat::Rgba8Unorm;
-        let renderer = StrokeRenderer::new(device, format, STROKE_SAMPLES)?;
-        renderer.set_view(queue, [2.0 / width as f32, -2.0 / height as f32], [-1.0, 1.0], color);
-        let (msaa, resolved) = scoped(device, Probe::Always, || {
-            let texture = |label, samples, usage| {
+        let renderer = StrokeRenderer::build(device, format, STROKE_SAMPLES, Some(PAINT_ONCE))?;
+        renderer.set_view(queue, [2.0 / width as f32, -2.0 / height as f32], [-1.0, 1.0], premultiplied(color));
+        let (msaa, coverage, resolved) = scoped(device, Probe::Always, || {
+            let texture = |label, samples, usage, format| {
                 device.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
                     size: wgpu::Extent3d { width, height, depth_or_array_layers: 1 },
@@ -181,20 +220,19 @@ impl StrokeCanvas {
                     view_formats: &[],
                 })
             };
-            let msaa =
-                texture("cardinal-tess stroke msaa target", STROKE_SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT);
-            let resolved = texture(
-                "cardinal-tess stroke resolved target",
-                1,
-                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            );
-            Ok((msaa, resolved))
+            let target = wgpu::TextureUsages::RENDER_ATTACHMENT;
+            let msaa = texture("cardinal-tess stroke msaa target", STROKE_SAMPLES, target, format);
+            let coverage = texture("cardinal-tess stroke coverage", STROKE_SAMPLES, target, COVERAGE_FORMAT);
+            let resolved =
+                texture("cardinal-tess stroke resolved target", 1, target | wgpu::TextureUsages::COPY_SRC, format);
+            Ok((msaa, coverage, resolved))
         })?;
-        let [r, g, b, a] = background.map(f64::from);
+        let [r, g, b, a] = premultiplied(background).map(f64::from);
         Ok(StrokeCanvas {
             width,
             height,
             msaa,
+            coverage,
             resolved,
             renderer,
             vertices: None,
@@ -254,11 +292,12 @@ impl StrokeCanvas {
             let indices =
                 grow(&mut self.indices, index_bytes, wgpu::BufferUsages::INDEX, "cardinal-tess stroke indices");
             let view = self.msaa.create_view(&Default::default());
+            let coverage = self.coverage.create_view(&Default::default());
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("cardinal-tess stroke encoder"),
             });
             {
-                let mut pass = begin_pass(&mut encoder, &view, None, load);
+                let mut pass = begin_pass(&mut encoder, (&view, &coverage), None, load);
                 self.renderer.draw(&mut pass, &vertices, &indices, mesh.indices.len() as u32);
             }
             Ok(queue.submit([encoder.finish()]))
@@ -281,10 +320,11 @@ impl StrokeCanvas {
             });
             let (view, resolved) =
                 (self.msaa.create_view(&Default::default()), self.resolved.create_view(&Default::default()));
+            let coverage = self.coverage.create_view(&Default::default());
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("cardinal-tess stroke resolve"),
             });
-            drop(begin_pass(&mut encoder, &view, Some(&resolved), load));
+            drop(begin_pass(&mut encoder, (&view, &coverage), Some(&resolved), load));
             encoder.copy_texture_to_buffer(
                 self.resolved.as_image_copy(),
                 wgpu::TexelCopyBufferInfo {
@@ -310,17 +350,47 @@ impl StrokeCanvas {
                 rgba.extend_from_slice(&row[..(width * 4) as usize]);
             }
         }
+        for pixel in rgba.chunks_exact_mut(4) {
+            straighten(pixel);
+        }
         readback.unmap();
         Ok(Image { width, height, rgba })
     }
 }
 
+/// `color` (straight RGBA) with its colour multiplied by its alpha, as the canvas stores it.
+fn premultiplied([r, g, b, a]: [f32; 4]) -> [f32; 4] {
+    [r * a, g * a, b * a, a]
+}
+
+/// A premultiplied RGBA8 pixel made straight, as PNG stores it (opaque pixels are unchanged;
+/// fully transparent ones are 0).
+fn straighten(pixel: &mut [u8]) {
+    let a = u32::from(pixel[3]);
+    if a == 255 {
+        return;
+    }
+    for c in &mut pixel[..3] {
+        *c = match a {
+            0 => 0,
+            // Rounded: c / a of 255, never past 255 (a sample's rounding can put c above a).
+            _ => ((u32::from(*c) * 255 + a / 2) / a).min(255) as u8,
+        };
+    }
+}
+
+/// A pass on the canvas's colour target and coverage stencil (`targets`), cleared by a
+/// `load` of `Clear` (the stencil to 0), resolved into `resolve_target` if given.
 fn begin_pass<'e>(
     encoder: &'e mut wgpu::CommandEncoder,
-    view: &wgpu::TextureView,
+    (view, coverage): (&wgpu::TextureView, &wgpu::TextureView),
     resolve_target: Option<&wgpu::TextureView>,
     load: wgpu::LoadOp<wgpu::Color>,
 ) -> wgpu::RenderPass<'e> {
+    let stencil_load = match load {
+        wgpu::LoadOp::Clear(_) => wgpu::LoadOp::Clear(0),
+        _ => wgpu::LoadOp::Load,
+    };
     encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
         label: Some("cardinal-tess stroke pass"),
         color_attachments: &[Some(wgpu::RenderPassColorAttachment {
@@ -329,7 +399,11 @@ fn begin_pass<'e>(
             resolve_target,
             ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
         })],
-        depth_stencil_attachment: None,
+        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+            view: coverage,
+            depth_ops: None,
+            stencil_ops: Some(wgpu::Operations { load: stencil_load, store: wgpu::StoreOp::Store }),
+        }),
         timestamp_writes: None,
         occlusion_query_set: None,
         multiview_mask: None,
