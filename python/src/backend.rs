@@ -53,8 +53,9 @@ pub fn run<T>(
 ) -> Result<(cardinal_tess::Result<T>, Ran), String> {
     let gpu = match backend {
         Backend::Cpu => None,
-        Backend::Auto if matches!(auto_choice().0, Ran::Cpu) => None,
+        // Small first: it needs no look at the adapters.
         Backend::Auto if JobSize::ControlPoints(control_points as u64).is_small() => None,
+        Backend::Auto if matches!(auto_choice().0, Ran::Cpu) => None,
         Backend::Auto => gpu().ok(),
         Backend::Gpu => Some(gpu().map_err(|e| format!("{e} (backend=\"gpu\"; \"auto\" or \"cpu\" run on the CPU)"))?),
     };

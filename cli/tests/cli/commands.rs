@@ -254,7 +254,7 @@ fn auto_runs_small_jobs_and_software_adapters_on_the_cpu_and_says_why() {
     let auto = run(&["tessellate", input], "");
     assert!(auto.status.success(), "{}", stderr(&auto));
     let summary = stderr(&auto);
-    assert!(summary.contains("points on the CPU (auto: "), "{summary}");
+    assert!(summary.contains("points on the CPU (auto: an input this small is done before a GPU starts"), "{summary}");
     let gpu = run(&["tessellate", input, "--backend", "gpu"], "");
     assert!(gpu.status.success(), "{}; {NO_ADAPTER_FIX}", stderr(&gpu));
     assert_eq!(auto.stdout, gpu.stdout, "the same bytes");
@@ -265,13 +265,11 @@ fn auto_runs_small_jobs_and_software_adapters_on_the_cpu_and_says_why() {
         .all(|l| l.contains(", Cpu, ") || l.contains(", Other, "));
     if software_only {
         assert!(info.contains("\nauto: the CPU (the only adapters are software: "), "{info}");
-        assert!(summary.contains("(auto: the only adapters are software: "), "{summary}");
         // Even a stream of unknown size (stdin) runs on the CPU then.
         let o = run(&["tessellate"], GOLDEN_CSV);
         assert!(stderr(&o).contains("points on the CPU (auto: the only adapters are software: "), "{}", stderr(&o));
     } else {
         assert!(info.contains("\nauto: the GPU "), "{info}");
-        assert!(summary.contains("too small") || summary.contains("is done before a GPU starts"), "{summary}");
     }
 }
 

@@ -34,10 +34,20 @@ pub enum JobSize {
 impl JobSize {
     /// Whether the job is too small to pay for a device's start-up (true below the thresholds).
     pub fn is_small(self) -> bool {
+        self.too_small().is_some()
+    }
+
+    /// Why the job is too small for a GPU, if it is.
+    fn too_small(self) -> Option<String> {
         match self {
-            JobSize::ControlPoints(n) => n < AUTO_MIN_CONTROL_POINTS,
-            JobSize::InputBytes(n) => n < AUTO_MIN_INPUT_BYTES,
-            JobSize::Unknown => false,
+            JobSize::ControlPoints(n) if n < AUTO_MIN_CONTROL_POINTS => Some(format!(
+                "{n} control points are too few to pay for a GPU's start-up (from {AUTO_MIN_CONTROL_POINTS})"
+            )),
+            JobSize::InputBytes(n) if n < AUTO_MIN_INPUT_BYTES => Some(format!(
+                "an input this small is done before a GPU starts (from {} KiB)",
+                AUTO_MIN_INPUT_BYTES >> 10
+            )),
+            _ => None,
         }
     }
 }
@@ -52,9 +62,13 @@ pub enum AutoChoice {
 }
 
 impl AutoChoice {
-    /// Chooses for a job of `size` among the adapters of [`adapter_candidates`] (enumerated,
-    /// no device made).
+    /// Chooses for a job of `size`: a small job runs on the CPU at once (nothing enumerated,
+    /// which costs a Vulkan instance: some 50 ms and 50 MB here); else the best hardware
+    /// adapter of [`adapter_candidates`] (enumerated, no device made), if there is one.
     pub fn for_job(size: JobSize) -> AutoChoice {
+        if let Some(why) = size.too_small() {
+            return AutoChoice::Cpu(why);
+        }
         let candidates = adapter_candidates(&create_instance());
         // lavapipe and llvmpipe share a name: each once.
         let mut names: Vec<String> = Vec::new();
@@ -63,8 +77,10 @@ impl AutoChoice {
                 names.push(name);
             }
         }
-        let hardware = candidates.into_iter().find(|a| is_hardware(a.get_info().device_type));
-        choose(hardware, &names, size)
+        match candidates.into_iter().find(|a| is_hardware(a.get_info().device_type)) {
+            Some(adapter) => AutoChoice::Gpu(Box::new(adapter)),
+            None => AutoChoice::Cpu(no_hardware(&names)),
+        }
     }
 
     /// "GPU" or "CPU".
@@ -85,18 +101,11 @@ fn is_hardware(device_type: wgpu::DeviceType) -> bool {
     )
 }
 
-/// The rule, given the best hardware adapter (if any), every candidate's name and the job.
-fn choose(hardware: Option<wgpu::Adapter>, names: &[String], size: JobSize) -> AutoChoice {
-    match hardware {
-        None if names.is_empty() => AutoChoice::Cpu(no_adapter_reason().to_string()),
-        None => AutoChoice::Cpu(format!("the only adapters are software: {}", names.join(", "))),
-        Some(_) if size.is_small() => AutoChoice::Cpu(match size {
-            JobSize::ControlPoints(n) => {
-                format!("{n} control points are too few to pay for a GPU's start-up (from {AUTO_MIN_CONTROL_POINTS})")
-            }
-            _ => format!("an input this small is done before a GPU starts (from {} KiB)", AUTO_MIN_INPUT_BYTES >> 10),
-        }),
-        Some(adapter) => AutoChoice::Gpu(Box::new(adapter)),
+/// Why the CPU runs a job when no adapter named `names` is hardware.
+fn no_hardware(names: &[String]) -> String {
+    match names {
+        [] => no_adapter_reason().to_string(),
+        _ => format!("the only adapters are software: {}", names.join(", ")),
     }
 }
 
@@ -105,19 +114,22 @@ mod tests {
     use super::*;
 
     #[test]
-    fn software_adapters_only_or_none_choose_the_cpu_and_say_why() {
+    fn software_adapters_only_or_none_say_why_the_cpu_runs() {
         let names = ["llvmpipe (LLVM 19.1.7, 256 bits)".to_string()];
-        for size in [JobSize::ControlPoints(10), JobSize::InputBytes(1 << 30), JobSize::Unknown] {
-            match choose(None, &names, size) {
+        assert_eq!(no_hardware(&names), "the only adapters are software: llvmpipe (LLVM 19.1.7, 256 bits)");
+        assert!(no_hardware(&[]).starts_with("no GPU adapter"), "{}", no_hardware(&[]));
+    }
+
+    #[test]
+    fn a_small_job_runs_on_the_cpu_without_looking_at_adapters() {
+        for size in [JobSize::ControlPoints(10), JobSize::InputBytes(100)] {
+            match AutoChoice::for_job(size) {
                 AutoChoice::Cpu(why) => {
-                    assert_eq!(why, "the only adapters are software: llvmpipe (LLVM 19.1.7, 256 bits)")
+                    assert!(why.contains("too few") || why.contains("too small") || why.contains("small"), "{why}")
                 }
-                AutoChoice::Gpu(_) => panic!("a software adapter chosen"),
+                AutoChoice::Gpu(_) => panic!("a GPU for {size:?}"),
             }
         }
-        assert!(
-            matches!(choose(None, &[], JobSize::Unknown), AutoChoice::Cpu(why) if why.starts_with("no GPU adapter"))
-        );
     }
 
     #[test]
