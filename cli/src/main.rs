@@ -7,6 +7,7 @@ mod demo;
 mod formats;
 mod info;
 mod mesh;
+mod numbers;
 mod output_file;
 mod output_format;
 mod pipeline;
@@ -267,7 +268,7 @@ enum Command {
 
 /// A number in [0, 1]; `TENSION` picks the message's name.
 fn parse_unit<const TENSION: bool>(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     let options =
         if TENSION { TessellateOptions::DEFAULT.with_tension(v) } else { TessellateOptions::DEFAULT.with_alpha(v) };
     options.validate().map_err(|e| e.to_string())?;
@@ -276,21 +277,21 @@ fn parse_unit<const TENSION: bool>(text: &str) -> Result<f32, String> {
 
 /// A tolerance: a finite number above 0.
 fn parse_tolerance(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     TessellateOptions::DEFAULT.with_tolerance(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
 }
 
 /// A flat stroke's width: a finite number above 0.
 fn parse_width(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     cardinal_tess::stroke::StrokeOptions::DEFAULT.with_width(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
 }
 
 /// A tube radius: a finite number above 0.
 fn parse_radius(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     cardinal_tess::tube::TubeOptions::DEFAULT.with_radius(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
 }
@@ -306,7 +307,7 @@ enum AlongArg {
 
 /// A spacing: a finite number above 0.
 fn parse_spacing(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     TessellateOptions::DEFAULT.with_spacing(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
 }
@@ -525,7 +526,7 @@ fn main() -> ExitCode {
             };
             // A tolerance too fine for the radius is a bad flag: exit 2 like the others.
             if let Err(e) = shape.validate() {
-                Cli::command().error(clap::error::ErrorKind::InvalidValue, e.to_string()).exit();
+                usage_error("mesh", e);
             }
             let (options, ends) = (curve.options().with_samples(samples), curve.ends);
             mesh::run(mesh::Args {

@@ -66,8 +66,11 @@ pub fn parse_view(text: &str) -> Result<[f64; 4], String> {
     let [x0, y0, x1, y1] = values[..] else {
         return Err(format!("`{text}` is not a view X0,Y0,X1,Y1 of four finite numbers"));
     };
-    if !(x1 > x0 && y1 > y0 && (x1 - x0).is_finite() && (y1 - y0).is_finite()) {
+    if !(x1 > x0 && y1 > y0) {
         return Err(format!("view {text}: x1 must exceed x0 and y1 exceed y0"));
+    }
+    if !((x1 - x0).is_finite() && (y1 - y0).is_finite()) {
+        return Err(format!("view {text}: its width x1 - x0 and height y1 - y0 must be finite (below {:e})", f64::MAX));
     }
     Ok([x0, y0, x1, y1])
 }
@@ -92,7 +95,7 @@ pub fn parse_color(text: &str) -> Result<[f32; 4], String> {
 
 /// A stroke width or tolerance in pixels: finite, above 0.
 pub fn parse_pixels(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     if !(v.is_finite() && v > 0.0) {
         return Err(format!("{text} is not a finite number of pixels above 0"));
     }

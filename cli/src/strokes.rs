@@ -37,7 +37,7 @@ impl StrokeStyle {
 
 /// A miter limit: finite, at least 1.
 pub fn parse_miter_limit(text: &str) -> Result<f32, String> {
-    let v: f32 = text.parse().map_err(|_| format!("`{text}` is not a number"))?;
+    let v = crate::numbers::parse_f32(text)?;
     StrokeOptions::DEFAULT.with_miter_limit(v).validate().map_err(|e| e.to_string())?;
     Ok(v)
 }

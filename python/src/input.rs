@@ -75,12 +75,25 @@ fn read_curves(curves: &Bound<'_, PyAny>) -> PyResult<Flat> {
     Ok(Flat { dims: dims.unwrap_or(Dims::D2), coords, offsets, overflow })
 }
 
-/// `value` as a NumPy array: arrays as they are, anything else through `numpy.asarray`.
+/// `value` as a NumPy array: arrays as they are (a float array in the other byte order
+/// converted to this machine's), anything else through `numpy.asarray`. A masked array with a
+/// masked value is refused: its mask would be ignored.
 fn as_array<'py>(value: &Bound<'py, PyAny>, what: &str) -> PyResult<Bound<'py, PyUntypedArray>> {
+    let numpy = value.py().import("numpy")?;
+    if numpy.getattr("ma")?.call_method1("is_masked", (value,))?.is_truthy()? {
+        return Err(value_error(format!(
+            "{what} is a masked array with masked values, which would be ignored: fill them or drop those curves first"
+        )));
+    }
     if let Ok(array) = value.cast::<PyUntypedArray>() {
+        let dtype = array.dtype();
+        if dtype.kind() == b'f' && !dtype.is_native_byteorder().unwrap_or(true) {
+            // `>f8` on a little-endian machine: the same values in native order.
+            let native = dtype.call_method1("newbyteorder", ("=",))?;
+            return Ok(array.call_method1("astype", (native,))?.cast_into::<PyUntypedArray>()?);
+        }
         return Ok(array.clone());
     }
-    let numpy = value.py().import("numpy")?;
     let converted = numpy.call_method1("asarray", (value,)).map_err(|e| {
         let kind = value.get_type().name().map(|n| n.to_string()).unwrap_or_default();
         type_error(format!("{what} must be a NumPy array, not {kind} ({e})"))

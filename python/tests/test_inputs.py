@@ -69,3 +69,27 @@ def test_bezier_inputs(rng):
     c2, s2 = cardinal_tess.bezier(np.asfortranarray(points.astype(np.float64)), offsets.astype(np.int32), backend="cpu")
     np.testing.assert_array_equal(controls, c2)
     np.testing.assert_array_equal(segs, s2)
+
+
+def test_numpy_integers_big_endian_floats_and_masked_arrays(rng):
+    """NumPy integers are ints; points in the other byte order are the same values; a masked
+    array with masked values is refused (its mask would be ignored), one without is used."""
+    points, offsets = random_batch(rng, dtype=np.float64)
+    want = cardinal_tess.tessellate(points, offsets, samples=4, backend="cpu")
+    got = cardinal_tess.tessellate(points, offsets, samples=np.int64(4), backend="cpu")
+    np.testing.assert_array_equal(got.points, want.points)
+    swapped = points.astype(points.dtype.newbyteorder(">" if np.little_endian else "<"))
+    np.testing.assert_array_equal(cardinal_tess.tessellate(swapped, offsets, samples=4, backend="cpu").points, want.points)
+    masked = np.ma.masked_array(points, mask=np.zeros_like(points, bool))
+    np.testing.assert_array_equal(cardinal_tess.tessellate(masked, offsets, samples=4, backend="cpu").points, want.points)
+    masked.mask[3, 0] = True
+    with pytest.raises(ValueError, match="masked"):
+        cardinal_tess.tessellate(masked, offsets, samples=4, backend="cpu")
+
+
+def test_values_f32_cannot_hold_are_named_as_given():
+    line = np.array([[0, 0], [1, 1]], np.float32)
+    with pytest.raises(ValueError, match=r"tolerance=1e-300 is below the smallest normal f32"):
+        cardinal_tess.tessellate(line, tolerance=1e-300)
+    with pytest.raises(ValueError, match=r"spacing=1e300 is past the largest f32"):
+        cardinal_tess.tessellate(line, spacing=1e300)

@@ -820,3 +820,29 @@ fn spacing_usage_errors_are_exit_2_and_too_many_points_exit_1() {
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert!(stderr(&o).contains("needs more than 16777216 points at spacing"), "{}", stderr(&o));
 }
+
+/// Flag values f32 cannot hold are refused naming the text given and the real limit, not the
+/// inf, 0 or subnormal they would round to; mesh's own usage errors show mesh's usage line.
+#[test]
+fn messages_name_the_values_the_user_gave() {
+    let cases: [(&[&str], &str); 6] = [
+        (&["render", "-o", "x.png", "--miter-limit", "1e300"], "`1e300` is past the largest f32"),
+        (
+            &["render", "-o", "x.png", "--view=-1e308,-1e308,1e308,1e308"],
+            "must be finite (below 1.7976931348623157e308)",
+        ),
+        (&["mesh", "-o", "x.glb", "--radius", "1e-40"], "`1e-40` is below the smallest normal f32"),
+        (&["tessellate", "--tolerance", "1e-300"], "`1e-300` is below the smallest normal f32"),
+        (&["tessellate", "--spacing", "1e300"], "`1e300` is past the largest f32"),
+        (&["mesh", "-o", "o"], "Usage: cardinal-tess mesh "),
+    ];
+    for (args, message) in cases {
+        let o = run(args, GOLDEN_CSV);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(message), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains(" inf ") && !stderr(&o).contains("x1 must exceed x0"), "{args:?}: {}", stderr(&o));
+    }
+    let o = run(&["mesh", "-o", "x.glb", "--radius", "1", "--tolerance", "1e-9"], GOLDEN_CSV);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("Usage: cardinal-tess mesh "), "{}", stderr(&o));
+}
