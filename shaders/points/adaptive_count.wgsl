@@ -11,13 +11,15 @@
 
 const MAX_SAMPLES: u32 = 65536u;
 
-// |v| of nonnegative components, scaled by 2^-64 when the largest exceeds 2^60. Mirrors `norm`:
-// the squares summed in component order from 0 (a missing component adds an exact +0).
+// |v| of nonnegative components, scaled by 2^-64 when the largest exceeds 2^60 and by 2^64 when
+// it is below 2^-60. Mirrors `norm`: the squares summed in component order from 0 (a missing
+// component adds an exact +0).
 fn scaled_norm(v: vec4<f32>) -> f32 {
     let largest = max(max(max(0.0, v.x), v.y), max(v.z, v.w));
     let big = largest > 0x1p60f;
-    let scale = select(1.0, 0x1p-64f, big);
-    let back = select(1.0, 0x1p64f, big);
+    let small = largest < 0x1p-60f;
+    let scale = select(select(1.0, 0x1p64f, small), 0x1p-64f, big);
+    let back = select(select(1.0, 0x1p-64f, small), 0x1p64f, big);
     let s = v * scale;
     var squared = 0.0;
     squared = squared + s.x * s.x;

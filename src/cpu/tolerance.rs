@@ -49,12 +49,16 @@ pub fn tolerance_samples<T: Real, const D: usize>(w: &Window<T, D>, k: T, alpha:
 }
 
 /// |v| of nonnegative components, scaled by 2^-64 when the largest exceeds 2^60 so that the
-/// squares do not overflow f32 (the batch's coordinate bound keeps |v| itself finite).
+/// squares do not overflow f32 (the batch's coordinate bound keeps |v| itself finite), and by
+/// 2^64 when it is below 2^-60 so that they do not underflow (curves of extent 1e-25 once
+/// counted as straight: one sample a segment, 105 times the tolerance off).
 fn norm<T: Real, const D: usize>(v: &[T; D]) -> T {
     let largest = v.iter().fold(T::default(), |m, &c| m.max(c));
-    let big = largest > T::from((1u64 << 60) as f32);
-    let (scale, back) = if big {
-        (T::from(1.0 / 18446744073709551616.0), T::from(18446744073709551616.0))
+    let (up, down) = (T::from(18446744073709551616.0), T::from(1.0 / 18446744073709551616.0));
+    let (scale, back) = if largest > T::from((1u64 << 60) as f32) {
+        (down, up)
+    } else if largest < down * T::from(16.0) {
+        (up, down)
     } else {
         (T::from(1.0), T::from(1.0))
     };

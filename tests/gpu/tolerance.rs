@@ -124,6 +124,28 @@ fn headless_tolerance_mode_gives_the_cpu_f32_paths_points() {
     }
 }
 
+/// The GPU's counts follow the curve's scale as the CPU's do: batches scaled by powers of two
+/// from 2^-100 to 2^80 with their tolerance get the unscaled batch's counts and the CPU's
+/// points.
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn headless_counts_are_the_same_at_every_scale() {
+    let shared = gpu();
+    let mut tessellator = GpuTessellator::new(shared.context()).unwrap();
+    for dims in 2..=4 {
+        let batch = batch_of(dims, Ends::Reflect, 91 + dims as u64);
+        let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
+        let want = cpu::tessellate(&batch, &options).unwrap();
+        for exponent in [-100, -60, 60, 80] {
+            let (scaled, t) = crate::tolerance_counts::scaled_by(&batch, exponent, 0.01);
+            let options = options.with_tolerance(t);
+            let got = tessellator.tessellate(&scaled, &options).unwrap();
+            assert_eq!(got.segment_samples(), want.segment_samples(), "{dims}D 2^{exponent}");
+            assert_same(&got, &cpu::tessellate(&scaled, &options).unwrap(), &scaled, &options, "scaled");
+        }
+    }
+}
+
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn embedded_tolerance_mode_counts_scans_and_draws_on_the_gpu_as_the_cpu_f32_path() {

@@ -291,3 +291,47 @@ fn the_tolerance_bound_holds_on_the_gpu_too() {
         }
     });
 }
+
+/// Counts follow the curve's own scale: a batch scaled by a power of two with its tolerance
+/// gets the same counts (every operation of the count scales exactly), from 2^-100 to 2^96,
+/// on the f32 path and the f64 reference; and the curve of extent 3e-25 at T = 1e-28
+/// keeps its bound (it was one sample a segment, 105 times T off).
+#[test]
+fn counts_are_the_same_at_every_scale() {
+    let mut rng = Lcg(0x5ca1e);
+    for dims in 2..=4 {
+        for ends in Ends::ALL {
+            let batch = random_batch(&mut rng, dims, ends);
+            let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
+            let want = cpu::tessellate(&batch, &options).unwrap();
+            for exponent in [-100, -84, -60, -20, 20, 60, 96] {
+                let (scaled, t) = scaled_by(&batch, exponent, 0.01);
+                let options = options.with_tolerance(t);
+                let got = cpu::tessellate(&scaled, &options).unwrap();
+                let what = format!("{dims}D {ends} 2^{exponent}");
+                assert_eq!(got.segment_samples(), want.segment_samples(), "{what}");
+                let reference = cpu::reference(&scaled, &options).unwrap();
+                assert_eq!(reference.segment_samples(), want.segment_samples(), "{what}: f64");
+            }
+        }
+    }
+    let tiny = [[0.0f32, 0.0], [1e-25, 1e-25], [2e-25, 0.0], [3e-25, 1e-25]];
+    let batch = CurveBatch::from_curves([tiny], Ends::Reflect).unwrap();
+    let options = TessellateOptions::DEFAULT.with_tolerance(1e-28);
+    let out = cpu::tessellate(&batch, &options).unwrap();
+    assert!(out.len() > 60, "{} points", out.len());
+    let (worst, _) = check_batch(&batch, &options, &out);
+    assert!(worst <= 1e-3 * 1e-28, "strays {worst:e} past T");
+}
+
+/// `batch` with every coordinate, and `t`, times 2^exponent (exact in f32).
+pub(crate) fn scaled_by(batch: &CurveBatch, exponent: i32, t: f32) -> (CurveBatch, f32) {
+    let factor = 2f32.powi(exponent);
+    let mut scaled = CurveBatch::new(batch.dims());
+    for c in 0..batch.len() {
+        let (start, end) = (batch.offsets()[c] * batch.dims().count(), batch.offsets()[c + 1] * batch.dims().count());
+        let coords: Vec<f32> = batch.coords()[start..end].iter().map(|v| v * factor).collect();
+        scaled.push_curve_flat(&coords, batch.ends()[c]).unwrap();
+    }
+    (scaled, t * factor)
+}

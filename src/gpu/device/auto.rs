@@ -82,14 +82,6 @@ impl AutoChoice {
             None => AutoChoice::Cpu(no_hardware(&names)),
         }
     }
-
-    /// "GPU" or "CPU".
-    pub fn backend(&self) -> &'static str {
-        match self {
-            AutoChoice::Gpu(_) => "GPU",
-            AutoChoice::Cpu(_) => "CPU",
-        }
-    }
 }
 
 /// Real GPUs, and virtual ones (a VM's GPU is usually a real one passed through); not `Cpu`
