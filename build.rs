@@ -22,7 +22,6 @@ const SHADERS: &[(&str, &str, &str)] = &[
     ),
     ("DRAW_ARGS_SOURCE", "points/draw_args", "The `write_draw_args` entry point."),
     ("PREVIEW_SOURCE", "points/preview", "The headless preview's line drawing (`vs_main`, `fs_main`)."),
-    ("STORE_LIMIT_SOURCE", "points/store_limit", "The benchmark's store limit pass."),
     ("LENGTHS_SOURCE", "points/spacing_lengths", "Spacing mode's arc-length pass."),
     ("MARKS_SOURCE", "points/spacing_marks", "Spacing batches' per-curve prefix sums and marks."),
     ("SPACING_EVALUATE_SOURCE", "points/spacing_evaluate", "Spacing batches' evaluate pass (points or tangents)."),

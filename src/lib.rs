@@ -136,7 +136,6 @@ pub mod internals {
     pub use crate::gpu::points::spacing::{
         LENGTHS_SOURCE, MARK_BLOCK, MARKS_SOURCE, SPACING_EVALUATE_SOURCE, SPACING_WORDS,
     };
-    pub use crate::gpu::store_limit::{STORE_LIMIT_SOURCE, StoreLimit};
     pub use crate::gpu::tube::mesh::{
         CURVE_BLOCK, CURVE_CLOSED, CURVE_DEGENERATE, CURVE_WORDS, SEGMENT_LAST_OPEN, TubeParams,
     };

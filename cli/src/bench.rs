@@ -10,13 +10,14 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use cardinal_tess::gpu::{AUTO_MIN_CONTROL_POINTS, AutoChoice, GpuContext, GpuTessellator, JobSize, Tessellator};
-use cardinal_tess::internals::StoreLimit;
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 
 use crate::output_file;
+use store_limit::StoreLimit;
 
 mod adaptive;
 mod mesh_row;
+mod store_limit;
 mod stroke;
 mod tube;
 
@@ -189,10 +190,11 @@ struct Gpu {
 }
 
 impl Gpu {
-    fn new() -> cardinal_tess::Result<Self> {
-        let context = GpuContext::new()?;
-        let headless = GpuTessellator::new(&context)?;
-        let tessellator = Tessellator::new(context.device())?;
+    fn new() -> Result<Self, String> {
+        let err = |e: cardinal_tess::Error| e.to_string();
+        let context = GpuContext::new().map_err(err)?;
+        let headless = GpuTessellator::new(&context).map_err(err)?;
+        let tessellator = Tessellator::new(context.device()).map_err(err)?;
         let mut store_limits = Vec::new();
         for dims in [2u32, 3] {
             // A block is 16 points: 4 * dims vectors.

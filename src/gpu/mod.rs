@@ -11,7 +11,6 @@
 pub(crate) mod device;
 mod headless;
 pub(crate) mod points;
-pub(crate) mod store_limit;
 pub(crate) mod stroke;
 mod tessellator;
 pub(crate) mod tube;

@@ -11,7 +11,7 @@ use cardinal_tess::internals::gpu_types::{
 };
 use cardinal_tess::internals::{
     COUNT_SOURCE, DRAW_ARGS_SOURCE, DRAW_SOURCE, EVALUATE_SOURCE, INDICES_SOURCE, SCALAR_STORES_SHADER_SOURCE,
-    SCAN_SOURCE, SHADER_SOURCE, STORE_LIMIT_SOURCE,
+    SCAN_SOURCE, SHADER_SOURCE,
 };
 use cardinal_tess::internals::{LENGTHS_SOURCE, MARKS_SOURCE, SHADER_SOURCES, SPACING_EVALUATE_SOURCE, SPACING_WORDS};
 use wgpu::naga;
@@ -49,7 +49,6 @@ fn shader_parses_and_validates() {
 fn draw_args_and_preview_shaders_validate() {
     assert_eq!(validate(DRAW_ARGS_SOURCE), ["write_draw_args"]);
     assert_eq!(validate(PREVIEW_SOURCE), ["vs_main", "fs_main"]);
-    assert_eq!(validate(STORE_LIMIT_SOURCE), ["store_limit"]);
 }
 
 #[test]

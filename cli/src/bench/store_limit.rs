@@ -1,10 +1,9 @@
 //! The benchmark's store-limit kernel: the tessellate kernel's output bytes in its layout
 //! (contiguous 16-byte vectors), written with no arithmetic, in a shape of the caller's choice.
+//! The bench's own (store_limit.wgsl beside it): no embedder needs it, so the library has none.
 
-use crate::error::Result;
-use crate::gpu::device::errors::{Probe, scoped};
-use crate::gpu::points::pipeline::bind_group;
-pub use crate::shaders::STORE_LIMIT_SOURCE;
+/// The kernel's WGSL (self-contained: it imports nothing of the library's shaders).
+const STORE_LIMIT_SOURCE: &str = include_str!("store_limit.wgsl");
 
 /// The pipeline for one shape: invocations per workgroup and vectors per invocation.
 #[derive(Debug)]
@@ -26,8 +25,9 @@ pub struct StoreLimitRun {
 impl StoreLimit {
     /// Compiles the kernel with `workgroup_size` invocations per workgroup, each writing
     /// `vectors_per_invocation` consecutive vectors.
-    pub fn new(device: &wgpu::Device, workgroup_size: u32, vectors_per_invocation: u32) -> Result<Self> {
-        scoped(device, Probe::Always, || {
+    pub fn new(device: &wgpu::Device, workgroup_size: u32, vectors_per_invocation: u32) -> Result<Self, String> {
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let made = {
             let entry = |binding, ty| wgpu::BindGroupLayoutEntry {
                 binding,
                 visibility: wgpu::ShaderStages::COMPUTE,
@@ -63,8 +63,12 @@ impl StoreLimit {
                 },
                 cache: None,
             });
-            Ok(StoreLimit { pipeline, layout, workgroup_size, vectors_per_invocation })
-        })
+            StoreLimit { pipeline, layout, workgroup_size, vectors_per_invocation }
+        };
+        match pollster::block_on(validation.pop()) {
+            Some(e) => Err(format!("the store-limit kernel: {e}")),
+            None => Ok(made),
+        }
     }
 
     /// The dispatches writing the first `bytes` (rounded up to whole vectors) of `buffer`.
@@ -92,8 +96,20 @@ impl StoreLimit {
                 let groups = [x as u32, workgroups.div_ceil(x) as u32];
                 let words = [vectors as u32, groups[0] * self.workgroup_size, 0, 0];
                 queue.write_buffer(&params, i * stride, bytemuck::cast_slice(&words));
-                let entries = [(&params, i * stride, 16), (buffer, start, size)];
-                (bind_group(device, "cardinal-tess store limit", &self.layout, &entries), groups)
+                let binding = |binding, buffer, offset, size| wgpu::BindGroupEntry {
+                    binding,
+                    resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                        buffer,
+                        offset,
+                        size: wgpu::BufferSize::new(size),
+                    }),
+                };
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("cardinal-tess store limit"),
+                    layout: &self.layout,
+                    entries: &[binding(0, &params, i * stride, 16), binding(1, buffer, start, size)],
+                });
+                (group, groups)
             })
             .collect();
         StoreLimitRun { pieces, _params: params }
@@ -106,5 +122,23 @@ impl StoreLimit {
             pass.set_bind_group(0, group, &[]);
             pass.dispatch_workgroups(*x, *y, 1);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_kernel_validates_with_its_one_entry_point() {
+        let module = wgpu::naga::front::wgsl::parse_str(STORE_LIMIT_SOURCE).expect("parses");
+        wgpu::naga::valid::Validator::new(
+            wgpu::naga::valid::ValidationFlags::all(),
+            wgpu::naga::valid::Capabilities::all(),
+        )
+        .validate(&module)
+        .expect("validates");
+        let entries: Vec<&str> = module.entry_points.iter().map(|e| e.name.as_str()).collect();
+        assert_eq!(entries, ["store_limit"]);
     }
 }
