@@ -197,6 +197,30 @@ pub(crate) fn bind_group_at(
 }
 
 /// A compute bind group layout of `entries`.
+/// A draw pipeline's one uniform (its view), at group 0 binding 0 of the vertex and fragment
+/// stages: the layout, a buffer of `size` bytes (written by the queue) and its bind group,
+/// labelled `cardinal-tess {what} ...`.
+pub(crate) fn view_uniform(
+    device: &wgpu::Device,
+    what: &str,
+    size: u64,
+) -> (wgpu::BindGroupLayout, wgpu::Buffer, wgpu::BindGroup) {
+    let entry = wgpu::BindGroupLayoutEntry { visibility: wgpu::ShaderStages::VERTEX_FRAGMENT, ..entry(0, UNIFORM) };
+    let layout = bind_group_layout(device, &format!("cardinal-tess {what} bind group layout"), &[entry]);
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(&format!("cardinal-tess {what} view")),
+        size,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(&format!("cardinal-tess {what} bind group")),
+        layout: &layout,
+        entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+    });
+    (layout, buffer, bind_group)
+}
+
 pub(crate) fn bind_group_layout(
     device: &wgpu::Device,
     label: &str,

@@ -4,7 +4,7 @@
 use crate::error::{Error, Result};
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::read_mapped;
-use crate::gpu::points::pipeline::{pipeline_layout, wgsl_module};
+use crate::gpu::points::pipeline::{pipeline_layout, view_uniform, wgsl_module};
 use crate::gpu::points::prepared::PreparedBatch;
 use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
 pub use crate::shaders::PREVIEW_SOURCE;
@@ -31,19 +31,7 @@ impl LineRenderer {
     pub fn new(device: &wgpu::Device, dims: Dims, format: wgpu::TextureFormat) -> Result<Self> {
         scoped(device, Probe::Always, || {
             let module = wgsl_module(device, "cardinal-tess preview shader", PREVIEW_SOURCE);
-            let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("cardinal-tess preview bind group layout"),
-                entries: &[wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                }],
-            });
+            let (layout, view, bind_group) = view_uniform(device, "preview", size_of::<View>() as u64);
             let pipeline_layout = pipeline_layout(device, "cardinal-tess preview layout", &[Some(&layout)]);
             let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("cardinal-tess preview pipeline"),
@@ -69,17 +57,6 @@ impl LineRenderer {
                 }),
                 multiview_mask: None,
                 cache: None,
-            });
-            let view = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("cardinal-tess preview view"),
-                size: size_of::<View>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("cardinal-tess preview bind group"),
-                layout: &layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: view.as_entire_binding() }],
             });
             Ok(LineRenderer { pipeline, view, bind_group })
         })

@@ -6,7 +6,7 @@
 use crate::error::{Error, Result};
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::map_and_wait;
-use crate::gpu::points::pipeline::{pipeline_layout, wgsl_module};
+use crate::gpu::points::pipeline::{pipeline_layout, view_uniform, wgsl_module};
 use crate::gpu::points::preview::Image;
 pub use crate::shaders::STROKE_DRAW_SOURCE;
 use crate::stroke::{StrokeMesh, StrokeVertex};
@@ -72,19 +72,7 @@ impl StrokeRenderer {
     ) -> Result<Self> {
         scoped(device, Probe::Always, || {
             let module = wgsl_module(device, "cardinal-tess stroke shader", STROKE_DRAW_SOURCE);
-            let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some("cardinal-tess stroke bind group layout"),
-                entries: &[wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                    ty: wgpu::BindingType::Buffer {
-                        ty: wgpu::BufferBindingType::Uniform,
-                        has_dynamic_offset: false,
-                        min_binding_size: None,
-                    },
-                    count: None,
-                }],
-            });
+            let (layout, view, bind_group) = view_uniform(device, "stroke", size_of::<StrokeView>() as u64);
             let pipeline_layout = pipeline_layout(device, "cardinal-tess stroke layout", &[Some(&layout)]);
             let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some("cardinal-tess stroke pipeline"),
@@ -122,17 +110,6 @@ impl StrokeRenderer {
                 }),
                 multiview_mask: None,
                 cache: None,
-            });
-            let view = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("cardinal-tess stroke view"),
-                size: size_of::<StrokeView>() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("cardinal-tess stroke bind group"),
-                layout: &layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: view.as_entire_binding() }],
             });
             Ok(StrokeRenderer { pipeline, view, bind_group })
         })
