@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 
-use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, Tessellator};
+use cardinal_tess::gpu::{GpuContext, GpuPoints, GpuStrokeMesh, Tessellator};
 use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeOptions};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
@@ -69,8 +69,8 @@ fn frame(c: &mut Criterion) {
     let options = TessellateOptions::DEFAULT;
     let tessellator = Tessellator::new(device).unwrap();
     let (first, moved) = (batch(0.0), batch(0.25));
-    let mut prepared = tessellator.prepare(device, queue, &first, &options).unwrap();
-    let output = tessellator.create_output(device, queue, &prepared).unwrap();
+    let output = GpuPoints::new(device, first.dims(), first.uniform_point_count(options.samples) as u32).unwrap();
+    let mut prepared = tessellator.prepare_points(device, queue, &first, &options, &output).unwrap();
 
     // The same batch stroked (round joins and caps), its output sized from the CPU mesh.
     let stroke_options = StrokeOptions::DEFAULT
@@ -88,7 +88,7 @@ fn frame(c: &mut Criterion) {
     group.bench_function("record", |b| {
         b.iter_batched_ref(
             || device.create_command_encoder(&Default::default()),
-            |encoder| tessellator.record(encoder, &prepared, &output).unwrap(),
+            |encoder| prepared.record(encoder).unwrap(),
             BatchSize::SmallInput,
         )
     });
@@ -101,7 +101,7 @@ fn frame(c: &mut Criterion) {
     });
     group.bench_function("update_same_topology", |b| {
         b.iter(|| {
-            tessellator.update(device, queue, &mut prepared, &moved, &options).unwrap();
+            prepared.update(device, queue, &moved, &options, &output).unwrap();
             // As a frame would: submit, so that wgpu recycles its staging memory.
             queue.submit([]);
             let _ = device.poll(wgpu::PollType::Poll);
@@ -110,7 +110,7 @@ fn frame(c: &mut Criterion) {
     let moved_coords = moved.coords().to_vec();
     group.bench_function("update_points", |b| {
         b.iter(|| {
-            tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap();
+            prepared.update_points(queue, &moved_coords).unwrap();
             queue.submit([]);
             let _ = device.poll(wgpu::PollType::Poll);
         })
@@ -129,13 +129,13 @@ fn frame(c: &mut Criterion) {
 
     // Counted outside the timing loops, after warm-up, once each.
     let mut encoder = device.create_command_encoder(&Default::default());
-    tessellator.record(&mut encoder, &prepared, &output).unwrap();
-    let record_allocations = allocations_during(|| tessellator.record(&mut encoder, &prepared, &output).unwrap());
+    prepared.record(&mut encoder).unwrap();
+    let record_allocations = allocations_during(|| prepared.record(&mut encoder).unwrap());
     // Into a pass that is already open: what the crate's own calls cost, beside wgpu's pass setup.
     let in_pass_allocations = {
         let mut pass = encoder.begin_compute_pass(&Default::default());
-        tessellator.record_in_pass(&mut pass, &prepared, &output).unwrap();
-        allocations_during(|| tessellator.record_in_pass(&mut pass, &prepared, &output).unwrap())
+        prepared.record_in_pass(&mut pass).unwrap();
+        allocations_during(|| prepared.record_in_pass(&mut pass).unwrap())
     };
     let empty_pass_allocations = allocations_during(|| drop(encoder.begin_compute_pass(&Default::default())));
     stroke.record(&mut encoder).unwrap();
@@ -151,11 +151,9 @@ fn frame(c: &mut Criterion) {
     let stroke_points_allocations = allocations_during(|| stroke.update_points(queue, &moved_coords).unwrap());
     let stroke_new_buffers = stroke.buffers_created() - stroke_buffers_before;
     let buffers_before = prepared.buffers_created();
-    let update_allocations =
-        allocations_during(|| tessellator.update(device, queue, &mut prepared, &first, &options).unwrap());
-    tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap();
-    let points_allocations =
-        allocations_during(|| tessellator.update_points(device, queue, &mut prepared, &moved_coords).unwrap());
+    let update_allocations = allocations_during(|| prepared.update(device, queue, &first, &options, &output).unwrap());
+    prepared.update_points(queue, &moved_coords).unwrap();
+    let points_allocations = allocations_during(|| prepared.update_points(queue, &moved_coords).unwrap());
     // The wgpu calls update_points makes, made bare: three error scopes (out of memory,
     // internal, validation), and per chunk one write of the chunk's window points.
     let scratch = device.create_buffer(&wgpu::BufferDescriptor {

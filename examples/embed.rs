@@ -5,7 +5,7 @@
 //!
 //! `cargo run --release --example embed`
 
-use cardinal_tess::gpu::{GpuContext, Tessellator};
+use cardinal_tess::gpu::{GpuContext, GpuPoints, Tessellator};
 use cardinal_tess::gpu::{LineRenderer, begin_clear_pass};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 
@@ -47,8 +47,8 @@ fn main() -> Result<(), cardinal_tess::Error> {
     let options = TessellateOptions::DEFAULT.with_samples(24);
     let tessellator = Tessellator::new(device)?;
     let batch = strands();
-    let mut prepared = tessellator.prepare(device, queue, &batch, &options)?;
-    let output = tessellator.create_output(device, queue, &prepared)?;
+    let output = GpuPoints::new(device, batch.dims(), batch.uniform_point_count(options.samples) as u32)?;
+    let mut prepared = tessellator.prepare_points(device, queue, &batch, &options, &output)?;
     let lines = LineRenderer::new(device, Dims::D2, format)?;
     lines.set_view(queue, [-1.0, -1.0], [1.0, 1.0], [0.1, 0.3, 0.8, 1.0]);
     let buffers_after_setup = prepared.buffers_created();
@@ -58,13 +58,13 @@ fn main() -> Result<(), cardinal_tess::Error> {
     let start = std::time::Instant::now();
     for frame in 0..frames {
         wave(frame as f32 / 30.0, &mut coords);
-        tessellator.update_points(device, queue, &mut prepared, &coords)?;
+        prepared.update_points(queue, &coords)?;
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
-        tessellator.record(&mut encoder, &prepared, &output)?;
+        prepared.record(&mut encoder)?;
         {
             // Any render pass of the renderer's; this one clears the frame to white.
             let mut pass = begin_clear_pass(&mut encoder, &view);
-            lines.draw(&mut pass, &prepared, &output)?;
+            lines.draw(&mut pass, &prepared)?;
         }
         queue.submit([encoder.finish()]);
     }

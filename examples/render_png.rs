@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, Tessellator, stroke_vertex_buffer_layout};
+use cardinal_tess::gpu::{GpuContext, GpuStrokeMesh, Tessellator, vertex_layout};
 use cardinal_tess::stroke::{LineCap, LineJoin, StrokeOptions};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions};
 use wgpu::util::DeviceExt;
@@ -58,7 +58,7 @@ fn pipeline(device: &wgpu::Device, format: wgpu::TextureFormat) -> wgpu::RenderP
             module: &module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[Some(stroke_vertex_buffer_layout())],
+            buffers: &[Some(vertex_layout::stroke())],
         },
         fragment: Some(wgpu::FragmentState {
             module: &module,
@@ -151,7 +151,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         });
         pass.set_pipeline(&pipeline);
         pass.set_bind_group(0, &group, &[]);
-        mesh.draw(&mut pass, 0);
+        prepared.draw(&mut pass, 0)?;
     }
     encoder.copy_texture_to_buffer(
         texture.as_image_copy(),
@@ -183,7 +183,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     encoder.set_color(png::ColorType::Rgba);
     encoder.set_depth(png::BitDepth::Eight);
     encoder.write_header()?.write_image_data(&rgba)?;
-    let status = mesh.read_status(device, queue)?;
+    let status = prepared.read_status(device, queue)?;
     if status.curves_drawn as usize != batch.len() {
         return Err(format!(
             "the mesh needs {} vertices and {} indices: make it larger",

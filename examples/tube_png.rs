@@ -80,7 +80,7 @@ fn scene() -> Vec<Tube> {
 
 /// The vertex and index arrays the pipeline draws: the tube meshes one after another, with a
 /// colour per vertex. The GPU sweep (`Tessellator::prepare_tube`) writes the same attributes
-/// interleaved, one `TubeVertex` stream (`gpu::tube_vertex_buffer_layout`), and the same indices.
+/// interleaved, one `TubeVertex` stream (`gpu::vertex_layout::tube`), and the same indices.
 #[derive(Default)]
 struct Geometry {
     positions: Vec<[f32; 3]>,

@@ -44,12 +44,6 @@ pub enum Error {
     /// arc-length spacing, for now.
     #[error("the GPU backend does not support {0} yet (the CPU does)")]
     NotOnGpu(&'static str),
-    /// An output for a batch prepared in tolerance mode made without a capacity: its point count
-    /// is found on the GPU when it is recorded.
-    #[error(
-        "a batch prepared in tolerance mode counts its points on the GPU when recorded: make its output with create_output_with_capacity (or output_in)"
-    )]
-    CapacityNeeded,
     /// A batch prepared in tolerance mode whose batch-wide tables (one u32 per segment, two per
     /// curve) or output exceed one storage binding.
     #[error(
@@ -288,11 +282,9 @@ pub enum Error {
         /// What was given.
         found: usize,
     },
-    /// A prepared batch or output was made by another tessellator than the one given it.
-    #[error("the prepared batch or output belongs to another Tessellator")]
-    ForeignTessellator,
-    /// An output was made for another prepared batch, or for this one before its layout changed.
-    #[error("the output does not fit this prepared batch: {0}")]
+    /// A prepared product that cannot record, draw or report: never prepared, or its last update
+    /// failed (update it again).
+    #[error("the prepared product is not ready: {0}")]
     OutputMismatch(&'static str),
     /// The output buffer is too small for the batch's points from its offset.
     #[error("the output needs {needed} bytes from its offset but the buffer has {available}")]

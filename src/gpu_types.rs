@@ -202,7 +202,7 @@ pub const SCAN_TILE: u32 = 1024;
 pub const MAX_SCAN_TILES: u32 = 65535;
 
 /// What an adaptive output's record found, as the GPU writes it to the output's
-/// [status buffer](crate::gpu::GpuOutput::status_buffer) (its first 16 bytes, four `u32` in this
+/// status buffer (its first 16 bytes, four `u32` in this
 /// order; the buffer holds private words after them).
 /// Keep in sync with `AdaptiveStatus` in shaders/points/status.wgsl.
 #[repr(C)]

@@ -37,58 +37,17 @@
 //!
 //! ## Embedding in a wgpu renderer
 //!
-//! The caller owns the device, queue, encoder and passes. Create a [`gpu::Tessellator`] once,
-//! `prepare` a batch (uploads), make an output (the crate's buffer, or a range of yours with
-//! STORAGE and VERTEX usage), then each frame `update` (same topology: no new GPU buffers),
-//! `record` into your encoder (it only records) and draw straight from the output:
-//!
-//! ```no_run
-//! # fn frame(device: &wgpu::Device, queue: &wgpu::Queue, batch: &cardinal_tess::CurveBatch,
-//! #          pass_for: impl Fn(&mut wgpu::CommandEncoder) -> wgpu::RenderPass<'_>) -> cardinal_tess::Result<()> {
-//! use cardinal_tess::{TessellateOptions, gpu::{Tessellator, draw_line_strips}};
-//! let options = TessellateOptions::DEFAULT;
-//! let tessellator = Tessellator::new(device)?;
-//! let mut prepared = tessellator.prepare(device, queue, batch, &options)?;
-//! let output = tessellator.create_output(device, queue, &prepared)?;
-//! loop {
-//!     tessellator.update(device, queue, &mut prepared, batch, &options)?; // new positions
-//!     let mut encoder = device.create_command_encoder(&Default::default());
-//!     tessellator.record(&mut encoder, &prepared, &output)?;
-//!     {
-//!         let mut pass = pass_for(&mut encoder); // your pass, with a LineStrip pipeline using
-//!                                                // gpu::vertex_buffer_layout and strip_index_format Uint32
-//!         draw_line_strips(&mut pass, &prepared, &output)?; // one indirect draw, args written on the GPU
-//!     }
-//!     queue.submit([encoder.finish()]);
-//! #   break;
-//! }
-//! # Ok(()) }
-//! ```
-
-//!
-//! ## Strokes
-//!
-//! [`stroke`] makes curves of any width as triangle meshes: joins, caps, the outline on both
-//! sides within a tolerance, and per vertex the signed distance across the stroke (for
-//! antialiasing in a fragment shader) and (segment, u) along it. [`stroke::tessellate`] strokes
-//! a 2D batch on the CPU. On the GPU the engine does it in the caller's encoder, as it does
-//! points: [`gpu::Tessellator::prepare_stroke`] uploads the control points, and each
-//! [`gpu::PreparedStroke::record`] makes every segment's Bézier from them (f32, one segment per
-//! invocation), then counts, scans and writes the mesh into a [`gpu::GpuStrokeMesh`] with its
-//! `DrawIndexedIndirectArgs`: the CPU's mesh, vertex for vertex. Moving points each frame is
-//! [`gpu::PreparedStroke::update_points`] (one queue write, no GPU object); draw with your own
-//! pipeline and [`gpu::stroke_vertex_buffer_layout`]. Béziers of your own (mapped to pixels, say)
-//! stroke through [`gpu::GpuStroker::prepare`].
-//!
-//! ## Tubes
-//!
-//! [`tube`] sweeps a circle along 3D curves (2D ones at z = 0) into a lit, indexed triangle mesh
-//! with rotation-minimizing frames: [`tube::tessellate`] on the CPU, and on the GPU
-//! [`gpu::Tessellator::prepare_tube`] (and [`gpu::Tessellator::update_tube`]) and
-//! [`gpu::PreparedTube::record`] into a
-//! [`gpu::GpuTubeMesh`] (positions, normals, texture coordinates, indices and
-//! `DrawIndexedIndirectArgs`), the CPU's mesh vertex for vertex; draw it with your own pipeline
-//! and [`gpu::tube_vertex_buffer_layout`].
+//! The caller owns the device, queue, encoder and passes. One engine, [`gpu::Tessellator`], made
+//! once, prepares every product the same way: points ([`gpu::PreparedPoints`], line strips),
+//! strokes ([`gpu::PreparedStroke`], triangle meshes of any width with joins and caps and the
+//! signed distance across for antialiasing; 2D) and tubes ([`gpu::PreparedTube`], swept circles
+//! with rotation-minimizing frames, normals and texture coordinates). Each is made into an output
+//! of some capacity, then moved (`update_points`), changed (`update`), recorded into your encoder
+//! (`record`, only records), drawn (`draw`, one indirect draw whose arguments the GPU wrote) and
+//! asked what fit (`read_status`). The one shape, a table of what each product outputs and an
+//! example are in the [`gpu`] module's documentation. The meshes are the CPU's
+//! ([`stroke::tessellate`], [`tube::tessellate`]) vertex for vertex; Béziers of your own (mapped
+//! to pixels, say) stroke through [`gpu::GpuStroker::prepare`].
 
 #![warn(missing_docs)]
 

@@ -286,6 +286,13 @@ impl CurveBatch {
     pub fn point_count(&self) -> usize {
         self.coords.len() / self.dims.count()
     }
+    /// Output points of a uniform-mode tessellation with `samples` per segment: S per segment
+    /// and each open curve's end point (what a [`GpuPoints`](crate::gpu::GpuPoints) output must
+    /// hold for it).
+    pub fn uniform_point_count(&self, samples: u32) -> usize {
+        let curves = self.ends.iter().zip(self.offsets.windows(2));
+        curves.map(|(&ends, o)| ends.segments(o[1] - o[0]) * samples as usize + usize::from(ends.is_open())).sum()
+    }
     /// All coordinates, `dims` per point, curve after curve.
     pub fn coords(&self) -> &[f32] {
         &self.coords

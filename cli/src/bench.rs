@@ -9,7 +9,9 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
-use cardinal_tess::gpu::{AUTO_MIN_CONTROL_POINTS, AutoChoice, GpuContext, GpuTessellator, JobSize, Tessellator};
+use cardinal_tess::gpu::{
+    AUTO_MIN_CONTROL_POINTS, AutoChoice, GpuContext, GpuPoints, GpuTessellator, JobSize, Tessellator,
+};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 
 use crate::output_file;
@@ -239,11 +241,12 @@ fn run_case(dims: Dims, target: usize, gpu: Option<&mut Gpu>, auto_gpu: bool) ->
     let (mut gpu_kernel_s, mut gpu_store_limit_s, mut gpu_end_to_end_s) = (None, None, None);
     if let Some(Gpu { context, headless, tessellator, store_limits }) = gpu {
         let (device, queue) = (context.device(), context.queue());
-        let prepared = tessellator.prepare(device, queue, &batch, &options).map_err(err)?;
-        let output = tessellator.create_output(device, queue, &prepared).map_err(err)?;
+        let capacity = (points / repeats) as u32;
+        let output = GpuPoints::new(device, dims, capacity).map_err(err)?;
+        let prepared = tessellator.prepare_points(device, queue, &batch, &options, &output).map_err(err)?;
         let timer = KernelTimer::new(device);
         let kernel = |pass: &mut wgpu::ComputePass<'_>| {
-            (0..repeats).try_for_each(|_| tessellator.record_in_pass(pass, &prepared, &output)).map_err(err)
+            (0..repeats).try_for_each(|_| prepared.record_in_pass(pass)).map_err(err)
         };
         gpu_kernel_s = Some(median(|| timer.measure(context, kernel))?);
         // Into the same buffer the kernel writes, so both see the same memory.

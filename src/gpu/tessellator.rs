@@ -1,11 +1,11 @@
-//! The middleware, and the one GPU engine: create once from a device, `prepare`/`update` batches
-//! (uploads), make outputs, and `record` their tessellation into the caller's encoder. It never
-//! submits, polls or writes through the queue while recording, and stores no Device or Queue.
-//! The headless [`GpuTessellator`](crate::gpu::GpuTessellator) is a client of it.
+//! The one GPU engine: made once from a device, it prepares points, strokes and tubes (each then
+//! its own product, with the same lifecycle), and here are the points' uploads, chunk bindings and
+//! records. It never submits, polls or writes through the queue while recording, and stores no
+//! Device or Queue. The headless [`GpuTessellator`](crate::gpu::GpuTessellator) is a client of it.
 
 use std::ops::Range;
-use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, OnceLock};
 
 use crate::cpu::spacing::{LongSum, TwoFloat};
 use crate::error::{Error, Result};
@@ -20,11 +20,15 @@ use crate::gpu::points::pipeline::{Stores, TessellatePipelines, bind_group};
 use crate::gpu::points::prepared::line_strip_indices;
 use crate::gpu::points::prepared::{DRAW_ARGS_SIZE, DrawState, PreparedBatch, PreparedChunk, Ready, State, Topology};
 use crate::gpu::points::spacing::SpacingPipelines;
-use crate::gpu_types::{
-    ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DRAW_INDEXED_ARGS_OFFSET, DrawCounts, OutputParams, Params, SegmentRecord,
-};
+use crate::gpu::stroke::mesh::{GpuStroker, PreparedStroke};
+use crate::gpu::stroke::output::GpuStrokeMesh;
+use crate::gpu::tube::mesh::{PreparedTube, TubePipelines};
+use crate::gpu::tube::output::GpuTubeMesh;
+use crate::gpu_types::{ADAPTIVE_STATUS_SIZE, AdaptiveStatus, DrawCounts, OutputParams, Params, SegmentRecord};
 use crate::layout::Layout;
 use crate::spline::{CurveBatch, Dims, TessellateOptions};
+use crate::stroke::StrokeOptions;
+use crate::tube::TubeOptions;
 
 /// Gives every tessellator, prepared batch and output an identity, to catch mixed-up use.
 fn next_id() -> u64 {
@@ -32,100 +36,24 @@ fn next_id() -> u64 {
     NEXT.fetch_add(1, Ordering::Relaxed)
 }
 
-/// Tessellates prepared batches into outputs, recording into the caller's command encoder.
+/// The engine: compiled once per device, it prepares every product (points, strokes, tubes),
+/// each then updated, recorded into the caller's encoder and drawn by its own methods. The one
+/// shape and an example are in the [`gpu`](crate::gpu) module's documentation.
 ///
-/// A whole frame loop with the caller's own device, queue, line-strip pipeline and target
-/// (the device must meet [`Tessellator::new`]'s requirements):
-///
-/// ```no_run
-/// use cardinal_tess::gpu::{Tessellator, draw_line_strips, vertex_buffer_layout};
-/// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
-///
-/// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, target: &wgpu::TextureView) -> cardinal_tess::Result<()> {
-/// let curves = [[[0.0f32, 0.0], [0.5, 0.8], [1.0, 0.0], [1.5, 0.6]]];
-/// let mut batch = CurveBatch::from_curves(curves, Ends::Reflect)?;
-/// let options = TessellateOptions::DEFAULT;
-///
-/// // Once: the tessellator, the prepared batch, an output (STORAGE | VERTEX) and a pipeline.
-/// let tessellator = Tessellator::new(device)?;
-/// let mut prepared = tessellator.prepare(device, queue, &batch, &options)?;
-/// let output = tessellator.create_output(device, queue, &prepared)?;
-/// let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-///     label: Some("curves"),
-///     source: wgpu::ShaderSource::Wgsl(
-///         "@vertex fn vs(@location(0) p: vec2<f32>) -> @builtin(position) vec4<f32> {
-///              return vec4<f32>(p - vec2<f32>(0.75, 0.3), 0.0, 1.0);
-///          }
-///          @fragment fn fs() -> @location(0) vec4<f32> { return vec4<f32>(1.0, 1.0, 1.0, 1.0); }"
-///             .into(),
-///     ),
-/// });
-/// let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-///     label: Some("curves"),
-///     layout: None,
-///     vertex: wgpu::VertexState {
-///         module: &shader,
-///         entry_point: Some("vs"),
-///         compilation_options: Default::default(),
-///         buffers: &[Some(vertex_buffer_layout(batch.dims()))],
-///     },
-///     primitive: wgpu::PrimitiveState {
-///         topology: wgpu::PrimitiveTopology::LineStrip,
-///         // Restart between curves: one draw for every curve.
-///         strip_index_format: Some(wgpu::IndexFormat::Uint32),
-///         ..Default::default()
-///     },
-///     depth_stencil: None,
-///     multisample: Default::default(),
-///     fragment: Some(wgpu::FragmentState {
-///         module: &shader,
-///         entry_point: Some("fs"),
-///         compilation_options: Default::default(),
-///         targets: &[Some(wgpu::TextureFormat::Rgba8Unorm.into())],
-///     }),
-///     multiview_mask: None,
-///     cache: None,
-/// });
-///
-/// // Each frame: move the points in place (no allocation, no new buffer), record, draw, submit.
-/// let mut coords = batch.coords().to_vec();
-/// for frame in 0..60 {
-///     coords[1] = (frame as f32 * 0.1).sin() * 0.5;
-///     tessellator.update_points(device, queue, &mut prepared, &coords)?;
-///     let mut encoder = device.create_command_encoder(&Default::default());
-///     tessellator.record(&mut encoder, &prepared, &output)?;
-///     {
-///         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-///             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-///                 view: target,
-///                 depth_slice: None,
-///                 resolve_target: None,
-///                 ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::BLACK), store: wgpu::StoreOp::Store },
-///             })],
-///             ..Default::default()
-///         });
-///         pass.set_pipeline(&pipeline);
-///         draw_line_strips(&mut pass, &prepared, &output)?; // sets vertex slot 0 and the index buffer
-///     }
-///     queue.submit([encoder.finish()]);
-/// }
-/// // Or keep a CurveBatch in step: `batch.set_coords(&coords)?` then `update(.., &batch, ..)`.
-/// batch.set_coords(&coords)?;
-/// tessellator.update(device, queue, &mut prepared, &batch, &options)?;
-/// # Ok(()) }
-/// ```
-#[derive(Debug)]
+/// A `Tessellator` is a handle: clones share its pipelines, and every prepared product keeps one
+/// (so `update` and `record` are the product's own methods).
+#[derive(Clone, Debug)]
 pub struct Tessellator {
     id: u64,
-    pipelines: TessellatePipelines,
+    pipelines: Arc<TessellatePipelines>,
     /// Tolerance mode's passes, compiled with the first batch prepared in it (or in spacing mode).
-    adaptive: OnceLock<AdaptivePipelines>,
+    adaptive: Arc<OnceLock<AdaptivePipelines>>,
     /// Spacing mode's own passes, compiled with the first batch prepared in it.
-    spacing: OnceLock<SpacingPipelines>,
-    /// The stroke passes (`gpu::stroke_engine`), compiled with the first stroke prepared.
-    pub(super) stroke: OnceLock<crate::gpu::GpuStroker>,
+    spacing: Arc<OnceLock<SpacingPipelines>>,
+    /// The stroke passes (`gpu::stroke::engine`), compiled with the first stroke prepared.
+    stroke: Arc<OnceLock<GpuStroker>>,
     /// The tube passes, compiled with the first tube prepared (`gpu::tube::mesh`).
-    pub(crate) tube: OnceLock<crate::gpu::tube::mesh::TubePipelines>,
+    tube: Arc<OnceLock<TubePipelines>>,
     max_chunk_bytes: u64,
 }
 
@@ -153,8 +81,8 @@ impl Tessellator {
     /// # Device requirements
     /// No optional `wgpu::Features`. Downlevel capabilities
     /// [`REQUIRED_DOWNLEVEL_FLAGS`](crate::gpu::device::requirements::REQUIRED_DOWNLEVEL_FLAGS): compute
-    /// shaders, and indirect execution (the indirect draw arguments, and
-    /// [`draw_line_strips`]). Limits [`required_limits`](crate::gpu::device::requirements::required_limits),
+    /// shaders, and indirect execution (the indirect draw arguments every product's `draw`
+    /// uses). Limits [`required_limits`](crate::gpu::device::requirements::required_limits),
     /// which `wgpu::Limits::downlevel_defaults()` and `defaults()` meet (WebGL2's do not: no
     /// compute):
     /// - 2 bind groups; per compute stage 4 storage buffers (window points and segment records,
@@ -175,11 +103,11 @@ impl Tessellator {
         let pipelines = TessellatePipelines::new(device)?;
         Ok(Tessellator {
             id: next_id(),
-            pipelines,
-            adaptive: OnceLock::new(),
-            spacing: OnceLock::new(),
-            stroke: OnceLock::new(),
-            tube: OnceLock::new(),
+            pipelines: Arc::new(pipelines),
+            adaptive: Arc::default(),
+            spacing: Arc::default(),
+            stroke: Arc::default(),
+            tube: Arc::default(),
             max_chunk_bytes: u64::MAX,
         })
     }
@@ -193,30 +121,63 @@ impl Tessellator {
         self
     }
 
-    /// A batch with no topology yet, owned by this tessellator.
-    pub(crate) fn empty_batch(&self) -> PreparedBatch {
-        PreparedBatch::empty(self.id, next_id())
-    }
-
-    /// Uploads `batch` into new buffers for recording. In tolerance and spacing mode the batch
-    /// is adaptive ([`PreparedBatch::is_adaptive`]): each record makes its counts on the GPU
-    /// (spacing: every segment's arc length, each curve's two-float sums and marks, as the CPU's
-    /// and the headless [`crate::gpu::GpuTessellator`]'s, whose points it gives bit for bit),
-    /// scans them and writes the points that fit the output's capacity, with nothing read back.
-    /// In spacing mode a curve past [`MAX_SPACING_POINTS`](crate::cpu::spacing::MAX_SPACING_POINTS)
-    /// points, which the CPU refuses, is drawn empty and counted in the status's
-    /// `clamped_segments`; a segment's marks are one invocation's loop (lavapipe ends an invocation
-    /// after 65535 loop iterations: there a segment of many thousand marks is cut short).
-    pub fn prepare(
+    /// Prepares the stroke of a 2D `batch` (shaped by `options`' tension, alpha and end modes;
+    /// its sampling fields are not used: the stroke samples for its own tolerance) into `output`.
+    /// The Béziers are made on the GPU from the control points at each record, in f32 (B0 and B3
+    /// are the control points bit for bit), then stroked as [`GpuStroker::prepare`]'s are: the
+    /// mesh is [`crate::stroke::tessellate`]'s. The output holds at most its capacities: the draw
+    /// covers the whole curves that fit, and the status tells what the batch needs.
+    pub fn prepare_stroke(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         batch: &CurveBatch,
         options: &TessellateOptions,
-    ) -> Result<PreparedBatch> {
-        let mut prepared = self.empty_batch();
-        self.update(device, queue, &mut prepared, batch, options)?;
+        stroke: &StrokeOptions,
+        output: &GpuStrokeMesh,
+    ) -> Result<PreparedStroke> {
+        let mut prepared = self.stroker(device)?.empty(Some(self.clone()));
+        prepared.update(device, queue, batch, options, stroke, output)?;
         Ok(prepared)
+    }
+
+    /// Prepares the tube of `batch` (2D curves at z = 0; shaped by `options`' tension, alpha,
+    /// end modes and samples, or in tolerance mode as [`TubeOptions::centre_line`] says) into
+    /// `output`: the same mesh as [`crate::tube::tessellate`]. What runs on the CPU and what on
+    /// the GPU is in the repository's docs/ALGORITHMS.md (Tubes).
+    pub fn prepare_tube(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        batch: &CurveBatch,
+        options: &TessellateOptions,
+        tube: &TubeOptions,
+        output: &GpuTubeMesh,
+    ) -> Result<PreparedTube> {
+        let mut prepared = PreparedTube::empty(self.clone(), self.tube_pipelines(device)?, tube);
+        prepared.update(device, queue, batch, options, tube, output)?;
+        Ok(prepared)
+    }
+
+    /// The stroke pipelines, compiled on first use.
+    pub(crate) fn stroker(&self, device: &wgpu::Device) -> Result<&GpuStroker> {
+        if self.stroke.get().is_none() {
+            let _ = self.stroke.set(GpuStroker::new(device)?);
+        }
+        Ok(self.stroke.get().expect("set above"))
+    }
+
+    /// The tube pipelines, compiled on first use.
+    pub(crate) fn tube_pipelines(&self, device: &wgpu::Device) -> Result<&TubePipelines> {
+        if self.tube.get().is_none() {
+            let _ = self.tube.set(TubePipelines::new(device)?);
+        }
+        Ok(self.tube.get().expect("set above"))
+    }
+
+    /// A batch with no topology yet, owned by this tessellator.
+    pub(crate) fn empty_batch(&self) -> PreparedBatch {
+        PreparedBatch::empty(self.id, next_id())
     }
 
     /// Uploads `batch` into `prepared`'s buffers, growing them only when they are too small.
@@ -229,7 +190,7 @@ impl Tessellator {
     /// spacing mode the counts are made on the GPU by each record, so the topology is the curves'
     /// alone: a new tolerance (or spacing D), tension or alpha only writes parameters. A batch
     /// prepared in one mode (uniform, tolerance, spacing) never shares a topology with another.
-    pub fn update(
+    pub(crate) fn update(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -237,9 +198,7 @@ impl Tessellator {
         batch: &CurveBatch,
         options: &TessellateOptions,
     ) -> Result<()> {
-        if prepared.owner != self.id {
-            return Err(Error::ForeignTessellator);
-        }
+        debug_assert_eq!(prepared.owner, self.id, "a batch of another engine");
         options.validate()?;
         if prepared.ready().is_some_and(|r| r.topology.matches(batch, options)) {
             return scoped(device, Probe::OnError, || write_points(queue, prepared, batch.coords(), Some(options)));
@@ -310,31 +269,14 @@ impl Tessellator {
         Ok(self.spacing.get().expect("set above"))
     }
 
-    /// Moves the points of `prepared` in place, the per-frame path for moving curves: `coords`
-    /// are the batch's coordinates in its order (curve after curve, `dims` per point, as many as
-    /// it holds), so its topology stays. They are checked as a batch's are (finite, within
-    /// [`MAX_COORDINATE`](crate::MAX_COORDINATE); the error names the curve and point) before
-    /// anything is written, then their windows are built straight into wgpu's staging memory
-    /// (`Queue::write_buffer_with`), with no heap allocation in this crate and no GPU buffer made.
-    /// Tension, alpha and samples stay as prepared (change them with [`Tessellator::update`]).
-    /// Outputs made for `prepared` stay valid. The same lost-device rule as `update` applies.
-    /// A batch prepared in tolerance or spacing mode moves too: each record counts its samples
-    /// (or its arc lengths and marks) again on the GPU.
-    pub fn update_points(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        prepared: &mut PreparedBatch,
-        coords: &[f32],
-    ) -> Result<()> {
-        if prepared.owner != self.id {
-            return Err(Error::ForeignTessellator);
-        }
+    /// Moves the points of `prepared` in place (`PreparedPoints::update_points`): checked, then
+    /// their windows written, no GPU object made.
+    pub(crate) fn move_points(&self, queue: &wgpu::Queue, prepared: &mut PreparedBatch, coords: &[f32]) -> Result<()> {
         let Some(ready) = prepared.ready() else {
             return Err(Error::OutputMismatch("the batch was never prepared"));
         };
         ready.topology.curves.check_moved(coords)?;
-        scoped(device, Probe::OnError, || write_points(queue, prepared, coords, None))
+        write_points(queue, prepared, coords, None)
     }
 
     /// Uploads a batch whose layout the caller made: only its points when the topology is the
@@ -452,67 +394,26 @@ impl Tessellator {
         Ok(DrawState { index_count: indices.len() as u32, args_group })
     }
 
-    /// A new output buffer (STORAGE | VERTEX | COPY_SRC) that fits `prepared`'s points. A batch
-    /// prepared in tolerance or spacing mode needs a capacity: [`Tessellator::create_output_with_capacity`]
-    /// (else [`Error::CapacityNeeded`]).
-    pub fn create_output(
+    /// Binds `prepared` into `buffer` from byte `offset`: a uniform-mode batch's own points
+    /// (checked for room), or an adaptive batch's first `capacity` points at most.
+    pub(crate) fn bind_points(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
         prepared: &PreparedBatch,
+        buffer: &wgpu::Buffer,
+        offset: u64,
+        capacity: u32,
     ) -> Result<GpuOutput> {
-        if prepared.is_adaptive() {
-            return Err(Error::CapacityNeeded);
-        }
-        self.create_output_with_capacity(device, queue, prepared, prepared.point_count())
-    }
-
-    /// A new output buffer (STORAGE | VERTEX | COPY_SRC) of `points` points. A uniform-mode
-    /// batch needs at least its [`PreparedBatch::point_count`] ([`Error::OutputTooSmall`]
-    /// otherwise). A batch prepared in tolerance or spacing mode finds its count on the GPU at
-    /// each record:
-    /// the record writes no point past the capacity, its draw arguments cover the whole curves
-    /// that fit, and the output's [status](GpuOutput::status_buffer) says how many points the
-    /// batch needed, so an output grown to that draws everything. The output, its tangents and
-    /// its line-strip indices (`points` plus two per curve) are each bound whole, so each must fit
-    /// the device's `max_storage_buffer_binding_size` ([`Error::AdaptiveTooLarge`]).
-    pub fn create_output_with_capacity(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        prepared: &PreparedBatch,
-        points: usize,
-    ) -> Result<GpuOutput> {
-        use wgpu::BufferUsages as U;
-        let bytes = (points as u64).saturating_mul(prepared.dims().count() as u64 * 4);
-        if !prepared.is_adaptive() && bytes < prepared.output_bytes() {
-            return Err(Error::OutputTooSmall { needed: prepared.output_bytes(), available: bytes });
-        }
-        let buffer = scoped(device, Probe::Always, || {
-            Ok(device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("cardinal-tess output"),
-                size: bytes.next_multiple_of(16).max(16),
-                usage: U::STORAGE | U::VERTEX | U::COPY_SRC,
-                mapped_at_creation: false,
-            }))
-        })?;
         match prepared.ready().and_then(|r| r.adaptive.as_ref()) {
-            Some(gpu) => {
-                let capacity = u32::try_from(points).unwrap_or(u32::MAX);
-                self.adaptive_output(device, queue, prepared, gpu, &buffer, 0, Some(capacity))
-            }
-            None => self.output_in(device, queue, prepared, &buffer, 0),
+            Some(gpu) => self.adaptive_output(device, queue, prepared, gpu, buffer, offset, Some(capacity)),
+            None => self.output_in(device, queue, prepared, buffer, offset),
         }
     }
 
-    /// An output in the caller's `buffer` from byte `offset` (a multiple of 4), checked for
-    /// STORAGE usage and capacity. Draw from it with VERTEX usage too. The kernel writes whole
-    /// 16-byte vectors (of the points' own bytes only): where the buffer ends inside the last
-    /// vector the points touch, that last chunk falls back to slower f32 stores, so leave up to
-    /// 12 bytes of room past the points for full speed. For a batch prepared in tolerance or
-    /// spacing mode the capacity is every whole point from `offset` to the buffer's end (see
-    /// [`Tessellator::create_output_with_capacity`]).
-    pub fn output_in(
+    /// A uniform-mode batch's output in `buffer` from byte `offset` (a multiple of 4), checked
+    /// for STORAGE usage and room, with a tangents buffer when the batch has tangents.
+    pub(crate) fn output_in(
         &self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
@@ -520,17 +421,12 @@ impl Tessellator {
         buffer: &wgpu::Buffer,
         offset: u64,
     ) -> Result<GpuOutput> {
-        if prepared.owner != self.id {
-            return Err(Error::ForeignTessellator);
-        }
+        debug_assert_eq!(prepared.owner, self.id, "a batch of another engine");
         let Some(ready) = prepared.ready() else {
             return Err(Error::OutputMismatch("the batch was never prepared"));
         };
         let tangents = ready.topology.tangents;
         let chunks = 0..ready.chunks.len();
-        if let Some(gpu) = &ready.adaptive {
-            return self.adaptive_output(device, queue, prepared, gpu, buffer, offset, None);
-        }
         scoped(device, Probe::Always, || {
             let tangent_buffer = tangents.then(|| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -598,7 +494,6 @@ impl Tessellator {
                 buffer: buffer.clone(),
                 offset,
                 size: u64::from(capacity) * point_bytes,
-                point_bytes: point_bytes as usize,
                 tangents: tangent_buffer,
                 chunks: 0..0,
                 groups: Vec::new(),
@@ -606,28 +501,6 @@ impl Tessellator {
                 adaptive: Some(out),
             })
         })
-    }
-
-    /// Blocks until the GPU has run every record submitted so far that writes `output`'s status,
-    /// then returns it (the headless use of an adaptive output: record, submit, read the status;
-    /// grow the output to `needed_points` and record again if it did not fit). Submits a copy
-    /// and polls the device. A uniform-mode output has no status ([`Error::OutputMismatch`]).
-    pub fn read_status(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        output: &GpuOutput,
-    ) -> Result<AdaptiveStatus> {
-        if output.owner != self.id {
-            return Err(Error::ForeignTessellator);
-        }
-        let Some(status) = output.status_buffer() else {
-            return Err(Error::OutputMismatch(
-                "only outputs of batches prepared in tolerance or spacing mode have a status",
-            ));
-        };
-        let bytes = read_prefix::<u8>(device, queue, status, ADAPTIVE_STATUS_SIZE)?;
-        Ok(*bytemuck::from_bytes(&bytes))
     }
 
     /// The headless tessellator's counts of an adaptive batch: records the clear and count
@@ -846,7 +719,6 @@ impl Tessellator {
             buffer: buffer.clone(),
             offset,
             size,
-            point_bytes: ready.topology.curves.dims.count() * 4,
             tangents: tangents.cloned(),
             chunks,
             groups,
@@ -856,9 +728,8 @@ impl Tessellator {
     }
 
     /// Records the tessellation of `prepared` into `output`, and the indirect draw arguments,
-    /// as one compute pass in `encoder`. Only records: no submit, poll or queue write, and no
-    /// allocation in this crate (wgpu's own pass recording allocates a few times per pass).
-    pub fn record(
+    /// as one compute pass in `encoder` (see `PreparedPoints::record`).
+    pub(crate) fn record(
         &self,
         encoder: &mut wgpu::CommandEncoder,
         prepared: &PreparedBatch,
@@ -873,9 +744,8 @@ impl Tessellator {
         Ok(())
     }
 
-    /// As [`Tessellator::record`], into a compute pass the caller already has open (its pipeline
-    /// and bind groups are changed).
-    pub fn record_in_pass(
+    /// As `record`, into a compute pass the caller already has open.
+    pub(crate) fn record_in_pass(
         &self,
         pass: &mut wgpu::ComputePass<'_>,
         prepared: &PreparedBatch,
@@ -917,9 +787,7 @@ impl Tessellator {
 
     /// The batch and output are this tessellator's, and the output was made for the batch as it is.
     fn check_record<'p>(&self, prepared: &'p PreparedBatch, output: &GpuOutput) -> Result<&'p Ready> {
-        if prepared.owner != self.id || output.owner != self.id {
-            return Err(Error::ForeignTessellator);
-        }
+        debug_assert!(prepared.owner == self.id && output.owner == self.id, "a batch of another engine");
         output.check_fits(prepared)?;
         prepared.ready().ok_or(Error::OutputMismatch("the batch was never prepared"))
     }
@@ -1008,79 +876,4 @@ pub(crate) struct Counted {
 /// Bytes between per-chunk uniforms of `size` bytes: the device's uniform offset alignment.
 fn uniform_stride(limits: &wgpu::Limits, size: usize) -> u64 {
     (size as u64).next_multiple_of(u64::from(limits.min_uniform_buffer_offset_alignment))
-}
-
-const ATTRIBUTES: [[wgpu::VertexAttribute; 1]; 3] = [
-    wgpu::vertex_attr_array![0 => Float32x2],
-    wgpu::vertex_attr_array![0 => Float32x3],
-    wgpu::vertex_attr_array![0 => Float32x4],
-];
-const XY_ATTRIBUTES: [wgpu::VertexAttribute; 1] = wgpu::vertex_attr_array![0 => Float32x2];
-
-/// The vertex layout of an output: one `Float32x{dims}` position at location 0.
-pub fn vertex_buffer_layout(dims: Dims) -> wgpu::VertexBufferLayout<'static> {
-    wgpu::VertexBufferLayout {
-        array_stride: (dims.count() * 4) as u64,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &ATTRIBUTES[dims.count() - 2],
-    }
-}
-
-/// The vertex layout that reads only (x, y) of each output point, as `Float32x2` at location 0.
-pub fn vertex_buffer_layout_xy(dims: Dims) -> wgpu::VertexBufferLayout<'static> {
-    wgpu::VertexBufferLayout { attributes: &XY_ATTRIBUTES, ..vertex_buffer_layout(dims) }
-}
-
-/// What [`draw_line_strips`] binds and draws, for callers who issue the draw themselves (for
-/// instance with their own vertex slot, or alongside other vertex buffers).
-#[derive(Debug)]
-pub struct LineStripDraw<'a> {
-    /// The output's positions, a vertex buffer (layout [`vertex_buffer_layout`]).
-    pub vertices: wgpu::BufferSlice<'a>,
-    /// The line-strip indices, with primitive restart between curves.
-    pub indices: wgpu::BufferSlice<'a>,
-    /// Always `wgpu::IndexFormat::Uint32`.
-    pub index_format: wgpu::IndexFormat,
-    /// The indirect arguments buffer ([`PreparedBatch::indirect_buffer`]).
-    pub indirect: &'a wgpu::Buffer,
-    /// Where its `wgpu::util::DrawIndexedIndirectArgs` are.
-    pub indirect_offset: u64,
-}
-
-/// The pieces of the line-strip draw of `output`: checked as [`draw_line_strips`] checks them.
-pub fn line_strip_draw<'a>(prepared: &'a PreparedBatch, output: &'a GpuOutput) -> Result<LineStripDraw<'a>> {
-    output.check_fits(prepared)?;
-    let own = (output.index_buffer(), output.indirect_buffer());
-    let (Some(indices), Some(indirect)) = (own.0.or(prepared.index_buffer()), own.1.or(prepared.indirect_buffer()))
-    else {
-        return Err(Error::OutputMismatch("the batch was never prepared"));
-    };
-    Ok(LineStripDraw {
-        vertices: output.vertex_slice()?,
-        indices: indices.slice(..),
-        index_format: wgpu::IndexFormat::Uint32,
-        indirect,
-        indirect_offset: DRAW_INDEXED_ARGS_OFFSET,
-    })
-}
-
-/// Draws every curve of `output` as line strips in one indirect indexed draw. The pass's
-/// pipeline needs `PrimitiveTopology::LineStrip` with `strip_index_format: Some(Uint32)` and
-/// a vertex layout from [`vertex_buffer_layout`] at slot 0.
-///
-/// Pass state it changes: **vertex buffer slot 0** (the output's positions) and **the index
-/// buffer** (the batch's line-strip indices, `Uint32`); rebind them before drawing anything else
-/// that uses them in the same pass. It leaves the pipeline, bind groups, other vertex slots,
-/// viewport, scissor and blend constant as they were. To draw with other slots, take the pieces
-/// from [`line_strip_draw`] and issue the draw yourself.
-///
-/// The indirect arguments are written by [`Tessellator::record`] (or `record_in_pass`), so
-/// record before this draw is executed, in the same submission or an earlier one. They depend
-/// on the batch only: one batch recorded into several outputs draws each correctly.
-pub fn draw_line_strips(pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
-    let draw = line_strip_draw(prepared, output)?;
-    pass.set_vertex_buffer(0, draw.vertices);
-    pass.set_index_buffer(draw.indices, draw.index_format);
-    pass.draw_indexed_indirect(draw.indirect, draw.indirect_offset);
-    Ok(())
 }

@@ -1,7 +1,7 @@
 //! Recording an adaptive (tolerance or spacing) batch through the embedding API and reading
 //! everything back: positions, tangents, status, draw arguments and line-strip indices.
 
-use cardinal_tess::gpu::{AdaptiveStatus, GpuContext, GpuOutput, PRIMITIVE_RESTART, PreparedBatch, Tessellator};
+use cardinal_tess::gpu::{GpuContext, GpuPoints, PRIMITIVE_RESTART, PreparedPoints, Status, Tessellator};
 use cardinal_tess::internals::read_mapped;
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions, Tessellation};
 
@@ -10,7 +10,7 @@ use cardinal_tess::{CurveBatch, Ends, TessellateOptions, Tessellation};
 pub struct Embedded {
     pub positions: Vec<f32>,
     pub tangents: Option<Vec<f32>>,
-    pub status: AdaptiveStatus,
+    pub status: Status,
     /// DrawIndexedIndirectArgs then DrawIndirectArgs.
     pub args: [u32; 9],
     pub indices: Vec<u32>,
@@ -32,34 +32,33 @@ pub fn read_bytes(context: &GpuContext, buffer: &wgpu::Buffer, size: u64) -> Vec
     read_mapped(device, &readback).unwrap()[..size as usize].to_vec()
 }
 
-/// Records `prepared` into `output`, submits, and reads everything back.
-pub fn record_and_read(
-    t: &Tessellator,
-    context: &GpuContext,
-    prepared: &PreparedBatch,
-    output: &GpuOutput,
-) -> Embedded {
+/// Records `prepared`, submits, and reads everything back.
+pub fn record_and_read(context: &GpuContext, prepared: &PreparedPoints) -> Embedded {
     let (device, queue) = (context.device(), context.queue());
     let mut encoder = device.create_command_encoder(&Default::default());
-    t.record(&mut encoder, prepared, output).unwrap();
+    prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
-    let status = t.read_status(device, queue, output).unwrap();
-    let args: [u32; 9] =
-        bytemuck::pod_read_unaligned(&read_bytes(context, output.indirect_buffer().unwrap(), 36)[..36]);
-    let indices: Vec<u32> =
-        bytemuck::pod_collect_to_vec(&read_bytes(context, output.index_buffer().unwrap(), u64::from(args[0]) * 4));
-    let floats = |buffer: &wgpu::Buffer| bytemuck::pod_collect_to_vec(&read_bytes(context, buffer, output.size()));
+    let status = prepared.read_status(device, queue).unwrap();
+    let draw = prepared.draw_parts().unwrap();
+    let args: [u32; 9] = bytemuck::pod_read_unaligned(&read_bytes(context, draw.indirect, 36)[..36]);
+    let index_buffer = draw.indices.buffer().clone();
+    let indices: Vec<u32> = bytemuck::pod_collect_to_vec(&read_bytes(context, &index_buffer, u64::from(args[0]) * 4));
+    let output = prepared.output();
+    let size = u64::from(output.capacity(prepared.dims())) * prepared.dims().count() as u64 * 4;
+    let floats = |buffer: &wgpu::Buffer, offset: u64| {
+        bytemuck::pod_collect_to_vec(&read_bytes(context, buffer, offset + size)[offset as usize..])
+    };
     Embedded {
-        positions: floats(output.buffer()),
-        tangents: output.tangent_buffer().map(floats),
+        positions: floats(output.buffer(), output.offset()),
+        tangents: prepared.tangent_buffer().map(|t| floats(t, 0)),
         status,
         args,
         indices: indices[..args[0] as usize].to_vec(),
     }
 }
 
-/// Prepares `batch` (tolerance or spacing mode), records it into an output of `capacity`
-/// points, reads back.
+/// Prepares `batch` (tolerance or spacing mode) into an output of `capacity` points, records it
+/// and reads back.
 pub fn embedded(
     t: &Tessellator,
     context: &GpuContext,
@@ -68,11 +67,24 @@ pub fn embedded(
     capacity: usize,
 ) -> Embedded {
     let (device, queue) = (context.device(), context.queue());
-    let prepared = t.prepare(device, queue, batch, options).unwrap();
+    let output = GpuPoints::new(device, batch.dims(), capacity as u32).unwrap();
+    assert_eq!(output.capacity(batch.dims()) as usize, capacity);
+    let prepared = t.prepare_points(device, queue, batch, options, &output).unwrap();
     assert!(prepared.is_adaptive(), "the batch's counts are made on the GPU");
-    let output = t.create_output_with_capacity(device, queue, &prepared, capacity).unwrap();
-    assert_eq!(output.capacity(), capacity);
-    record_and_read(t, context, &prepared, &output)
+    record_and_read(context, &prepared)
+}
+
+/// The status of a record that drew all of `expected` (the points of `batch`).
+pub fn complete_status(expected: &Tessellation, batch: &CurveBatch) -> Status {
+    let (n, indices) = (expected.len() as u32, expected_indices(expected, batch, batch.len()).len() as u32);
+    Status {
+        vertices_needed: n,
+        indices_needed: indices,
+        vertices_drawn: n,
+        indices_drawn: indices,
+        curves_drawn: batch.len() as u32,
+        ..Status::default()
+    }
 }
 
 /// The line-strip indices of the first `curves` curves of `expected` (built here, independently

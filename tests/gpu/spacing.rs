@@ -5,7 +5,7 @@
 //! of a cut curve give the same bits; what is refused.
 
 use crate::common::spacing::{LONG_RING_SPACING, Lcg, assert_paths_agree, check_batch, long_ring, random_batch};
-use cardinal_tess::gpu::{GpuTessellator, Tessellator};
+use cardinal_tess::gpu::{GpuPoints, GpuTessellator, Tessellator};
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 
 fn bits(v: &[f32]) -> Vec<u32> {
@@ -198,16 +198,15 @@ fn edge_cases_match_the_cpu() {
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
 fn the_embedding_engine_prepares_spacing_as_an_adaptive_batch() {
-    // Its counts are made on the GPU at each record (tests/gpu_spacing_embedded.rs), so its
-    // outputs need a capacity.
+    // Its counts are made on the GPU at each record (tests/gpu/spacing_embedded.rs).
     let gpu = crate::common::gpu();
     let context = gpu.context();
     let engine = Tessellator::new(context.device()).unwrap();
     let batch = CurveBatch::from_curves([&crate::common::GOLDEN_POINTS], Ends::Reflect).unwrap();
     let options = TessellateOptions::DEFAULT.with_spacing(0.5);
-    let prepared = engine.prepare(context.device(), context.queue(), &batch, &options).unwrap();
-    assert!(prepared.is_adaptive());
-    assert_eq!(engine.create_output(context.device(), context.queue(), &prepared).err(), Some(Error::CapacityNeeded));
+    let output = GpuPoints::new(context.device(), batch.dims(), 1).unwrap();
+    let prepared = engine.prepare_points(context.device(), context.queue(), &batch, &options, &output).unwrap();
+    assert!(prepared.is_adaptive() && prepared.point_count() == 0, "its count is the GPU's");
 }
 
 /// Where the counts can differ: lines whose segments are whole multiples of D (and some with a

@@ -1,12 +1,12 @@
-//! Equal arc-length spacing in the embedding engine (`Tessellator::prepare` + `record`, counts,
+//! Equal arc-length spacing in the embedding engine (`Tessellator::prepare_points` + `record`, counts,
 //! scan and inversion all on the GPU, nothing read back): the headless GPU path's points bit for
 //! bit, and through it the CPU's within the documented bound (tests/gpu_spacing.rs); its status,
 //! indices and draw arguments; undersized outputs; moved points; a long curve; small chunk caps;
 //! a curve past the point cap; mode switches on one prepared batch.
 
-use crate::common::embedded::{Embedded, embedded, expected_indices, read_bytes, record_and_read};
+use crate::common::embedded::{Embedded, complete_status, embedded, expected_indices, read_bytes, record_and_read};
 use crate::common::spacing::{LONG_RING_SPACING, Lcg, assert_paths_agree, check_batch, long_ring, random_batch};
-use cardinal_tess::gpu::{AdaptiveStatus, Tessellator};
+use cardinal_tess::gpu::{GpuPoints, Tessellator};
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, Tessellation, cpu};
 
 fn bits(v: &[f32]) -> Vec<u32> {
@@ -32,9 +32,8 @@ fn assert_embedded_is(got: &Embedded, expected: &Tessellation, batch: &CurveBatc
         assert_eq!(difference(got, expected), None, "{what}: tangents");
     }
     let n = expected.len() as u32;
-    let status =
-        AdaptiveStatus { needed_points: n, drawn_points: n, drawn_curves: batch.len() as u32, clamped_segments: 0 };
-    assert_eq!(got.status, status, "{what}: status");
+    assert_eq!(got.status, complete_status(expected, batch), "{what}: status");
+    assert!(got.status.is_complete(), "{what}");
     let indices = expected_indices(expected, batch, batch.len());
     assert_eq!(got.args, [indices.len() as u32, 1, 0, 0, 0, n, 1, 0, 0], "{what}: draw arguments");
     assert_eq!(got.indices, indices, "{what}: indices");
@@ -96,7 +95,9 @@ fn small_chunk_caps_give_the_same_points_embedded() {
         tessellator = tessellator.with_max_chunk_bytes(cap);
         let got = embedded(&tessellator, &context, &batch, &options, expected.len());
         assert_embedded_is(&got, &expected, &batch, &format!("cap {cap}"));
-        let prepared = tessellator.prepare(context.device(), context.queue(), &batch, &options).unwrap();
+        let output = GpuPoints::new(context.device(), batch.dims(), 16).unwrap();
+        let prepared =
+            tessellator.prepare_points(context.device(), context.queue(), &batch, &options, &output).unwrap();
         assert!(cap >= 4096 || prepared.chunk_count() > 2, "cap {cap}: {} chunks", prepared.chunk_count());
     }
 }
@@ -114,7 +115,9 @@ fn an_undersized_spacing_output_writes_nothing_past_its_capacity_and_draws_whole
         batch.push_curve_flat(random_batch(&mut rng, 3, ends).curve(0).unwrap(), ends).unwrap();
         let options = TessellateOptions::DEFAULT.with_spacing(0.4).with_tangents(true);
         let expected = headless.tessellate(&batch, &options).unwrap();
-        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+        let mut prepared = tessellator
+            .prepare_points(device, queue, &batch, &options, &GpuPoints::new(device, Dims::D3, 1).unwrap())
+            .unwrap();
         for capacity in [0, 1, expected.len() / 3, expected.curve_offsets()[2], expected.len() - 1] {
             let what = format!("{ends} capacity {capacity} of {}", expected.len());
             // The output's points from byte 16 of a buffer of exactly that capacity, filled with a
@@ -124,13 +127,17 @@ fn an_undersized_spacing_output_writes_nothing_past_its_capacity_and_draws_whole
             let exact = device.create_buffer(&wgpu::BufferDescriptor {
                 label: None,
                 size: (offset + capacity as u64 * 12).max(offset + 4).next_multiple_of(4),
-                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+                usage: wgpu::BufferUsages::STORAGE
+                    | wgpu::BufferUsages::VERTEX
+                    | wgpu::BufferUsages::COPY_SRC
+                    | wgpu::BufferUsages::COPY_DST,
                 mapped_at_creation: false,
             });
             queue.write_buffer(&exact, 0, bytemuck::cast_slice(&vec![sentinel; exact.size() as usize / 4]));
-            let output = tessellator.output_in(device, queue, &prepared, &exact, offset).unwrap();
-            assert_eq!(output.capacity(), capacity, "{what}");
-            let got = record_and_read(&tessellator, &context, &prepared, &output);
+            let output = GpuPoints::in_buffer(&exact, offset).unwrap();
+            assert_eq!(output.capacity(Dims::D3) as usize, capacity, "{what}");
+            prepared.update(device, queue, &batch, &options, &output).unwrap();
+            let got = record_and_read(&context, &prepared);
             let all: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(&context, &exact, exact.size()));
             let (before, points) = all.split_at(offset as usize / 4);
             assert!(before.iter().all(|v| v.to_bits() == sentinel.to_bits()), "{what}: before the offset");
@@ -141,18 +148,21 @@ fn an_undersized_spacing_output_writes_nothing_past_its_capacity_and_draws_whole
             assert_eq!(difference(tangents, &expected.tangents().unwrap()[..capacity * 3]), None, "{what}: tangents");
             let fitted = (0..=batch.len()).rev().find(|&c| expected.curve_offsets()[c] <= capacity).unwrap();
             let status = got.status;
-            assert_eq!(status.needed_points as usize, expected.len(), "{what}: needed");
-            assert_eq!(status.drawn_curves as usize, fitted, "{what}: curves drawn");
-            assert_eq!(status.drawn_points as usize, expected.curve_offsets()[fitted], "{what}: points drawn");
+            assert_eq!(status.vertices_needed as usize, expected.len(), "{what}: needed");
+            assert_eq!(status.curves_drawn as usize, fitted, "{what}: curves drawn");
+            assert_eq!(status.vertices_drawn as usize, expected.curve_offsets()[fitted], "{what}: points drawn");
             let indices = expected_indices(&expected, &batch, fitted);
+            assert_eq!(status.indices_drawn as usize, indices.len(), "{what}: indices drawn");
+            let all_indices = expected_indices(&expected, &batch, batch.len()).len();
+            assert_eq!(status.indices_needed as usize, all_indices, "{what}: indices needed");
+            assert!(!status.is_complete(), "{what}");
             assert_eq!(got.args[0] as usize, indices.len(), "{what}: index count");
-            assert_eq!(got.args[5], status.drawn_points, "{what}: vertex count");
+            assert_eq!(got.args[5], status.vertices_drawn, "{what}: vertex count");
             assert_eq!(got.indices, indices, "{what}: indices of the whole curves");
             // Grown to the need: everything.
-            let grown = tessellator
-                .create_output_with_capacity(device, queue, &prepared, status.needed_points as usize)
-                .unwrap();
-            assert_embedded_is(&record_and_read(&tessellator, &context, &prepared, &grown), &expected, &batch, &what);
+            let grown = GpuPoints::new(device, Dims::D3, status.vertices_needed).unwrap();
+            prepared.update(device, queue, &batch, &options, &grown).unwrap();
+            assert_embedded_is(&record_and_read(&context, &prepared), &expected, &batch, &what);
         }
     }
 }
@@ -167,32 +177,34 @@ fn update_points_moves_a_spacing_batch_and_update_changes_the_spacing() {
     let options = TessellateOptions::DEFAULT.with_alpha(0.5).with_spacing(0.25);
     let mut batch = random_batch(&mut Lcg(8), 2, Ends::Reflect);
     let before = headless.tessellate(&batch, &options).unwrap();
-    let mut prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
-    let output = tessellator.create_output_with_capacity(device, queue, &prepared, before.len()).unwrap();
-    assert_embedded_is(&record_and_read(&tessellator, &context, &prepared, &output), &before, &batch, "before");
+    let output = GpuPoints::new(device, batch.dims(), before.len() as u32).unwrap();
+    let mut prepared = tessellator.prepare_points(device, queue, &batch, &options, &output).unwrap();
+    assert_embedded_is(&record_and_read(&context, &prepared), &before, &batch, "before");
     // Stretched threefold: about three times the points, found by the next record.
     let stretched: Vec<f32> = batch.coords().iter().map(|v| v * 3.0).collect();
     let created = prepared.buffers_created();
-    tessellator.update_points(device, queue, &mut prepared, &stretched).unwrap();
+    prepared.update_points(queue, &stretched).unwrap();
     assert_eq!(prepared.buffers_created(), created, "no new buffer");
     batch.set_coords(&stretched).unwrap();
     let after = headless.tessellate(&batch, &options).unwrap();
     assert!(after.len() > 2 * before.len());
-    let got = record_and_read(&tessellator, &context, &prepared, &output);
-    assert_eq!(got.status.needed_points as usize, after.len(), "the status tells the new need");
-    assert!(!got.status.fits(output.capacity()));
-    let grown = tessellator.create_output_with_capacity(device, queue, &prepared, after.len()).unwrap();
-    assert_embedded_is(&record_and_read(&tessellator, &context, &prepared, &grown), &after, &batch, "after");
-    // `update` with another D keeps the topology: outputs stay valid, the count follows D.
+    let got = record_and_read(&context, &prepared);
+    assert_eq!(got.status.vertices_needed as usize, after.len(), "the status tells the new need");
+    assert!(!got.status.is_complete());
+    let grown = GpuPoints::new(device, batch.dims(), after.len() as u32).unwrap();
+    prepared.update(device, queue, &batch, &options, &grown).unwrap();
+    assert_eq!(prepared.buffers_created(), created, "a new output makes no buffer of the batch's");
+    assert_embedded_is(&record_and_read(&context, &prepared), &after, &batch, "after");
+    // `update` with another D keeps the topology: the output stays bound, the count follows D.
     let finer = options.with_spacing(0.1);
-    let generation_output = &grown;
-    tessellator.update(device, queue, &mut prepared, &batch, &finer).unwrap();
+    prepared.update(device, queue, &batch, &finer, &grown).unwrap();
     assert_eq!(prepared.buffers_created(), created, "no new buffer for a new D");
     let expected = headless.tessellate(&batch, &finer).unwrap();
-    let got = record_and_read(&tessellator, &context, &prepared, generation_output);
-    assert_eq!(got.status.needed_points as usize, expected.len());
-    let grown = tessellator.create_output_with_capacity(device, queue, &prepared, expected.len()).unwrap();
-    assert_embedded_is(&record_and_read(&tessellator, &context, &prepared, &grown), &expected, &batch, "finer");
+    let got = record_and_read(&context, &prepared);
+    assert_eq!(got.status.vertices_needed as usize, expected.len());
+    let grown = GpuPoints::new(device, batch.dims(), expected.len() as u32).unwrap();
+    prepared.update(device, queue, &batch, &finer, &grown).unwrap();
+    assert_embedded_is(&record_and_read(&context, &prepared), &expected, &batch, "finer");
 }
 
 #[test]
@@ -206,27 +218,23 @@ fn spacing_tolerance_and_uniform_never_share_a_topology() {
     let spacing = TessellateOptions::DEFAULT.with_spacing(0.3);
     let tolerance = TessellateOptions::DEFAULT.with_tolerance(0.01);
     let uniform = TessellateOptions::DEFAULT.with_samples(5);
-    let mut prepared = tessellator.prepare(device, queue, &batch, &spacing).unwrap();
-    let output = tessellator.create_output_with_capacity(device, queue, &prepared, 100_000).unwrap();
+    let output = GpuPoints::new(device, batch.dims(), 100_000).unwrap();
+    let mut prepared = tessellator.prepare_points(device, queue, &batch, &spacing, &output).unwrap();
     for options in [tolerance, spacing, uniform, spacing] {
-        tessellator.update(device, queue, &mut prepared, &batch, &options).unwrap();
-        // A new mode is a new topology: the output made before no longer fits.
-        assert!(
-            tessellator.record(&mut device.create_command_encoder(&Default::default()), &prepared, &output).is_err()
-        );
         let expected = match options.spacing {
             Some(_) => headless.tessellate(&batch, &options).unwrap(),
             None => cpu::tessellate(&batch, &options).unwrap(),
         };
         let what = format!("{options:?}");
-        let output = match prepared.is_adaptive() {
-            true => tessellator.create_output_with_capacity(device, queue, &prepared, expected.len()).unwrap(),
-            false => tessellator.create_output(device, queue, &prepared).unwrap(),
-        };
+        let output = GpuPoints::new(device, batch.dims(), expected.len() as u32).unwrap();
+        prepared.update(device, queue, &batch, &options, &output).unwrap();
+        // A new mode is a new topology, uploaded again: the points are the new mode's.
+        assert_eq!(prepared.is_adaptive(), options.tolerance.is_some() || options.spacing.is_some(), "{what}");
         let mut encoder = device.create_command_encoder(&Default::default());
-        tessellator.record(&mut encoder, &prepared, &output).unwrap();
+        prepared.record(&mut encoder).unwrap();
         queue.submit([encoder.finish()]);
-        let positions: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(&context, output.buffer(), output.size()));
+        let size = expected.positions().len() as u64 * 4;
+        let positions: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(&context, output.buffer(), size));
         assert_eq!(positions.len(), expected.positions().len(), "{what}");
         if options.spacing.is_some() {
             assert_eq!(bits(&positions), bits(expected.positions()), "{what}");
@@ -258,11 +266,11 @@ fn a_curve_past_the_point_cap_is_written_empty_and_reported() {
     }
     let expected = headless.tessellate(&without, &options).unwrap();
     let got = embedded(&tessellator, &context, &scaled, &options, expected.len() + 10);
-    assert_eq!(got.status.clamped_segments, 1, "one curve refused");
+    assert_eq!(got.status.clamped, 1, "one curve refused");
     assert!(!got.status.is_complete(), "a refused curve is not drawn");
-    assert_eq!(got.status.needed_points as usize, expected.len(), "and none of its points");
+    assert_eq!(got.status.vertices_needed as usize, expected.len(), "and none of its points");
     assert_eq!(bits(&got.positions[..expected.positions().len()]), bits(expected.positions()));
-    assert_eq!(got.status.drawn_curves, 3);
+    assert_eq!(got.status.curves_drawn, 3);
 }
 
 #[test]
@@ -282,14 +290,14 @@ fn a_curve_of_100000_spacings_keeps_every_gap_embedded() {
         headless.tessellate(&batch, &options).unwrap();
         let headless_time = started.elapsed();
         let (device, queue) = (context.device(), context.queue());
-        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
-        let output = tessellator.create_output_with_capacity(device, queue, &prepared, expected.len()).unwrap();
-        let got = record_and_read(&tessellator, &context, &prepared, &output);
+        let output = GpuPoints::new(device, batch.dims(), expected.len() as u32).unwrap();
+        let prepared = tessellator.prepare_points(device, queue, &batch, &options, &output).unwrap();
+        let got = record_and_read(&context, &prepared);
         let started = std::time::Instant::now();
         let mut encoder = device.create_command_encoder(&Default::default());
-        tessellator.record(&mut encoder, &prepared, &output).unwrap();
+        prepared.record(&mut encoder).unwrap();
         queue.submit([encoder.finish()]);
-        tessellator.read_status(device, queue, &output).unwrap();
+        prepared.read_status(device, queue).unwrap();
         let record_time = started.elapsed();
         assert_embedded_is(&got, &expected, &batch, &format!("{ends}"));
         assert!(expected.len() > 100_000, "{} points", expected.len());

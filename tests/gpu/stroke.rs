@@ -8,7 +8,7 @@
 use std::sync::OnceLock;
 
 use cardinal_tess::bezier::to_bezier;
-use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker, MeshStatus, PreparedStroke, Tessellator};
+use cardinal_tess::gpu::{GpuStrokeMesh, GpuStroker, PreparedStroke, Status, Tessellator};
 use cardinal_tess::stroke::{self, LineCap, LineJoin, StrokeMesh, StrokeOptions};
 use cardinal_tess::{CurveBatch, Ends, Error, TessellateOptions};
 
@@ -77,7 +77,7 @@ fn record_and_read(
     queue: &wgpu::Queue,
     prepared: &PreparedStroke,
     output: &GpuStrokeMesh,
-) -> (StrokeMesh, MeshStatus) {
+) -> (StrokeMesh, Status) {
     let mut encoder = device.create_command_encoder(&Default::default());
     prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
@@ -90,7 +90,7 @@ fn gpu_mesh(
     options: &TessellateOptions,
     stroke: &StrokeOptions,
     capacity: Option<(u32, u32)>,
-) -> (StrokeMesh, MeshStatus) {
+) -> (StrokeMesh, Status) {
     let gpu = crate::common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let cpu = stroke::tessellate(batch, options, stroke).unwrap();
@@ -169,7 +169,7 @@ fn engine_mesh_from_control_points_equals_the_cpu_mesh() {
         for stroke in strokes() {
             for options in shapes() {
                 // The same curves: only parameters are written.
-                engine.update_stroke(device, queue, &mut prepared, batch, &options, &stroke, &output).unwrap();
+                prepared.update(device, queue, batch, &options, &stroke, &output).unwrap();
                 let what = format!("batch {b}, tension {}, alpha {}, {stroke:?}", options.tension, options.alpha);
                 assert_cpu_mesh(device, queue, &prepared, &output, (batch, &options, &stroke), &what);
             }
@@ -191,7 +191,7 @@ fn gpu_beziers_are_to_beziers_within_f32_noise() {
             engine.prepare_stroke(device, queue, batch, &TessellateOptions::DEFAULT, &stroke, &output).unwrap();
         let scale = crate::common::extent(batch) as f32;
         for options in shapes() {
-            engine.update_stroke(device, queue, &mut prepared, batch, &options, &stroke, &output).unwrap();
+            prepared.update(device, queue, batch, &options, &stroke, &output).unwrap();
             record_and_read(device, queue, &prepared, &output);
             let found = prepared.read_segments(device, queue).unwrap();
             let expected = to_bezier(batch, &options).unwrap();
@@ -252,7 +252,7 @@ fn update_points_moves_the_mesh_and_makes_no_buffer() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn update_stroke_rebuilds_for_new_curves_and_rebinds_a_new_output() {
+fn update_rebuilds_a_stroke_for_new_curves_and_rebinds_a_new_output() {
     let gpu = crate::common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let engine = engine(device);
@@ -263,7 +263,7 @@ fn update_stroke_rebuilds_for_new_curves_and_rebinds_a_new_output() {
     assert_cpu_mesh(device, queue, &prepared, &output, (&open, &options, &stroke), "open");
     // New curves (fewer segments): a rebuild in the buffers it has.
     let buffers = prepared.buffers_created();
-    engine.update_stroke(device, queue, &mut prepared, &closed, &options, &stroke, &output).unwrap();
+    prepared.update(device, queue, &closed, &options, &stroke, &output).unwrap();
     assert_cpu_mesh(device, queue, &prepared, &output, (&closed, &options, &stroke), "closed after open");
     assert_eq!(prepared.buffers_created(), buffers, "a smaller topology fits the buffers it has");
     let mut bigger = open.clone();
@@ -271,22 +271,22 @@ fn update_stroke_rebuilds_for_new_curves_and_rebinds_a_new_output() {
         bigger.push_curve(&walk(s, 40, 5.0), Ends::Clamp).unwrap();
     }
     // A too-small output tells what it needs; one grown to it is bound with no stroke buffer made.
-    engine.update_stroke(device, queue, &mut prepared, &bigger, &options, &stroke, &output).unwrap();
+    prepared.update(device, queue, &bigger, &options, &stroke, &output).unwrap();
     let (_, status) = record_and_read(device, queue, &prepared, &output);
     let cpu = stroke::tessellate(&bigger, &options, &stroke).unwrap();
     assert_eq!(status.vertices_needed as usize, cpu.vertices.len());
     assert!((status.curves_drawn as usize) < bigger.len(), "{status:?}");
     let grown = GpuStrokeMesh::new(device, status.vertices_needed, status.indices_needed).unwrap();
     let buffers = prepared.buffers_created();
-    engine.update_stroke(device, queue, &mut prepared, &bigger, &options, &stroke, &grown).unwrap();
+    prepared.update(device, queue, &bigger, &options, &stroke, &grown).unwrap();
     assert_eq!(prepared.buffers_created(), buffers, "a new output on the same curves makes no stroke buffer");
     assert_cpu_mesh(device, queue, &prepared, &grown, (&bigger, &options, &stroke), "bigger, grown output");
     // Bad input changes nothing.
     let flat = CurveBatch::from_curves([[[0.0f32, 0.0, 0.0], [1.0, 1.0, 1.0]]], Ends::Clamp).unwrap();
-    let err = engine.update_stroke(device, queue, &mut prepared, &flat, &options, &stroke, &grown).unwrap_err();
+    let err = prepared.update(device, queue, &flat, &options, &stroke, &grown).unwrap_err();
     assert_eq!(err, Error::StrokeNeeds2d(3));
     let bad = StrokeOptions::DEFAULT.with_miter_limit(0.5);
-    let err = engine.update_stroke(device, queue, &mut prepared, &bigger, &options, &bad, &grown).unwrap_err();
+    let err = prepared.update(device, queue, &bigger, &options, &bad, &grown).unwrap_err();
     assert_eq!(err, Error::InvalidMiterLimit(0.5));
     assert_cpu_mesh(device, queue, &prepared, &grown, (&bigger, &options, &stroke), "after refused updates");
 }
@@ -351,7 +351,7 @@ fn a_small_output_holds_whole_curves_and_reports_the_need() {
 fn an_empty_batch_draws_nothing() {
     let batch = CurveBatch::new(cardinal_tess::Dims::D2);
     let (gpu, status) = gpu_mesh(&batch, &TessellateOptions::DEFAULT, &strokes()[0], Some((16, 16)));
-    assert_eq!((gpu.vertices.len(), status), (0, MeshStatus::default()));
+    assert_eq!((gpu.vertices.len(), status), (0, Status::default()));
 }
 
 const SIZE: u32 = 256;
@@ -381,7 +381,7 @@ fn render(
             module: &module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[Some(cardinal_tess::gpu::stroke_vertex_buffer_layout())],
+            buffers: &[Some(cardinal_tess::gpu::vertex_layout::stroke())],
         },
         fragment: Some(wgpu::FragmentState {
             module: &module,
@@ -485,7 +485,7 @@ fn drawn_with_a_callers_pipeline_it_covers_what_the_cpu_mesh_does() {
     let mut encoder = device.create_command_encoder(&Default::default());
     prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
-    let from_gpu = render(device, queue, view, |pass| output.draw(pass, 0));
+    let from_gpu = render(device, queue, view, |pass| prepared.draw(pass, 0).unwrap());
 
     use wgpu::util::DeviceExt;
     let init = |contents: &[u8], usage| {

@@ -7,9 +7,9 @@
 //! compute as exp2(y log2 x) to a few ulps, not the correctly rounded `powf` of the CPU; there the
 //! GPU is held to the bounds the uniform tests use (the f64 reference, control points exact).
 
-use crate::common::embedded::{embedded, expected_indices, read_bytes, record_and_read};
+use crate::common::embedded::{complete_status, embedded, expected_indices, read_bytes, record_and_read};
 use crate::common::{gpu, sample_batch};
-use cardinal_tess::gpu::{AdaptiveStatus, GpuTessellator, Tessellator};
+use cardinal_tess::gpu::{GpuPoints, GpuTessellator, Tessellator};
 use cardinal_tess::internals::read_mapped;
 use cardinal_tess::{CurveBatch, Dims, Ends, Error, TessellateOptions, Tessellation, cpu};
 
@@ -163,14 +163,8 @@ fn embedded_tolerance_mode_counts_scans_and_draws_on_the_gpu_as_the_cpu_f32_path
                     let got = embedded(&tessellator, &context, &batch, &options, expected.len());
                     assert_same_points(&got.positions, got.tangents.as_deref(), &expected, &batch, &options, &what);
                     let n = expected.len() as u32;
-                    let status = AdaptiveStatus {
-                        needed_points: n,
-                        drawn_points: n,
-                        drawn_curves: batch.len() as u32,
-                        clamped_segments: 0,
-                    };
-                    assert_eq!(got.status, status, "{what}: status");
-                    assert!(got.status.fits(expected.len()) && got.status.is_complete(), "{what}");
+                    assert_eq!(got.status, complete_status(&expected, &batch), "{what}: status");
+                    assert!(got.status.is_complete(), "{what}");
                     let indices = expected_indices(&expected, &batch, batch.len());
                     assert_eq!(got.args, [indices.len() as u32, 1, 0, 0, 0, n, 1, 0, 0], "{what}: draw arguments");
                     assert_eq!(got.indices, indices, "{what}: indices");
@@ -191,30 +185,32 @@ fn update_points_moves_an_adaptive_batch_and_each_record_recounts() {
     let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
     let mut batch = batch_of(2, Ends::Reflect, 3);
     let before = cpu::tessellate(&batch, &options).unwrap();
-    let mut prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
-    let output = tessellator.create_output_with_capacity(device, queue, &prepared, before.len()).unwrap();
-    let got = record_and_read(&tessellator, &context, &prepared, &output);
+    let output = GpuPoints::new(device, batch.dims(), before.len() as u32).unwrap();
+    let mut prepared = tessellator.prepare_points(device, queue, &batch, &options, &output).unwrap();
+    let got = record_and_read(&context, &prepared);
     assert_eq!(first_difference(&got.positions, before.positions()), None);
     // Stretched tenfold: more samples on every curved segment, found by the next record.
     let stretched: Vec<f32> = batch.coords().iter().map(|v| v * 10.0).collect();
     let created = prepared.buffers_created();
-    tessellator.update_points(device, queue, &mut prepared, &stretched).unwrap();
+    prepared.update_points(queue, &stretched).unwrap();
     assert_eq!(prepared.buffers_created(), created, "no new buffer");
     batch.set_coords(&stretched).unwrap();
     let after = cpu::tessellate(&batch, &options).unwrap();
     assert!(after.len() > before.len());
-    let got = record_and_read(&tessellator, &context, &prepared, &output);
-    assert_eq!(got.status.needed_points as usize, after.len(), "the status tells the new need");
-    assert!(!got.status.fits(output.capacity()) && !got.status.is_complete());
+    let got = record_and_read(&context, &prepared);
+    assert_eq!(got.status.vertices_needed as usize, after.len(), "the status tells the new need");
+    assert!((got.status.vertices_needed as usize) > before.len() && !got.status.is_complete());
     // Grown to the need: the whole picture.
-    let grown = tessellator.create_output_with_capacity(device, queue, &prepared, after.len()).unwrap();
-    let got = record_and_read(&tessellator, &context, &prepared, &grown);
+    let grown = GpuPoints::new(device, batch.dims(), after.len() as u32).unwrap();
+    prepared.update(device, queue, &batch, &options, &grown).unwrap();
+    let got = record_and_read(&context, &prepared);
     assert_eq!(first_difference(&got.positions, after.positions()), None);
-    // `update` with new options keeps the topology (the counts are the GPU's): outputs stay valid.
+    // `update` with new options keeps the topology (the counts are the GPU's): no new buffer.
     let finer = options.with_tolerance(0.001);
-    tessellator.update(device, queue, &mut prepared, &batch, &finer).unwrap();
-    let got = record_and_read(&tessellator, &context, &prepared, &grown);
-    assert_eq!(got.status.needed_points as usize, cpu::tessellate(&batch, &finer).unwrap().len());
+    prepared.update(device, queue, &batch, &finer, &grown).unwrap();
+    assert_eq!(prepared.buffers_created(), created, "no new buffer for a new tolerance");
+    let got = record_and_read(&context, &prepared);
+    assert_eq!(got.status.vertices_needed as usize, cpu::tessellate(&batch, &finer).unwrap().len());
 }
 
 #[test]
@@ -230,7 +226,9 @@ fn an_undersized_adaptive_output_writes_nothing_past_its_capacity_and_draws_whol
             let batch = batch_of(3, ends, 77);
             let options = TessellateOptions::DEFAULT.with_tolerance(2e-3).with_tangents(true);
             let expected = cpu::tessellate(&batch, &options).unwrap();
-            let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+            let mut prepared = tessellator
+                .prepare_points(device, queue, &batch, &options, &GpuPoints::new(device, Dims::D3, 1).unwrap())
+                .unwrap();
             for capacity in [0, 1, expected.len() / 3, expected.curve_offsets()[2], expected.len() - 1] {
                 let what = format!("{ends} cap {cap} capacity {capacity} of {}", expected.len());
                 // The output's points from byte 16 of a buffer filled with a sentinel: every
@@ -255,14 +253,18 @@ fn an_undersized_adaptive_output_writes_nothing_past_its_capacity_and_draws_whol
                 let exact = device.create_buffer(&wgpu::BufferDescriptor {
                     label: None,
                     size: (offset + capacity as u64 * 12).max(offset + 4).next_multiple_of(4),
-                    usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC | wgpu::BufferUsages::COPY_DST,
+                    usage: wgpu::BufferUsages::STORAGE
+                        | wgpu::BufferUsages::VERTEX
+                        | wgpu::BufferUsages::COPY_SRC
+                        | wgpu::BufferUsages::COPY_DST,
                     mapped_at_creation: false,
                 });
                 let sentinels = vec![sentinel; exact.size() as usize / 4];
                 queue.write_buffer(&exact, 0, bytemuck::cast_slice(&sentinels));
-                let output = tessellator.output_in(device, queue, &prepared, &exact, offset).unwrap();
-                assert_eq!(output.capacity(), capacity, "{what}");
-                let got = record_and_read(&tessellator, &context, &prepared, &output);
+                let output = GpuPoints::in_buffer(&exact, offset).unwrap();
+                assert_eq!(output.capacity(Dims::D3) as usize, capacity, "{what}");
+                prepared.update(device, queue, &batch, &options, &output).unwrap();
+                let got = record_and_read(&context, &prepared);
                 let all: Vec<f32> = bytemuck::pod_collect_to_vec(&read_bytes(&context, &exact, exact.size()));
                 let (before, points) = all.split_at(offset as usize / 4);
                 assert!(before.iter().all(|v| v.to_bits() == sentinel.to_bits()), "{what}: before the offset");
@@ -271,21 +273,22 @@ fn an_undersized_adaptive_output_writes_nothing_past_its_capacity_and_draws_whol
                 assert_eq!(first_difference(written, &expected.positions()[..capacity * 3]), None, "{what}: points");
                 let fitted = (0..=batch.len()).rev().find(|&c| expected.curve_offsets()[c] <= capacity).unwrap();
                 let status = got.status;
-                assert_eq!(status.needed_points as usize, expected.len(), "{what}: needed");
-                assert_eq!(status.drawn_curves as usize, fitted, "{what}: curves drawn");
-                assert_eq!(status.drawn_points as usize, expected.curve_offsets()[fitted], "{what}: points drawn");
+                assert_eq!(status.vertices_needed as usize, expected.len(), "{what}: needed");
+                assert_eq!(status.curves_drawn as usize, fitted, "{what}: curves drawn");
+                assert_eq!(status.vertices_drawn as usize, expected.curve_offsets()[fitted], "{what}: points drawn");
                 let indices = expected_indices(&expected, &batch, fitted);
+                assert_eq!(status.indices_drawn as usize, indices.len(), "{what}: indices drawn");
+                assert!(!status.is_complete(), "{what}");
                 assert_eq!(got.args[0] as usize, indices.len(), "{what}: index count");
-                assert_eq!(got.args[5], status.drawn_points, "{what}: vertex count");
+                assert_eq!(got.args[5], status.vertices_drawn, "{what}: vertex count");
                 assert_eq!(got.indices, indices, "{what}: indices of the whole curves");
                 // Grown to the need: everything.
-                let grown = tessellator
-                    .create_output_with_capacity(device, queue, &prepared, status.needed_points as usize)
-                    .unwrap();
-                let full = record_and_read(&tessellator, &context, &prepared, &grown);
+                let grown = GpuPoints::new(device, Dims::D3, status.vertices_needed).unwrap();
+                prepared.update(device, queue, &batch, &options, &grown).unwrap();
+                let full = record_and_read(&context, &prepared);
                 assert_eq!(first_difference(&full.positions, expected.positions()), None, "{what}: grown");
                 assert_eq!(first_difference(full.tangents.as_deref().unwrap(), expected.tangents().unwrap()), None);
-                assert_eq!(full.status.drawn_curves as usize, batch.len());
+                assert_eq!(full.status, complete_status(&expected, &batch), "{what}: grown");
             }
         }
     }
@@ -315,25 +318,34 @@ fn the_scan_is_right_across_tiles_dispatches_and_chunks() {
     for cap in [u64::MAX, 4096] {
         let tessellator = Tessellator::new(device).unwrap().with_max_chunk_bytes(cap);
         let got = embedded(&tessellator, &context, &batch, &options, expected.len());
-        assert_eq!(got.status.needed_points as usize, expected.len(), "cap {cap}");
+        assert_eq!(got.status.vertices_needed as usize, expected.len(), "cap {cap}");
         assert_eq!(first_difference(&got.positions, expected.positions()), None, "cap {cap}");
         assert_eq!(got.indices, expected_indices(&expected, &batch, batch.len()), "cap {cap}");
-        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
+        let output = GpuPoints::new(device, batch.dims(), 1).unwrap();
+        let prepared = tessellator.prepare_points(device, queue, &batch, &options, &output).unwrap();
         assert!(cap == u64::MAX || prepared.chunk_count() > 100, "cap {cap}: {} chunks", prepared.chunk_count());
     }
 }
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn an_adaptive_batch_needs_a_capacity() {
+fn a_uniform_batch_needs_room_for_all_its_points_and_an_adaptive_one_draws_what_fits() {
     let shared = gpu();
     let context = shared.context().clone();
     let (device, queue) = (context.device(), context.queue());
     let tessellator = Tessellator::new(device).unwrap();
     let batch = batch_of(2, Ends::Clamp, 5);
-    let prepared = tessellator.prepare(device, queue, &batch, &TessellateOptions::DEFAULT.with_tolerance(0.1)).unwrap();
-    assert_eq!(tessellator.create_output(device, queue, &prepared).err(), Some(Error::CapacityNeeded));
-    assert_eq!(prepared.index_buffer().map(|_| ()), None, "the output holds the indices");
+    let uniform = TessellateOptions::DEFAULT;
+    let needed = batch.uniform_point_count(uniform.samples);
+    assert_eq!(needed, cpu::tessellate(&batch, &uniform).unwrap().len());
+    let small = GpuPoints::new(device, batch.dims(), needed as u32 - 1).unwrap();
+    let refused = tessellator.prepare_points(device, queue, &batch, &uniform, &small).err();
+    let (needed_bytes, available) = ((needed * 8) as u64, ((needed - 1) * 8) as u64);
+    assert_eq!(refused, Some(Error::OutputTooSmall { needed: needed_bytes, available }));
+    let tolerance = TessellateOptions::DEFAULT.with_tolerance(0.1);
+    let prepared = tessellator.prepare_points(device, queue, &batch, &tolerance, &small).unwrap();
+    let got = record_and_read(&context, &prepared);
+    assert!(got.status.vertices_drawn < needed as u32);
 }
 
 #[test]
@@ -363,16 +375,16 @@ fn tolerance_mode_into_a_tight_buffer_at_an_offset() {
         let batch = batch_of(dims, Ends::Clamp, 40 + dims as u64);
         let options = TessellateOptions::DEFAULT.with_tolerance(0.01);
         let expected = cpu::tessellate(&batch, &options).unwrap();
-        let prepared = tessellator.prepare(device, queue, &batch, &options).unwrap();
-        assert!(prepared.chunk_count() > 3, "{dims}D: {} chunks", prepared.chunk_count());
         // Ends exactly on the points, 4 bytes in.
         let size = 4 + (expected.len() * dims * 4) as u64;
         let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC;
         let buffer =
             device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage, mapped_at_creation: false });
-        let output = tessellator.output_in(device, queue, &prepared, &buffer, 4).unwrap();
+        let output = GpuPoints::in_buffer(&buffer, 4).unwrap();
+        let prepared = tessellator.prepare_points(device, queue, &batch, &options, &output).unwrap();
+        assert!(prepared.chunk_count() > 3, "{dims}D: {} chunks", prepared.chunk_count());
         let mut encoder = device.create_command_encoder(&Default::default());
-        tessellator.record(&mut encoder, &prepared, &output).unwrap();
+        prepared.record(&mut encoder).unwrap();
         queue.submit([encoder.finish()]);
         let readback = device.create_buffer(&wgpu::BufferDescriptor {
             label: None,
@@ -431,6 +443,6 @@ fn clamped_segments_of_65536_samples_are_whole_on_the_gpu() {
         let got = embedded(&tessellator, &context, &batch, &options, expected.len());
         assert_same_points(&got.positions, got.tangents.as_deref(), &expected, &batch, &options, &format!("{ends}"));
         assert_eq!(got.indices, expected_indices(&expected, &batch, batch.len()), "{ends}: indices");
-        assert_eq!(got.status.clamped_segments as usize, expected.clamped_segments(), "{ends}: clamped");
+        assert_eq!(got.status.clamped as usize, expected.clamped_segments(), "{ends}: clamped");
     }
 }

@@ -6,7 +6,7 @@
 use std::sync::OnceLock;
 
 use crate::common::tube::{angle, check_watertight, closed_loop, dot, f64s, helix, len, rings, straight_then_s, sub};
-use cardinal_tess::gpu::{GpuTubeMesh, MeshStatus, PreparedTube, Tessellator};
+use cardinal_tess::gpu::{GpuTubeMesh, PreparedTube, Status, Tessellator};
 use cardinal_tess::tube::{self, Along, TubeCap, TubeMesh, TubeOptions};
 use cardinal_tess::{CurveBatch, Ends, Error, TessellateOptions};
 
@@ -22,7 +22,7 @@ fn gpu_mesh(
     options: &TessellateOptions,
     tube: &TubeOptions,
     capacity: Option<(u32, u32)>,
-) -> (TubeMesh, MeshStatus) {
+) -> (TubeMesh, Status) {
     let gpu = crate::common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let cpu = tube::tessellate(batch, options, tube).unwrap_or_default();
@@ -322,10 +322,10 @@ fn an_undersized_output_draws_the_whole_curves_that_fit_and_writes_nothing_past_
         ((cpu.vertex_count() as u32, (cpu.indices.len() * 5 / 12) as u32), 2),
     ] {
         let output = GpuTubeMesh::new(device, capacity.0, capacity.1).unwrap();
-        // Not recorded into yet: nothing drawn, and no curve reported degenerate.
-        let blank = output.read_status(device, queue).unwrap();
-        assert_eq!((blank.first_degenerate, blank.curves_drawn), (None, 0));
         let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &tube, &output).unwrap();
+        // Not recorded into yet: nothing drawn, and no curve reported degenerate.
+        let blank = prepared.read_status(device, queue).unwrap();
+        assert_eq!((blank.first_degenerate, blank.curves_drawn), (None, 0));
         let mut encoder = device.create_command_encoder(&Default::default());
         prepared.record(&mut encoder).unwrap();
         queue.submit([encoder.finish()]);
@@ -446,7 +446,7 @@ fn record_and_read(
     (device, queue): (&wgpu::Device, &wgpu::Queue),
     prepared: &PreparedTube,
     output: &GpuTubeMesh,
-) -> (TubeMesh, MeshStatus) {
+) -> (TubeMesh, Status) {
     let mut encoder = device.create_command_encoder(&Default::default());
     prepared.record(&mut encoder).unwrap();
     queue.submit([encoder.finish()]);
@@ -488,18 +488,18 @@ fn tolerance_mode_points_that_change_the_counts_give_the_cpus_mesh() {
             assert_same_mesh(&mesh, &cpu, scale(&moved, &tube), &format!("{caps:?}: update_points x{factor}"));
         }
         assert_eq!(prepared.buffers_created(), created, "{caps:?}: update_points makes no GPU buffer");
-        // Larger ones outgrow them: update_points refuses (and changes nothing), update_tube grows them.
+        // Larger ones outgrow them: update_points refuses (and changes nothing), update grows them.
         let big = scaled(&open, 4.0);
         let refused = prepared.update_points(queue, big.coords()).unwrap_err();
         assert!(matches!(refused, Error::OutputMismatch(_)), "{caps:?}: {refused}");
         let (mesh, _) = record_and_read((device, queue), &prepared, &output);
         let before = tube::tessellate(&scaled(&open, 0.8), &options, &tube).unwrap();
         assert_same_mesh(&mesh, &before, scale(&open, &tube), &format!("{caps:?}: unchanged by a refused move"));
-        engine.update_tube(device, queue, &mut prepared, &big, &options, &tube, &output).unwrap();
+        prepared.update(device, queue, &big, &options, &tube, &output).unwrap();
         assert!(prepared.buffers_created() > created, "{caps:?}: the buffers grew");
         let (mesh, _) = record_and_read((device, queue), &prepared, &output);
         let cpu = tube::tessellate(&big, &options, &tube).unwrap();
-        assert_same_mesh(&mesh, &cpu, scale(&big, &tube), &format!("{caps:?}: update_tube x4"));
+        assert_same_mesh(&mesh, &cpu, scale(&big, &tube), &format!("{caps:?}: update x4"));
         // Back down and up within what the buffers hold: no buffer, either way in.
         let grown = prepared.buffers_created();
         for (factor, by_points) in [(1.0f32, false), (2.5, true), (4.0, false)] {
@@ -507,7 +507,7 @@ fn tolerance_mode_points_that_change_the_counts_give_the_cpus_mesh() {
             if by_points {
                 prepared.update_points(queue, moved.coords()).unwrap();
             } else {
-                engine.update_tube(device, queue, &mut prepared, &moved, &options, &tube, &output).unwrap();
+                prepared.update(device, queue, &moved, &options, &tube, &output).unwrap();
             }
             let (mesh, _) = record_and_read((device, queue), &prepared, &output);
             let cpu = tube::tessellate(&moved, &options, &tube).unwrap();
@@ -519,7 +519,7 @@ fn tolerance_mode_points_that_change_the_counts_give_the_cpus_mesh() {
 
 #[test]
 #[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
-fn update_tube_takes_new_curves_options_and_outputs() {
+fn a_tubes_update_takes_new_curves_options_and_outputs() {
     let gpu = crate::common::gpu();
     let (device, queue) = (gpu.context().device(), gpu.context().queue());
     let engine = tessellator(device);
@@ -533,19 +533,19 @@ fn update_tube_takes_new_curves_options_and_outputs() {
     // Fewer curves, other tension and caps, then a new output: the buffers held stay.
     let other = options.with_tension(0.3);
     let round = tube.with_caps(TubeCap::Round).with_along(Along::SegmentU);
-    engine.update_tube(device, queue, &mut prepared, &small, &other, &round, &output).unwrap();
+    prepared.update(device, queue, &small, &other, &round, &output).unwrap();
     let (mesh, _) = record_and_read((device, queue), &prepared, &output);
     assert_same_mesh(&mesh, &tube::tessellate(&small, &other, &round).unwrap(), scale(&small, &round), "small");
     let cpu = tube::tessellate(&large, &options, &tube).unwrap();
     let exact = GpuTubeMesh::new(device, cpu.vertex_count() as u32, cpu.indices.len() as u32).unwrap();
-    engine.update_tube(device, queue, &mut prepared, &large, &options, &tube, &exact).unwrap();
+    prepared.update(device, queue, &large, &options, &tube, &exact).unwrap();
     let (mesh, status) = record_and_read((device, queue), &prepared, &exact);
     assert_eq!(status.curves_drawn as usize, large.len());
     assert_same_mesh(&mesh, &cpu, scale(&large, &tube), "large, into a new output");
     assert_eq!(prepared.buffers_created(), created, "no tube buffer made for layouts the buffers hold");
     // Bad input is refused and leaves the tube as it was.
     let four = CurveBatch::from_curves([[glam::Vec4::ZERO, glam::Vec4::ONE]], Ends::Reflect).unwrap();
-    let err = engine.update_tube(device, queue, &mut prepared, &four, &options, &tube, &exact).unwrap_err();
+    let err = prepared.update(device, queue, &four, &options, &tube, &exact).unwrap_err();
     assert_eq!(err, Error::TubeNeeds3d(4));
     let (mesh, _) = record_and_read((device, queue), &prepared, &exact);
     assert_same_mesh(&mesh, &cpu, scale(&large, &tube), "after a refused update");
@@ -599,5 +599,5 @@ fn an_empty_batch_draws_nothing() {
     let (mesh, status) =
         gpu_mesh(&CurveBatch::new(cardinal_tess::Dims::D3), &TessellateOptions::DEFAULT, &TubeOptions::DEFAULT, None);
     assert!(mesh.is_empty() && mesh.indices.is_empty());
-    assert_eq!(status, MeshStatus::default());
+    assert_eq!(status, Status::default());
 }

@@ -8,6 +8,7 @@
 
 use std::time::Instant;
 
+use cardinal_tess::gpu::GpuPoints;
 use cardinal_tess::internals::layout::Layout;
 use cardinal_tess::{CurveBatch, Dims, Ends, TessellateOptions, cpu};
 
@@ -140,12 +141,11 @@ fn time_mode(batch: &CurveBatch, options: &TessellateOptions, gpu: Option<&mut G
     if let Some(Gpu { context, headless, tessellator, .. }) = gpu {
         let (device, queue) = (context.device(), context.queue());
         let points = prepared.point_count();
-        let prepared = tessellator.prepare(device, queue, batch, options).map_err(err)?;
+        let output = GpuPoints::new(device, batch.dims(), points as u32).map_err(err)?;
         // Adaptive batches count, scan and index on the GPU in the same pass (no readback).
-        let output = tessellator.create_output_with_capacity(device, queue, &prepared, points).map_err(err)?;
+        let prepared = tessellator.prepare_points(device, queue, batch, options, &output).map_err(err)?;
         let timer = KernelTimer::new(device);
-        let record =
-            |pass: &mut wgpu::ComputePass<'_>| tessellator.record_in_pass(pass, &prepared, &output).map_err(err);
+        let record = |pass: &mut wgpu::ComputePass<'_>| prepared.record_in_pass(pass).map_err(err);
         gpu_kernel_s = Some(median(|| timer.measure(context, record))?);
         gpu_end_to_end_s = Some(median(|| {
             let start = Instant::now();

@@ -64,7 +64,7 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
             let timer = KernelTimer::new(device);
             gpu_kernel_s = Some(median(|| timer.measure(context, |pass| prepared.record_in_pass(pass).map_err(err)))?);
             // The mesh it made is the CPU's size (a cheap check that the timed work is the real one).
-            let status = output.read_status(device, queue).map_err(err)?;
+            let status = prepared.read_status(device, queue).map_err(err)?;
             if status.vertices_needed as usize != vertices {
                 return Err(format!("the GPU stroke made {} vertices, the CPU {vertices}", status.vertices_needed));
             }

@@ -70,7 +70,7 @@ pub(super) fn run(max_points: usize, mut gpu: Option<&mut Gpu>) -> Result<Vec<Me
             let timer = KernelTimer::new(device);
             gpu_kernel_s = Some(median(|| timer.measure(context, |pass| prepared.record_in_pass(pass).map_err(err)))?);
             // The mesh it made is the CPU's size, all drawn (the timed work is the real one).
-            let status = output.read_status(device, queue).map_err(err)?;
+            let status = prepared.read_status(device, queue).map_err(err)?;
             if status.vertices_drawn as usize != vertices || status.indices_drawn as usize != indices {
                 return Err(format!("the GPU tube drew {} vertices, the CPU made {vertices}", status.vertices_drawn));
             }

@@ -3,8 +3,10 @@
 //! share.
 
 use crate::error::{Error, Result};
+use crate::gpu::device::draw::DrawParts;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::read_prefix;
+use crate::gpu::device::status::Status;
 
 /// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
 pub const DRAW_BYTES: u64 = 64;
@@ -12,66 +14,9 @@ pub const DRAW_BYTES: u64 = 64;
 /// in the order `read_status` reads them.
 pub const STATUS_OFFSET: u64 = 32;
 
-/// What a stroke's or a tube's record made, read back by `GpuStrokeMesh::read` or
-/// `GpuTubeMesh::read` (the same status for both meshes).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct MeshStatus {
-    /// Vertices the whole batch needs (u32 saturating; a tube's degenerate curves included).
-    /// For a stroke, `u32::MAX` also says a segment's walk was cut short: lavapipe ends an
-    /// invocation after 65535 loop iterations in all (a segment of some 30 000 vertices); its
-    /// curve and the ones after it are then not drawn.
-    pub vertices_needed: u32,
-    /// Indices the whole batch needs.
-    pub indices_needed: u32,
-    /// Vertices of the whole curves that fit, the ones drawn.
-    pub vertices_drawn: u32,
-    /// Indices drawn (the indirect draw's index count).
-    pub indices_drawn: u32,
-    /// Curves drawn: the first this many, whole. They stop at the capacities and (tubes) before
-    /// the first degenerate curve.
-    pub curves_drawn: u32,
-    /// Tubes: the first curve with no direction (all its points equal), which the CPU refuses
-    /// with [`Error::DegenerateTubeCurve`]; it and the curves after it are not drawn. Strokes
-    /// have none (the CPU strokes such a curve as a dot or nothing, and so does the GPU).
-    pub first_degenerate: Option<u32>,
-    /// Tubes: how many curves are degenerate.
-    pub degenerate_curves: u32,
-}
-
-impl MeshStatus {
-    /// The status from the draw buffer's eight status words.
-    fn from_words(s: [u32; 8]) -> Self {
-        MeshStatus {
-            vertices_needed: s[0],
-            indices_needed: s[1],
-            vertices_drawn: s[2],
-            indices_drawn: s[3],
-            curves_drawn: s[4],
-            // A count of none: also the zeroed words of an output not yet recorded into.
-            first_degenerate: (s[5] != u32::MAX && s[6] > 0).then_some(s[5]),
-            degenerate_curves: s[6],
-        }
-    }
-
-    /// [`Error::DegenerateTubeCurve`] for the first degenerate curve, as the CPU reports it.
-    pub fn check(&self) -> Result<()> {
-        match self.first_degenerate {
-            Some(curve) => Err(Error::DegenerateTubeCurve { curve: curve as usize }),
-            None => Ok(()),
-        }
-    }
-
-    /// Whether the whole batch was drawn: no degenerate curve, and every vertex and index fit
-    /// the output's capacities (else make an output of `vertices_needed` and `indices_needed`).
-    pub fn is_complete(&self) -> bool {
-        self.first_degenerate.is_none()
-            && self.vertices_drawn == self.vertices_needed
-            && self.indices_drawn == self.indices_needed
-    }
-}
-
-/// Vertex, index and draw buffers; nothing is written past the capacities.
-#[derive(Debug)]
+/// Vertex, index and draw buffers; nothing is written past the capacities. Clones share the
+/// buffers (a prepared product keeps one of its output's).
+#[derive(Clone, Debug)]
 pub(crate) struct MeshBuffers {
     pub(crate) vertices: wgpu::Buffer,
     pub(crate) indices: wgpu::Buffer,
@@ -120,18 +65,22 @@ impl MeshBuffers {
         })
     }
 
-    /// Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect.
-    pub(crate) fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
-        pass.set_vertex_buffer(slot, self.vertices.slice(..));
-        pass.set_index_buffer(self.indices.slice(..), wgpu::IndexFormat::Uint32);
-        pass.draw_indexed_indirect(&self.draw, 0);
+    /// What a draw of the mesh binds and draws.
+    pub(crate) fn draw_parts(&self) -> DrawParts<'_> {
+        DrawParts {
+            vertices: self.vertices.slice(..),
+            indices: self.indices.slice(..),
+            index_format: wgpu::IndexFormat::Uint32,
+            indirect: &self.draw,
+            indirect_offset: 0,
+        }
     }
 
     /// The status (blocking).
-    pub(crate) fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<MeshStatus> {
+    pub(crate) fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Status> {
         let words: Vec<u32> = read_prefix(device, queue, &self.draw, DRAW_BYTES)?;
         let status = &words[(STATUS_OFFSET / 4) as usize..];
-        Ok(MeshStatus::from_words(std::array::from_fn(|i| status[i])))
+        Ok(Status::from_mesh_words(std::array::from_fn(|i| status[i])))
     }
 
     /// The first `vertices` vertices (of `T`) and `indices` indices (blocking).
@@ -148,11 +97,10 @@ impl MeshBuffers {
     }
 }
 
-/// The public accessors and draw of a mesh output that keeps its [`MeshBuffers`] in `buffers`
-/// (`GpuStrokeMesh`, `GpuTubeMesh`): `vertex` names its vertex type, `layout` the function of
-/// its vertex buffer layout, `indices` says what its index buffer holds (all for the docs).
+/// The public accessors of a mesh output that keeps its [`MeshBuffers`] in `buffers`
+/// (`GpuStrokeMesh`, `GpuTubeMesh`): `vertex` names its vertex type, `indices` says what its index buffer holds (all for the docs).
 macro_rules! mesh_output_methods {
-    (vertex: $vertex:literal, layout: $layout:literal, indices: $indices:literal) => {
+    (vertex: $vertex:literal, indices: $indices:literal) => {
         /// The vertices it holds at most.
         pub fn vertex_capacity(&self) -> u32 {
             self.buffers.vertex_capacity
@@ -172,14 +120,6 @@ macro_rules! mesh_output_methods {
         /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
         pub fn indirect_buffer(&self) -> &wgpu::Buffer {
             &self.buffers.draw
-        }
-
-        #[doc = concat!(
-                    "Binds the vertex buffer at `slot` and the index buffer, then draws indexed-indirect: the\n",
-                    "caller's pipeline, with [`", $layout, "`] at `slot`, is set."
-                )]
-        pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) {
-            self.buffers.draw(pass, slot);
         }
     };
 }

@@ -12,7 +12,7 @@ use crate::gpu_types::WORKGROUP_SIZE;
 const MIN_STORAGE_BINDING: u64 = 2 << 20;
 
 /// The downlevel capabilities the tessellator needs: compute shaders, and indirect execution
-/// for [`draw_line_strips`](crate::gpu::draw_line_strips) and its indirect arguments.
+/// for every product's `draw` and its indirect arguments.
 pub const REQUIRED_DOWNLEVEL_FLAGS: wgpu::DownlevelFlags =
     wgpu::DownlevelFlags::COMPUTE_SHADERS.union(wgpu::DownlevelFlags::INDIRECT_EXECUTION);
 

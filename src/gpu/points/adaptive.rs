@@ -298,7 +298,6 @@ fn check_binding(what: &'static str, bytes: u64, max: u64) -> Result<()> {
 /// draw arguments, and the status.
 #[derive(Debug)]
 pub(crate) struct AdaptiveOutput {
-    pub capacity: u32,
     pub indices: wgpu::Buffer,
     pub draw_args: wgpu::Buffer,
     pub status: wgpu::Buffer,
@@ -444,7 +443,6 @@ pub(crate) fn output(
         (Some(_), None) => return Err(Error::OutputMismatch("spacing pipelines missing")),
     };
     Ok(AdaptiveOutput {
-        capacity: dest.capacity,
         indices,
         draw_args,
         status,

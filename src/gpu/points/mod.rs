@@ -10,4 +10,5 @@ pub(crate) mod output;
 pub(crate) mod pipeline;
 pub(crate) mod prepared;
 pub(crate) mod preview;
+pub(crate) mod product;
 pub(crate) mod spacing;

@@ -8,17 +8,16 @@ use crate::gpu::points::adaptive::AdaptiveOutput;
 use crate::gpu::points::pipeline::Stores;
 use crate::gpu::points::prepared::PreparedBatch;
 
-/// Where the tessellated points go: the crate's own buffer or a range of the caller's.
+/// A prepared batch bound into a buffer (the points product's, or the headless tessellator's
+/// readback windows): per chunk its output binding.
 #[derive(Debug)]
-pub struct GpuOutput {
+pub(crate) struct GpuOutput {
     pub(crate) owner: u64,
     pub(crate) prepared: u64,
     pub(crate) generation: u64,
     pub(crate) buffer: wgpu::Buffer,
     pub(crate) offset: u64,
     pub(crate) size: u64,
-    /// Bytes per point.
-    pub(crate) point_bytes: usize,
     /// dF/du beside the points (same layout, from offset 0), when the batch asks for tangents.
     pub(crate) tangents: Option<wgpu::Buffer>,
     /// The prepared chunks this output holds: all of them, except for the headless
@@ -33,51 +32,29 @@ pub struct GpuOutput {
 }
 
 impl GpuOutput {
-    /// The buffer the points are written to.
-    pub fn buffer(&self) -> &wgpu::Buffer {
-        &self.buffer
-    }
-    /// Byte offset of the first point in the buffer.
-    pub fn offset(&self) -> u64 {
-        self.offset
-    }
-    /// Bytes the points take from the offset.
-    pub fn size(&self) -> u64 {
-        self.size
-    }
     /// The tangents buffer (the crate's own, offset 0, `dims` f32 per point), when the batch was
     /// prepared with tangents.
-    pub fn tangent_buffer(&self) -> Option<&wgpu::Buffer> {
+    pub(crate) fn tangent_buffer(&self) -> Option<&wgpu::Buffer> {
         self.tangents.as_ref()
     }
-    /// Output points the output holds: the batch's point count, or for an adaptive batch the
-    /// capacity it was made with (a record writes no point past it).
-    pub fn capacity(&self) -> usize {
-        match &self.adaptive {
-            Some(a) => a.capacity as usize,
-            None => self.size as usize / self.point_bytes.max(1),
-        }
-    }
-    /// An adaptive output's status (16 bytes: [`AdaptiveStatus`](crate::gpu::AdaptiveStatus)),
-    /// written by each record: points needed, points and curves drawn, segments clamped. Copy or
-    /// map it when convenient, or read it with [`Tessellator::read_status`](crate::gpu::Tessellator::read_status).
-    /// `None` for uniform-mode batches, whose counts are known when prepared.
-    pub fn status_buffer(&self) -> Option<&wgpu::Buffer> {
+    /// An adaptive output's status (16 bytes: `AdaptiveStatus`), written by each record: points
+    /// needed, points and curves drawn, segments clamped. `None` for uniform-mode batches, whose
+    /// counts are known when prepared.
+    pub(crate) fn status_buffer(&self) -> Option<&wgpu::Buffer> {
         self.adaptive.as_ref().map(|a| &a.status)
     }
     /// An adaptive output's line-strip indices (written on the GPU by each record); uniform
-    /// batches keep theirs in [`PreparedBatch::index_buffer`].
-    pub fn index_buffer(&self) -> Option<&wgpu::Buffer> {
+    /// batches keep theirs in the prepared batch.
+    pub(crate) fn index_buffer(&self) -> Option<&wgpu::Buffer> {
         self.adaptive.as_ref().map(|a| &a.indices)
     }
-    /// An adaptive output's indirect draw arguments (laid out as [`PreparedBatch::indirect_buffer`]'s),
-    /// covering the whole curves that fit its capacity.
-    pub fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
+    /// An adaptive output's indirect draw arguments (laid out as the prepared batch's), covering
+    /// the whole curves that fit its capacity.
+    pub(crate) fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
         self.adaptive.as_ref().map(|a| &a.draw_args)
     }
-    /// The points as a vertex buffer slice (see [`vertex_buffer_layout`](crate::gpu::vertex_buffer_layout));
-    /// needs VERTEX usage.
-    pub fn vertex_slice(&self) -> Result<wgpu::BufferSlice<'_>> {
+    /// The points as a vertex buffer slice; needs VERTEX usage.
+    pub(crate) fn vertex_slice(&self) -> Result<wgpu::BufferSlice<'_>> {
         if !self.buffer.usage().contains(wgpu::BufferUsages::VERTEX) {
             return Err(Error::OutputUsage("VERTEX"));
         }
@@ -110,7 +87,7 @@ pub(crate) struct ChunkBinding {
 
 impl ChunkBinding {
     /// The binding's size in whole 16-byte vectors, if a buffer of `buffer_size` bytes holds it.
-    pub fn vector_size(&self, buffer_size: u64) -> Option<u64> {
+    pub(crate) fn vector_size(&self, buffer_size: u64) -> Option<u64> {
         let size = (self.end - self.bind).next_multiple_of(16);
         (self.bind + size <= buffer_size).then_some(size)
     }

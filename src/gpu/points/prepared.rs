@@ -124,11 +124,10 @@ pub(crate) struct BatchBuffers {
     pub tables: GrowBuffer,
 }
 
-/// A batch prepared by a [`Tessellator`](crate::gpu::Tessellator): record it as often as you like;
-/// update it with [`Tessellator::update`](crate::gpu::Tessellator::update), which reuses its
-/// buffers (they grow by doubling and never shrink).
+/// A batch uploaded by the engine (for a [`PreparedPoints`](crate::gpu::PreparedPoints) or the
+/// headless tessellator): updates reuse its buffers (they grow by doubling and never shrink).
 #[derive(Debug)]
-pub struct PreparedBatch {
+pub(crate) struct PreparedBatch {
     pub(crate) owner: u64,
     pub(crate) id: u64,
     /// Bumped whenever the chunk layout changes, which invalidates outputs made before.
@@ -175,34 +174,34 @@ impl PreparedBatch {
     }
 
     /// Components per point (2 while a failed update leaves the batch unprepared).
-    pub fn dims(&self) -> Dims {
+    pub(crate) fn dims(&self) -> Dims {
         self.ready().map_or(Dims::D2, |r| r.topology.curves.dims)
     }
     /// The options it was prepared with.
-    pub fn options(&self) -> TessellateOptions {
+    pub(crate) fn options(&self) -> TessellateOptions {
         self.options
     }
     /// Whether the batch was prepared in tolerance or spacing mode, with its counts made on the
-    /// GPU by each record: its outputs have a capacity ([`Tessellator::create_output_with_capacity`](crate::gpu::Tessellator::create_output_with_capacity)),
-    /// and hold their own line-strip indices, indirect arguments and status.
-    pub fn is_adaptive(&self) -> bool {
+    /// GPU by each record: its outputs have a capacity, and hold their own line-strip indices,
+    /// indirect arguments and status.
+    pub(crate) fn is_adaptive(&self) -> bool {
         self.ready().is_some_and(|r| r.adaptive.is_some())
     }
     /// Output points a record writes (0 while unprepared, and for an adaptive batch, whose count
-    /// the GPU finds: see [`GpuOutput::status_buffer`](crate::gpu::GpuOutput::status_buffer)).
-    pub fn point_count(&self) -> usize {
+    /// the GPU finds).
+    pub(crate) fn point_count(&self) -> usize {
         self.ready().map_or(0, |r| r.point_count)
     }
     /// Bytes of output a record writes.
-    pub fn output_bytes(&self) -> u64 {
+    pub(crate) fn output_bytes(&self) -> u64 {
         (self.point_count() * self.dims().count() * 4) as u64
     }
     /// Chunks a record dispatches (more than one beyond a storage binding's size).
-    pub fn chunk_count(&self) -> usize {
+    pub(crate) fn chunk_count(&self) -> usize {
         self.ready().map_or(0, |r| r.adaptive.as_ref().map_or(r.chunks.len(), |a| a.chunks.len()))
     }
     /// GPU buffers created for this batch so far (unchanged by updates that fit its buffers).
-    pub fn buffers_created(&self) -> u64 {
+    pub(crate) fn buffers_created(&self) -> u64 {
         self.buffers_created
     }
 
@@ -210,20 +209,19 @@ impl PreparedBatch {
     /// [`PRIMITIVE_RESTART`] between curves, closed curves closed by repeating their first point).
     /// `None` while the batch is unprepared: its last update failed (a topology change that could
     /// not be uploaded), so nothing may be drawn from it until an update succeeds.
-    pub fn index_buffer(&self) -> Option<&wgpu::Buffer> {
+    pub(crate) fn index_buffer(&self) -> Option<&wgpu::Buffer> {
         self.drawable().and(self.buffers.indices.buffer())
     }
     /// Indices in the index buffer.
-    pub fn index_count(&self) -> u32 {
+    pub(crate) fn index_count(&self) -> u32 {
         self.ready().and_then(|r| r.draw.as_ref()).map_or(0, |d| d.index_count)
     }
     /// Indirect draw arguments, written on the GPU by each record: a
-    /// `wgpu::util::DrawIndexedIndirectArgs` at [`DRAW_INDEXED_ARGS_OFFSET`](crate::gpu::DRAW_INDEXED_ARGS_OFFSET)
-    /// and a `wgpu::util::DrawIndirectArgs` at [`DRAW_ARGS_OFFSET`](crate::gpu::DRAW_ARGS_OFFSET).
-    /// `None` exactly when [`PreparedBatch::index_buffer`] is. The arguments depend on the batch
-    /// alone (its index and point counts), not on the output: a batch recorded into several
-    /// outputs draws each of them with the same arguments.
-    pub fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
+    /// `wgpu::util::DrawIndexedIndirectArgs` at `DRAW_INDEXED_ARGS_OFFSET` and a
+    /// `wgpu::util::DrawIndirectArgs` at `DRAW_ARGS_OFFSET`. `None` exactly when
+    /// [`PreparedBatch::index_buffer`] is. They depend on the batch alone (its index and point
+    /// counts), not on the output.
+    pub(crate) fn indirect_buffer(&self) -> Option<&wgpu::Buffer> {
         self.drawable().and(self.buffers.draw_args.buffer())
     }
 

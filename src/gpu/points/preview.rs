@@ -5,8 +5,8 @@ use crate::error::{Error, Result};
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::read_mapped;
 use crate::gpu::points::pipeline::{pipeline_layout, view_uniform, wgsl_module};
-use crate::gpu::points::prepared::PreparedBatch;
-use crate::gpu::tessellator::{GpuOutput, Tessellator, draw_line_strips, vertex_buffer_layout_xy};
+use crate::gpu::points::product::PreparedPoints;
+use crate::gpu::vertex_layout;
 pub use crate::shaders::PREVIEW_SOURCE;
 use crate::spline::Dims;
 
@@ -40,7 +40,7 @@ impl LineRenderer {
                     module: &module,
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
-                    buffers: &[Some(vertex_buffer_layout_xy(dims))],
+                    buffers: &[Some(vertex_layout::points_xy(dims))],
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::LineStrip,
@@ -68,11 +68,11 @@ impl LineRenderer {
         queue.write_buffer(&self.view, 0, bytemuck::bytes_of(&view));
     }
 
-    /// Draws every curve of `output` in one indirect draw.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedBatch, output: &GpuOutput) -> Result<()> {
+    /// Draws every curve of `prepared` in one indirect draw.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, prepared: &PreparedPoints) -> Result<()> {
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
-        draw_line_strips(pass, prepared, output)
+        prepared.draw(pass, 0)
     }
 }
 
@@ -115,15 +115,13 @@ impl Image {
     }
 }
 
-/// Renders one frame headlessly: records the tessellation of `prepared` into `output`, draws it
-/// with `renderer` over a white background in one encoder, submits once and reads the pixels.
+/// Renders one frame headlessly: records `prepared`, draws it with `renderer` over a white
+/// background in one encoder, submits once and reads the pixels.
 pub fn render_frame(
     device: &wgpu::Device,
     queue: &wgpu::Queue,
-    tessellator: &Tessellator,
     renderer: &LineRenderer,
-    prepared: &PreparedBatch,
-    output: &GpuOutput,
+    prepared: &PreparedPoints,
     size: [u32; 2],
 ) -> Result<Image> {
     let [width, height] = size;
@@ -155,10 +153,10 @@ pub fn render_frame(
         let view = target.create_view(&Default::default());
         let mut encoder = device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("cardinal-tess preview encoder") });
-        tessellator.record(&mut encoder, prepared, output)?;
+        prepared.record(&mut encoder)?;
         {
             let mut pass = begin_clear_pass(&mut encoder, &view);
-            renderer.draw(&mut pass, prepared, output)?;
+            renderer.draw(&mut pass, prepared)?;
         }
         encoder.copy_texture_to_buffer(
             target.as_image_copy(),

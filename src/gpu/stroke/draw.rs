@@ -8,26 +8,12 @@ use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::readback::map_and_wait;
 use crate::gpu::points::pipeline::{pipeline_layout, view_uniform, wgsl_module};
 use crate::gpu::points::preview::Image;
+use crate::gpu::vertex_layout;
 pub use crate::shaders::STROKE_DRAW_SOURCE;
-use crate::stroke::{StrokeMesh, StrokeVertex};
+use crate::stroke::StrokeMesh;
 
 /// The sample count the canvas renders with.
 pub const STROKE_SAMPLES: u32 = 4;
-
-const STROKE_ATTRIBUTES: [wgpu::VertexAttribute; 5] = wgpu::vertex_attr_array![
-    0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Uint32, 4 => Uint32
-];
-
-/// The vertex buffer layout of a [`StrokeVertex`] buffer: location 0 the position (`vec2<f32>`),
-/// 1 the signed distance across (`f32`), 2 u (`f32`), 3 the segment (`u32`), 4 the curve (`u32`);
-/// a shader takes the locations it uses. Draw as a triangle list with `u32` indices.
-pub fn stroke_vertex_buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-    wgpu::VertexBufferLayout {
-        array_stride: size_of::<StrokeVertex>() as u64,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &STROKE_ATTRIBUTES,
-    }
-}
 
 /// The view uniform. Keep in sync with `View` in shaders/stroke/draw.wgsl.
 #[repr(C)]
@@ -81,7 +67,7 @@ impl StrokeRenderer {
                     module: &module,
                     entry_point: Some("vs_main"),
                     compilation_options: Default::default(),
-                    buffers: &[Some(stroke_vertex_buffer_layout())],
+                    buffers: &[Some(vertex_layout::stroke())],
                 },
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,

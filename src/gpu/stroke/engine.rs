@@ -1,4 +1,4 @@
-//! The engine's strokes, from the control points: [`Tessellator::prepare_stroke`] uploads a 2D
+//! The engine's strokes, from the control points: [`PreparedStroke::update`] uploads a 2D
 //! batch's window points (src/layout.rs `windows`, as the engine uploads a batch's) and each
 //! segment's topology (curve, first, last, flags); every record then makes the segments' Béziers
 //! on the GPU (shaders/stroke/controls.wgsl, one segment per invocation, no loop) before stroking
@@ -9,9 +9,10 @@
 use crate::error::{Error, Result};
 use crate::gpu::device::curves::Curves;
 use crate::gpu::device::errors::{Probe, scoped};
-use crate::gpu::stroke::mesh::{GpuStroker, NEVER_PREPARED, PreparedStroke, segment_topology};
+#[cfg(doc)]
+use crate::gpu::stroke::mesh::GpuStroker;
+use crate::gpu::stroke::mesh::{NEVER_PREPARED, PreparedStroke, segment_topology};
 use crate::gpu::stroke::output::GpuStrokeMesh;
-use crate::gpu::tessellator::Tessellator;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
 use crate::stroke::StrokeOptions;
 
@@ -29,105 +30,36 @@ impl ControlTopology {
     }
 }
 
-impl Tessellator {
-    /// Prepares the stroke of a 2D `batch` (shaped by `options`' tension, alpha and end modes;
-    /// its sampling fields are not used: the stroke samples for its own tolerance) into `output`.
-    /// The Béziers are made on the GPU from the control points at each record, in f32 (B0 and B3
-    /// are the control points bit for bit), then stroked as [`GpuStroker::prepare`]'s are: the
-    /// mesh is [`crate::stroke::tessellate`]'s. The stroke pipelines are compiled with the first
-    /// stroke prepared.
-    ///
-    /// Per frame: [`PreparedStroke::update_points`] moves the points (no GPU object made);
-    /// [`Tessellator::update_stroke`] takes a new batch, options, stroke or output.
-    ///
-    /// The output holds at most its capacity: the draw covers the whole curves that fit, and
-    /// [`GpuStrokeMesh::read_status`] tells what the batch needs (`vertices_needed`,
-    /// `indices_needed`), so a caller can grow it once and rebind with `update_stroke`.
-    ///
-    /// ```no_run
-    /// use cardinal_tess::gpu::{GpuStrokeMesh, Tessellator, stroke_vertex_buffer_layout};
-    /// use cardinal_tess::stroke::{LineCap, LineJoin, StrokeOptions};
-    /// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
-    ///
-    /// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, pipeline: &wgpu::RenderPipeline,
-    /// #        target: &wgpu::TextureView) -> cardinal_tess::Result<()> {
-    /// let curves = [[[0.0f32, 0.0], [0.5, 0.8], [1.0, 0.0], [1.5, 0.6]]];
-    /// let batch = CurveBatch::from_curves(curves, Ends::Clamp)?;
-    /// let options = TessellateOptions::DEFAULT;
-    /// let stroke = StrokeOptions::DEFAULT.with_width(0.05).with_join(LineJoin::Round).with_caps(LineCap::Round);
-    ///
-    /// // Once: the engine, an output of some capacity, the prepared stroke. `pipeline` is the
-    /// // caller's, a triangle list with stroke_vertex_buffer_layout() at slot 0.
-    /// let tessellator = Tessellator::new(device)?;
-    /// let output = GpuStrokeMesh::new(device, 1 << 16, 1 << 18)?;
-    /// let mut prepared = tessellator.prepare_stroke(device, queue, &batch, &options, &stroke, &output)?;
-    /// # let _ = stroke_vertex_buffer_layout();
-    ///
-    /// // Each frame: move the points (one queue write), record, draw, submit.
-    /// let mut coords = batch.coords().to_vec();
-    /// for frame in 0..60 {
-    ///     coords[3] = (frame as f32 * 0.1).sin() * 0.8;
-    ///     prepared.update_points(queue, &coords)?;
-    ///     let mut encoder = device.create_command_encoder(&Default::default());
-    ///     prepared.record(&mut encoder)?;
-    ///     {
-    ///         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-    ///             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-    ///                 view: target,
-    ///                 depth_slice: None,
-    ///                 resolve_target: None,
-    ///                 ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color::WHITE), store: wgpu::StoreOp::Store },
-    ///             })],
-    ///             ..Default::default()
-    ///         });
-    ///         pass.set_pipeline(pipeline);
-    ///         output.draw(&mut pass, 0); // one indexed-indirect draw, its args written on the GPU
-    ///     }
-    ///     queue.submit([encoder.finish()]);
-    /// }
-    /// # Ok(()) }
-    /// ```
-    pub fn prepare_stroke(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        batch: &CurveBatch,
-        options: &TessellateOptions,
-        stroke: &StrokeOptions,
-        output: &GpuStrokeMesh,
-    ) -> Result<PreparedStroke> {
-        let mut prepared = self.stroker(device)?.empty();
-        self.update_stroke(device, queue, &mut prepared, batch, options, stroke, output)?;
-        Ok(prepared)
-    }
-
-    /// Uploads `batch` into `prepared`, as [`Tessellator::update`] does a batch. With the same
+impl PreparedStroke {
+    /// Uploads `batch` (shaped by `options`' tension, alpha and end modes; its sampling fields
+    /// are not used: the stroke samples for its own tolerance) with `stroke` into `output`, as
+    /// [`PreparedPoints::update`](crate::gpu::PreparedPoints::update) does points. With the same
     /// curves (as many, each as long, the same ends) only the points and parameters are written:
     /// a new tension, alpha or stroke makes no GPU object, and a new `output` only two bind
     /// groups. New curves rebuild the stroke, growing its buffers only when they are too small.
     /// Bad input (3D or 4D points, bad options) is refused before anything changes; a rebuild
     /// that fails on the GPU leaves the stroke unprepared (records refuse it) until an update
-    /// succeeds.
-    #[allow(clippy::too_many_arguments)]
-    pub fn update_stroke(
-        &self,
+    /// succeeds. A stroke of the caller's Béziers ([`GpuStroker::prepare`]) has no curves to
+    /// update ([`Error::StrokeFromBeziers`]).
+    pub fn update(
+        &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        prepared: &mut PreparedStroke,
         batch: &CurveBatch,
         options: &TessellateOptions,
         stroke: &StrokeOptions,
         output: &GpuStrokeMesh,
     ) -> Result<()> {
+        let Some(engine) = self.engine.clone() else { return Err(Error::StrokeFromBeziers) };
         if batch.dims() != Dims::D2 {
             return Err(Error::StrokeNeeds2d(batch.dims().count()));
         }
         options.validate()?;
         stroke.validate()?;
-        let stroker = self.stroker(device)?;
-        let same = prepared.is_ready() && prepared.controls.as_ref().is_some_and(|t| t.curves.matches(batch));
+        let stroker = engine.stroker(device)?;
+        let same = self.is_ready() && self.controls.as_ref().is_some_and(|t| t.curves.matches(batch));
         if same {
-            stroker.bind_output(device, prepared, output)?;
+            stroker.bind_output(device, self, output)?;
         } else {
             let mut segment_offsets = Vec::with_capacity(batch.len() + 1);
             segment_offsets.push(0);
@@ -139,28 +71,17 @@ impl Tessellator {
             // The controls pass writes the points.
             let segments = segment_topology(&segment_offsets, closed, |_| [0.0; 8]);
             let topology = ControlTopology::of(batch);
-            prepared.controls = None;
-            stroker.rebuild(device, queue, prepared, &segments, Some(topology.curves.window_points()), output)?;
-            prepared.controls = Some(topology);
+            self.controls = None;
+            stroker.rebuild(device, queue, self, &segments, Some(topology.curves.window_points()), output)?;
+            self.controls = Some(topology);
         }
         scoped(device, Probe::OnError, || {
-            prepared.write_params(queue, stroke, Some(options))?;
-            prepared.write_points(queue, batch.coords());
+            self.write_params(queue, stroke, Some(options))?;
+            self.write_points(queue, batch.coords());
             Ok(())
         })
     }
 
-    /// The stroke pipelines, compiled on first use.
-    fn stroker(&self, device: &wgpu::Device) -> Result<&GpuStroker> {
-        if self.stroke.get().is_none() {
-            let stroker = GpuStroker::new(device)?;
-            let _ = self.stroke.set(stroker);
-        }
-        Ok(self.stroke.get().expect("set above"))
-    }
-}
-
-impl PreparedStroke {
     /// Moves the points of an engine stroke in place, the per-frame path: `coords` are the
     /// batch's coordinates in its order (curve after curve, x and y per point, as many as it
     /// holds), checked as a batch's are (finite, within [`MAX_COORDINATE`](crate::MAX_COORDINATE))

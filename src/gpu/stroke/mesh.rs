@@ -5,7 +5,7 @@
 //! Where the Béziers come from:
 //! - the engine, [`Tessellator::prepare_stroke`](crate::gpu::Tessellator::prepare_stroke): from
 //!   the control points, on the GPU at each record (shaders/stroke/controls.wgsl, one segment per
-//!   invocation, in f32; see `gpu::stroke_engine`), so moving points only writes them;
+//!   invocation, in f32; see `gpu::stroke::engine`), so moving points only writes them;
 //! - [`GpuStroker::prepare`]: the caller's own Béziers (such as [`crate::bezier::to_bezier`]'s,
 //!   or ones mapped to pixels), uploaded once.
 //!
@@ -34,10 +34,12 @@
 use crate::bezier::Beziers;
 use crate::error::{Error, Result};
 use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::draw::DrawParts;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::grow_buffer::GrowBuffer;
-use crate::gpu::device::mesh_buffers::DRAW_BYTES;
+use crate::gpu::device::mesh_buffers::{DRAW_BYTES, MeshBuffers};
 use crate::gpu::device::readback::read_prefix;
+use crate::gpu::device::status::Status;
 use crate::gpu::points::adaptive_pipelines::SCAN_SOURCE;
 use crate::gpu::points::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
@@ -45,6 +47,7 @@ use crate::gpu::points::pipeline::{
 use crate::gpu::stroke::engine::ControlTopology;
 use crate::gpu::stroke::output::GpuStrokeMesh;
 use crate::gpu::stroke::types::{ControlParams, SEGMENT_CLOSED, StrokeParams, StrokeSegment};
+use crate::gpu::tessellator::Tessellator;
 use crate::gpu_types::{MAX_SCAN_TILES, SCAN_TILE, ScanParams};
 pub use crate::shaders::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
 use crate::spline::{Dims, TessellateOptions};
@@ -82,6 +85,8 @@ pub struct GpuStroker {
 #[derive(Debug)]
 pub struct PreparedStroke {
     pipelines: [wgpu::ComputePipeline; 7],
+    /// The engine that made it from control points (`None`: Béziers of the caller's).
+    pub(super) engine: Option<Tessellator>,
     pub(super) buffers: StrokeBuffers,
     buffers_created: u64,
     /// `None` until a rebuild completes (records refuse it).
@@ -113,9 +118,8 @@ struct Bound {
     segments: u32,
     /// Where the index counts start in the offsets, in u32s.
     index_table: u64,
-    /// The output bound, told by its vertex buffer, and its capacities.
-    output: wgpu::Buffer,
-    capacity: [u32; 2],
+    /// The output bound (its buffers shared).
+    output: MeshBuffers,
 }
 
 impl GpuStroker {
@@ -194,17 +198,18 @@ impl GpuStroker {
                 std::array::from_fn(|i| b[i / 2][i % 2])
             },
         );
-        let mut prepared = self.empty();
+        let mut prepared = self.empty(None);
         self.rebuild(device, queue, &mut prepared, &segments, None, output)?;
         prepared.write_params(queue, stroke, None)?;
         Ok(prepared)
     }
 
     /// A stroke with no topology yet.
-    pub(super) fn empty(&self) -> PreparedStroke {
+    pub(crate) fn empty(&self, engine: Option<Tessellator>) -> PreparedStroke {
         use wgpu::BufferUsages as U;
         PreparedStroke {
             pipelines: self.pipelines.clone(),
+            engine,
             buffers: StrokeBuffers {
                 uniforms: GrowBuffer::new("cardinal-tess stroke params", U::UNIFORM | U::COPY_DST),
                 segments: GrowBuffer::new("cardinal-tess stroke segments", U::STORAGE | U::COPY_DST | U::COPY_SRC),
@@ -300,8 +305,7 @@ impl GpuStroker {
                 tiles: tiles as u32,
                 segments: n as u32,
                 index_table,
-                output: output.buffers.vertices.clone(),
-                capacity: [output.vertex_capacity(), output.index_capacity()],
+                output: output.buffers.clone(),
             })
         })?;
         prepared.bound = Some(bound);
@@ -317,7 +321,7 @@ impl GpuStroker {
         output: &GpuStrokeMesh,
     ) -> Result<()> {
         let Some(bound) = prepared.bound.as_mut() else { return Err(NEVER_PREPARED) };
-        if bound.output == output.buffers.vertices {
+        if bound.output.vertices == output.buffers.vertices {
             return Ok(());
         }
         let (n, index_table, buffers) = (u64::from(bound.segments), bound.index_table, &prepared.buffers);
@@ -326,8 +330,7 @@ impl GpuStroker {
         prepared.pipelines = self.pipelines.clone();
         bound.main = main;
         bound.finish = finish;
-        bound.output = output.buffers.vertices.clone();
-        bound.capacity = [output.vertex_capacity(), output.index_capacity()];
+        bound.output = output.buffers.clone();
         Ok(())
     }
 
@@ -444,8 +447,8 @@ impl PreparedStroke {
             segments: bound.segments,
             index_table: bound.index_table as u32,
             groups_x: bound.groups[0],
-            vertex_capacity: bound.capacity[0],
-            index_capacity: bound.capacity[1],
+            vertex_capacity: bound.output.vertex_capacity,
+            index_capacity: bound.output.index_capacity,
             _pad: [0; 2],
         };
         let uniforms = self.buffers.uniforms.get();
@@ -481,6 +484,25 @@ impl PreparedStroke {
         let bound = self.bound.as_ref().ok_or(NEVER_PREPARED)?;
         self.record_bound(pass, bound);
         Ok(())
+    }
+
+    /// Draws the stroke mesh in one indexed-indirect draw: binds its vertices at vertex `slot`
+    /// and its indices; the pass's pipeline is the caller's, a triangle list with
+    /// [`vertex_layout::stroke`](crate::gpu::vertex_layout::stroke) at `slot`. The arguments are
+    /// written by the record: record before this draw runs.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) -> Result<()> {
+        self.draw_parts()?.draw(pass, slot);
+        Ok(())
+    }
+
+    /// What [`PreparedStroke::draw`] binds and draws, to issue the draw yourself.
+    pub fn draw_parts(&self) -> Result<DrawParts<'_>> {
+        Ok(self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.draw_parts())
+    }
+
+    /// What the last record made (blocking: for tests, tools and sizing, not for every frame).
+    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Status> {
+        self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.read_status(device, queue)
     }
 
     fn record_bound(&self, pass: &mut wgpu::ComputePass<'_>, bound: &Bound) {

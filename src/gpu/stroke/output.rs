@@ -2,11 +2,12 @@
 //! fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::device::mesh_buffers::{MeshBuffers, MeshStatus, mesh_output_methods};
+use crate::gpu::device::mesh_buffers::{MeshBuffers, mesh_output_methods};
+use crate::gpu::device::status::Status;
 use crate::stroke::{StrokeMesh, StrokeVertex};
 
 /// The stroke mesh's buffers on the GPU: [`StrokeVertex`]es (draw them with
-/// [`crate::gpu::stroke_vertex_buffer_layout`]), `u32` triangle-list indices and the
+/// [`crate::gpu::vertex_layout::stroke`]), `u32` triangle-list indices and the
 /// `DrawIndexedIndirectArgs` at offset 0 of [`GpuStrokeMesh::indirect_buffer`]. Nothing is
 /// written past the capacities; the draw covers the whole curves that fit.
 #[derive(Debug)]
@@ -26,20 +27,14 @@ impl GpuStrokeMesh {
 
     mesh_output_methods!(
         vertex: "StrokeVertex",
-        layout: "crate::gpu::stroke_vertex_buffer_layout",
         indices: "a triangle list"
     );
 
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
-    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(StrokeMesh, MeshStatus)> {
-        let status = self.read_status(device, queue)?;
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(StrokeMesh, Status)> {
+        let status = self.buffers.read_status(device, queue)?;
         let (vertices, indices) =
             self.buffers.read::<StrokeVertex>(device, queue, status.vertices_drawn, status.indices_drawn)?;
         Ok((StrokeMesh { vertices, indices }, status))
-    }
-
-    /// Reads the status back (blocking).
-    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<MeshStatus> {
-        self.buffers.read_status(device, queue)
     }
 }

@@ -4,7 +4,7 @@
 //!
 //! ## What runs where
 //!
-//! On the CPU, at prepare and at [`Tessellator::update_tube`]: the layout (samples per segment;
+//! On the CPU, at prepare and at [`PreparedTube::update`]: the layout (samples per segment;
 //! in tolerance mode each segment's n_i by the CPU's tolerance counts, the ones the CPU mesh
 //! uses), so every curve's vertex and index offsets, and the ring table (cos, sin of 2 pi j / N),
 //! written into buffers the tube keeps and grows only when a layout outgrows them. On the CPU
@@ -37,7 +37,7 @@
 //! counts and indices; positions, normals and texture coordinates within f32 noise (the CPU
 //! runs its frames in f64, one sample after another; the GPU in f32, per segment and turned).
 //! A curve whose samples all coincide or whose tangents all vanish, which the CPU refuses, is
-//! reported in [`MeshStatus::first_degenerate`](crate::gpu::MeshStatus::first_degenerate), and
+//! reported in [`Status::first_degenerate`](crate::gpu::Status::first_degenerate), and
 //! neither it nor the curves after it are drawn.
 //!
 //! Limits: equal arc-length spacing is not on the GPU ([`Error::NotOnGpu`]); at most
@@ -45,15 +45,17 @@
 //! segment's samples whole, and lavapipe ends an invocation after 65535 loop iterations (the
 //! curve walks take any length: the longest curve's blocks are the walks' dispatches). In
 //! tolerance mode the counts are the host's, not the GPU's: moving points costs a count on the
-//! host, and a layout that outgrows the buffers needs [`Tessellator::update_tube`] (it has the
+//! host, and a layout that outgrows the buffers needs [`PreparedTube::update`] (it has the
 //! device to grow them), which [`PreparedTube::update_points`] says with
 //! [`Error::OutputMismatch`].
 
 use crate::error::{Error, Result};
 use crate::gpu::device::chunks::dispatch_size;
+use crate::gpu::device::draw::DrawParts;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::grow_buffer::GrowBuffer;
-use crate::gpu::device::mesh_buffers::DRAW_BYTES;
+use crate::gpu::device::mesh_buffers::{DRAW_BYTES, MeshBuffers};
+use crate::gpu::device::status::Status;
 use crate::gpu::points::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, bind_group_at, bind_group_layout, compute_pipeline, entry, pipeline_layout,
     wgsl_module,
@@ -199,6 +201,7 @@ impl TubePipelines {
 /// [`PreparedTube::record`] runs it.
 #[derive(Debug)]
 pub struct PreparedTube {
+    engine: Tessellator,
     pipelines: [wgpu::ComputePipeline; PASSES],
     buffers: TubeBuffers,
     buffers_created: u64,
@@ -222,8 +225,8 @@ struct TubeBuffers {
 struct Bound {
     main: wgpu::BindGroup,
     status: wgpu::BindGroup,
-    /// The output bound, told by its vertex buffer.
-    output: wgpu::Buffer,
+    /// The output bound (its buffers shared).
+    output: MeshBuffers,
 }
 
 /// What a record dispatches for the layout written.
@@ -287,58 +290,12 @@ impl Tables {
     }
 }
 
-impl Tessellator {
-    /// Prepares the tube of `batch` (2D curves at z = 0; shaped by `options`' tension, alpha,
-    /// end modes and samples, or in tolerance mode as [`TubeOptions::centre_line`] says) into
-    /// `output`: the same mesh as [`crate::tube::tessellate`]. What runs on the CPU and what on the
-    /// GPU is in the repository's docs/ALGORITHMS.md (Tubes).
-    ///
-    /// Per frame: [`PreparedTube::update_points`] moves the points (no GPU object made; in
-    /// tolerance mode it lays the tube out again when the counts change and the buffers hold
-    /// it); [`Tessellator::update_tube`] takes a new batch, options or output, and moved
-    /// points whose layout outgrows the buffers.
-    ///
-    /// ```no_run
-    /// use cardinal_tess::gpu::{GpuTubeMesh, Tessellator};
-    /// use cardinal_tess::tube::{TubeCap, TubeOptions};
-    /// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
-    ///
-    /// # fn run(device: &wgpu::Device, queue: &wgpu::Queue, pass: &mut wgpu::RenderPass<'_>) -> cardinal_tess::Result<()> {
-    /// let curves = [[[0.0f32, 0.0, 0.0], [1.0, 1.0, 0.5], [2.0, 0.0, 1.0], [3.0, 1.0, 0.0]]];
-    /// let mut batch = CurveBatch::from_curves(curves, Ends::Reflect)?;
-    /// let options = TessellateOptions::DEFAULT;
-    /// let tube = TubeOptions::DEFAULT.with_radius(0.1).with_radial_segments(12).with_caps(TubeCap::Round);
-    ///
-    /// // Once: the engine, an output with room for the mesh, the prepared batch.
-    /// let tessellator = Tessellator::new(device)?;
-    /// let output = GpuTubeMesh::new(device, 1 << 16, 1 << 18)?;
-    /// let mut prepared = tessellator.prepare_tube(device, queue, &batch, &options, &tube, &output)?;
-    ///
-    /// // Each frame: move the points, record the sweep into the frame's encoder, submit.
-    /// let mut coords = batch.coords().to_vec();
-    /// coords[4] += 0.25;
-    /// batch.set_coords(&coords)?;
-    /// // update_points would do (one queue write); update_tube takes any change.
-    /// tessellator.update_tube(device, queue, &mut prepared, &batch, &options, &tube, &output)?;
-    /// let mut encoder = device.create_command_encoder(&Default::default());
-    /// prepared.record(&mut encoder);
-    /// queue.submit([encoder.finish()]);
-    /// // In a render pass whose pipeline has `tube_vertex_buffer_layout()` at slot 0:
-    /// output.draw(pass, 0);
-    /// # Ok(()) }
-    /// ```
-    pub fn prepare_tube(
-        &self,
-        device: &wgpu::Device,
-        queue: &wgpu::Queue,
-        batch: &CurveBatch,
-        options: &TessellateOptions,
-        tube: &TubeOptions,
-        output: &GpuTubeMesh,
-    ) -> Result<PreparedTube> {
+impl PreparedTube {
+    /// A tube with no layout yet, for `engine` (whose tube pipelines are compiled).
+    pub(crate) fn empty(engine: Tessellator, pipelines: &TubePipelines, tube: &TubeOptions) -> Self {
         use wgpu::BufferUsages as U;
-        let pipelines = self.tube_pipelines(device)?;
-        let mut prepared = PreparedTube {
+        PreparedTube {
+            engine,
             pipelines: pipelines.pipelines.clone(),
             buffers: TubeBuffers {
                 uniforms: GrowBuffer::new("cardinal-tess tube params", U::UNIFORM | U::COPY_DST),
@@ -357,24 +314,20 @@ impl Tessellator {
                 widened: Vec::new(),
                 host_counts: None,
             },
-        };
-        self.update_tube(device, queue, &mut prepared, batch, options, tube, output)?;
-        Ok(prepared)
+        }
     }
 
-    /// Lays `batch` out into `prepared` again, for `options`, `tube` and `output` (any of
+    /// Lays `batch` out into this tube again, for `options`, `tube` and `output` (any of
     /// them new, or the same): the host makes the layout (in tolerance mode the counts, as
     /// at prepare) and writes it with the points and parameters. The buffers are reused when
     /// they hold the new layout (no GPU buffer made; a new `output` makes two bind groups)
     /// and grow only when they do not. Bad input is refused before anything changes; an
     /// update that fails on the GPU leaves the tube unprepared (records record nothing) until
     /// an update succeeds.
-    #[allow(clippy::too_many_arguments)]
-    pub fn update_tube(
-        &self,
+    pub fn update(
+        &mut self,
         device: &wgpu::Device,
         queue: &wgpu::Queue,
-        prepared: &mut PreparedTube,
         batch: &CurveBatch,
         options: &TessellateOptions,
         tube: &TubeOptions,
@@ -394,7 +347,9 @@ impl Tessellator {
                 return Err(Error::GpuTubeTooLarge { what, bytes, max });
             }
         }
-        let pipelines = self.tube_pipelines(device)?;
+        let engine = self.engine.clone();
+        let pipelines = engine.tube_pipelines(device)?;
+        let prepared = self;
         let curves = &mut prepared.curves;
         if !curves.shape.matches(batch) {
             curves.shape = crate::gpu::device::curves::Curves::of(batch);
@@ -414,7 +369,7 @@ impl Tessellator {
         let bound = prepared.bound.take();
         let b = &prepared.buffers;
         let holds = |g: &GrowBuffer, bytes: u64| g.buffer().is_some_and(|g| g.size() >= bytes);
-        let reuse = bound.as_ref().is_some_and(|g| g.output == output.buffers.vertices)
+        let reuse = bound.as_ref().is_some_and(|g| g.output.vertices == output.buffers.vertices)
             && holds(&b.uniforms, size_of::<TubeParams>() as u64)
             && holds(&b.inputs, tables.input_bytes)
             && holds(&b.work, tables.work_bytes);
@@ -438,14 +393,6 @@ impl Tessellator {
         prepared.bound = Some(bound);
         prepared.pipelines = pipelines.pipelines.clone();
         Ok(())
-    }
-
-    fn tube_pipelines(&self, device: &wgpu::Device) -> Result<&TubePipelines> {
-        if self.tube.get().is_none() {
-            let pipelines = TubePipelines::new(device)?;
-            let _ = self.tube.set(pipelines);
-        }
-        Ok(self.tube.get().expect("set above"))
     }
 }
 
@@ -477,7 +424,7 @@ fn bind(device: &wgpu::Device, pipelines: &TubePipelines, b: &TubeBuffers, outpu
             (5, &output.buffers.draw, 0, DRAW_BYTES),
         ],
     );
-    Bound { main, status, output: output.buffers.vertices.clone() }
+    Bound { main, status, output: output.buffers.clone() }
 }
 
 /// Writes a layout's parameters and inputs (the buffers hold them).
@@ -618,6 +565,25 @@ impl PreparedTube {
         self.record_in_pass(&mut pass)
     }
 
+    /// Draws the tube mesh in one indexed-indirect draw: binds its vertices at vertex `slot` and
+    /// its indices; the pass's pipeline is the caller's, a triangle list with
+    /// [`vertex_layout::tube`](crate::gpu::vertex_layout::tube) at `slot`. The arguments are
+    /// written by the record: record before this draw runs.
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) -> Result<()> {
+        self.draw_parts()?.draw(pass, slot);
+        Ok(())
+    }
+
+    /// What [`PreparedTube::draw`] binds and draws, to issue the draw yourself.
+    pub fn draw_parts(&self) -> Result<DrawParts<'_>> {
+        Ok(self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.draw_parts())
+    }
+
+    /// What the last record made (blocking: for tests, tools and sizing, not for every frame).
+    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Status> {
+        self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.read_status(device, queue)
+    }
+
     /// Records the tube's dispatches into a compute pass the caller has open; it leaves the
     /// pass's pipeline and bind group 0 changed. [`Error::OutputMismatch`] when the tube was
     /// never prepared or its last rebuild failed (as a stroke's).
@@ -665,11 +631,11 @@ impl PreparedTube {
     /// the host counts the moved points again (into a copy of the batch made at prepare, not
     /// a new one); where a count changed it writes the new layout too (the mesh's vertex and
     /// index offsets move with it), when the tube's buffers hold it, and otherwise changes
-    /// nothing and returns [`Error::OutputMismatch`]: [`Tessellator::update_tube`] grows them.
+    /// nothing and returns [`Error::OutputMismatch`]: [`PreparedTube::update`] grows them.
     /// A moved count past [`MAX_SEGMENT_SAMPLES`] is [`Error::GpuTubeLimit`], nothing written.
     pub fn update_points(&mut self, queue: &wgpu::Queue, coords: &[f32]) -> Result<()> {
         if self.bound.is_none() {
-            return Err(Error::OutputMismatch("the tube is unprepared: update it with Tessellator::update_tube"));
+            return Err(Error::OutputMismatch("the tube is unprepared: update it with PreparedTube::update"));
         }
         let c = &mut self.curves;
         c.shape.check_moved(coords)?;
@@ -683,7 +649,7 @@ impl PreparedTube {
                 let b = &self.buffers;
                 if tables.input_bytes > b.inputs.get().size() || tables.work_bytes > b.work.get().size() {
                     return Err(Error::OutputMismatch(
-                        "the moved points' layout outgrows the tube's buffers: update it with Tessellator::update_tube",
+                        "the moved points' layout outgrows the tube's buffers: update it with PreparedTube::update",
                     ));
                 }
                 write_layout(queue, b, &tables);

@@ -2,7 +2,8 @@
 //! with fixed capacities, and the status after a record.
 
 use crate::error::{Error, Result};
-use crate::gpu::device::mesh_buffers::{MeshBuffers, MeshStatus, mesh_output_methods};
+use crate::gpu::device::mesh_buffers::{MeshBuffers, mesh_output_methods};
+use crate::gpu::device::status::Status;
 use crate::tube::TubeMesh;
 
 /// One vertex of the GPU tube mesh: what [`TubeMesh`]'s parallel arrays hold, interleaved.
@@ -17,21 +18,8 @@ pub struct TubeVertex {
     pub texcoord: [f32; 2],
 }
 
-const TUBE_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
-    wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
-
-/// The layout of [`GpuTubeMesh::vertex_buffer`] for the caller's pipeline: position at shader
-/// location 0, normal at 1, texture coordinate at 2 (32 bytes a vertex).
-pub fn tube_vertex_buffer_layout() -> wgpu::VertexBufferLayout<'static> {
-    wgpu::VertexBufferLayout {
-        array_stride: size_of::<TubeVertex>() as u64,
-        step_mode: wgpu::VertexStepMode::Vertex,
-        attributes: &TUBE_ATTRIBUTES,
-    }
-}
-
 /// The tube mesh's buffers on the GPU: [`TubeVertex`]es (draw them with
-/// [`tube_vertex_buffer_layout`]), `u32` triangle-list indices and the
+/// [`vertex_layout::tube`](crate::gpu::vertex_layout::tube)), `u32` triangle-list indices and the
 /// `DrawIndexedIndirectArgs` at offset 0 of [`GpuTubeMesh::indirect_buffer`]. Nothing is
 /// written past the capacities; the draw covers the whole curves that fit.
 #[derive(Debug)]
@@ -51,13 +39,12 @@ impl GpuTubeMesh {
 
     mesh_output_methods!(
         vertex: "TubeVertex",
-        layout: "tube_vertex_buffer_layout",
         indices: "a triangle list, front faces counter-clockwise seen from outside"
     );
 
     /// Reads the drawn mesh and the status back (blocking: for tests and tools, not frames).
-    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, MeshStatus)> {
-        let status = self.read_status(device, queue)?;
+    pub fn read(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<(TubeMesh, Status)> {
+        let status = self.buffers.read_status(device, queue)?;
         let (vertices, indices) =
             self.buffers.read::<TubeVertex>(device, queue, status.vertices_drawn, status.indices_drawn)?;
         let mesh = TubeMesh {
@@ -67,10 +54,5 @@ impl GpuTubeMesh {
             indices,
         };
         Ok((mesh, status))
-    }
-
-    /// Reads the status back (blocking).
-    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<MeshStatus> {
-        self.buffers.read_status(device, queue)
     }
 }
