@@ -6,7 +6,7 @@
 //!
 //! Make the engine once from your device ([`Tessellator::new`] lists what it requires). Each
 //! product is then used the same way:
-//! 1. make its output, by capacity (or, for points, in a range of your own buffer);
+//! 1. make its output, by capacity or in a range of your own buffer (`in_buffer`, `in_buffers`);
 //! 2. `tessellator.prepare_*(device, queue, &batch, &options, [&product_options,] &output)`;
 //! 3. per frame: `prepared.update_points(queue, coords)` (one queue write, no GPU object) or
 //!    `prepared.update(device, queue, &batch, &options, [&product_options,] &output)` (new
@@ -20,8 +20,8 @@
 //! | product | output | prepare | draws | vertex layout |
 //! |---|---|---|---|---|
 //! | points (uniform, tolerance, spacing) | [`GpuPoints::new`]`(device, dims, points)`, [`GpuPoints::in_buffer`] | [`Tessellator::prepare_points`] → [`PreparedPoints`] | line strips, primitive restart between curves | [`vertex_layout::points`] |
-//! | strokes (2D) | [`GpuStrokeMesh::new`]`(device, vertices, indices)` | [`Tessellator::prepare_stroke`] → [`PreparedStroke`] | triangle list of [`StrokeVertex`](crate::stroke::StrokeVertex) | [`vertex_layout::stroke`] |
-//! | tubes (2D, 3D) | [`GpuTubeMesh::new`]`(device, vertices, indices)` | [`Tessellator::prepare_tube`] → [`PreparedTube`] | triangle list of [`TubeVertex`] | [`vertex_layout::tube`] |
+//! | strokes (2D) | [`GpuStrokeMesh::new`]`(device, vertices, indices)`, [`GpuStrokeMesh::in_buffers`] | [`Tessellator::prepare_stroke`] → [`PreparedStroke`] | triangle list of [`StrokeVertex`](crate::stroke::StrokeVertex) | [`vertex_layout::stroke`] |
+//! | tubes (2D, 3D) | [`GpuTubeMesh::new`]`(device, vertices, indices)`, [`GpuTubeMesh::in_buffers`] | [`Tessellator::prepare_tube`] → [`PreparedTube`] | triangle list of [`TubeVertex`] | [`vertex_layout::tube`] |
 //!
 //! ```no_run
 //! use cardinal_tess::gpu::{GpuPoints, GpuStrokeMesh, Tessellator};

@@ -553,3 +553,46 @@ fn a_walk_too_long_for_the_device_is_told_never_silently_short() {
         assert_same(&gpu, &cpu, "a long walk");
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_stroke_into_ranges_of_the_callers_buffers_is_the_same_mesh_and_touches_nothing_else() {
+    let gpu = crate::common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let batch = crate::common::sample_batch(6, 2, 31);
+    let (options, stroke) = (TessellateOptions::DEFAULT, StrokeOptions::DEFAULT.with_width(0.3));
+    let cpu = stroke::tessellate(&batch, &options, &stroke).unwrap();
+    let (v, i) = (cpu.vertices.len() as u64, cpu.indices.len() as u64);
+    let own = GpuStrokeMesh::new(device, v as u32, i as u32).unwrap();
+    let prepared = engine(device).prepare_stroke(device, queue, &batch, &options, &stroke, &own).unwrap();
+    let (expected, _) = record_and_read(device, queue, &prepared, &own);
+    let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+    use wgpu::BufferUsages as U;
+    let usage = U::STORAGE | U::VERTEX | U::INDEX | U::COPY_SRC | U::COPY_DST;
+    let make = |size: u64| {
+        let buffer =
+            device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage, mapped_at_creation: false });
+        queue.write_buffer(&buffer, 0, &vec![0xAB; size as usize]);
+        buffer
+    };
+    let (vertices, indices) = (make(align + v * 24), make(2 * align + i * 4 + 8));
+    assert_eq!(
+        GpuStrokeMesh::in_buffers(device, (&vertices, 4), (&indices, 0)).unwrap_err(),
+        cardinal_tess::Error::OutputMisaligned(4)
+    );
+    let theirs = GpuStrokeMesh::in_buffers(device, (&vertices, align), (&indices, 2 * align)).unwrap();
+    assert_eq!((theirs.vertex_capacity(), theirs.index_capacity()), (v as u32, i as u32 + 2));
+    let mut prepared = prepared;
+    prepared.update(device, queue, &batch, &options, &stroke, &theirs).unwrap();
+    let (got, status) = record_and_read(device, queue, &prepared, &theirs);
+    assert!(status.is_complete(), "{status:?}");
+    assert_eq!(bytemuck::cast_slice::<_, u8>(&got.vertices), bytemuck::cast_slice::<_, u8>(&expected.vertices));
+    assert_eq!(got.indices, expected.indices);
+    let all = |b: &wgpu::Buffer| cardinal_tess::internals::read_prefix::<u8>(device, queue, b, b.size()).unwrap();
+    let (vertex_bytes, index_bytes) = (all(&vertices), all(&indices));
+    assert!(vertex_bytes[..align as usize].iter().all(|&b| b == 0xAB), "nothing before the vertices");
+    assert!(index_bytes[..2 * align as usize].iter().all(|&b| b == 0xAB), "nothing before the indices");
+    assert!(index_bytes[(2 * align + i * 4) as usize..].iter().all(|&b| b == 0xAB), "nothing past them");
+    let parts = prepared.draw_parts().unwrap();
+    assert_eq!((parts.vertices.size(), parts.indices.size()), (v * 24, (i + 2) * 4));
+}

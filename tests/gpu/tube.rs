@@ -601,3 +601,45 @@ fn an_empty_batch_draws_nothing() {
     assert!(mesh.is_empty() && mesh.indices.is_empty());
     assert_eq!(status, Status::default());
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn a_tube_into_ranges_of_the_callers_buffers_is_the_same_mesh() {
+    let gpu = crate::common::gpu();
+    let (device, queue) = (gpu.context().device(), gpu.context().queue());
+    let batch = crate::common::sample_batch(4, 3, 12);
+    let (options, tube) = (TessellateOptions::DEFAULT.with_samples(6), TubeOptions::DEFAULT.with_radius(0.05));
+    let cpu = tube::tessellate(&batch, &options, &tube).unwrap();
+    let (v, i) = (cpu.vertex_count() as u64, cpu.indices.len() as u64);
+    let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+    use wgpu::BufferUsages as U;
+    let usage = U::STORAGE | U::VERTEX | U::INDEX | U::COPY_SRC;
+    let make = |size: u64| {
+        device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage, mapped_at_creation: false })
+    };
+    let (vertices, indices) = (make(3 * align + v * 32), make(align + i * 4));
+    let theirs = GpuTubeMesh::in_buffers(device, (&vertices, 3 * align), (&indices, align)).unwrap();
+    assert_eq!((theirs.vertex_offset(), theirs.index_offset()), (3 * align, align));
+    let prepared = tessellator(device).prepare_tube(device, queue, &batch, &options, &tube, &theirs).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    prepared.record(&mut encoder).unwrap();
+    queue.submit([encoder.finish()]);
+    let (got, status) = theirs.read(device, queue).unwrap();
+    assert!(status.is_complete(), "{status:?}");
+    let own = GpuTubeMesh::new(device, v as u32, i as u32).unwrap();
+    let mut prepared = prepared;
+    prepared.update(device, queue, &batch, &options, &tube, &own).unwrap();
+    let mut encoder = device.create_command_encoder(&Default::default());
+    prepared.record(&mut encoder).unwrap();
+    queue.submit([encoder.finish()]);
+    let (expected, _) = own.read(device, queue).unwrap();
+    assert_eq!((got.positions, got.normals, got.indices), (expected.positions, expected.normals, expected.indices));
+    let no_storage = device.create_buffer(&wgpu::BufferDescriptor {
+        label: None,
+        size: 1024,
+        usage: U::VERTEX,
+        mapped_at_creation: false,
+    });
+    let refused = GpuTubeMesh::in_buffers(device, (&no_storage, 0), (&indices, 0)).unwrap_err();
+    assert_eq!(refused, cardinal_tess::Error::OutputUsage("STORAGE"));
+}

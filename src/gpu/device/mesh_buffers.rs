@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use crate::gpu::device::draw::DrawParts;
 use crate::gpu::device::errors::{Probe, scoped};
-use crate::gpu::device::readback::read_prefix;
+use crate::gpu::device::readback::{read_prefix, read_range};
 use crate::gpu::device::status::Status;
 
 /// Bytes of the draw buffer: `DrawIndexedIndirectArgs` at 0, the status at [`STATUS_OFFSET`].
@@ -14,38 +14,40 @@ pub const DRAW_BYTES: u64 = 64;
 /// in the order `read_status` reads them.
 pub const STATUS_OFFSET: u64 = 32;
 
-/// Vertex, index and draw buffers; nothing is written past the capacities. Clones share the
-/// buffers (a prepared product keeps one of its output's).
+/// Vertex, index and draw buffers (the vertices and indices the crate's, or ranges of the
+/// caller's); nothing is written past the capacities. Clones share the buffers (a prepared
+/// product keeps one of its output's).
 #[derive(Clone, Debug)]
 pub(crate) struct MeshBuffers {
     pub(crate) vertices: wgpu::Buffer,
+    pub(crate) vertex_offset: u64,
     pub(crate) indices: wgpu::Buffer,
+    pub(crate) index_offset: u64,
+    /// The arguments and status: always the crate's own, so it tells outputs apart.
     pub(crate) draw: wgpu::Buffer,
     pub(crate) vertex_capacity: u32,
     pub(crate) index_capacity: u32,
+    vertex_bytes: u64,
 }
+
+/// `too_large(part, bytes, max)`: a mesh output's error for a part past one storage binding.
+pub(crate) type TooLarge = fn(&'static str, u64, u64) -> Error;
 
 impl MeshBuffers {
     /// Buffers named `what` for up to `vertex_capacity` vertices of `vertex_bytes` and
-    /// `index_capacity` indices (each at least 1); `too_large(part, bytes, max)` is the error
-    /// for a part past one storage binding.
+    /// `index_capacity` indices (each at least 1).
     pub(crate) fn new(
         device: &wgpu::Device,
         what: &str,
         vertex_bytes: u64,
         (vertex_capacity, index_capacity): (u32, u32),
-        too_large: fn(&'static str, u64, u64) -> Error,
+        too_large: TooLarge,
     ) -> Result<Self> {
         use wgpu::BufferUsages as U;
         let (vertex_capacity, index_capacity) = (vertex_capacity.max(1), index_capacity.max(1));
-        let max = device.limits().max_storage_buffer_binding_size;
         let vertex_size = u64::from(vertex_capacity) * vertex_bytes;
         let index_size = u64::from(index_capacity) * 4;
-        for (part, bytes) in [("vertices", vertex_size), ("indices", index_size)] {
-            if bytes > max {
-                return Err(too_large(part, bytes, max));
-            }
-        }
+        check_sizes(device, vertex_size, index_size, too_large)?;
         scoped(device, Probe::Always, || {
             let buffer = |part: &str, size, usage| {
                 device.create_buffer(&wgpu::BufferDescriptor {
@@ -57,19 +59,89 @@ impl MeshBuffers {
             };
             Ok(MeshBuffers {
                 vertices: buffer("vertices", vertex_size, U::STORAGE | U::VERTEX | U::COPY_SRC),
+                vertex_offset: 0,
                 indices: buffer("indices", index_size, U::STORAGE | U::INDEX | U::COPY_SRC),
+                index_offset: 0,
                 draw: buffer("draw", DRAW_BYTES, U::STORAGE | U::INDIRECT | U::COPY_SRC),
                 vertex_capacity,
                 index_capacity,
+                vertex_bytes,
             })
         })
     }
 
+    /// The caller's `vertices` and `indices` buffers from their offsets (multiples of the
+    /// device's `min_storage_buffer_offset_alignment`) to their ends, with a draw buffer of the
+    /// crate's named `what`.
+    pub(crate) fn in_buffers(
+        device: &wgpu::Device,
+        what: &str,
+        vertex_bytes: u64,
+        (vertices, vertex_offset): (&wgpu::Buffer, u64),
+        (indices, index_offset): (&wgpu::Buffer, u64),
+        too_large: TooLarge,
+    ) -> Result<Self> {
+        use wgpu::BufferUsages as U;
+        let align = u64::from(device.limits().min_storage_buffer_offset_alignment);
+        for (buffer, offset) in [(vertices, vertex_offset), (indices, index_offset)] {
+            if !buffer.usage().contains(U::STORAGE) {
+                return Err(Error::OutputUsage("STORAGE"));
+            }
+            if offset % align != 0 {
+                return Err(Error::OutputMisaligned(offset));
+            }
+        }
+        let whole = |buffer: &wgpu::Buffer, offset: u64, bytes: u64| {
+            (buffer.size().saturating_sub(offset) / bytes).min(u64::from(u32::MAX)) as u32
+        };
+        let (vertex_capacity, index_capacity) =
+            (whole(vertices, vertex_offset, vertex_bytes), whole(indices, index_offset, 4));
+        for (capacity, bytes, buffer, offset) in
+            [(vertex_capacity, vertex_bytes, vertices, vertex_offset), (index_capacity, 4, indices, index_offset)]
+        {
+            if capacity == 0 {
+                let available = buffer.size().saturating_sub(offset);
+                return Err(Error::OutputTooSmall { needed: bytes, available });
+            }
+        }
+        let (vertex_size, index_size) = (u64::from(vertex_capacity) * vertex_bytes, u64::from(index_capacity) * 4);
+        check_sizes(device, vertex_size, index_size, too_large)?;
+        let draw = scoped(device, Probe::Always, || {
+            Ok(device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(&format!("cardinal-tess {what} draw")),
+                size: DRAW_BYTES,
+                usage: U::STORAGE | U::INDIRECT | U::COPY_SRC,
+                mapped_at_creation: false,
+            }))
+        })?;
+        Ok(MeshBuffers {
+            vertices: vertices.clone(),
+            vertex_offset,
+            indices: indices.clone(),
+            index_offset,
+            draw,
+            vertex_capacity,
+            index_capacity,
+            vertex_bytes,
+        })
+    }
+
+    /// The vertex range a pass binds: buffer, offset, size.
+    pub(crate) fn vertex_binding(&self) -> (&wgpu::Buffer, u64, u64) {
+        (&self.vertices, self.vertex_offset, u64::from(self.vertex_capacity) * self.vertex_bytes)
+    }
+
+    /// The index range a pass binds: buffer, offset, size.
+    pub(crate) fn index_binding(&self) -> (&wgpu::Buffer, u64, u64) {
+        (&self.indices, self.index_offset, u64::from(self.index_capacity) * 4)
+    }
+
     /// What a draw of the mesh binds and draws.
     pub(crate) fn draw_parts(&self) -> DrawParts<'_> {
+        let (v, i) = (self.vertex_binding(), self.index_binding());
         DrawParts {
-            vertices: self.vertices.slice(..),
-            indices: self.indices.slice(..),
+            vertices: v.0.slice(v.1..v.1 + v.2),
+            indices: i.0.slice(i.1..i.1 + i.2),
             index_format: wgpu::IndexFormat::Uint32,
             indirect: &self.draw,
             indirect_offset: 0,
@@ -83,7 +155,8 @@ impl MeshBuffers {
         Ok(Status::from_mesh_words(std::array::from_fn(|i| status[i])))
     }
 
-    /// The first `vertices` vertices (of `T`) and `indices` indices (blocking).
+    /// The first `vertices` vertices (of `T`) and `indices` indices (blocking; the buffers need
+    /// COPY_SRC).
     pub(crate) fn read<T: bytemuck::Pod>(
         &self,
         device: &wgpu::Device,
@@ -92,9 +165,20 @@ impl MeshBuffers {
         indices: u32,
     ) -> Result<(Vec<T>, Vec<u32>)> {
         let vertex_bytes = u64::from(vertices) * size_of::<T>() as u64;
-        let vertices = read_prefix(device, queue, &self.vertices, vertex_bytes)?;
-        Ok((vertices, read_prefix(device, queue, &self.indices, u64::from(indices) * 4)?))
+        let vertices = read_range(device, queue, &self.vertices, self.vertex_offset, vertex_bytes)?;
+        Ok((vertices, read_range(device, queue, &self.indices, self.index_offset, u64::from(indices) * 4)?))
     }
+}
+
+/// Each part must fit one storage binding.
+fn check_sizes(device: &wgpu::Device, vertex_size: u64, index_size: u64, too_large: TooLarge) -> Result<()> {
+    let max = device.limits().max_storage_buffer_binding_size;
+    for (part, bytes) in [("vertices", vertex_size), ("indices", index_size)] {
+        if bytes > max {
+            return Err(too_large(part, bytes, max));
+        }
+    }
+    Ok(())
 }
 
 /// The public accessors of a mesh output that keeps its [`MeshBuffers`] in `buffers`
@@ -109,13 +193,21 @@ macro_rules! mesh_output_methods {
         pub fn index_capacity(&self) -> u32 {
             self.buffers.index_capacity
         }
-        #[doc = concat!("The [`", $vertex, "`] buffer.")]
+        #[doc = concat!("The [`", $vertex, "`] buffer (from [`Self::vertex_offset`]).")]
         pub fn vertex_buffer(&self) -> &wgpu::Buffer {
             &self.buffers.vertices
         }
-        #[doc = concat!("The `u32` index buffer (", $indices, ").")]
+        /// Byte offset of the first vertex in the vertex buffer.
+        pub fn vertex_offset(&self) -> u64 {
+            self.buffers.vertex_offset
+        }
+        #[doc = concat!("The `u32` index buffer (", $indices, "; from [`Self::index_offset`]).")]
         pub fn index_buffer(&self) -> &wgpu::Buffer {
             &self.buffers.indices
+        }
+        /// Byte offset of the first index in the index buffer.
+        pub fn index_offset(&self) -> u64 {
+            self.buffers.index_offset
         }
         /// `DrawIndexedIndirectArgs` at offset 0 (the rest of the buffer is the status).
         pub fn indirect_buffer(&self) -> &wgpu::Buffer {

@@ -321,7 +321,7 @@ impl GpuStroker {
         output: &GpuStrokeMesh,
     ) -> Result<()> {
         let Some(bound) = prepared.bound.as_mut() else { return Err(NEVER_PREPARED) };
-        if bound.output.vertices == output.buffers.vertices {
+        if bound.output.draw == output.buffers.draw {
             return Ok(());
         }
         let (n, index_table, buffers) = (u64::from(bound.segments), bound.index_table, &prepared.buffers);
@@ -354,8 +354,8 @@ impl GpuStroker {
                 (b.uniforms.get(), 0, params_bytes),
                 (b.segments.get(), 0, segment_bytes),
                 (b.offsets.get(), 0, offset_bytes),
-                (&output.buffers.vertices, 0, output.buffers.vertices.size()),
-                (&output.buffers.indices, 0, output.buffers.indices.size()),
+                output.buffers.vertex_binding(),
+                output.buffers.index_binding(),
             ],
         );
         // Bindings 0, 1, 2 and 5: not bind_group's consecutive numbers.

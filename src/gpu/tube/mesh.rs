@@ -209,7 +209,7 @@ pub struct PreparedTube {
     bound: Option<Bound>,
     /// The dispatch sizes of the layout written.
     sizes: Sizes,
-    curves: Curves,
+    curves: TubeState,
 }
 
 /// The buffers a prepared tube keeps between updates (they grow and never shrink).
@@ -243,7 +243,7 @@ struct Sizes {
 
 /// The curves prepared, which moving points keeps, and what re-laying them out needs.
 #[derive(Debug)]
-struct Curves {
+struct TubeState {
     shape: crate::gpu::device::curves::Curves,
     tube: TubeOptions,
     radial: u32,
@@ -305,7 +305,7 @@ impl PreparedTube {
             buffers_created: 0,
             bound: None,
             sizes: Sizes::default(),
-            curves: Curves {
+            curves: TubeState {
                 shape: crate::gpu::device::curves::Curves::none(),
                 tube: *tube,
                 radial: 0,
@@ -369,7 +369,7 @@ impl PreparedTube {
         let bound = prepared.bound.take();
         let b = &prepared.buffers;
         let holds = |g: &GrowBuffer, bytes: u64| g.buffer().is_some_and(|g| g.size() >= bytes);
-        let reuse = bound.as_ref().is_some_and(|g| g.output.vertices == output.buffers.vertices)
+        let reuse = bound.as_ref().is_some_and(|g| g.output.draw == output.buffers.draw)
             && holds(&b.uniforms, size_of::<TubeParams>() as u64)
             && holds(&b.inputs, tables.input_bytes)
             && holds(&b.work, tables.work_bytes);
@@ -409,8 +409,8 @@ fn bind(device: &wgpu::Device, pipelines: &TubePipelines, b: &TubeBuffers, outpu
             (uniforms, 0, params_bytes),
             (inputs, 0, inputs.size()),
             (work, 0, work.size()),
-            (&output.buffers.vertices, 0, output.buffers.vertices.size()),
-            (&output.buffers.indices, 0, output.buffers.indices.size()),
+            output.buffers.vertex_binding(),
+            output.buffers.index_binding(),
         ],
     );
     let status = bind_group_at(
