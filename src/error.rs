@@ -44,8 +44,8 @@ pub enum Error {
     /// arc-length spacing, for now.
     #[error("the GPU backend does not support {0} yet (the CPU does)")]
     NotOnGpu(&'static str),
-    /// A batch prepared in tolerance mode whose batch-wide tables (one u32 per segment, two per
-    /// curve) or output exceed one storage binding.
+    /// A batch prepared in tolerance or spacing mode whose batch-wide tables (one u32 per
+    /// segment, two per curve) exceed one storage binding.
     #[error(
         "a batch prepared in tolerance mode binds its {what} whole: {bytes} bytes, past the device's storage binding limit of {max} bytes; split the batch (the headless GpuTessellator does)"
     )]
@@ -55,6 +55,16 @@ pub enum Error {
         /// Bytes it needs.
         bytes: u64,
         /// The binding limit.
+        max: u64,
+    },
+    /// An output (or its line-strip indices) past the device's largest buffer.
+    #[error("the output's {what} would take {bytes} bytes, past the device's max_buffer_size of {max} bytes")]
+    OutputTooLarge {
+        /// What did not fit.
+        what: &'static str,
+        /// Bytes it needs.
+        bytes: u64,
+        /// The device's `max_buffer_size`.
         max: u64,
     },
     /// A stroke width that is NaN, infinite, zero or negative.

@@ -141,6 +141,21 @@ pub const RECORD_CURVE_LAST: u32 = 2;
 /// [`AdaptiveRecord::flags`]: its curve is closed.
 pub const RECORD_CLOSED: u32 = 4;
 
+/// Where an adaptive output's line-strip indices go (a uniform, one per index window). Keep in
+/// sync with `IndexTarget` in shaders/points/adaptive_indices.wgsl.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Pod, Zeroable)]
+pub struct IndexTarget {
+    /// Output points the output holds: the whole curves below it are indexed.
+    pub capacity: u32,
+    /// The index position at word 0 of the binding.
+    pub first_index: u32,
+    /// Index positions the binding holds from `first_index`.
+    pub count: u32,
+    /// Pads the uniform to 16 bytes.
+    pub _pad: u32,
+}
+
 /// Where an adaptive output's points go (a uniform). Keep in sync with `AdaptiveTarget` in
 /// shaders/points/adaptive_records.wgsl.
 #[repr(C)]

@@ -465,6 +465,11 @@ impl Tessellator {
         let room = (buffer.size().saturating_sub(offset) / point_bytes).min(u64::from(u32::MAX)) as u32;
         let capacity = capacity.unwrap_or(room).min(room);
         let tangents = prepared.options.tangents;
+        let max = device.limits().max_buffer_size;
+        let tangent_bytes = (u64::from(capacity) * point_bytes).next_multiple_of(16);
+        if tangents && tangent_bytes > max {
+            return Err(Error::OutputTooLarge { what: "tangents", bytes: tangent_bytes, max });
+        }
         scoped(device, Probe::Always, || {
             let tangent_buffer = tangents.then(|| {
                 device.create_buffer(&wgpu::BufferDescriptor {

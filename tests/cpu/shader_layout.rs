@@ -2,7 +2,7 @@
 
 use cardinal_tess::internals::PREVIEW_SOURCE;
 use cardinal_tess::internals::gpu_types::{
-    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, RECORD_CLOSED, RECORD_CURVE_LAST,
+    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, IndexTarget, RECORD_CLOSED, RECORD_CURVE_LAST,
     RECORD_END_POINT, SCAN_TILE, SEGMENT_BLOCK, ScanParams,
 };
 use cardinal_tess::internals::gpu_types::{
@@ -100,7 +100,13 @@ fn adaptive_shaders_validate_and_their_structs_match_rust() {
         offset_of!(AdaptiveTarget, _pad),
     ];
     check(EVALUATE_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
-    check(INDICES_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
+    let i = [
+        offset_of!(IndexTarget, capacity),
+        offset_of!(IndexTarget, first_index),
+        offset_of!(IndexTarget, count),
+        offset_of!(IndexTarget, _pad),
+    ];
+    check(INDICES_SOURCE, "IndexTarget", size_of::<IndexTarget>(), &i);
     check(SPACING_EVALUATE_SOURCE, "AdaptiveTarget", size_of::<AdaptiveTarget>(), &t);
     let d = [
         offset_of!(AdaptiveDrawParams, segments),

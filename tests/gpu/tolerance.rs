@@ -446,3 +446,41 @@ fn clamped_segments_of_65536_samples_are_whole_on_the_gpu() {
         assert_eq!(got.status.clamped as usize, expected.clamped_segments(), "{ends}: clamped");
     }
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn outputs_past_one_storage_binding_are_written_window_by_window() {
+    use cardinal_tess::gpu::requirements::required_limits;
+    // Held to the end: tests polling one device at once can miss each other's mappings.
+    let mut headless = gpu();
+    let instance = cardinal_tess::gpu::create_instance();
+    let adapter = cardinal_tess::gpu::adapter_candidates(&instance).into_iter().next().expect("an adapter");
+    // A device whose storage bindings hold 2 MiB: 131 072 4D points, 524 288 indices.
+    let descriptor = wgpu::DeviceDescriptor { required_limits: required_limits(), ..Default::default() };
+    let (device, queue) = pollster::block_on(adapter.request_device(&descriptor)).unwrap();
+    let small = cardinal_tess::gpu::GpuContext::from_device(adapter.get_info(), device, queue);
+    let binding = small.device().limits().max_storage_buffer_binding_size as usize;
+    let tessellator = Tessellator::new(small.device()).unwrap();
+    let batch = batch_of(4, Ends::Closed, 91);
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let tolerance = |t: f32| TessellateOptions::DEFAULT.with_tolerance(t).with_tangents(true);
+    let spacing = |d: f32| TessellateOptions::DEFAULT.with_spacing(d).with_tangents(true);
+    let modes = [("tolerance", tolerance as fn(f32) -> TessellateOptions, 1e-6), ("spacing", spacing, 0.015)];
+    for (mode, options, start) in modes {
+        // Finer until the points span five bindings and the indices two.
+        let mut step: f32 = start;
+        let expected = loop {
+            let expected = headless.tessellate(&batch, &options(step)).unwrap();
+            if expected.len() * 16 > 5 * binding && expected.len() * 4 > binding {
+                break expected;
+            }
+            step /= 4.0;
+        };
+        let what = format!("{mode} {step:e}: {} points", expected.len());
+        let got = embedded(&tessellator, &small, &batch, &options(step), expected.len());
+        assert!(bits(&got.positions) == bits(expected.positions()), "{what}: positions");
+        assert!(bits(got.tangents.as_deref().unwrap()) == bits(expected.tangents().unwrap()), "{what}: tangents");
+        assert_eq!(got.status, complete_status(&expected, &batch), "{what}: status");
+        assert!(got.indices == expected_indices(&expected, &batch, batch.len()), "{what}: indices");
+    }
+}

@@ -13,9 +13,11 @@
 //! Spacing mode replaces step 1 by its arc-length and per-curve passes (`gpu::points::spacing`).
 //!
 //! Limits: the offsets (one u32 per segment, plus one) and the curve table (two per curve) are
-//! bound whole, as are the output and its indices, so each must fit one storage binding
-//! (128 MiB at wgpu's default limits: 33 million segments, 16 million 2D points); window points
-//! and records are chunked like uniform mode's. Counts add up in u32, saturating: a total past
+//! bound whole, so each must fit one storage binding (128 MiB at wgpu's default limits: 33
+//! million segments); window points and records are chunked like uniform mode's. The output's
+//! points, tangents and line-strip indices are written window by window, each window one
+//! binding (every evaluate and index dispatch runs once per window, skipping what lies outside
+//! it), so an output is bounded by the device's `max_buffer_size` only. Counts add up in u32, saturating: a total past
 //! u32::MAX reads as u32::MAX.
 
 use std::ops::Range;
@@ -28,8 +30,9 @@ use crate::gpu::points::pipeline::bind_group;
 use crate::gpu::points::prepared::BatchBuffers;
 use crate::gpu::points::spacing::{self as spacing, SpacingBatch, SpacingOutput, SpacingParams, SpacingPipelines};
 use crate::gpu_types::{
-    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, MAX_SCAN_TILES,
-    RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams, WORKGROUP_SIZE,
+    AdaptiveDrawParams, AdaptiveParams, AdaptiveRecord, AdaptiveTarget, DRAW_ARGS_BUFFER_SIZE, IndexTarget,
+    MAX_SCAN_TILES, RECORD_CLOSED, RECORD_CURVE_LAST, RECORD_END_POINT, SCAN_TILE, STATUS_BUFFER_SIZE, ScanParams,
+    WORKGROUP_SIZE,
 };
 use crate::layout::window_len;
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
@@ -294,14 +297,24 @@ fn check_binding(what: &'static str, bytes: u64, max: u64) -> Result<()> {
     Ok(())
 }
 
+/// A buffer of the crate's must fit the device's `max_buffer_size`.
+fn check_buffer(what: &'static str, bytes: u64, max: u64) -> Result<()> {
+    if bytes > max {
+        return Err(Error::OutputTooLarge { what, bytes, max });
+    }
+    Ok(())
+}
+
 /// An adaptive output's own buffers and bind groups: capacity, line-strip indices, indirect
-/// draw arguments, and the status.
+/// draw arguments, and the status. Points, tangents and indices past one storage binding are
+/// written window by window, each window its own binding and target.
 #[derive(Debug)]
 pub(crate) struct AdaptiveOutput {
     pub indices: wgpu::Buffer,
     pub draw_args: wgpu::Buffer,
     pub status: wgpu::Buffer,
-    /// Draw params, then the points and the tangents targets (16 bytes each, aligned apart).
+    /// Draw params, then each point window's points and tangents targets, then each index
+    /// window's target (16 bytes each, aligned apart).
     uniforms: wgpu::Buffer,
     /// clear_status and finish.
     finish_group: wgpu::BindGroup,
@@ -310,9 +323,10 @@ pub(crate) struct AdaptiveOutput {
     dispatch_args: wgpu::Buffer,
     dispatch_group: wgpu::BindGroup,
     count_group: wgpu::BindGroup,
-    /// Points, then tangents when the batch has them.
-    evaluate_groups: Vec<wgpu::BindGroup>,
-    indices_group: wgpu::BindGroup,
+    /// Per point window: points, then tangents when the batch has them.
+    evaluate_groups: Vec<Vec<wgpu::BindGroup>>,
+    /// Per index window.
+    indices_groups: Vec<wgpu::BindGroup>,
     /// Spacing mode's passes.
     spacing: Option<SpacingOutput>,
 }
@@ -326,8 +340,24 @@ pub(crate) struct AdaptiveDestination<'a> {
     pub tangents: Option<&'a wgpu::Buffer>,
 }
 
+/// Window lengths (in items of `item_bytes`) for `total` items bound from windows that start
+/// `align` bytes apart and fit `max_binding`: `(start, len)` per window, at least one.
+fn windows(total: u32, item_bytes: u64, align: u64, max_binding: u64) -> Vec<(u32, u32)> {
+    // Whole items a window holds, its bytes a multiple of the alignment (so every window's
+    // binding starts the same way past an aligned offset), with room to align down.
+    let unit = align / gcd(item_bytes, align);
+    let fit = (max_binding.saturating_sub(2 * align) / item_bytes / unit * unit).max(unit);
+    let per = fit.min(u64::from(u32::MAX)) as u32;
+    let count = total.div_ceil(per).max(1);
+    (0..count).map(|w| (w * per, per.min(total - w * per))).collect()
+}
+
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 { a } else { gcd(b, a % b) }
+}
+
 /// Makes the buffers and bind groups of an output of `adaptive` into `dest` (`spacing_pipelines`
-/// are given for a spacing batch).
+/// when the batch is a spacing one).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn output(
     device: &wgpu::Device,
@@ -344,12 +374,12 @@ pub(crate) fn output(
     let storage_align = u64::from(limits.min_storage_buffer_offset_alignment);
     let uniform_align = u64::from(limits.min_uniform_buffer_offset_alignment);
     let max_binding = limits.max_storage_buffer_binding_size;
-    let capacity_bytes = u64::from(dest.capacity) * (dims.count() * 4) as u64;
-    let bind = dest.offset - dest.offset % storage_align;
-    let out_size = (dest.offset + capacity_bytes - bind).max(4).min(dest.buffer.size() - bind);
-    check_binding("output", out_size, max_binding)?;
-    let index_bytes = (u64::from(dest.capacity) + 2 * u64::from(adaptive.curves)) * 4;
-    check_binding("line-strip indices", index_bytes, max_binding)?;
+    let point_bytes = (dims.count() * 4) as u64;
+    let index_count = u64::from(dest.capacity) + 2 * u64::from(adaptive.curves);
+    let index_bytes = index_count * 4;
+    check_buffer("line-strip indices", index_bytes, limits.max_buffer_size)?;
+    let point_windows = windows(dest.capacity, point_bytes, storage_align, max_binding);
+    let index_windows = windows(index_count.min(u64::from(u32::MAX)) as u32, 4, storage_align, max_binding);
     let buffer = |label, size: u64, usage| {
         device.create_buffer(&wgpu::BufferDescriptor {
             label: Some(label),
@@ -365,7 +395,8 @@ pub(crate) fn output(
     let dispatch_bytes = (adaptive.chunks.len() as u64 * 12).max(16);
     let dispatch_args = buffer("cardinal-tess adaptive dispatch args", dispatch_bytes, U::STORAGE | U::INDIRECT);
     let stride = 16u64.next_multiple_of(uniform_align);
-    let uniforms = buffer("cardinal-tess adaptive output params", 3 * stride, U::UNIFORM | U::COPY_DST);
+    let slots = 1 + 2 * point_windows.len() + index_windows.len();
+    let uniforms = buffer("cardinal-tess adaptive output params", slots as u64 * stride, U::UNIFORM | U::COPY_DST);
     let draw = AdaptiveDrawParams {
         segments: adaptive.segments,
         curves: adaptive.curves,
@@ -373,11 +404,6 @@ pub(crate) fn output(
         chunks: adaptive.chunks.len() as u32,
     };
     queue.write_buffer(&uniforms, 0, bytemuck::bytes_of(&draw));
-    let float_offset = ((dest.offset - bind) / 4) as u32;
-    let points_target = AdaptiveTarget { float_offset, capacity: dest.capacity, first_point: 0, _pad: 0 };
-    queue.write_buffer(&uniforms, stride, bytemuck::bytes_of(&points_target));
-    let tangents_target = AdaptiveTarget { float_offset: 0, ..points_target };
-    queue.write_buffer(&uniforms, 2 * stride, bytemuck::bytes_of(&tangents_target));
 
     let offsets = (buffers.segment_points.get(), 0, (u64::from(adaptive.segments) + 1) * 4);
     let tables = buffers.tables.get();
@@ -397,18 +423,57 @@ pub(crate) fn output(
         &[draw_entry, offsets, range(&adaptive.chunk_groups), status_entry, (&dispatch_args, 0, dispatch_bytes)],
     );
     let count_group = bind_group(device, "cardinal-tess count", &pipelines.count_layout, &[offsets, status_entry]);
-    let entries = [offsets, (dest.buffer, bind, out_size), (&uniforms, stride, 16)];
-    let mut evaluate_groups = vec![bind_group(device, "cardinal-tess evaluate", &pipelines.target_layout, &entries)];
-    if let Some(t) = dest.tangents {
-        let entries = [offsets, (t, 0, capacity_bytes.max(4).min(t.size())), (&uniforms, 2 * stride, 16)];
-        evaluate_groups.push(bind_group(device, "cardinal-tess evaluate tangents", &pipelines.target_layout, &entries));
+
+    // Each point window: its points binding (aligned down from its first point, up to its last
+    // or the buffer's end) and its tangents binding (from 0), with their targets.
+    let data = adaptive.spacing.as_ref().map(|s| (buffers.segment_points.get(), 0, s.data_bytes));
+    let (mut evaluate_groups, mut spacing_groups) = (Vec::new(), Vec::new());
+    for (w, &(first, len)) in point_windows.iter().enumerate() {
+        let start = dest.offset + u64::from(first) * point_bytes;
+        let bind = start - start % storage_align;
+        let out_size = (start + u64::from(len) * point_bytes - bind).max(4).min(dest.buffer.size() - bind);
+        let tangent_start = u64::from(first) * point_bytes;
+        let float_offset = ((start - bind) / 4) as u32;
+        let points_target = AdaptiveTarget { float_offset, capacity: len, first_point: first, _pad: 0 };
+        let (points_slot, tangents_slot) = ((1 + 2 * w) as u64 * stride, (2 + 2 * w) as u64 * stride);
+        queue.write_buffer(&uniforms, points_slot, bytemuck::bytes_of(&points_target));
+        let tangents_target = AdaptiveTarget { float_offset: 0, ..points_target };
+        queue.write_buffer(&uniforms, tangents_slot, bytemuck::bytes_of(&tangents_target));
+        let targets = [
+            Some((dest.buffer, bind, out_size, points_slot)),
+            dest.tangents.map(|t| {
+                let size = (u64::from(len) * point_bytes).max(4).min(t.size() - tangent_start.min(t.size()));
+                (t, tangent_start, size, tangents_slot)
+            }),
+        ];
+        let group = |table: (&wgpu::Buffer, u64, u64), label| {
+            let targets = targets.iter().flatten();
+            targets
+                .map(|&(buffer, at, size, slot)| {
+                    let entries = [table, (buffer, at, size), (&uniforms, slot, 16)];
+                    bind_group(device, label, &pipelines.target_layout, &entries)
+                })
+                .collect::<Vec<_>>()
+        };
+        evaluate_groups.push(group(offsets, "cardinal-tess evaluate"));
+        if let Some(data) = data {
+            spacing_groups.push(group(data, "cardinal-tess spacing evaluate"));
+        }
     }
-    let indices_group = bind_group(
-        device,
-        "cardinal-tess adaptive indices",
-        &pipelines.target_layout,
-        &[offsets, (&indices, 0, index_bytes.max(16).next_multiple_of(4)), (&uniforms, stride, 16)],
-    );
+    let index_slot_base = 1 + 2 * point_windows.len();
+    let indices_groups = index_windows
+        .iter()
+        .enumerate()
+        .map(|(j, &(first, len))| {
+            let slot = (index_slot_base + j) as u64 * stride;
+            let target = IndexTarget { capacity: dest.capacity, first_index: first, count: len, _pad: 0 };
+            queue.write_buffer(&uniforms, slot, bytemuck::bytes_of(&target));
+            let at = u64::from(first) * 4;
+            let size = (u64::from(len) * 4).max(16).next_multiple_of(4).min(indices.size() - at);
+            let entries = [offsets, (&indices, at, size), (&uniforms, slot, 16)];
+            bind_group(device, "cardinal-tess adaptive indices", &pipelines.target_layout, &entries)
+        })
+        .collect();
     let spacing = match (&adaptive.spacing, spacing_pipelines) {
         (Some(s), Some(sp)) => {
             let data = (buffers.segment_points.get(), 0, s.data_bytes);
@@ -423,21 +488,7 @@ pub(crate) fn output(
                     bind_group(device, "cardinal-tess spacing marks", &sp.marks_layout, &entries)
                 })
                 .collect();
-            let mut evaluate_groups = Vec::new();
-            let targets = [
-                Some((dest.buffer, bind, out_size, stride)),
-                dest.tangents.map(|t| (t, 0, capacity_bytes.max(4).min(t.size()), 2 * stride)),
-            ];
-            for (buffer, at, size, uniform) in targets.into_iter().flatten() {
-                let entries = [data, (buffer, at, size), (&uniforms, uniform, 16)];
-                evaluate_groups.push(bind_group(
-                    device,
-                    "cardinal-tess spacing evaluate",
-                    &pipelines.target_layout,
-                    &entries,
-                ));
-            }
-            Some(SpacingOutput { lengths_group, marks_groups, evaluate_groups })
+            Some(SpacingOutput { lengths_group, marks_groups, evaluate_groups: spacing_groups })
         }
         (None, _) => None,
         (Some(_), None) => return Err(Error::OutputMismatch("spacing pipelines missing")),
@@ -452,7 +503,7 @@ pub(crate) fn output(
         dispatch_group,
         count_group,
         evaluate_groups,
-        indices_group,
+        indices_groups,
         spacing,
     })
 }
@@ -474,12 +525,17 @@ pub(crate) fn record(
     }
     if adaptive.segments > 0 {
         record_scan(pass, pipelines, adaptive, out);
-        let spacing_groups = out.spacing.as_ref().map(|s| s.evaluate_groups.as_slice());
-        let groups = Groups { points: &out.evaluate_groups, spacing: spacing_groups, u: None };
-        record_evaluate(pass, pipelines, spacing_pipelines, adaptive, out, groups, dims, 0..adaptive.chunks.len());
+        for (w, points) in out.evaluate_groups.iter().enumerate() {
+            let spacing_groups = out.spacing.as_ref().map(|s| s.evaluate_groups[w].as_slice());
+            let groups = Groups { points, spacing: spacing_groups, u: None };
+            let chunks = 0..adaptive.chunks.len();
+            record_evaluate(pass, pipelines, spacing_pipelines, adaptive, out, groups, dims, chunks);
+        }
         pass.set_pipeline(&pipelines.indices);
-        pass.set_bind_group(1, &out.indices_group, &[]);
-        blocked(pass, adaptive, out);
+        for group in &out.indices_groups {
+            pass.set_bind_group(1, group, &[]);
+            blocked(pass, adaptive, out);
+        }
     }
     pass.set_pipeline(&pipelines.finish);
     pass.set_bind_group(0, &out.finish_group, &[]);

@@ -26,10 +26,16 @@ pub struct GpuPoints {
 }
 
 impl GpuPoints {
-    /// A new buffer (STORAGE | VERTEX | COPY_SRC) for `capacity` points of `dims`.
+    /// A new buffer (STORAGE | VERTEX | COPY_SRC) for `capacity` points of `dims`, up to the
+    /// device's `max_buffer_size` ([`Error::OutputTooLarge`]). Tolerance and spacing mode write an
+    /// output larger than one storage binding window by window.
     pub fn new(device: &wgpu::Device, dims: Dims, capacity: u32) -> Result<Self> {
         use wgpu::BufferUsages as U;
         let size = u64::from(capacity) * (dims.count() * 4) as u64;
+        let max = device.limits().max_buffer_size;
+        if size.next_multiple_of(16) > max {
+            return Err(Error::OutputTooLarge { what: "points", bytes: size, max });
+        }
         let buffer = scoped(device, Probe::Always, || {
             Ok(device.create_buffer(&wgpu::BufferDescriptor {
                 label: Some("cardinal-tess points"),

@@ -292,8 +292,9 @@ pub(crate) struct SpacingOutput {
     pub lengths_group: wgpu::BindGroup,
     /// Group 0 of `spacing_totals` and `spacing_marks`, per block.
     pub marks_groups: Vec<wgpu::BindGroup>,
-    /// Group 1 of `spacing_evaluate`: points, then tangents when the batch has them.
-    pub evaluate_groups: Vec<wgpu::BindGroup>,
+    /// Group 1 of `spacing_evaluate`, per point window: points, then tangents when the batch
+    /// has them.
+    pub evaluate_groups: Vec<Vec<wgpu::BindGroup>>,
 }
 
 #[cfg(test)]
