@@ -72,8 +72,7 @@ pub mod internals {
     pub use crate::cpu::scalar_tessellate;
     pub use crate::cpu::tolerance::{tolerance_samples, tolerance_scale};
     pub use crate::gpu::device::readback::{read_mapped, read_prefix};
-    pub use crate::gpu::points::preview::{Image, PREVIEW_SOURCE, render_frame};
-    pub use crate::gpu::stroke::draw::StrokeCanvas;
+    pub use crate::gpu::points::preview::{PREVIEW_SOURCE, render_frame};
     pub use crate::gpu::stroke::mesh::{STROKE_CONTROLS_SOURCE, STROKE_SOURCE};
     pub use crate::gpu::tube::mesh::{SAMPLE_WORDS, SEGMENT_WORDS, TUBE_SOURCE};
     /// Rotation-minimizing frames of the tube sweep.

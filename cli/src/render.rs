@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 
 use cardinal_tess::bezier::to_bezier;
 use cardinal_tess::gpu::GpuContext;
-use cardinal_tess::internals::{Image, StrokeCanvas};
+use cardinal_tess::gpu::{Image, StrokeCanvas};
 use cardinal_tess::stroke::{StrokeMesh, StrokeOptions};
 use cardinal_tess::{Dims, Ends, TessellateOptions};
 

@@ -76,6 +76,12 @@
 //! # Ok(()) }
 //! ```
 //!
+//! # Headless
+//!
+//! [`GpuTessellator`] runs a whole batch of points (every mode) through the engine's passes and
+//! reads it back, as the CLI's `tessellate` and Python do; [`StrokeCanvas`] draws stroke meshes
+//! (CPU- or GPU-made) into an antialiased RGBA [`Image`] chunk after chunk, as `render` does.
+//!
 //! The modules mirror the CPU side: `device/` (adapter, requirements, errors, readback, buffers,
 //! status and drawing shared by every pass), `points/` (uniform, tolerance and spacing points and
 //! drawing them as line strips), `stroke/` and `tube/` (the mesh passes and their outputs);
@@ -97,9 +103,9 @@ pub use device::requirements;
 pub use device::status::Status;
 pub use headless::{GpuTessellator, Pending};
 pub use points::prepared::PRIMITIVE_RESTART;
-pub use points::preview::{LineRenderer, begin_clear_pass};
+pub use points::preview::{Image, LineRenderer, begin_clear_pass};
 pub use points::product::{GpuPoints, PreparedPoints};
-pub use stroke::draw::StrokeRenderer;
+pub use stroke::draw::{StrokeCanvas, StrokeRenderer};
 pub use stroke::mesh::{GpuStroker, PreparedStroke};
 pub use stroke::output::GpuStrokeMesh;
 pub use tessellator::Tessellator;

@@ -1,7 +1,7 @@
-//! Drawing stroke meshes ([`crate::stroke::StrokeMesh`]) through a real render pipeline: the
-//! vertex layout for a caller's own pipeline, a flat-colour [`StrokeRenderer`], and a headless
-//! [`StrokeCanvas`] with 4x MSAA that takes meshes chunk after chunk and reads back an image
-//! (what `cardinal-tess render` draws with).
+//! Drawing stroke meshes ([`crate::stroke::StrokeMesh`]) through a real render pipeline: a
+//! flat-colour [`StrokeRenderer`] for a caller's pass, and a headless [`StrokeCanvas`] with 4x
+//! MSAA that takes meshes chunk after chunk and reads back an image (what `cardinal-tess render`
+//! draws with).
 
 use crate::error::{Error, Result};
 use crate::gpu::device::errors::{Probe, scoped};
@@ -123,8 +123,29 @@ impl StrokeRenderer {
     }
 }
 
-/// A headless RGBA8 image drawn with 4x MSAA, mesh after mesh: meshes are in pixel
-/// coordinates (x right, y down, pixel (i, j) covering [i, i+1) x [j, j+1)).
+/// A headless RGBA8 image of stroke meshes drawn with 4x MSAA, mesh after mesh, so a batch of
+/// any size renders in bounded memory (what `cardinal-tess render` draws with): meshes are in
+/// pixel coordinates (x right, y down, pixel (i, j) covering [i, i+1) x [j, j+1)), each drawn
+/// as it comes ([`StrokeCanvas::draw`], one upload in flight at a time), then
+/// [`StrokeCanvas::finish`] resolves and reads the image back.
+///
+/// ```no_run
+/// use cardinal_tess::gpu::{GpuContext, StrokeCanvas};
+/// use cardinal_tess::stroke::{self, StrokeOptions};
+/// use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
+///
+/// # fn run() -> cardinal_tess::Result<()> {
+/// let context = GpuContext::new()?;
+/// let (device, queue) = (context.device(), context.queue());
+/// // Already in pixels: 64 x 64, y down.
+/// let batch = CurveBatch::from_curves([[[8.0f32, 56.0], [24.0, 8.0], [40.0, 56.0], [56.0, 8.0]]], Ends::Clamp)?;
+/// let mesh = stroke::tessellate(&batch, &TessellateOptions::DEFAULT, &StrokeOptions::DEFAULT.with_width(3.0))?;
+/// let mut canvas = StrokeCanvas::new(device, queue, [64, 64], [1.0; 4], [0.1, 0.3, 0.8, 1.0])?;
+/// canvas.draw(device, queue, &mesh)?;
+/// let image = canvas.finish(device, queue)?;
+/// assert_eq!(image.rgba.len(), 64 * 64 * 4);
+/// # Ok(()) }
+/// ```
 #[derive(Debug)]
 pub struct StrokeCanvas {
     width: u32,
