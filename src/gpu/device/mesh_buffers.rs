@@ -216,3 +216,32 @@ macro_rules! mesh_output_methods {
     };
 }
 pub(crate) use mesh_output_methods;
+
+/// The draw and status of a prepared mesh product (`PreparedStroke`, `PreparedTube`) whose
+/// `fn mesh(&self) -> Result<&MeshBuffers>` gives its bound output; `layout` names its function
+/// in `gpu::vertex_layout` (for the docs).
+macro_rules! mesh_product_methods {
+    (layout: $layout:literal) => {
+        #[doc = concat!(
+            "Draws the mesh in one indexed-indirect draw: binds its vertices at vertex `slot` and its\n",
+            "indices; the pass's pipeline is the caller's, a triangle list with\n",
+            "[`vertex_layout::", $layout, "`](crate::gpu::vertex_layout::", $layout, ") at `slot`. The arguments\n",
+            "are written by the record: record before this draw runs."
+        )]
+        pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) -> $crate::Result<()> {
+            self.draw_parts()?.draw(pass, slot);
+            Ok(())
+        }
+
+        /// What `draw` binds and draws, to issue the draw yourself.
+        pub fn draw_parts(&self) -> $crate::Result<$crate::gpu::DrawParts<'_>> {
+            Ok(self.mesh()?.draw_parts())
+        }
+
+        /// What the last record made (blocking: for tests, tools and sizing, not for every frame).
+        pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> $crate::Result<$crate::gpu::Status> {
+            self.mesh()?.read_status(device, queue)
+        }
+    };
+}
+pub(crate) use mesh_product_methods;

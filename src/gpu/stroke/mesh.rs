@@ -34,12 +34,10 @@
 use crate::bezier::Beziers;
 use crate::error::{Error, Result};
 use crate::gpu::device::chunks::dispatch_size;
-use crate::gpu::device::draw::DrawParts;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::grow_buffer::GrowBuffer;
-use crate::gpu::device::mesh_buffers::{DRAW_BYTES, MeshBuffers};
+use crate::gpu::device::mesh_buffers::{DRAW_BYTES, MeshBuffers, mesh_product_methods};
 use crate::gpu::device::readback::read_prefix;
-use crate::gpu::device::status::Status;
 use crate::gpu::points::adaptive_pipelines::SCAN_SOURCE;
 use crate::gpu::points::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, compute_pipeline, entry, pipeline_layout, wgsl_module,
@@ -486,24 +484,12 @@ impl PreparedStroke {
         Ok(())
     }
 
-    /// Draws the stroke mesh in one indexed-indirect draw: binds its vertices at vertex `slot`
-    /// and its indices; the pass's pipeline is the caller's, a triangle list with
-    /// [`vertex_layout::stroke`](crate::gpu::vertex_layout::stroke) at `slot`. The arguments are
-    /// written by the record: record before this draw runs.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) -> Result<()> {
-        self.draw_parts()?.draw(pass, slot);
-        Ok(())
+    /// The output bound, once prepared.
+    fn mesh(&self) -> Result<&MeshBuffers> {
+        Ok(&self.bound.as_ref().ok_or(NEVER_PREPARED)?.output)
     }
 
-    /// What [`PreparedStroke::draw`] binds and draws, to issue the draw yourself.
-    pub fn draw_parts(&self) -> Result<DrawParts<'_>> {
-        Ok(self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.draw_parts())
-    }
-
-    /// What the last record made (blocking: for tests, tools and sizing, not for every frame).
-    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Status> {
-        self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.read_status(device, queue)
-    }
+    mesh_product_methods!(layout: "stroke");
 
     fn record_bound(&self, pass: &mut wgpu::ComputePass<'_>, bound: &Bound) {
         let p = &self.pipelines;

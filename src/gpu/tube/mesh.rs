@@ -51,11 +51,9 @@
 
 use crate::error::{Error, Result};
 use crate::gpu::device::chunks::dispatch_size;
-use crate::gpu::device::draw::DrawParts;
 use crate::gpu::device::errors::{Probe, scoped};
 use crate::gpu::device::grow_buffer::GrowBuffer;
-use crate::gpu::device::mesh_buffers::{DRAW_BYTES, MeshBuffers};
-use crate::gpu::device::status::Status;
+use crate::gpu::device::mesh_buffers::{DRAW_BYTES, MeshBuffers, mesh_product_methods};
 use crate::gpu::points::pipeline::{
     READ, READ_WRITE, UNIFORM, bind_group, bind_group_at, bind_group_layout, compute_pipeline, entry, pipeline_layout,
     wgsl_module,
@@ -565,24 +563,12 @@ impl PreparedTube {
         self.record_in_pass(&mut pass)
     }
 
-    /// Draws the tube mesh in one indexed-indirect draw: binds its vertices at vertex `slot` and
-    /// its indices; the pass's pipeline is the caller's, a triangle list with
-    /// [`vertex_layout::tube`](crate::gpu::vertex_layout::tube) at `slot`. The arguments are
-    /// written by the record: record before this draw runs.
-    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>, slot: u32) -> Result<()> {
-        self.draw_parts()?.draw(pass, slot);
-        Ok(())
+    /// The output bound, once prepared.
+    fn mesh(&self) -> Result<&MeshBuffers> {
+        Ok(&self.bound.as_ref().ok_or(NEVER_PREPARED)?.output)
     }
 
-    /// What [`PreparedTube::draw`] binds and draws, to issue the draw yourself.
-    pub fn draw_parts(&self) -> Result<DrawParts<'_>> {
-        Ok(self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.draw_parts())
-    }
-
-    /// What the last record made (blocking: for tests, tools and sizing, not for every frame).
-    pub fn read_status(&self, device: &wgpu::Device, queue: &wgpu::Queue) -> Result<Status> {
-        self.bound.as_ref().ok_or(NEVER_PREPARED)?.output.read_status(device, queue)
-    }
+    mesh_product_methods!(layout: "tube");
 
     /// Records the tube's dispatches into a compute pass the caller has open; it leaves the
     /// pass's pipeline and bind group 0 changed. [`Error::OutputMismatch`] when the tube was
