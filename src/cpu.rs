@@ -347,23 +347,38 @@ fn evaluate<T: SpacingReal + Send + Sync>(
     Tessellation::from_layout(batch.dims(), layout, out, tangents).with_point_u(reported)
 }
 
-/// A piece of a long curve in spacing mode, for a caller that cuts curves (the CLI): as
-/// [`tessellate_parallel`], with the batch's first curve starting at arc length `start` (the
-/// `end` of the piece before it) instead of 0, and the arc length at the end of its last curve.
-/// Pieces so tessellated give the points of the whole curve, bit for bit.
-#[doc(hidden)]
+/// Where a piece of a long curve ended in spacing mode: the arc length (as a two-float sum,
+/// so that it stays exact along curves of millions of spacings) its next piece starts from.
+/// Made by [`tessellate_spacing_piece`] and
+/// [`GpuTessellator::start_spacing_piece`](crate::gpu::GpuTessellator::start_spacing_piece),
+/// which give the same carry for the same piece.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpacingCarry(pub(crate) spacing::TwoFloat);
+
+impl SpacingCarry {
+    /// The arc length from the curve's start, rounded to f32.
+    pub fn arc_length(&self) -> f32 {
+        self.0.to_f32()
+    }
+}
+
+/// Spacing mode for a piece of a long curve (see [`CurveBatch::window_points`] for cutting one
+/// into pieces): as [`tessellate_parallel`], with the batch's first curve starting at the arc
+/// length `start` where the piece before it ended (`None`: at 0), and also the carry at the end
+/// of its last curve, for the piece after it. Pieces so tessellated give the points of the whole
+/// curve, bit for bit.
 pub fn tessellate_spacing_piece(
     batch: &CurveBatch,
     options: &TessellateOptions,
-    start: Option<spacing::TwoFloat>,
-) -> Result<(Tessellation<f32>, spacing::TwoFloat)> {
+    start: Option<SpacingCarry>,
+) -> Result<(Tessellation<f32>, SpacingCarry)> {
     options.validate()?;
     if options.spacing.is_none() {
         return Err(Error::InvalidSpacing(f32::NAN));
     }
     let windows: Vec<f32> = layout::windows(batch);
-    let (layout, u, end) = spacing::layout::<f32>(batch, options, &windows, start)?;
-    Ok((evaluate(batch, options, layout, &windows, Some(u), (false, true)), end))
+    let (layout, u, end) = spacing::layout::<f32>(batch, options, &windows, start.map(|s| s.0))?;
+    Ok((evaluate(batch, options, layout, &windows, Some(u), (false, true)), SpacingCarry(end)))
 }
 
 /// Tessellates on the CPU in f32 on one thread, with the GPU's output layout (the CPU side of

@@ -226,11 +226,30 @@ impl CurveBatch {
         self.commit_pushed(start, ends)
     }
 
+    /// The window points of curve `c`: the points its segments read, with the end mode's
+    /// phantom or wrapped points spelled out (reflect: 2P0 - P1 before and 2Pn-1 - Pn-2 after;
+    /// clamp: P0 and Pn-1 repeated; closed: Pn-1 before, P0 and P1 after; phantom: the points).
+    /// Segment i reads window points i..i + 4. `None` past the last curve.
+    ///
+    /// This is how a curve too long to hold is streamed in pieces: the `phantom` curve of window
+    /// points `a..b + 3` ([`CurveBatch::push_window_piece`]) has exactly the curve's segments
+    /// `a..b`, so pieces cut at segment boundaries tessellate, bit for bit, into the whole
+    /// curve's points (each piece's end point is the next one's first: drop one of the two). In
+    /// spacing mode the arc length carries from piece to piece
+    /// ([`cpu::tessellate_spacing_piece`](crate::cpu::tessellate_spacing_piece)); strokes join
+    /// pieces with [`Stroker::add_run`](crate::stroke::Stroker::add_run).
+    pub fn window_points(&self, c: usize) -> Option<Vec<f32>> {
+        let (coords, ends) = (self.curve(c)?, self.ends[c]);
+        let mut out = Vec::new();
+        crate::layout::push_window(coords, self.dims.count(), ends, &mut out);
+        Some(out)
+    }
+
     /// Appends a piece of a longer curve as a `phantom` curve of the window points its segments
-    /// read (the phantom or wrapped points spelled out): a caller that cuts a long curve at
-    /// segment boundaries gets exactly that curve's segments. Window points may reach three times
-    /// [`MAX_COORDINATE`] (a reflected phantom point), which the bound on intermediates allows.
-    #[doc(hidden)]
+    /// read ([`CurveBatch::window_points`], the phantom or wrapped points spelled out): a caller
+    /// that cuts a long curve at segment boundaries gets exactly that curve's segments. Window
+    /// points may reach three times [`MAX_COORDINATE`] (a reflected phantom point), which the
+    /// bound on intermediates allows.
     pub fn push_window_piece(&mut self, window: &[f32]) -> Result<usize> {
         let d = self.dims.count();
         if window.len() % d != 0 {

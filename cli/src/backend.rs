@@ -1,7 +1,6 @@
 //! Choosing where to tessellate: `--backend auto|gpu|cpu`.
 
 use cardinal_tess::gpu::{AutoChoice, GpuContext, GpuTessellator, JobSize, Pending};
-use cardinal_tess::internals::spacing::TwoFloat;
 use cardinal_tess::{CurveBatch, TessellateOptions, Tessellation, cpu};
 
 use crate::formats::InputChunk;
@@ -75,7 +74,7 @@ impl Runner {
         &mut self,
         chunk: &InputChunk,
         options: &TessellateOptions,
-        carry: &mut Option<TwoFloat>,
+        carry: &mut Option<cpu::SpacingCarry>,
     ) -> cardinal_tess::Result<Started> {
         if options.spacing.is_none() {
             return self.start(&chunk.batch, options);

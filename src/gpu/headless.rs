@@ -1,6 +1,7 @@
 //! Tessellating a whole batch on the GPU and reading it back, chunk by chunk: a client of the
 //! [`Tessellator`] engine (upload, record, copy out, submit) with buffers kept between calls.
 
+use crate::cpu::SpacingCarry;
 use crate::cpu::spacing::{LongSum, MAX_SPACING_POINTS, TwoFloat};
 use crate::error::{Error, Result};
 use crate::gpu::device::context::GpuContext;
@@ -151,17 +152,17 @@ impl GpuTessellator {
         Ok(Pending { dims, layout, positions, tangents, point_u: None, in_flight })
     }
 
-    /// Spacing mode for a piece of a long curve, for a caller that cuts curves (the CLI): as
-    /// [`start`](Self::start), with the batch's first curve starting at arc length `start` (the
-    /// end of the piece before it) instead of 0; also returns the arc length at the end of its
-    /// last curve. As `cpu::tessellate_spacing_piece` on the CPU.
-    #[doc(hidden)]
+    /// Spacing mode for a piece of a long curve: as [`start`](Self::start), with the batch's
+    /// first curve starting at the arc length `start` where the piece before it ended; also
+    /// returns the carry at the end of its last curve. As
+    /// [`cpu::tessellate_spacing_piece`](crate::cpu::tessellate_spacing_piece) on the CPU, whose
+    /// points and carries it gives bit for bit.
     pub fn start_spacing_piece(
         &mut self,
         batch: &CurveBatch,
         options: &TessellateOptions,
-        start: Option<TwoFloat>,
-    ) -> Result<(Pending, TwoFloat)> {
+        start: Option<SpacingCarry>,
+    ) -> Result<(Pending, SpacingCarry)> {
         options.validate()?;
         if options.spacing.is_none() {
             return Err(Error::InvalidSpacing(f32::NAN));
@@ -171,9 +172,10 @@ impl GpuTessellator {
             let (dims, point_u) = (batch.dims(), Some(Vec::new()));
             let tangents = options.tangents.then(Vec::new);
             let pending = Pending { dims, layout, positions: Vec::new(), tangents, point_u, in_flight: None };
-            return Ok((pending, TwoFloat::ZERO));
+            return Ok((pending, SpacingCarry(TwoFloat::ZERO)));
         }
-        self.start_adaptive(batch, options, start)
+        let (pending, end) = self.start_adaptive(batch, options, start.map(|s| s.0))?;
+        Ok((pending, SpacingCarry(end)))
     }
 
     /// Tolerance or spacing mode on the engine's adaptive batch (kept in `adaptive`): its counts

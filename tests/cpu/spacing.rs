@@ -129,7 +129,7 @@ fn pieces_of_a_curve_give_the_whole_curves_points() {
         let batch = CurveBatch::from_curves([&points], ends).unwrap();
         let options = TessellateOptions::DEFAULT.with_alpha(0.5).with_spacing(0.7).with_tangents(true);
         let whole = cpu::tessellate(&batch, &options).unwrap();
-        let windows: Vec<f32> = cardinal_tess::internals::layout::windows(&batch);
+        let windows = batch.window_points(0).unwrap();
         let segments = ends.segments(points.len());
         let (mut positions, mut tangents, mut us, mut start) = (Vec::new(), Vec::new(), Vec::new(), None);
         let mut first = 0;

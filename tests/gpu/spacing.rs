@@ -130,7 +130,7 @@ fn pieces_of_a_curve_give_the_whole_curves_points_on_the_gpu() {
         let batch = CurveBatch::from_curves([&points], ends).unwrap();
         let options = TessellateOptions::DEFAULT.with_spacing(0.7).with_tangents(true);
         let whole = gpu.tessellate(&batch, &options).unwrap();
-        let windows: Vec<f32> = cardinal_tess::internals::layout::windows(&batch);
+        let windows = batch.window_points(0).unwrap();
         let segments = ends.segments(points.len());
         let (mut positions, mut us, mut start, mut first) = (Vec::new(), Vec::new(), None, 0);
         for size in [1, 7, 50, 3].into_iter().cycle() {

@@ -6,7 +6,6 @@
 
 use std::collections::VecDeque;
 
-use cardinal_tess::internals::layout::{window_len, windows};
 use cardinal_tess::{Ends, TessellateOptions, cpu};
 
 use crate::formats::{ChunkReader, InputChunk};
@@ -52,13 +51,12 @@ impl ChunkReader for OutputBounded {
 fn split(chunk: InputChunk, bounds: &[u64], max: u64) -> cardinal_tess::Result<Vec<InputChunk>> {
     let batch = &chunk.batch;
     let (dims, d) = (batch.dims(), batch.dims().count());
-    let all_windows: Vec<f32> = windows(batch);
     let last = chunk.ids.len().saturating_sub(1);
     let (mut out, mut current, mut current_points) = (Vec::new(), InputChunk::empty(dims, chunk.ends), 0u64);
-    let (mut segment, mut window_start) = (0usize, 0usize);
+    let mut segment = 0usize;
     for (c, (coords, ends)) in batch.curves().enumerate() {
         let points = coords.len() / d;
-        let (k, window_points) = (ends.segments(points), window_len(ends, points));
+        let k = ends.segments(points);
         let own = &bounds[segment..segment + k];
         let cost = own.iter().sum::<u64>() + 1;
         let ends_chunk = c == last;
@@ -86,7 +84,7 @@ fn split(chunk: InputChunk, bounds: &[u64], max: u64) -> cardinal_tess::Result<V
                 out.push(std::mem::replace(&mut current, InputChunk::empty(dims, chunk.ends)));
                 current_points = 0;
             }
-            let window = &all_windows[window_start * d..(window_start + window_points) * d];
+            let window = batch.window_points(c).expect("a curve of the batch");
             let before = chunk.segment_base(c);
             let mut a = 0;
             while a < k {
@@ -112,7 +110,6 @@ fn split(chunk: InputChunk, bounds: &[u64], max: u64) -> cardinal_tess::Result<V
             }
         }
         segment += k;
-        window_start += window_points;
     }
     if !current.ids.is_empty() || out.is_empty() {
         out.push(current);
