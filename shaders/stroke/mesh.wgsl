@@ -115,6 +115,24 @@ struct Cubic {
     s2: vec2<f32>,
     e1: vec2<f32>,
     e2: vec2<f32>,
+    // The differences d*, s*, e* are kept times 2^k (`unit_exponent`).
+    k: i32,
+}
+
+// src/stroke/mesh.rs `unit_exponent`: the power of two k that brings a segment's largest
+// |difference| to [0.5, 1) where squares of such differences would leave f32's normal range
+// (past 2^±40), else 0; scaling by 2^k is exact, so directions and lengths are the unscaled ones
+// wherever those stay in range, and the same at every scale.
+fn unit_exponent(largest: f32) -> i32 {
+    if largest < 1.1754944e-38 || (largest >= 9.094947e-13 && largest <= 1.0995116e12) {
+        return 0;
+    }
+    return -frexp(largest).exp;
+}
+
+// |v| of a vector of the cubic's scale, without leaving f32's range in its square.
+fn scaled_length(k: Cubic, v: vec2<f32>) -> f32 {
+    return ldexp(length2(ldexp(v, vec2<i32>(k.k))), -k.k);
 }
 
 fn cubic(s: u32) -> Cubic {
@@ -123,8 +141,17 @@ fn cubic(s: u32) -> Cubic {
     let p1 = g.b01.zw;
     let p2 = g.b23.xy;
     let p3 = g.b23.zw;
+    let d0 = p1 - p0;
+    let d1 = p2 - p1;
+    let d2 = p3 - p2;
+    let s1 = p2 - p0;
+    let s2 = p3 - p0;
+    let e1 = p3 - p1;
+    let top = max(max(max(abs(d0), abs(d1)), max(abs(d2), abs(s1))), max(max(abs(s2), abs(e1)), abs(d2)));
+    let k = unit_exponent(max(top.x, top.y));
+    let x = vec2<i32>(k);
     return Cubic(p0, 3.0 * (p1 - p0), 3.0 * (p2 - 2.0 * p1 + p0), p3 - 3.0 * p2 + 3.0 * p1 - p0, p3,
-        p1 - p0, p2 - p1, p3 - p2, p2 - p0, p3 - p0, p3 - p1, p3 - p0);
+        ldexp(d0, x), ldexp(d1, x), ldexp(d2, x), ldexp(s1, x), ldexp(s2, x), ldexp(e1, x), ldexp(s2, x), k);
 }
 
 fn is_point(k: Cubic) -> bool {
@@ -325,7 +352,7 @@ fn stroke_segment(s: u32) {
     }
 
     // `Stroker::segment`: Wang's count, then halving until the tangent turns little per step.
-    let second = max(length2(2.0 * k.c), length2(2.0 * k.c + 6.0 * k.d));
+    let second = max(scaled_length(k, 2.0 * k.c), scaled_length(k, 2.0 * k.c + 6.0 * k.d));
     let n = u32(clamp(ceil(sqrt(second * params.wang_scale)), 1.0, 65536.0));
     let step = 1.0 / f32(n);
     var stack_u: array<f32, STACK>;

@@ -186,25 +186,37 @@ struct Cubic {
     /// Below this squared length F' (or F'') counts as vanished: 1e-12 of the largest squared
     /// difference (made once: every step asks).
     vanished: f32,
+    /// The differences (`deltas`, `starts`, `ends`) are kept times 2^k (see [`unit_exponent`]).
+    k: i32,
     segment: u32,
 }
 
 impl Cubic {
     fn new(p: &[[f32; 2]; 4], segment: u32) -> Self {
         let [p0, p1, p2, p3] = p.map(Vec2::from_array);
+        let (deltas, starts, ends) =
+            ([p1 - p0, p2 - p1, p3 - p2], [p1 - p0, p2 - p0, p3 - p0], [p3 - p2, p3 - p1, p3 - p0]);
+        let largest = deltas.iter().chain(&starts).chain(&ends).map(|v| v.abs().max_element()).fold(0.0, f32::max);
+        let k = unit_exponent(largest);
+        let [deltas, starts, ends] = [deltas, starts, ends].map(|vs| vs.map(|v| scaled(v, k)));
         Cubic {
             a: p0,
             b: 3.0 * (p1 - p0),
             c: 3.0 * (p2 - 2.0 * p1 + p0),
             d: p3 - 3.0 * p2 + 3.0 * p1 - p0,
             end: p3,
-            deltas: [p1 - p0, p2 - p1, p3 - p2],
-            starts: [p1 - p0, p2 - p0, p3 - p0],
-            ends: [p3 - p2, p3 - p1, p3 - p0],
-            vanished: (p1 - p0).length_squared().max((p2 - p1).length_squared()).max((p3 - p2).length_squared())
+            deltas,
+            starts,
+            ends,
+            vanished: deltas[0].length_squared().max(deltas[1].length_squared()).max(deltas[2].length_squared())
                 * 1e-12,
+            k,
             segment,
         }
+    }
+    /// |v| without leaving f32's range in its square (see [`unit_exponent`]).
+    fn length(&self, v: Vec2) -> f32 {
+        scaled(Vec2::new(scaled(v, self.k).length(), 0.0), -self.k).x
     }
     fn point(&self, u: f32) -> Vec2 {
         if u >= 1.0 {
@@ -239,6 +251,28 @@ impl Cubic {
     fn is_point(&self) -> bool {
         self.starts[2] == Vec2::ZERO && self.deltas[0] == Vec2::ZERO && self.deltas[2] == Vec2::ZERO
     }
+}
+
+/// The power of two k that brings `largest` (a segment's largest |difference|) to [0.5, 1)
+/// where squares of such differences would leave f32's normal range (`largest` past 2^±40),
+/// else 0. Directions and lengths are computed on differences times 2^k: exactly the unscaled
+/// ones where those stay in range (scaling by a power of two commutes with every rounding), and
+/// the same decisions at every scale, from 1e-30 to 1e30 (the GPU pass does the same with
+/// `frexp` and `ldexp`).
+fn unit_exponent(largest: f32) -> i32 {
+    const WINDOW: std::ops::RangeInclusive<f32> = 9.094947e-13..=1.0995116e12; // 2^-40..=2^40
+    if !largest.is_normal() || WINDOW.contains(&largest) {
+        return 0;
+    }
+    // largest = f * 2^e with f in [0.5, 1), as frexp has it.
+    let e = ((largest.to_bits() >> 23) & 0xff) as i32 - 126;
+    -e
+}
+
+/// `v` times 2^k, exactly (in two steps, so that neither factor leaves f32's normal range).
+fn scaled(v: Vec2, k: i32) -> Vec2 {
+    let power = |k: i32| f32::from_bits(((k + 127) as u32) << 23);
+    v * power(k / 2) * power(k - k / 2)
 }
 
 fn left(d: Vec2) -> Vec2 {
@@ -367,7 +401,7 @@ impl Stroker {
 
     /// The steps of one segment from `pair` (at u = 0) to u = 1; returns the pair at its end.
     fn segment(&mut self, mesh: &mut StrokeMesh, cubic: &Cubic, mut pair: Pair, curve: u32) -> Pair {
-        let second = (2.0 * cubic.c).length().max((2.0 * cubic.c + 6.0 * cubic.d).length());
+        let second = cubic.length(2.0 * cubic.c).max(cubic.length(2.0 * cubic.c + 6.0 * cubic.d));
         let n = (second * self.wang_scale).sqrt().ceil().clamp(1.0, 65536.0) as u32;
         let step = 1.0 / n as f32;
         let mut stack = std::mem::take(&mut self.stack);

@@ -379,3 +379,40 @@ fn radius(b: &[[f64; 2]; 4], u: f64) -> f64 {
     let (x1, y1, x2, y2) = (d1(0), d1(1), d2(0), d2(1));
     (x1 * x1 + y1 * y1).powf(1.5) / (x1 * y2 - y1 * x2).abs()
 }
+
+/// Power-of-two scales near 1e-30, 1e-20, 1, 1e20 and 1e29: scaling by them is exact.
+pub const SCALES: [i32; 5] = [-100, -66, 0, 66, 96];
+
+/// `batch` with every coordinate times 2^k.
+pub fn scaled_batch(batch: &CurveBatch, k: i32) -> CurveBatch {
+    let mut scaled = batch.clone();
+    let coords: Vec<f32> = batch.coords().iter().map(|&v| v * 2f32.powi(k)).collect();
+    scaled.set_coords(&coords).unwrap();
+    scaled
+}
+
+/// The stroke of a shape scaled by 2^k, with its width and tolerance scaled alike, is the
+/// shape's stroke scaled, vertex for vertex (its squared lengths would leave f32's range past
+/// 2^±64: the walk keeps its differences near 1).
+#[test]
+fn a_stroke_is_the_same_at_every_scale() {
+    let mut batch = CurveBatch::new(Dims::D2);
+    batch.push_curve(&[[0.0f32, 0.0], [1.0, 1.0], [-1.0, 1.0]], Ends::Clamp).unwrap();
+    batch.push_curve(&[[0.0f32, 0.0], [3.0, 0.5], [0.2, 0.1], [2.0, 2.0], [2.5, -1.0]], Ends::Closed).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    for join in [LineJoin::Miter, LineJoin::Round] {
+        let stroke =
+            StrokeOptions::DEFAULT.with_width(0.1).with_tolerance(1e-3).with_join(join).with_caps(LineCap::Round);
+        let at_one = stroke::tessellate(&batch, &options, &stroke).unwrap();
+        for k in SCALES {
+            let s = 2f32.powi(k);
+            let scaled_stroke = stroke.with_width(0.1 * s).with_tolerance(1e-3 * s);
+            let got = stroke::tessellate(&scaled_batch(&batch, k), &options, &scaled_stroke).unwrap();
+            assert_eq!(got.indices, at_one.indices, "{join:?} 2^{k}: indices");
+            for (a, b) in got.vertices.iter().zip(&at_one.vertices) {
+                let expected = [b.position[0] * s, b.position[1] * s];
+                assert_eq!((a.position, a.distance, a.u), (expected, b.distance * s, b.u), "{join:?} 2^{k}");
+            }
+        }
+    }
+}

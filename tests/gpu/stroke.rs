@@ -596,3 +596,25 @@ fn a_stroke_into_ranges_of_the_callers_buffers_is_the_same_mesh_and_touches_noth
     let parts = prepared.draw_parts().unwrap();
     assert_eq!((parts.vertices.size(), parts.indices.size()), (v * 24, (i + 2) * 4));
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn the_gpu_stroke_is_the_cpus_at_every_scale() {
+    // Power-of-two scales near 1e-30, 1e-20, 1, 1e20 and 1e29 (exact).
+    let mut batch = CurveBatch::new(cardinal_tess::Dims::D2);
+    batch.push_curve(&[[0.0f32, 0.0], [1.0, 1.0], [-1.0, 1.0]], Ends::Clamp).unwrap();
+    batch.push_curve(&[[0.0f32, 0.0], [3.0, 0.5], [0.2, 0.1], [2.0, 2.0]], Ends::Closed).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    for k in [-100, -66, 0, 66, 96] {
+        let s = 2f32.powi(k);
+        let coords: Vec<f32> = batch.coords().iter().map(|&v| v * s).collect();
+        let mut scaled = batch.clone();
+        scaled.set_coords(&coords).unwrap();
+        let stroke = StrokeOptions::DEFAULT.with_width(0.1 * s).with_tolerance(1e-3 * s).with_join(LineJoin::Round);
+        let cpu = stroke::tessellate(&scaled, &options, &stroke).unwrap();
+        let (gpu, status) = gpu_mesh(&scaled, &options, &stroke, None);
+        assert!(status.is_complete(), "2^{k}: {status:?}");
+        assert_eq!(gpu.indices, cpu.indices, "2^{k}: indices");
+        assert_same(&gpu, &cpu, &format!("2^{k}"));
+    }
+}
