@@ -178,3 +178,33 @@ fn bad_input_is_a_clear_error() {
     assert_eq!(err, Error::DegenerateTubeCurve { curve: 1 });
     assert!(err.to_string().contains("curve 1"), "{err}");
 }
+
+/// A tube of a shape scaled by 2^k (power-of-two scales near 1e-30, 1e-20, 1, 1e20 and 1e29),
+/// its radius and tolerance scaled alike, is the shape's tube scaled: the same counts and
+/// indices, positions within f32 noise of the scaled ones, the same normals.
+#[test]
+fn a_tube_is_the_same_at_every_scale() {
+    let points = [[0.0f32, 0.0, 0.0], [10.0, 0.0, 0.5], [0.0, 0.01, 1.0], [10.0, 0.02, 0.0], [3.0, 4.0, 2.0]];
+    for ends in [Ends::Clamp, Ends::Closed] {
+        let batch = CurveBatch::from_curves([&points], ends).unwrap();
+        let shape = |s: f32| TubeOptions::DEFAULT.with_radius(0.2 * s).with_caps(TubeCap::Round);
+        let options = |s: f32| TessellateOptions::DEFAULT.with_tolerance(1e-2 * s);
+        let at_one = tube::tessellate(&batch, &options(1.0), &shape(1.0)).unwrap();
+        for k in [-100, -66, 0, 66, 96] {
+            let s = 2f32.powi(k);
+            let mut scaled = batch.clone();
+            scaled.set_coords(&batch.coords().iter().map(|&v| v * s).collect::<Vec<_>>()).unwrap();
+            let got = tube::tessellate(&scaled, &options(s), &shape(s)).unwrap();
+            let what = format!("{ends} 2^{k}");
+            assert_eq!((got.vertex_count(), &got.indices), (at_one.vertex_count(), &at_one.indices), "{what}");
+            for (a, b) in got.positions.iter().zip(&at_one.positions) {
+                let far = (0..3).map(|i| (f64::from(a[i]) / f64::from(s) - f64::from(b[i])).abs()).fold(0.0, f64::max);
+                assert!(far <= 1e-5, "{what}: {a:?} vs {b:?} scaled");
+            }
+            for (a, b) in got.normals.iter().zip(&at_one.normals) {
+                let off = (0..3).map(|i| (a[i] - b[i]).abs()).fold(0.0, f32::max);
+                assert!(off <= 1e-5, "{what}: normal {a:?} vs {b:?}");
+            }
+        }
+    }
+}

@@ -643,3 +643,22 @@ fn a_tube_into_ranges_of_the_callers_buffers_is_the_same_mesh() {
     let refused = GpuTubeMesh::in_buffers(device, (&no_storage, 0), (&indices, 0)).unwrap_err();
     assert_eq!(refused, cardinal_tess::Error::OutputUsage("STORAGE"));
 }
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn the_gpu_tube_is_the_cpus_at_every_scale() {
+    // Power-of-two scales near 1e-30, 1e-20, 1, 1e20 and 1e29 (exact).
+    let points = [[0.0f32, 0.0, 0.0], [10.0, 0.0, 0.5], [0.0, 0.01, 1.0], [10.0, 0.02, 0.0], [3.0, 4.0, 2.0]];
+    let batch = CurveBatch::from_curves([&points], Ends::Clamp).unwrap();
+    for k in [-100, -66, 0, 66, 96] {
+        let s = 2f32.powi(k);
+        let mut scaled = batch.clone();
+        scaled.set_coords(&batch.coords().iter().map(|&v| v * s).collect::<Vec<_>>()).unwrap();
+        let tube = TubeOptions::DEFAULT.with_radius(0.2 * s).with_caps(TubeCap::Round);
+        let options = TessellateOptions::DEFAULT.with_tolerance(1e-2 * s);
+        let cpu = tube::tessellate(&scaled, &options, &tube).unwrap();
+        let (gpu, status) = gpu_mesh(&scaled, &options, &tube, None);
+        assert!(status.is_complete(), "2^{k}: {status:?}");
+        assert_same_mesh(&gpu, &cpu, f64::from(10.2 * s), &format!("2^{k}"));
+    }
+}
