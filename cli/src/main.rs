@@ -171,8 +171,8 @@ enum Command {
         view: Option<[f64; 4]>,
         #[command(flatten)]
         style: strokes::StrokeStyle,
-        /// How far the stroke's outline may stray from the true one, in pixels.
-        #[arg(long, default_value_t = 0.1, value_parser = render::parse_pixels)]
+        /// How far the stroke's outline may stray from the true one, in pixels (at least 0.001).
+        #[arg(long, default_value_t = 0.1, value_parser = render::parse_tolerance)]
         tolerance: f32,
         /// Stroke colour, CSS hex (#rrggbb, #rgb or #rrggbbaa).
         #[arg(long, default_value = "#000000", value_parser = render::parse_color)]

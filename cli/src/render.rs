@@ -93,6 +93,23 @@ pub fn parse_color(text: &str) -> Result<[f32; 4], String> {
     Ok(rgba.map(|v| f32::from(v) / 255.0))
 }
 
+/// The finest `--tolerance` render takes, in pixels: the image stores 8 bits of coverage from 4
+/// samples a pixel, so an outline closer than this to the true one changes no pixel; finer ones
+/// only multiply the triangles (a 4-point hairpin makes 200 000 at 1e-6 and 34 million at 1e-7).
+pub const MIN_TOLERANCE: f32 = 1e-3;
+
+/// render's `--tolerance`: pixels, at least [`MIN_TOLERANCE`].
+pub fn parse_tolerance(text: &str) -> Result<f32, String> {
+    let v = parse_pixels(text)?;
+    if v < MIN_TOLERANCE {
+        return Err(format!(
+            "{text} pixels is finer than an image shows (4 samples a pixel, 8 bits each): give at least \
+             {MIN_TOLERANCE} (the default is 0.1)"
+        ));
+    }
+    Ok(v)
+}
+
 /// A stroke width or tolerance in pixels: finite, above 0.
 pub fn parse_pixels(text: &str) -> Result<f32, String> {
     let v = crate::numbers::parse_f32(text)?;

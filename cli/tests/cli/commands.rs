@@ -825,8 +825,9 @@ fn spacing_usage_errors_are_exit_2_and_too_many_points_exit_1() {
 /// inf, 0 or subnormal they would round to; mesh's own usage errors show mesh's usage line.
 #[test]
 fn messages_name_the_values_the_user_gave() {
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 7] = [
         (&["render", "-o", "x.png", "--miter-limit", "1e300"], "`1e300` is past the largest f32"),
+        (&["render", "-o", "x.png", "--tolerance", "1e-7"], "1e-7 pixels is finer than an image shows"),
         (
             &["render", "-o", "x.png", "--view=-1e308,-1e308,1e308,1e308"],
             "must be finite (below 1.7976931348623157e308)",
