@@ -73,6 +73,19 @@ pub enum Error {
     /// A stroke tolerance that is NaN, infinite, zero or negative.
     #[error("stroke tolerance {0} is not a finite number above 0")]
     InvalidStrokeTolerance(f32),
+    /// A stroke tolerance below [`StrokeOptions::MIN_RELATIVE_TOLERANCE`](crate::stroke::StrokeOptions::MIN_RELATIVE_TOLERANCE)
+    /// of the width: the angle steps it asks for are finer than f32 tells apart.
+    #[error(
+        "stroke tolerance {tolerance:?} is finer than f32 can follow at width {width:?}: give at least {min:?} (a millionth of the width)"
+    )]
+    StrokeToleranceTooFine {
+        /// The tolerance given.
+        tolerance: f32,
+        /// The stroke's width.
+        width: f32,
+        /// The finest tolerance at that width.
+        min: f32,
+    },
     /// A miter limit that is NaN, infinite or below 1.
     #[error("miter limit {0} is not a finite number of at least 1")]
     InvalidMiterLimit(f32),

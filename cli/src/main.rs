@@ -462,6 +462,10 @@ fn main() -> ExitCode {
             curve,
         } => {
             check_input_format(&input, from);
+            // A tolerance too fine for the width is a bad flag: exit 2, as mesh's.
+            if let Err(e) = style.options(width, tolerance).validate() {
+                usage_error("render", e);
+            }
             let (options, ends) = (curve.options(), curve.ends);
             render::run(render::Args {
                 input,

@@ -163,14 +163,25 @@ impl StrokeOptions {
         self
     }
 
-    /// Checks the width (finite, above 0), the tolerance (finite, above 0) and the miter limit
-    /// (finite, at least 1).
+    /// The finest tolerance as a fraction of the width: below it the outline's angle step (about
+    /// 2 sqrt(T / w) radians) leaves f32's resolution of a cosine near 1, and the walk would halve
+    /// every step to its deepest (a 4-point hairpin of width 1 made 34 million triangles at
+    /// T = 1e-9, where 1e-6 makes 28 000 vertices).
+    pub const MIN_RELATIVE_TOLERANCE: f32 = 1e-6;
+
+    /// Checks the width (finite, above 0), the tolerance (finite, above 0, at least
+    /// [`StrokeOptions::MIN_RELATIVE_TOLERANCE`] of the width) and the miter limit (finite, at
+    /// least 1).
     pub fn validate(&self) -> Result<()> {
         if !(self.width.is_finite() && self.width > 0.0) {
             return Err(Error::InvalidStrokeWidth(self.width));
         }
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return Err(Error::InvalidStrokeTolerance(self.tolerance));
+        }
+        let min = self.width * Self::MIN_RELATIVE_TOLERANCE;
+        if self.tolerance < min {
+            return Err(Error::StrokeToleranceTooFine { tolerance: self.tolerance, width: self.width, min });
         }
         if !(self.miter_limit.is_finite() && self.miter_limit >= 1.0) {
             return Err(Error::InvalidMiterLimit(self.miter_limit));

@@ -416,3 +416,22 @@ fn a_stroke_is_the_same_at_every_scale() {
         }
     }
 }
+
+/// A tolerance below a millionth of the width is refused, naming both: past it the outline's angle
+/// steps leave f32's resolution and the walk would halve every step to its deepest (the 4-point
+/// hairpin of width 1 made 34 million triangles at 1e-9). At the floor the mesh stays small.
+#[test]
+fn a_stroke_tolerance_below_a_millionth_of_the_width_is_refused() {
+    let mut hairpin = CurveBatch::new(Dims::D2);
+    hairpin.push_curve(&[[0.0f32, 0.0], [10.0, 0.0], [0.0, 0.01], [10.0, 0.02]], Ends::Clamp).unwrap();
+    let options = TessellateOptions::DEFAULT;
+    let fine = StrokeOptions::DEFAULT.with_width(1.0).with_tolerance(1e-9);
+    assert_eq!(
+        stroke::tessellate(&hairpin, &options, &fine).unwrap_err(),
+        Error::StrokeToleranceTooFine { tolerance: 1e-9, width: 1.0, min: 1e-6 }
+    );
+    assert!(fine.validate().unwrap_err().to_string().contains("give at least 1e-6"));
+    let floor = StrokeOptions::DEFAULT.with_width(1.0).with_tolerance(StrokeOptions::MIN_RELATIVE_TOLERANCE);
+    let mesh = stroke::tessellate(&hairpin, &options, &floor).unwrap();
+    assert!(mesh.vertices.len() < 100_000, "{} vertices at the floor", mesh.vertices.len());
+}

@@ -825,7 +825,8 @@ fn spacing_usage_errors_are_exit_2_and_too_many_points_exit_1() {
 /// inf, 0 or subnormal they would round to; mesh's own usage errors show mesh's usage line.
 #[test]
 fn messages_name_the_values_the_user_gave() {
-    let cases: [(&[&str], &str); 7] = [
+    let cases: [(&[&str], &str); 8] = [
+        (&["mesh", "-o", "x.ply", "--width", "1", "--tolerance", "1e-9"], "give at least 1e-6"),
         (&["render", "-o", "x.png", "--miter-limit", "1e300"], "`1e300` is past the largest f32"),
         (&["render", "-o", "x.png", "--tolerance", "1e-7"], "1e-7 pixels is finer than an image shows"),
         (
