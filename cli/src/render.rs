@@ -331,7 +331,10 @@ fn draw_band(
     let top = f64::from(top);
     let to_pixels =
         |p: [f32; 2]| [((f64::from(p[0]) - view[0]) * sx) as f32, ((view[3] - f64::from(p[1])) * sy - top) as f32];
-    let mut runs = StrokeRuns::new(stroke)?;
+    // The whole image's rectangle in the band's pixels (every band strokes what the image shows,
+    // so each counts the same triangles).
+    let image = [0.0, -top as f32, size[0] as f32, size[1] as f32 - top as f32];
+    let mut runs = StrokeRuns::new(stroke)?.clipped_to(image, stroke);
     let mut mesh = StrokeMesh::new();
     let (mut curves, mut triangles) = (0u64, 0u64);
     while let Some(chunk) = reader.next_chunk()? {
