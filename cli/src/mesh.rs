@@ -49,6 +49,11 @@ impl MeshFormat {
 pub trait MeshWriter {
     /// Writes one part (its indices count from its own first vertex).
     fn write_part(&mut self, mesh: &TubeMesh) -> io::Result<()>;
+    /// Refuses, before they are made, `vertices` and `indices` more than the parts written
+    /// that would take the file past its limit (.glb's 32-bit sizes); the others take any.
+    fn make_room(&self, _vertices: u64, _indices: u64) -> io::Result<()> {
+        Ok(())
+    }
     /// Assembles or ends the file.
     fn finish(self: Box<Self>) -> io::Result<()>;
 }
@@ -105,6 +110,13 @@ impl Parts<'_> {
     pub fn piece_done(&mut self, ended: bool) -> Result<(), Failed> {
         self.curves += u64::from(ended);
         if self.mesh.vertex_count() >= self.part_vertices { self.flush() } else { Ok(()) }
+    }
+
+    /// Refuses a curve of `vertices` and `indices` the file could not take, with the part held,
+    /// before its mesh is made (see [`MeshWriter::make_room`]).
+    pub fn make_room(&self, vertices: u64, indices: u64) -> Result<(), Failed> {
+        let (held_vertices, held_indices) = (self.mesh.vertex_count() as u64, self.mesh.indices.len() as u64);
+        Ok(self.writer.make_room(held_vertices + vertices, held_indices + indices)?)
     }
 
     /// Curves finished so far (numbering the next in messages).
@@ -230,6 +242,11 @@ impl Tubes {
                 let param = base + segment as f64 + f64::from(u);
                 self.samples.push(Sample { position: lift(p), tangent: lift(&tangents[i * d..(i + 1) * d]), param });
             }
+            // A curve's mesh is made whole: refuse it as soon as its samples so far are too many
+            // for the file, before they or the mesh grow further.
+            let closed = chunk.ends == Ends::Closed;
+            let (vertices, indices) = self.sweeper.counts(self.samples.len(), closed);
+            parts.make_room(vertices as u64, indices as u64)?;
             if !chunk.ends_here(c) {
                 continue;
             }

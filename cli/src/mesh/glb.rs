@@ -92,6 +92,10 @@ impl super::MeshWriter for Writer<'_> {
         Ok(())
     }
 
+    fn make_room(&self, vertices: u64, indices: u64) -> io::Result<()> {
+        self.refuse_if_too_large(self.bin_len + vertices * (12 + 12 + 8) + indices * 4, self.parts.len() + 1)
+    }
+
     fn finish(mut self: Box<Self>) -> io::Result<()> {
         let json = serde_json::to_vec(&document(&self.parts, self.bin_len)).map_err(io::Error::other)?;
         let json_len = json.len().next_multiple_of(4) as u64;
