@@ -1,4 +1,4 @@
-// Draws a stroke mesh (cardinal_tess::stroke::StrokeVertex, see gpu::stroke_vertex_buffer_layout)
+// Draws a stroke mesh (cardinal_tess::stroke::StrokeVertex, see gpu::vertex_layout::stroke)
 // in one flat colour: ndc = position * scale + offset. Coverage comes from the triangles (with
 // MSAA for antialiasing), so overlapping triangles (the inner side of tight bends) never darken.
 // Keep `View` in sync with `StrokeView` in src/gpu/stroke/draw.rs.
