@@ -182,9 +182,45 @@ fn check_sizes(device: &wgpu::Device, vertex_size: u64, index_size: u64, too_lar
 }
 
 /// The public accessors of a mesh output that keeps its [`MeshBuffers`] in `buffers`
-/// (`GpuStrokeMesh`, `GpuTubeMesh`): `vertex` names its vertex type, `indices` says what its index buffer holds (all for the docs).
+/// (`GpuStrokeMesh`, `GpuTubeMesh`), its constructors too: `vertex` names its vertex type, `what`
+/// its buffers' labels, `too_large` its error for a part past one binding, `indices` says what its index buffer holds (all for the docs).
 macro_rules! mesh_output_methods {
-    (vertex: $vertex:literal, indices: $indices:literal) => {
+    (vertex: $vertex:ident, what: $what:literal, too_large: $too_large:ident, indices: $indices:literal) => {
+        /// Buffers for up to `vertex_capacity` vertices and `index_capacity` indices (each at least 1).
+        pub fn new(device: &wgpu::Device, vertex_capacity: u32, index_capacity: u32) -> $crate::Result<Self> {
+            let too_large = |what, bytes, max| $crate::Error::$too_large { what, bytes, max };
+            let size = size_of::<$vertex>() as u64;
+            let capacities = (vertex_capacity, index_capacity);
+            Ok(Self {
+                buffers: $crate::gpu::device::mesh_buffers::MeshBuffers::new(
+                    device, $what, size, capacities, too_large,
+                )?,
+            })
+        }
+
+        #[doc = concat!(
+                    "The caller's buffers: vertices in `vertices` from byte `vertex_offset`, indices in\n",
+                    "`indices` from `index_offset`, each to its buffer's end (its capacity: the whole\n",
+                    "[`", stringify!($vertex), "`]s or `u32`s there). Both need STORAGE usage and offsets that are\n",
+                    "multiples of the device's `min_storage_buffer_offset_alignment`; VERTEX and INDEX usage to\n",
+                    "draw them, COPY_SRC to read them back. The indirect arguments and status stay in a buffer\n",
+                    "of the crate's."
+                )]
+        pub fn in_buffers(
+            device: &wgpu::Device,
+            (vertices, vertex_offset): (&wgpu::Buffer, u64),
+            (indices, index_offset): (&wgpu::Buffer, u64),
+        ) -> $crate::Result<Self> {
+            let too_large = |what, bytes, max| $crate::Error::$too_large { what, bytes, max };
+            let size = size_of::<$vertex>() as u64;
+            let (v, i) = ((vertices, vertex_offset), (indices, index_offset));
+            Ok(Self {
+                buffers: $crate::gpu::device::mesh_buffers::MeshBuffers::in_buffers(
+                    device, $what, size, v, i, too_large,
+                )?,
+            })
+        }
+
         /// The vertices it holds at most.
         pub fn vertex_capacity(&self) -> u32 {
             self.buffers.vertex_capacity
@@ -193,7 +229,7 @@ macro_rules! mesh_output_methods {
         pub fn index_capacity(&self) -> u32 {
             self.buffers.index_capacity
         }
-        #[doc = concat!("The [`", $vertex, "`] buffer (from [`Self::vertex_offset`]).")]
+        #[doc = concat!("The [`", stringify!($vertex), "`] buffer (from [`Self::vertex_offset`]).")]
         pub fn vertex_buffer(&self) -> &wgpu::Buffer {
             &self.buffers.vertices
         }

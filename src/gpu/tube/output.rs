@@ -1,7 +1,7 @@
 //! Where the GPU tube pass writes: the vertex, index and indirect buffers a 3D renderer draws,
 //! with fixed capacities, and the status after a record.
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::gpu::device::mesh_buffers::{MeshBuffers, mesh_output_methods};
 use crate::gpu::device::status::Status;
 use crate::tube::TubeMesh;
@@ -28,34 +28,10 @@ pub struct GpuTubeMesh {
 }
 
 impl GpuTubeMesh {
-    /// Buffers for up to `vertex_capacity` vertices and `index_capacity` indices (each at least 1).
-    pub fn new(device: &wgpu::Device, vertex_capacity: u32, index_capacity: u32) -> Result<Self> {
-        let too_large = |what, bytes, max| Error::GpuTubeTooLarge { what, bytes, max };
-        let size = size_of::<TubeVertex>() as u64;
-        Ok(GpuTubeMesh {
-            buffers: MeshBuffers::new(device, "tube", size, (vertex_capacity, index_capacity), too_large)?,
-        })
-    }
-
-    /// The caller's buffers: vertices in `vertices` from byte `vertex_offset`, indices in
-    /// `indices` from `index_offset`, each to its buffer's end (its capacity: the whole
-    /// [`TubeVertex`]s or `u32`s there). Both need STORAGE usage and offsets that are multiples of
-    /// the device's `min_storage_buffer_offset_alignment`; VERTEX and INDEX usage to draw them,
-    /// COPY_SRC to read them back. The indirect arguments and status stay in a buffer of the
-    /// crate's.
-    pub fn in_buffers(
-        device: &wgpu::Device,
-        (vertices, vertex_offset): (&wgpu::Buffer, u64),
-        (indices, index_offset): (&wgpu::Buffer, u64),
-    ) -> Result<Self> {
-        let too_large = |what, bytes, max| Error::GpuTubeTooLarge { what, bytes, max };
-        let size = size_of::<TubeVertex>() as u64;
-        let (v, i) = ((vertices, vertex_offset), (indices, index_offset));
-        Ok(Self { buffers: MeshBuffers::in_buffers(device, "tube", size, v, i, too_large)? })
-    }
-
     mesh_output_methods!(
-        vertex: "TubeVertex",
+        vertex: TubeVertex,
+        what: "tube",
+        too_large: GpuTubeTooLarge,
         indices: "a triangle list, front faces counter-clockwise seen from outside"
     );
 
