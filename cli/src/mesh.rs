@@ -1,25 +1,26 @@
 //! `cardinal-tess mesh`: curves in (CSV, JSON, NPZ), a tube mesh out (.glb, .ply, .obj), on the
-//! CPU. The input streams chunk by chunk; a curve cut into pieces across chunks has its
-//! samples gathered until it ends (one curve's samples and mesh are held whole), then is swept;
-//! the mesh is written in parts of about a million vertices (whole curves), each a glTF
-//! primitive. With --width, 2D curves become flat strokes instead ([`flat`]), piece by piece.
-//! The output is written whole or not at all.
+//! CPU. The input streams chunk by chunk and each curve piece is swept as it comes ([`tube`]);
+//! the mesh is written in parts of about a million vertices, each a glTF primitive (whole
+//! curves, but for a curve whose mesh alone would take a part past twice that: it goes on in
+//! the next part, its boundary ring repeated). With --width, 2D curves become flat strokes
+//! instead ([`flat`]), piece by piece. The output is written whole or not at all.
 
 mod flat;
 mod glb;
 mod obj;
 mod ply;
+mod tube;
 
 use std::io;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use cardinal_tess::stroke::StrokeOptions;
-use cardinal_tess::tube::{Sample, Sweeper, TubeMesh, TubeOptions};
-use cardinal_tess::{Dims, Ends, Error, TessellateOptions, cpu};
+use cardinal_tess::tube::{Sweeper, TubeMesh, TubeOptions};
+use cardinal_tess::{Ends, TessellateOptions};
 
 use crate::formats::chunk::BytesRead;
-use crate::formats::{self, ChunkBudget, Format, InputChunk, Source};
+use crate::formats::{self, ChunkBudget, Format, Source};
 use crate::output_file::{self, Failed};
 
 /// The mesh file formats.
@@ -112,6 +113,17 @@ impl Parts<'_> {
         if self.mesh.vertex_count() >= self.part_vertices { self.flush() } else { Ok(()) }
     }
 
+    /// Inside a tube: writes the part once it holds twice its size (a tube's mesh stays whole
+    /// in its part unless it is that long).
+    pub fn inside_curve(&mut self) -> Result<(), Failed> {
+        if self.mesh.vertex_count() >= 2 * self.part_vertices { self.flush() } else { Ok(()) }
+    }
+
+    /// The vertices a part holds before it is written.
+    pub fn part_vertices(&self) -> usize {
+        self.part_vertices
+    }
+
     /// Refuses a curve of `vertices` and `indices` the file could not take, with the part held,
     /// before its mesh is made (see [`MeshWriter::make_room`]).
     pub fn make_room(&self, vertices: u64, indices: u64) -> Result<(), Failed> {
@@ -140,13 +152,14 @@ impl Parts<'_> {
 
 pub fn run(args: Args) -> Result<(), String> {
     // Options are checked before anything is read or written.
+    let sweeper;
     let (budget, mut maker) = match &args.shape {
         Shape::Tube(tube) => {
-            let sweeper = Sweeper::new(tube).map_err(|e| e.to_string())?;
+            sweeper = Sweeper::new(tube).map_err(|e| e.to_string())?;
             let line = tube.centre_line(&args.options);
             line.validate().map_err(|e| e.to_string())?;
             let budget = ChunkBudget { output_bytes: args.chunk_bytes, samples: args.options.samples, tangents: true };
-            (budget, Maker::Tube(Tubes { sweeper, line, samples: Vec::new() }))
+            (budget, Maker::Tube(tube::Tubes::new(&sweeper, line)))
         }
         Shape::Stroke(stroke) => {
             // As render's: the stroke samples for its tolerance, 16 a segment is the estimate.
@@ -189,7 +202,7 @@ pub fn run(args: Args) -> Result<(), String> {
         let [curves, vertices, triangles, parts] = counts;
         let seconds = started.elapsed().as_secs_f64();
         let shape = match &maker {
-            Maker::Tube(tubes) => format!("{} around", tubes.sweeper.radial_count()),
+            Maker::Tube(tubes) => format!("{} around", tubes.radial_count()),
             Maker::Stroke(_) => "flat strokes".to_string(),
         };
         eprintln!(
@@ -206,63 +219,9 @@ pub fn run(args: Args) -> Result<(), String> {
     Ok(())
 }
 
-/// What makes each chunk's mesh.
-enum Maker {
-    Tube(Tubes),
+/// What makes each chunk's mesh (one a run: its size is no cost).
+#[allow(clippy::large_enum_variant)]
+enum Maker<'s> {
+    Tube(tube::Tubes<'s>),
     Stroke(flat::Flat),
-}
-
-/// The sweeper, the centre line's tessellation options and the samples of the curve being
-/// gathered (a curve cut across chunks is swept once whole).
-struct Tubes {
-    sweeper: Sweeper,
-    line: TessellateOptions,
-    samples: Vec<Sample>,
-}
-
-impl Tubes {
-    /// Sweeps the curves of `chunk` that end in it into `parts`.
-    fn sweep_chunk(&mut self, chunk: &InputChunk, source: &Source, parts: &mut Parts) -> Result<(), Failed> {
-        let dims = chunk.batch.dims();
-        if dims == Dims::D4 {
-            return Err(Failed::Other(format!("{}: {}", source.name, Error::TubeNeeds3d(4))));
-        }
-        let mut t = cpu::tessellate_parallel(&chunk.batch, &self.line).map_err(|e| Failed::Other(e.to_string()))?;
-        chunk.trim(&mut t);
-        let d = dims.count();
-        let lift = |v: &[f32]| [f64::from(v[0]), f64::from(v[1]), if d == 3 { f64::from(v[2]) } else { 0.0 }];
-        let tangents = t.tangents().expect("tangents were asked for");
-        for c in 0..chunk.batch.len() {
-            if chunk.starts(c) {
-                self.samples.clear();
-            }
-            let (first, base) = (t.curve_offsets()[c], chunk.segment_base(c) as f64);
-            for (k, (segment, u, p)) in t.curve_points(c).enumerate() {
-                let i = first + k;
-                let param = base + segment as f64 + f64::from(u);
-                self.samples.push(Sample { position: lift(p), tangent: lift(&tangents[i * d..(i + 1) * d]), param });
-            }
-            // A curve's mesh is made whole: refuse it as soon as its samples so far are too many
-            // for the file, before they or the mesh grow further.
-            let closed = chunk.ends == Ends::Closed;
-            let (vertices, indices) = self.sweeper.counts(self.samples.len(), closed);
-            parts.make_room(vertices as u64, indices as u64)?;
-            if !chunk.ends_here(c) {
-                continue;
-            }
-            let curve = parts.curves();
-            let id = chunk.ids.get(c).copied().unwrap_or(curve as i64);
-            self.sweeper.add_curve(&mut parts.mesh, curve as usize, &self.samples, chunk.ends == Ends::Closed).map_err(|e| {
-                    Failed::Other(match e {
-                        Error::DegenerateTubeCurve { .. } => format!(
-                            "{}: curve {id} has no direction (all its points are equal): a tube needs a curve that moves",
-                            source.name
-                        ),
-                        e => format!("{}: curve {id}: {e}", source.name),
-                    })
-                })?;
-            parts.piece_done(true)?;
-        }
-        Ok(())
-    }
 }

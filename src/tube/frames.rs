@@ -77,61 +77,6 @@ pub fn step(x0: V3, t0: V3, r0: V3, x1: V3, t1: V3) -> V3 {
     unit(sub(r1, scale(t1, dot(r1, t1)))).unwrap_or_else(|| perpendicular(t1))
 }
 
-/// The rotation-minimizing reference vectors of samples `x` with unit tangents `t`, starting
-/// from `perpendicular(t[0])`. For a closed curve (the sample after the last is the first) the
-/// leftover rotation at the seam is spread along the curve in proportion to arc length, so the
-/// frame carried once around returns exactly onto the first.
-pub fn reference_vectors(x: &[V3], t: &[V3], closed: bool) -> Vec<V3> {
-    let mut r = Vec::with_capacity(x.len());
-    sweep_frames(x, t, closed, &mut r, |_, _| {});
-    r
-}
-
-/// [`reference_vectors`] into `r` (emptied first, its memory reused), calling `visit(i, r[i])`
-/// on each final vector in order: on an open curve as soon as the next one is known, so the
-/// caller's work on frame i overlaps the (latency-bound, sequential) step to frame i + 1; on a
-/// closed curve after the seam's rotation is spread.
-pub fn sweep_frames(x: &[V3], t: &[V3], closed: bool, r: &mut Vec<V3>, mut visit: impl FnMut(usize, V3)) {
-    let n = x.len();
-    r.clear();
-    if n == 0 {
-        return;
-    }
-    r.push(perpendicular(t[0]));
-    if !(closed && n > 1) {
-        for i in 0..n {
-            if i + 1 < n {
-                let next = step(x[i], t[i], r[i], x[i + 1], t[i + 1]);
-                r.push(next);
-            }
-            visit(i, r[i]);
-        }
-        return;
-    }
-    for i in 1..n {
-        let next = step(x[i - 1], t[i - 1], r[i - 1], x[i], t[i]);
-        r.push(next);
-    }
-    // Carried on to the first sample again, the frame is off by phi about t[0].
-    let back = step(x[n - 1], t[n - 1], r[n - 1], x[0], t[0]);
-    let phi = dot(t[0], cross(back, r[0])).atan2(dot(back, r[0]));
-    let mut lengths = Vec::with_capacity(n);
-    let mut s = 0.0;
-    for i in 0..n {
-        lengths.push(s);
-        s += norm(sub(x[(i + 1) % n], x[i]));
-    }
-    if s > 0.0 {
-        for i in 1..n {
-            let theta = phi * lengths[i] / s;
-            r[i] = rotate(r[i], t[i], theta);
-        }
-    }
-    for (i, &ri) in r.iter().enumerate() {
-        visit(i, ri);
-    }
-}
-
 /// `r` (perpendicular to the unit `t`) turned by `theta` about `t`.
 pub fn rotate(r: V3, t: V3, theta: f64) -> V3 {
     let (sin, cos) = theta.sin_cos();

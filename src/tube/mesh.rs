@@ -1,8 +1,7 @@
 //! The tube mesh: rings around each sample, quads between rings, caps at open ends.
 
-use std::sync::Mutex;
-
-use super::frames::{V3, add, cross, norm, scale, sub, sweep_frames, unit};
+use super::frames::{V3, add, cross, scale, unit};
+use super::sweep::SeamMeasure;
 use super::{Along, TubeCap, TubeOptions};
 use crate::error::{Error, Result};
 use crate::spline::{CurveBatch, Dims, Ends, TessellateOptions};
@@ -47,7 +46,7 @@ impl TubeMesh {
         self.positions.is_empty()
     }
 
-    fn reserve(&mut self, vertices: usize, indices: usize) {
+    pub(super) fn reserve(&mut self, vertices: usize, indices: usize) {
         self.positions.reserve(vertices);
         self.normals.reserve(vertices);
         self.texcoords.reserve(vertices);
@@ -88,7 +87,6 @@ pub struct Sweeper {
     /// writes): its offset j or j + 1 from its ring's start, and all ones where that ring is b.
     quad_offsets: Vec<u32>,
     quad_on_b: Vec<u32>,
-    scratch: ScratchCell,
 }
 
 impl Sweeper {
@@ -109,7 +107,6 @@ impl Sweeper {
             around_uv,
             quad_offsets,
             quad_on_b,
-            scratch: ScratchCell::default(),
         })
     }
 
@@ -119,82 +116,67 @@ impl Sweeper {
     }
 
     /// Appends the tube of one curve, numbered `curve` in errors: `samples` in order along it
-    /// (a closed curve's first sample not repeated at the end).
+    /// (a closed curve's first sample not repeated at the end). On an error the mesh is left as
+    /// it was.
     pub fn add_curve(&self, mesh: &mut TubeMesh, curve: usize, samples: &[Sample], closed: bool) -> Result<()> {
         let first = samples.first().ok_or(Error::DegenerateTubeCurve { curve })?;
-        if samples.iter().all(|s| s.position == first.position) {
+        if samples.iter().all(|s| s.position == first.position) || samples.iter().all(|s| unit(s.tangent).is_none()) {
             return Err(Error::DegenerateTubeCurve { curve });
         }
-        // This sweeper's buffers, or fresh ones while another thread holds them.
-        let mut held = self.scratch.0.try_lock();
-        let mut local = Scratch::default();
-        let scratch = match held.as_deref_mut() {
-            Ok(s) => s,
-            Err(_) => &mut local,
-        };
-        let Scratch { x, t, r, v, known, after } = scratch;
-        if !unit_tangents(samples, closed, [known, after], t) {
-            return Err(Error::DegenerateTubeCurve { curve });
-        }
-        x.clear();
-        x.extend(samples.iter().map(|s| s.position));
-        let caps = if closed { TubeCap::None } else { self.caps };
-        let ring = self.n as usize + 1;
         let (vertices, indices) = self.counts(samples.len(), closed);
         let total = (mesh.vertex_count() + vertices) as u64;
         if total > u64::from(u32::MAX) {
             return Err(Error::TubeTooLarge { vertices: total });
         }
         mesh.reserve(vertices, indices);
-        let base = mesh.vertex_count() as u32;
-        self.along_coordinates(samples, closed, v);
-        // Each ring (and its quads to the ring before) as soon as its frame is known.
-        sweep_frames(x, t, closed, r, |i, ri| {
-            self.push_ring(mesh, samples[i].position, self.ring_normals(t[i], ri), v[i]);
-            if i > 0 {
-                let k = i as u32 - 1;
-                self.quads(mesh, base + k * ring as u32, base + (k + 1) * ring as u32);
+        let seam = if closed {
+            let mut measure = SeamMeasure::new();
+            measure.push(samples);
+            if measure.end_pass() {
+                measure.push(samples);
+                measure.end_pass();
             }
-        });
-        if closed {
-            // The seam: ring 0 again, bit for bit, with the along coordinate of a full turn.
-            let start = base as usize;
-            for j in 0..ring {
-                mesh.positions.push(mesh.positions[start + j]);
-                mesh.normals.push(mesh.normals[start + j]);
-                mesh.texcoords.push([mesh.texcoords[start + j][0], v[samples.len()] as f32]);
-            }
-            let k = samples.len() as u32 - 1;
-            self.quads(mesh, base + k * ring as u32, base + (k + 1) * ring as u32);
-        }
-        let last = samples.len() - 1;
-        let last_ring = base + last as u32 * ring as u32;
-        let end = |i: usize, outward: V3| (samples[i].position, outward, r[i], t[i], v[i]);
-        match caps {
-            TubeCap::None => {}
-            TubeCap::Flat => {
-                self.flat_cap(mesh, base, end(0, scale(t[0], -1.0)), false);
-                self.flat_cap(mesh, last_ring, end(last, t[last]), true);
-            }
-            TubeCap::Round => {
-                self.round_cap(mesh, base, end(0, scale(t[0], -1.0)), false);
-                self.round_cap(mesh, last_ring, end(last, t[last]), true);
-            }
-        }
-        Ok(())
+            Some(measure.into_seam(curve)?)
+        } else {
+            None
+        };
+        let mut sweep = self.start_curve(curve, seam);
+        sweep.push(mesh, samples)?;
+        sweep.finish(mesh)
     }
 
     /// The vertices and indices of the tube of a curve of `samples` samples (at least one).
     pub fn counts(&self, samples: usize, closed: bool) -> (usize, usize) {
         let (ring, n) = (self.n as usize + 1, self.n as usize);
         let rings = samples + usize::from(closed);
-        let (cap_vertices, cap_triangles) = match if closed { TubeCap::None } else { self.caps } {
+        let (cap_vertices, cap_triangles) = self.cap_counts(closed);
+        (rings * ring + cap_vertices, 6 * (rings - 1) * n + 3 * cap_triangles)
+    }
+
+    /// The vertices and triangles of both caps of a curve (none on a closed one).
+    pub(super) fn cap_counts(&self, closed: bool) -> (usize, usize) {
+        let (ring, n) = (self.n as usize + 1, self.n as usize);
+        match if closed { TubeCap::None } else { self.caps } {
             TubeCap::None => (0, 0),
             TubeCap::Flat => (2 * (ring + 1), 2 * n),
             // Per cap: M - 1 latitude rings and a pole; 2 N triangles a ring, N at the pole.
             TubeCap::Round => (2 * ((self.latitudes() - 1) * ring + 1), 2 * (2 * (self.latitudes() - 1) + 1) * n),
-        };
-        (rings * ring + cap_vertices, 6 * (rings - 1) * n + 3 * cap_triangles)
+        }
+    }
+
+    pub(super) fn caps(&self) -> TubeCap {
+        self.caps
+    }
+
+    pub(super) fn along(&self) -> Along {
+        self.along
+    }
+
+    /// Writes the ring around `x` with frame (`t`, `r`) and along coordinate `v`; where it starts.
+    pub(super) fn write_ring(&self, mesh: &mut TubeMesh, x: V3, t: V3, r: V3, v: f64) -> u32 {
+        let at = mesh.vertex_count() as u32;
+        self.push_ring(mesh, x, self.ring_normals(t, r), v);
+        at
     }
 
     /// Rings of a round cap from the tube's end ring to the pole: a quarter circle in N / 4 steps.
@@ -225,7 +207,7 @@ impl Sweeper {
 
     /// Two triangles per quad between ring `a` and the next ring `b` along +t (outward front):
     /// a + j, a + j + 1, b + j, then a + j + 1, b + j + 1, b + j.
-    fn quads(&self, mesh: &mut TubeMesh, a: u32, b: u32) {
+    pub(super) fn quads(&self, mesh: &mut TubeMesh, a: u32, b: u32) {
         // a + offset, plus b - a on ring b (wrapping: b may come before a).
         let to_b = b.wrapping_sub(a);
         let pattern = self.quad_offsets.iter().zip(&self.quad_on_b);
@@ -233,7 +215,7 @@ impl Sweeper {
     }
 
     /// A disc at an end: centre and rim vertices of its own with the outward tangent as normal.
-    fn flat_cap(&self, mesh: &mut TubeMesh, ring_start: u32, end: (V3, V3, V3, V3, f64), at_end: bool) {
+    pub(super) fn flat_cap(&self, mesh: &mut TubeMesh, ring_start: u32, end: (V3, V3, V3, V3, f64), at_end: bool) {
         let (x, outward, _, _, v) = end;
         let centre = mesh.vertex_count() as u32;
         mesh.push(x, outward, [0.5, v]);
@@ -253,7 +235,7 @@ impl Sweeper {
     }
 
     /// A hemisphere at an end: latitude rings from the tube's end ring to a pole.
-    fn round_cap(&self, mesh: &mut TubeMesh, ring_start: u32, end: (V3, V3, V3, V3, f64), at_end: bool) {
+    pub(super) fn round_cap(&self, mesh: &mut TubeMesh, ring_start: u32, end: (V3, V3, V3, V3, f64), at_end: bool) {
         let (x, outward, r, t, v) = end;
         let m = self.latitudes();
         let step = std::f64::consts::FRAC_PI_2 / m as f64;
@@ -283,87 +265,6 @@ impl Sweeper {
             let tri = if at_end { [a, b, pole] } else { [b, a, pole] };
             mesh.indices.extend_from_slice(&tri);
         }
-    }
-
-    /// The texture coordinate along at every sample, plus one for a closed curve's seam repeat,
-    /// into `v`.
-    fn along_coordinates(&self, samples: &[Sample], closed: bool, v: &mut Vec<f64>) {
-        v.clear();
-        match self.along {
-            Along::ArcLength => {
-                let mut s = 0.0;
-                v.push(0.0);
-                for w in samples.windows(2) {
-                    s += norm(sub(w[1].position, w[0].position));
-                    v.push(s);
-                }
-                if closed {
-                    s += norm(sub(samples[0].position, samples[samples.len() - 1].position));
-                    v.push(s);
-                }
-            }
-            Along::SegmentU => {
-                v.extend(samples.iter().map(|s| s.param));
-                if closed {
-                    v.push(samples[samples.len() - 1].param.floor() + 1.0);
-                }
-            }
-        }
-    }
-}
-
-/// Unit tangents of `samples` into `t`; a zero one takes the bisector of the nearest non-zero
-/// ones before and after it (wrapping round a closed curve), or the one that exists. False
-/// when every tangent is zero. `known` and `after` are scratch.
-fn unit_tangents(samples: &[Sample], closed: bool, scratch: [&mut Vec<Option<V3>>; 2], t: &mut Vec<V3>) -> bool {
-    let [known, after] = scratch;
-    known.clear();
-    known.extend(samples.iter().map(|s| unit(s.tangent)));
-    t.clear();
-    let Some(last_known) = known.iter().rev().find_map(|u| *u) else { return false };
-    let first_known = known.iter().find_map(|u| *u).expect("one is known");
-    // The nearest known tangent after each sample (only needed, and made, when one is zero).
-    after.clear();
-    if known.iter().any(Option::is_none) {
-        after.resize(known.len(), None);
-        let mut carried = closed.then_some(first_known);
-        for (i, u) in known.iter().enumerate().rev() {
-            after[i] = carried;
-            carried = u.or(carried);
-        }
-    }
-    let mut before = closed.then_some(last_known);
-    for (i, u) in known.iter().enumerate() {
-        t.push(u.unwrap_or_else(|| match (before, after[i]) {
-            (Some(b), Some(a)) => unit(add(a, b)).unwrap_or(b),
-            (Some(only), None) | (None, Some(only)) => only,
-            (None, None) => first_known,
-        }));
-        before = u.or(before);
-    }
-    true
-}
-
-/// Buffers of one curve's sweep, kept by a [`Sweeper`] between curves.
-#[derive(Debug, Default)]
-struct Scratch {
-    /// Positions, unit tangents, reference vectors and along coordinates of the samples.
-    x: Vec<V3>,
-    t: Vec<V3>,
-    r: Vec<V3>,
-    v: Vec<f64>,
-    /// The samples' unit tangents where they are not zero, and the nearest such after each.
-    known: Vec<Option<V3>>,
-    after: Vec<Option<V3>>,
-}
-
-/// A sweeper's [`Scratch`], locked per curve (a clone starts empty).
-#[derive(Debug, Default)]
-struct ScratchCell(Mutex<Scratch>);
-
-impl Clone for ScratchCell {
-    fn clone(&self) -> Self {
-        Self::default()
     }
 }
 

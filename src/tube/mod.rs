@@ -5,7 +5,9 @@
 //! along it (double reflection) and puts a ring of N vertices at distance R around each sample
 //! ([`TubeMesh`]: positions, unit normals, texture coordinates, `u32` triangles wound so their
 //! front faces look outward). [`Sweeper`] is the lower-level builder that sweeps one curve's
-//! samples (what `cardinal-tess mesh` uses on curves that arrive in pieces).
+//! samples, whole ([`Sweeper::add_curve`]) or piece by piece in bounded memory
+//! ([`Sweeper::start_curve`], a closed curve's [`Seam`] measured first): what
+//! `cardinal-tess mesh` uses on curves of any length.
 //!
 //! ## Geometry
 //!
@@ -36,8 +38,10 @@
 
 pub(crate) mod frames;
 mod mesh;
+mod sweep;
 
 pub use mesh::{Sample, Sweeper, TubeMesh, tessellate, tessellate_into};
+pub use sweep::{CurveSweep, Seam, SeamMeasure};
 
 use crate::error::{Error, Result};
 use crate::spline::TessellateOptions;

@@ -211,3 +211,28 @@ pub fn check_watertight(m: &TubeMesh) -> f64 {
     }
     volume
 }
+
+/// Each triangle as its three vertices' bits (position, normal, texcoord), sorted.
+pub fn triangle_bits(m: &TubeMesh) -> Vec<[u32; 24]> {
+    let vertex = |i: u32| {
+        let i = i as usize;
+        let mut v = [0u32; 8];
+        for (k, c) in m.positions[i].iter().chain(&m.normals[i]).chain(&m.texcoords[i]).enumerate() {
+            v[k] = c.to_bits();
+        }
+        v
+    };
+    let mut out: Vec<[u32; 24]> = m
+        .indices
+        .chunks_exact(3)
+        .map(|t| {
+            let mut b = [0u32; 24];
+            for (k, &i) in t.iter().enumerate() {
+                b[8 * k..8 * k + 8].copy_from_slice(&vertex(i));
+            }
+            b
+        })
+        .collect();
+    out.sort_unstable();
+    out
+}

@@ -208,3 +208,106 @@ fn a_tube_is_the_same_at_every_scale() {
         }
     }
 }
+
+/// The samples `mesh` sweeps for `batch`'s only curve: positions, tangents and params.
+fn samples_of(batch: &CurveBatch, options: &TessellateOptions) -> Vec<tube::Sample> {
+    let t = cardinal_tess::cpu::tessellate(batch, &options.with_tangents(true)).unwrap();
+    let tangents = t.tangents().unwrap();
+    let f = |v: &[f32]| [f64::from(v[0]), f64::from(v[1]), f64::from(v[2])];
+    t.curve_points(0)
+        .enumerate()
+        .map(|(i, (segment, u, p))| tube::Sample {
+            position: f(p),
+            tangent: f(&tangents[3 * i..3 * i + 3]),
+            param: segment as f64 + f64::from(u),
+        })
+        .collect()
+}
+
+/// A curve swept piece by piece (`Sweeper::start_curve`, a closed curve's seam measured over
+/// the pieces) is the whole curve's tube: bit for bit into one mesh, and, with the mesh written
+/// out and emptied after every piece, the same triangles, each part standing alone.
+#[test]
+fn a_tube_swept_in_pieces_is_the_whole_curves_tube() {
+    let mut stops = straight_then_s();
+    stops.k = 0.0;
+    let mut closed_stops = closed_loop();
+    closed_stops.k = 0.0;
+    // Tension 0 stops at every control point: zero tangents, and a closed curve's first one.
+    let cases = [(helix(), 0.5), (closed_loop(), 0.5), (stops, 0.0), (closed_stops, 0.0)];
+    for (curve, tension) in cases {
+        let batch = curve.batch();
+        let options = TessellateOptions::DEFAULT.with_tension(tension).with_samples(5);
+        let samples = samples_of(&batch, &options);
+        if curve.k == 0.0 {
+            assert_eq!(samples[0].tangent, [0.0; 3], "the case has a zero first tangent");
+        }
+        for caps in [TubeCap::None, TubeCap::Flat, TubeCap::Round] {
+            for along in [Along::ArcLength, Along::SegmentU] {
+                let what = format!("closed {}, k {}, {caps:?}, {along:?}", curve.closed, curve.k);
+                let sweeper = tube::Sweeper::new(
+                    &TubeOptions::DEFAULT.with_radius(0.1).with_radial_segments(6).with_caps(caps).with_along(along),
+                )
+                .unwrap();
+                let mut whole = TubeMesh::new();
+                sweeper.add_curve(&mut whole, 0, &samples, curve.closed).unwrap();
+                for piece in [1, 2, 7] {
+                    let seam = curve.closed.then(|| {
+                        let mut measure = tube::SeamMeasure::new();
+                        loop {
+                            samples.chunks(piece).for_each(|s| measure.push(s));
+                            if !measure.end_pass() {
+                                break measure.into_seam(0).unwrap();
+                            }
+                        }
+                    });
+                    let mut one = TubeMesh::new();
+                    let mut sweep = sweeper.start_curve(0, seam);
+                    samples.chunks(piece).for_each(|s| sweep.push(&mut one, s).unwrap());
+                    sweep.finish(&mut one).unwrap();
+                    assert_eq!(one, whole, "{what}, pieces of {piece}: one mesh");
+
+                    let mut parts = Vec::new();
+                    let mut part = TubeMesh::new();
+                    let mut sweep = sweeper.start_curve(0, seam);
+                    for s in samples.chunks(piece) {
+                        sweep.push(&mut part, s).unwrap();
+                        parts.push(std::mem::take(&mut part));
+                    }
+                    sweep.finish(&mut part).unwrap();
+                    parts.push(part);
+                    let mut joined = TubeMesh::new();
+                    for p in &parts {
+                        assert!(
+                            p.indices.iter().all(|&i| (i as usize) < p.vertex_count()),
+                            "{what}: a part stands alone"
+                        );
+                        let base = joined.vertex_count() as u32;
+                        joined.positions.extend(&p.positions);
+                        joined.normals.extend(&p.normals);
+                        joined.texcoords.extend(&p.texcoords);
+                        joined.indices.extend(p.indices.iter().map(|i| i + base));
+                    }
+                    assert!(joined.vertex_count() > whole.vertex_count(), "{what}: boundary rings repeated");
+                    assert_eq!(triangle_bits(&joined), triangle_bits(&whole), "{what}, pieces of {piece}: parts");
+                }
+            }
+        }
+    }
+}
+
+/// A curve in pieces that never moves, or whose tangents are all zero, is refused at its end.
+#[test]
+fn a_tube_in_pieces_that_never_moves_is_refused() {
+    let sweeper = tube::Sweeper::new(&TubeOptions::DEFAULT).unwrap();
+    let still = tube::Sample { position: [1.0, 2.0, 3.0], tangent: [0.0, 0.0, 1.0], param: 0.0 };
+    let mut mesh = TubeMesh::new();
+    let mut sweep = sweeper.start_curve(3, None);
+    sweep.push(&mut mesh, &[still, still]).unwrap();
+    assert_eq!(sweep.finish(&mut mesh), Err(Error::DegenerateTubeCurve { curve: 3 }));
+    let stopped = tube::Sample { tangent: [0.0; 3], ..still };
+    let mut measure = tube::SeamMeasure::new();
+    measure.push(&[stopped, tube::Sample { position: [0.0; 3], ..stopped }]);
+    assert!(!measure.end_pass());
+    assert_eq!(measure.into_seam(4).unwrap_err(), Error::DegenerateTubeCurve { curve: 4 });
+}

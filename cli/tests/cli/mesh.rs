@@ -5,6 +5,11 @@ use std::path::Path;
 
 use crate::common::{files_in, run_binary, scratch};
 
+#[allow(dead_code)]
+#[path = "../../../tests/common/tube.rs"]
+mod tube_checks;
+use tube_checks::triangle_bits;
+
 use cardinal_tess::tube::{self, TubeCap, TubeMesh, TubeOptions};
 use cardinal_tess::{CurveBatch, Ends, TessellateOptions};
 use serde_json::Value;
@@ -142,20 +147,28 @@ fn cut_curves_and_many_parts_give_the_same_mesh() {
     let dir = scratch("mesh-parts");
     for ends in [Ends::Reflect, Ends::Closed] {
         let (csv, batch) = input(ends, 200); // pieces hold at least 64 points
-        let out = dir.join("t.glb");
-        let name = ends.to_string();
-        // Tiny chunks cut every curve into pieces; tiny parts make a primitive per curve.
-        let args = ["mesh", "-", "-o", out.to_str().unwrap(), "--ends", &name, "--radius", "0.2", "--caps", "flat"];
-        run_ok(&[&args[..], &["--chunk-bytes", "2000", "--part-vertices", "10"]].concat(), &csv);
-        let (_, parts) = read_glb(&out);
-        assert_eq!(parts.len(), 2, "{ends}: a part per curve");
         let expected = library_mesh(&batch, TubeOptions::DEFAULT.with_radius(0.2).with_caps(TubeCap::Flat));
-        assert_eq!(join(&parts), expected, "{ends}: the pieces' mesh is the whole curves' mesh");
-        // PLY of the same: one vertex list, global indices.
-        let ply = dir.join("t.ply");
-        let args = ["mesh", "-", "-o", ply.to_str().unwrap(), "--ends", &name, "--radius", "0.2", "--caps", "flat"];
-        run_ok(&[&args[..], &["--chunk-bytes", "2000", "--part-vertices", "10"]].concat(), &csv);
-        assert_eq!(read_ply(&ply), expected, "{ends}: PLY");
+        let name = ends.to_string();
+        let mesh = |out: &Path, more: &[&str]| {
+            let args = ["mesh", "-", "-o", out.to_str().unwrap(), "--ends", &name, "--radius", "0.2", "--caps", "flat"];
+            run_ok(&[&args[..], &["--chunk-bytes", "2000"], more].concat(), &csv);
+        };
+        // Tiny chunks cut every curve into pieces: the pieces' mesh is the whole curves' mesh.
+        let (glb, ply) = (dir.join("t.glb"), dir.join("t.ply"));
+        mesh(&glb, &[]);
+        assert_eq!(read_glb(&glb).1, std::slice::from_ref(&expected), "{ends}: .glb");
+        mesh(&ply, &[]);
+        assert_eq!(read_ply(&ply), expected, "{ends}: .ply");
+        // Small parts cut each curve's mesh too: every part stands alone (read_glb checks its
+        // indices), no bigger than about twice its size, and they hold the same triangles.
+        mesh(&glb, &["--part-vertices", "1000"]);
+        let (_, parts) = read_glb(&glb);
+        assert!(parts.len() > 10, "{ends}: {} parts", parts.len());
+        assert!(parts.iter().all(|p| p.vertex_count() < 3100), "{ends}: parts stay small");
+        let joined = join(&parts);
+        assert_eq!(triangle_bits(&joined), triangle_bits(&expected), "{ends}: the parts' triangles");
+        mesh(&ply, &["--part-vertices", "1000"]);
+        assert_eq!(read_ply(&ply), joined, "{ends}: .ply of the same parts");
     }
 }
 
@@ -189,31 +202,40 @@ fn read_ply(path: &Path) -> TubeMesh {
 fn obj_has_every_vertex_and_face() {
     let dir = scratch("mesh-obj");
     let (csv, batch) = input(Ends::Reflect, 8);
-    let out = dir.join("t.obj");
-    run_ok(
-        &["mesh", "-", "-o", out.to_str().unwrap(), "--radius", "0.25", "--caps", "flat", "--part-vertices", "50"],
-        &csv,
-    );
-    let text = std::fs::read_to_string(&out).unwrap();
     let expected = library_mesh(&batch, TubeOptions::DEFAULT.with_radius(0.25).with_caps(TubeCap::Flat));
-    let lines = |tag: &str| text.lines().filter(|l| l.starts_with(&format!("{tag} "))).collect::<Vec<_>>();
-    let v: Vec<[f32; 3]> = lines("v")
-        .iter()
-        .map(|l| {
-            let c: Vec<f32> = l[2..].split(' ').map(|x| x.parse().unwrap()).collect();
-            [c[0], c[1], c[2]]
-        })
-        .collect();
-    assert_eq!(v, expected.positions, "positions read back exactly");
-    assert_eq!(lines("vn").len(), expected.vertex_count());
-    assert_eq!(lines("vt").len(), expected.vertex_count());
-    let faces: Vec<u32> = lines("f")
-        .iter()
-        .flat_map(|l| {
-            l[2..].split(' ').map(|c| c.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect::<Vec<_>>()
-        })
-        .collect();
-    assert_eq!(faces, expected.indices);
+    let (obj, ply) = (dir.join("t.obj"), dir.join("t.ply"));
+    let mesh = |out: &Path, more: &[&str]| {
+        let args = ["mesh", "-", "-o", out.to_str().unwrap(), "--radius", "0.25", "--caps", "flat"];
+        run_ok(&[&args[..], more].concat(), &csv);
+    };
+    // Whole parts: the library's mesh; many parts (each curve's mesh cut too): the PLY's.
+    for (more, want) in [(&[][..], None), (&["--part-vertices", "50"][..], Some(&ply))] {
+        mesh(&obj, more);
+        let want = want.map_or(expected.clone(), |ply| {
+            mesh(ply, more);
+            read_ply(ply)
+        });
+        let text = std::fs::read_to_string(&obj).unwrap();
+        let lines = |tag: &str| text.lines().filter(|l| l.starts_with(&format!("{tag} "))).collect::<Vec<_>>();
+        let v: Vec<[f32; 3]> = lines("v")
+            .iter()
+            .map(|l| {
+                let c: Vec<f32> = l[2..].split(' ').map(|x| x.parse().unwrap()).collect();
+                [c[0], c[1], c[2]]
+            })
+            .collect();
+        assert_eq!(v, want.positions, "{more:?}: positions read back exactly");
+        assert_eq!(lines("vn").len(), want.vertex_count());
+        assert_eq!(lines("vt").len(), want.vertex_count());
+        let faces: Vec<u32> = lines("f")
+            .iter()
+            .flat_map(|l| {
+                l[2..].split(' ').map(|c| c.split('/').next().unwrap().parse::<u32>().unwrap() - 1).collect::<Vec<_>>()
+            })
+            .collect();
+        assert_eq!(faces, want.indices, "{more:?}");
+    }
+    assert_eq!(triangle_bits(&read_ply(&ply)), triangle_bits(&expected), "many parts, the same triangles");
 }
 
 #[test]

@@ -27,7 +27,7 @@
 //!    f32's rounding where a sum of angles over thousands of segments loses bits) and sums the
 //!    chord lengths (arc length at each segment's start); a closed curve's leftover rotation phi
 //!    at the seam is spread along it in proportion to arc length, as
-//!    [`crate::tube::frames::reference_vectors`] does. The curve walks go in blocks of 4096
+//!    the CPU's sweep (src/tube/sweep.rs) does. The curve walks go in blocks of 4096
 //!    segments, a dispatch a block, carrying their state between blocks;
 //! 4. the whole curves that fit the capacities (and come before the first degenerate curve);
 //! 5. rings, a sample per invocation, and quads to the next ring; then a closed curve's seam
