@@ -115,5 +115,19 @@ def deep_json(out, depth=700_000_000):
         pass  # the tool refused the input and stopped reading: what it should do
 
 
+def many_features(out, features=1_000_000):
+    """A GeoJSON FeatureCollection of a million LineStrings near longitude 100 (176 MB)."""
+    import random
+    random.seed(1)
+    with open(out, "w") as f:
+        f.write('{"type":"FeatureCollection","features":[\n')
+        for i in range(features):
+            x, y = random.uniform(-180, 180), random.uniform(-80, 80)
+            f.write('%s{"type":"Feature","id":%d,"properties":{"n":%d},"geometry":{"type":"LineString",'
+                    '"coordinates":[[%.6f,%.6f],[%.6f,%.6f],[%.6f,%.6f]]}}\n'
+                    % ("," if i else "", i, i, x, y, x + 0.01, y + 0.02, x + 0.03, y + 0.01))
+        f.write("]}\n")
+
+
 if __name__ == "__main__":
     globals()[sys.argv[1]](sys.argv[2])

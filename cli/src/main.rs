@@ -5,6 +5,7 @@ mod bench;
 mod bezier;
 mod demo;
 mod formats;
+mod geojson;
 mod info;
 mod mesh;
 mod numbers;
@@ -85,7 +86,8 @@ enum Command {
         /// Output file; `-` or nothing writes stdout.
         #[arg(short, long, value_parser = output_file::parse_output_path)]
         output: Option<PathBuf>,
-        /// Input format (instead of the input's extension): csv, json or npz.
+        /// Input format (instead of the input's extension): csv, json, npz, geojson or
+        /// geojsonseq.
         #[arg(long, value_enum, value_parser = parse_input_format)]
         from: Option<Format>,
         /// Output format (instead of the output's extension).
@@ -115,6 +117,14 @@ enum Command {
         /// Also output dF/du (columns dx,dy[,dz[,dw]] after the position).
         #[arg(long)]
         tangents: bool,
+        /// GeoJSON output: round coordinates to this many decimals (default: the shortest text
+        /// that reads back as the same f64).
+        #[arg(long, value_parser = clap::value_parser!(u32).range(0..=17))]
+        precision: Option<u32>,
+        /// GeoJSON: pass a line with too few distinct positions (2, or 3 for a ring) through
+        /// unchanged instead of failing the job.
+        #[arg(long)]
+        keep_degenerate: bool,
         /// Where to run.
         #[arg(long, value_enum, default_value_t = Backend::Auto)]
         backend: Backend,
@@ -359,7 +369,8 @@ fn outputs_of(command: &Command) -> output_format::Outputs<'_> {
     match command {
         Command::Demo { output } => one("demo", Some(output), &["svg"], false),
         Command::Tessellate { output, to, .. } => {
-            one("tessellate", output.as_deref(), &["csv", "json", "npz", "svg"], to.is_some())
+            let extensions = &["csv", "json", "npz", "svg", "geojson", "geojsons", "geojsonl"];
+            one("tessellate", output.as_deref(), extensions, to.is_some())
         }
         Command::Bezier { output, to, .. } => one("bezier", output.as_deref(), &["csv", "svg"], to.is_some()),
         Command::Render { output, .. } => one("render", Some(output), &["png"], false),
@@ -431,6 +442,8 @@ fn main() -> ExitCode {
             tolerance,
             spacing,
             tangents,
+            precision,
+            keep_degenerate,
             backend,
         } => {
             check_input_format(&input, from);
@@ -439,7 +452,14 @@ fn main() -> ExitCode {
             options.spacing = spacing;
             let ends = curve.ends;
             let args = tessellate::Args { input, output, from, to, options, ends, backend, quiet, chunk_bytes };
-            tessellate::run(args)
+            let geo = tessellate::geojson_formats(&args);
+            if let Err(message) = tessellate::check_geojson_flags(geo, tangents, precision, keep_degenerate) {
+                usage_error("tessellate", message);
+            }
+            match geo {
+                Some((from, to)) => geojson::run(&args, from, to, precision, keep_degenerate),
+                None => tessellate::run(args),
+            }
         }
         Command::Bezier { input, from, output, to, quiet, curve, backend } => {
             check_input_format(&input, from);

@@ -27,6 +27,41 @@ pub struct Args {
     pub chunk_bytes: u64,
 }
 
+/// The GeoJSON formats in and out when the job reads or writes GeoJSON (the output defaults to
+/// the input's kind).
+pub fn geojson_formats(args: &Args) -> Option<(Format, Format)> {
+    let from = Format::choose(args.from, Source::new(args.input.as_deref()).path.as_deref());
+    let path = args.output.as_deref().filter(|p| p.as_os_str() != "-");
+    let named = args.to.or_else(|| Format::from_extension(path?));
+    let to = named.unwrap_or(if crate::geojson::is_geojson(from) { from } else { Format::Csv });
+    (crate::geojson::is_geojson(from) || crate::geojson::is_geojson(to)).then_some((from, to))
+}
+
+/// Refuses flags that do not fit the formats: GeoJSON only to GeoJSON, --tangents not in it,
+/// --precision and --keep-degenerate only in it.
+pub fn check_geojson_flags(
+    geo: Option<(Format, Format)>,
+    tangents: bool,
+    precision: Option<u32>,
+    keep_degenerate: bool,
+) -> Result<(), String> {
+    let Some((from, to)) = geo else {
+        return match (precision, keep_degenerate) {
+            (Some(_), _) => Err("--precision rounds GeoJSON output only".to_string()),
+            (_, true) => Err("--keep-degenerate applies to GeoJSON input only".to_string()),
+            _ => Ok(()),
+        };
+    };
+    use crate::geojson::is_geojson;
+    if !(is_geojson(from) && is_geojson(to)) {
+        return Err(crate::geojson::ONLY_TESSELLATE.to_string());
+    }
+    if tangents {
+        return Err("GeoJSON has no place for --tangents".to_string());
+    }
+    Ok(())
+}
+
 pub fn run(args: Args) -> Result<(), String> {
     let source = Source::new(args.input.as_deref());
     let from = Format::choose(args.from, source.path.as_deref());

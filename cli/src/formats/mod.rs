@@ -30,6 +30,10 @@ pub enum Format {
     Npz,
     /// Output only, 2D only: a polyline (tessellate) or path (bezier) per curve, y up.
     Svg,
+    /// GeoJSON (RFC 7946), tessellate only, in and out: lines and polygon rings smoothed.
+    Geojson,
+    /// GeoJSON Text Sequence (RFC 8142): a feature per line, tessellate only, in and out.
+    Geojsonseq,
 }
 
 impl Format {
@@ -39,13 +43,16 @@ impl Format {
         flag.or_else(|| Format::from_extension(path?)).unwrap_or(Format::Csv)
     }
 
-    fn from_extension(path: &Path) -> Option<Format> {
+    /// The format `path`'s extension names, if any.
+    pub fn from_extension(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         Some(match ext.as_str() {
             "csv" => Format::Csv,
             "json" => Format::Json,
             "npz" => Format::Npz,
             "svg" => Format::Svg,
+            "geojson" => Format::Geojson,
+            "geojsons" | "geojsonl" => Format::Geojsonseq,
             _ => return None,
         })
     }
@@ -99,6 +106,7 @@ pub fn open_reader(
         Format::Json => Box::new(json::reader(source.open(progress)?, &source.name, ends, budget)),
         Format::Npz => Box::new(npz::reader(source, ends, budget, progress)?),
         Format::Svg => return Err("SVG is an output format only: read CSV, JSON or NPZ".to_string()),
+        Format::Geojson | Format::Geojsonseq => return Err(crate::geojson::ONLY_TESSELLATE.to_string()),
     })
 }
 
@@ -123,6 +131,7 @@ pub fn open_writer<'a>(
         Format::Json => Box::new(json::Writer::new(out, scratch)),
         Format::Npz => Box::new(npz::Writer::new(out, scratch, tangents)?),
         Format::Svg => Box::new(svg::Writer::new(out, scratch)?),
+        Format::Geojson | Format::Geojsonseq => return Err(io::Error::other(crate::geojson::ONLY_TESSELLATE)),
     })
 }
 

@@ -686,8 +686,16 @@ fn an_output_extension_the_command_does_not_write_is_a_usage_error() {
     std::fs::write(&input, sample_csv_2d()).unwrap();
     let input = s(&input);
     let cases: [(&[&str], &str, &str); 8] = [
-        (&["tessellate", input, "--backend", "cpu"], "-o", "tessellate writes .csv, .json, .npz or .svg, not .png"),
-        (&["tessellate", input, "--backend", "cpu"], "-o", "tessellate writes .csv, .json, .npz or .svg, not .xyz"),
+        (
+            &["tessellate", input, "--backend", "cpu"],
+            "-o",
+            "tessellate writes .csv, .json, .npz, .svg, .geojson, .geojsons or .geojsonl, not .png",
+        ),
+        (
+            &["tessellate", input, "--backend", "cpu"],
+            "-o",
+            "tessellate writes .csv, .json, .npz, .svg, .geojson, .geojsons or .geojsonl, not .xyz",
+        ),
         (&["bezier", input], "-o", "bezier writes .csv or .svg, not .json"),
         (&["render", input], "-o", "render writes .png, not .svg"),
         (&["mesh", input], "-o", "mesh writes .glb, .ply or .obj, not .stl"),

@@ -4,6 +4,7 @@ mod common;
 
 mod commands;
 mod formats;
+mod geojson;
 mod mesh;
 mod output_files;
 mod render;
