@@ -57,6 +57,7 @@ pub mod error;
 pub mod gpu;
 pub(crate) mod gpu_types;
 pub(crate) mod layout;
+mod local_origin;
 pub mod output;
 pub(crate) mod shaders;
 pub mod spline;

@@ -181,19 +181,30 @@ impl<T> Tessellation<T> {
     /// The points of curve `c` with their segment and u, in order (none past the last curve).
     pub fn curve_points(&self, c: usize) -> impl Iterator<Item = (usize, f32, &[T])> + '_ {
         let d = self.dims.count();
-        let range = match self.curve_out.get(c..c + 2) {
-            Some(&[start, end]) => start..end,
-            _ => 0..0,
+        let (end, segments) = match (self.curve_out.get(c..c + 2), self.curve_segments.get(c..c + 2)) {
+            (Some(&[_, end]), Some(&[first, last])) => (end, first..last),
+            _ => (0, 0..0),
         };
-        let first = range.start;
-        range.map(move |i| {
-            let (segment, j, n) = self.segment_and_sample(c, i - first);
-            (segment, self.u_of(i, j, n), &self.positions[i * d..(i + 1) * d])
+        let first_segment = segments.start;
+        // Segment by segment (an open curve's end point is its last segment's, j = n).
+        segments.clone().flat_map(move |s| {
+            let start = self.segment_out[s] as usize;
+            let stop = if s + 1 < segments.end { self.segment_out[s + 1] as usize } else { end };
+            let n = self.segment_samples.as_ref().map_or(self.samples, |n| n[s]);
+            (start..stop).map(move |i| {
+                (s - first_segment, self.u_of(i, (i - start) as u32, n), &self.positions[i * d..(i + 1) * d])
+            })
         })
     }
 
+    /// Curve `c`'s segments: each one's first output point (global indices) and sample count.
+    pub(crate) fn segment_starts(&self, c: usize) -> impl Iterator<Item = (usize, u32)> + '_ {
+        (self.curve_segments[c]..self.curve_segments[c + 1])
+            .map(|s| (self.segment_out[s] as usize, self.segment_samples.as_ref().map_or(self.samples, |n| n[s])))
+    }
+
     /// The u of output point `i`, sample j of n in its segment: its own in spacing mode.
-    fn u_of(&self, i: usize, j: u32, n: u32) -> f32 {
+    pub(crate) fn u_of(&self, i: usize, j: u32, n: u32) -> f32 {
         self.point_u.as_ref().map_or_else(|| sample_u(j, n), |u| u[i])
     }
 

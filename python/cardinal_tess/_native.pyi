@@ -102,6 +102,24 @@ def bezier(
     for tessellate; computed on the CPU (there is no GPU path: backend="gpu" is a ValueError).
     """
 
+def smooth_lines(
+    points: npt.NDArray[np.float64],
+    offsets: npt.NDArray[np.int64],
+    *,
+    closed: bool,
+    tension: float = 0.5,
+    samples: Optional[int] = None,
+    alpha: float = 0.0,
+    backend: Literal["auto", "gpu", "cpu"] = "auto",
+    tolerance: Optional[float] = None,
+    spacing: Optional[float] = None,
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+    """cardinal_tess.geo's native call: (points float64 (M, D), offsets int64) of the lines
+    of `points` (float64 (N, D), C order) cut by `offsets`, each tessellated relative to its
+    first point, the input's own points where the output keeps them; closed lines (rings
+    without their closing repeat) closed again.
+    """
+
 def info() -> dict[str, Any]:
     """The GPU this process uses and where backend="auto" runs, as a dict:
 

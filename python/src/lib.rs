@@ -5,6 +5,7 @@
 mod backend;
 mod bench;
 mod errors;
+mod geo;
 mod info;
 mod input;
 mod options;
@@ -135,6 +136,7 @@ fn bezier<'py>(
 fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(tessellate, m)?)?;
     m.add_function(wrap_pyfunction!(bezier, m)?)?;
+    m.add_function(wrap_pyfunction!(geo::smooth_lines, m)?)?;
     m.add_function(wrap_pyfunction!(info::info, m)?)?;
     m.add_function(wrap_pyfunction!(bench::_library_seconds, m)?)?;
     m.add_class::<PyTessellation>()?;

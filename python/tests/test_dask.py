@@ -67,3 +67,37 @@ def test_the_script_run_as_written_without_inputs_exits_1(tmp_path):
 
     o = subprocess.run([sys.executable, str(EXAMPLE), str(tmp_path / "curves"), str(tmp_path / "out")], capture_output=True, text=True)
     assert o.returncode == 1 and "no such directory" in o.stderr, (o.returncode, o.stdout, o.stderr)
+
+
+GEO_EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "dask_geopandas_smooth.py"
+
+
+def test_dask_geopandas_smooths_every_partition_as_one_call_does(client, tmp_path):
+    import geopandas
+    import shapely
+
+    from cardinal_tess.geo import smooth
+
+    spec = importlib.util.spec_from_file_location("dask_geopandas_smooth", GEO_EXAMPLE)
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["dask_geopandas_smooth"] = module
+    spec.loader.exec_module(module)
+    rng = np.random.default_rng(5)
+    walks = np.cumsum(rng.normal(size=(200, 12, 2)), axis=1) + [500000.0, 4500000.0]
+    rings = [shapely.Point(x, y).buffer(3, quad_segs=2) for x, y in rng.uniform(0, 100, size=(50, 2))]
+    frame = geopandas.GeoDataFrame(
+        {"name": [f"f{i}" for i in range(250)]},
+        geometry=list(shapely.linestrings(walks)) + rings,
+        crs="EPSG:32633",
+    )
+    result = module.smooth_frame(frame, npartitions=7, tolerance=0.01, backend="cpu")
+    assert list(result.index) == list(frame.index) and result.crs == frame.crs
+    assert list(result["name"]) == list(frame["name"])
+    direct = smooth(frame, tolerance=0.01, backend="cpu")
+    assert all(a.equals_exact(b, 0) for a, b in zip(result.geometry, direct.geometry))
+    # The command line: a file in, a file out, on the client's cluster.
+    source, out = tmp_path / "in.geojson", tmp_path / "out.geojson"
+    frame.iloc[:20].to_file(source)
+    module.main([str(source), str(out), "--scheduler", client.scheduler.address, "--samples", "4", "--backend", "cpu"])
+    written = geopandas.read_file(out)
+    assert len(written) == 20 and len(written.geometry.iloc[0].coords) == 11 * 4 + 1

@@ -4,6 +4,7 @@
 #[path = "../common/mod.rs"]
 mod common;
 
+mod local_origin;
 mod reference;
 mod shader_layout;
 mod spacing;

@@ -106,19 +106,29 @@ fn point_counts_follow_the_sampling_rule() {
 
 #[test]
 fn point_info_recovers_curve_segment_and_u() {
-    let batch = sample_batch(30, 2, 5);
-    let s = 5u32;
-    let t = cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_samples(s)).unwrap();
-    let mut i = 0;
-    for c in 0..batch.len() {
-        assert_eq!(t.curve_offsets()[c], i);
-        for (segment, u, _) in t.curve_points(c) {
-            let info = t.point_info(i).unwrap();
-            assert_eq!((info.curve, info.segment, info.u), (c, segment, u));
-            i += 1;
+    // Uniform, tolerance (per-segment counts) and spacing (per-point u), open and closed:
+    // curve_points walks segment by segment, point_info searches; they agree point for point.
+    for ends in [Ends::Reflect, Ends::Closed] {
+        let mut batch = CurveBatch::new(Dims::D2);
+        for c in sample_batch(30, 2, 5).curves().filter(|c| c.0.len() >= 6) {
+            batch.push_curve_flat(c.0, ends).unwrap();
+        }
+        let base = TessellateOptions::DEFAULT;
+        for options in [base.with_samples(5), base.with_tolerance(0.01), base.with_spacing(0.05)] {
+            let t = cpu::tessellate(&batch, &options).unwrap();
+            let mut i = 0;
+            for c in 0..batch.len() {
+                assert_eq!(t.curve_offsets()[c], i);
+                for (segment, u, p) in t.curve_points(c) {
+                    let info = t.point_info(i).unwrap();
+                    assert_eq!((info.curve, info.segment, info.u), (c, segment, u), "{ends}, {options:?}");
+                    assert_eq!(t.point(i), Some(p));
+                    i += 1;
+                }
+            }
+            assert_eq!(i, t.len());
         }
     }
-    assert_eq!(i, t.len());
 }
 
 #[test]

@@ -3,10 +3,10 @@
 //! every other member (`id`, `properties`, foreign members) as its input text.
 //!
 //! Precision: positions are f64, which f32 would lose (a longitude near 100 has an f32 step of
-//! 7.6e-6 degrees). Each line is tessellated relative to its first position, taken in f64, so
-//! the error follows the line's extent, not where it lies; the output's u = 0 samples and end
-//! points are the input's positions themselves, and the rest are that origin plus the f32
-//! offset, in f64.
+//! 7.6e-6 degrees): each line is tessellated relative to its first position, taken in f64
+//! (the library's `CurveBatch::push_curve_f64` and `Tessellation::curve_points_f64`), so the
+//! error follows the line's extent, not where it lies, and the output's u = 0 samples and end
+//! points are the input's positions themselves.
 //!
 //! Features stream in chunks of about `--chunk-bytes` of output: a FeatureCollection of
 //! millions of features runs in bounded memory (one feature is held whole).
@@ -183,29 +183,31 @@ impl Job<'_> {
                 Err(format!("{what} (--keep-degenerate passes it through)"))
             };
         }
-        let origin = &line.coords[..line.dims];
-        let offsets =
-            line.coords.chunks_exact(line.dims).flat_map(|q| q.iter().zip(origin).map(|(v, o)| (v - o) as f32));
-        let mut relative: Vec<f32> = offsets.collect();
-        // A ring's closing repeat (its last position its first) is dropped, and restored on output.
-        let d = line.dims;
-        if closed && relative.len() > d && line.coords[..d] == line.coords[line.coords.len() - d..] {
-            relative.truncate(relative.len() - d);
-        }
-        let ends = if closed { Ends::Closed } else { self.args.ends };
+        let (ends, coords) = self.curve_of(line);
         let b = line.dims - 2;
         let options = &self.args.options;
         self.pending_values += if options.tolerance.is_some() || options.spacing.is_some() {
             // The counts follow the points: bound this line's.
             let mut one = CurveBatch::new(self.batches[b].dims());
-            one.push_curve_flat(&relative, ends).map_err(|e| e.to_string())?;
+            one.push_curve_f64(coords, ends).map_err(|e| e.to_string())?;
             cpu::segment_point_bounds(&one, options).map_err(|e| e.to_string())?.iter().sum::<u64>() + 1
         } else {
-            let segments = ends.segments(relative.len() / line.dims) as u64;
+            let segments = ends.segments(coords.len() / line.dims) as u64;
             segments * u64::from(options.samples) + 1
         } * line.dims as u64;
-        let c = self.batches[b].push_curve_flat(&relative, ends).map_err(|e| e.to_string())?;
+        let c = self.batches[b].push_curve_f64(coords, ends).map_err(|e| e.to_string())?;
         Ok(Some((b, c)))
+    }
+
+    /// The end mode and positions of `line`'s curve: a ring (or a line with `--ends closed`)
+    /// is closed, its closing repeat (its last position its first) dropped.
+    fn curve_of<'l>(&self, line: &'l Line) -> (Ends, &'l [f64]) {
+        let (d, coords) = (line.dims, &line.coords[..]);
+        if !(line.ring || self.args.ends == Ends::Closed) {
+            return (self.args.ends, coords);
+        }
+        let repeated = coords.len() > d && coords[..d] == coords[coords.len() - d..];
+        (Ends::Closed, if repeated { &coords[..coords.len() - d] } else { coords })
     }
 
     /// Tessellates the chunk's lines and writes its features.
@@ -260,27 +262,14 @@ impl Job<'_> {
         Ok(())
     }
 
-    /// Line `line`'s smoothed positions from curve `c` of `t`: the input's own positions at
-    /// u = 0 and at the end, its origin plus the f32 offsets elsewhere; a ring closed again.
+    /// Line `line`'s smoothed positions from curve `c` of `t` (f64, the input's own positions
+    /// where the output keeps them), a closed one closed again.
     fn smoothed(&self, line: &Line, t: &Tessellation, c: usize) -> Vec<f64> {
-        let d = line.dims;
-        let origin = &line.coords[..d];
-        // Phantom ends read the first position as a phantom: segment i starts at position i + 1.
-        let first = usize::from(!line.ring && self.args.ends == Ends::Phantom);
-        let mut out = Vec::with_capacity(t.curve_offsets()[c + 1] - t.curve_offsets()[c] + d);
-        for (segment, u, p) in t.curve_points(c) {
-            let vertex = match u {
-                0.0 => Some(segment + first),
-                1.0 => Some(segment + first + 1),
-                _ => None,
-            };
-            match vertex {
-                Some(i) => out.extend_from_slice(&line.coords[i * d..(i + 1) * d]),
-                None => out.extend(p.iter().zip(origin).map(|(&v, o)| o + f64::from(v))),
-            }
-        }
-        if line.ring || self.args.ends == Ends::Closed {
-            out.extend_from_slice(origin);
+        let (ends, coords) = self.curve_of(line);
+        let mut out = Vec::with_capacity(t.curve_offsets()[c + 1] - t.curve_offsets()[c] + line.dims);
+        t.curve_points_f64(c, coords, ends, &mut out);
+        if ends == Ends::Closed {
+            out.extend_from_slice(&coords[..line.dims]);
         }
         out
     }
