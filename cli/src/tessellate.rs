@@ -53,8 +53,11 @@ pub fn check_geojson_flags(
         };
     };
     use crate::geojson::is_geojson;
-    if !(is_geojson(from) && is_geojson(to)) {
-        return Err(crate::geojson::ONLY_TESSELLATE.to_string());
+    if !is_geojson(to) {
+        return Err("tessellate writes GeoJSON input as GeoJSON (--to geojson or geojsonseq), keeping its f64 positions and members".to_string());
+    }
+    if !is_geojson(from) {
+        return Err(crate::geojson::ONLY_FROM_GEOJSON.to_string());
     }
     if tangents {
         return Err("GeoJSON has no place for --tangents".to_string());

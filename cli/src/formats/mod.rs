@@ -30,9 +30,10 @@ pub enum Format {
     Npz,
     /// Output only, 2D only: a polyline (tessellate) or path (bezier) per curve, y up.
     Svg,
-    /// GeoJSON (RFC 7946), tessellate only, in and out: lines and polygon rings smoothed.
+    /// GeoJSON (RFC 7946): lines and polygon rings as curves; written by tessellate from
+    /// GeoJSON input, the same features smoothed.
     Geojson,
-    /// GeoJSON Text Sequence (RFC 8142): a feature per line, tessellate only, in and out.
+    /// GeoJSON Text Sequence (RFC 8142): a feature per line, as GeoJSON.
     Geojsonseq,
 }
 
@@ -106,7 +107,8 @@ pub fn open_reader(
         Format::Json => Box::new(json::reader(source.open(progress)?, &source.name, ends, budget)),
         Format::Npz => Box::new(npz::reader(source, ends, budget, progress)?),
         Format::Svg => return Err("SVG is an output format only: read CSV, JSON or NPZ".to_string()),
-        Format::Geojson | Format::Geojsonseq => return Err(crate::geojson::ONLY_TESSELLATE.to_string()),
+        Format::Geojson => crate::geojson::reader(source, false, ends, budget, progress)?,
+        Format::Geojsonseq => crate::geojson::reader(source, true, ends, budget, progress)?,
     })
 }
 
@@ -131,7 +133,7 @@ pub fn open_writer<'a>(
         Format::Json => Box::new(json::Writer::new(out, scratch)),
         Format::Npz => Box::new(npz::Writer::new(out, scratch, tangents)?),
         Format::Svg => Box::new(svg::Writer::new(out, scratch)?),
-        Format::Geojson | Format::Geojsonseq => return Err(io::Error::other(crate::geojson::ONLY_TESSELLATE)),
+        Format::Geojson | Format::Geojsonseq => return Err(io::Error::other(crate::geojson::ONLY_FROM_GEOJSON)),
     })
 }
 

@@ -11,8 +11,11 @@
 //! Features stream in chunks of about `--chunk-bytes` of output: a FeatureCollection of
 //! millions of features runs in bounded memory (one feature is held whole).
 
+mod chunks;
 mod geometry;
 mod read;
+
+pub use chunks::reader;
 
 use std::io::Write;
 
@@ -28,9 +31,9 @@ use crate::tessellate::Args;
 use geometry::{Geometry, Line, member, write_object};
 use read::{Item, Items, Object};
 
-/// Why another command or format cannot take GeoJSON (yet).
-pub const ONLY_TESSELLATE: &str =
-    "GeoJSON is read and written by tessellate, GeoJSON to GeoJSON (--to geojson or geojsonseq)";
+/// Why GeoJSON is not written from other input.
+pub const ONLY_FROM_GEOJSON: &str =
+    "GeoJSON output keeps the features of GeoJSON input: tessellate writes it from .geojson or .geojsons input";
 
 /// Whether `format` is one of GeoJSON's.
 pub fn is_geojson(format: Format) -> bool {
@@ -141,24 +144,8 @@ impl Job<'_> {
     fn add(&mut self, members: Object, whole: bool) -> Result<(), Failed> {
         let index = self.features;
         self.features += 1;
-        let named = |message: String| {
-            let id =
-                member(&members, "id").map_or(String::new(), |id| format!(" (id {})", crate::formats::quote(id.get())));
-            Failed::Other(format!("{}: feature {index}{id}: {message}", self.source.name))
-        };
-        let ty = member(&members, "type").and_then(|t| serde_json::from_str::<String>(t.get()).ok());
-        let (geometry, bare) = match ty.as_deref() {
-            Some("Feature") => match member(&members, "geometry") {
-                Some(g) => (Geometry::parse(g).map_err(named)?, false),
-                None => return Err(named("a Feature has no `geometry`".to_string())),
-            },
-            Some("FeatureCollection") if !whole => {
-                return Err(named("a FeatureCollection inside a sequence or collection".to_string()));
-            }
-            Some("FeatureCollection") => return Err(named("a FeatureCollection needs `features`".to_string())),
-            Some(_) => (Geometry::from_members(members.clone()).map_err(named)?, true),
-            None => return Err(named("an object without a `type`: expected a Feature or geometry".to_string())),
-        };
+        let named = |message: String| Failed::Other(feature_error(&self.source.name, index, &members, &message));
+        let (geometry, bare) = geometry_of(&members, whole).map_err(named)?;
         self.out.whole |= whole;
         let mut curves = Vec::new();
         for (k, line) in geometry.lines().into_iter().enumerate() {
@@ -175,8 +162,7 @@ impl Job<'_> {
     /// line passed through.
     fn queue(&mut self, line: &Line) -> Result<Option<(usize, usize)>, String> {
         let closed = line.ring || self.args.ends == Ends::Closed;
-        if !distinct_points(&line.coords, line.dims, if closed { 3 } else { 2 }) {
-            let what = if closed { "a ring needs 3 distinct positions" } else { "a line needs 2 distinct positions" };
+        if let Err(what) = check_distinct(line, closed) {
             return if self.keep_degenerate {
                 Ok(None)
             } else {
@@ -199,15 +185,8 @@ impl Job<'_> {
         Ok(Some((b, c)))
     }
 
-    /// The end mode and positions of `line`'s curve: a ring (or a line with `--ends closed`)
-    /// is closed, its closing repeat (its last position its first) dropped.
     fn curve_of<'l>(&self, line: &'l Line) -> (Ends, &'l [f64]) {
-        let (d, coords) = (line.dims, &line.coords[..]);
-        if !(line.ring || self.args.ends == Ends::Closed) {
-            return (self.args.ends, coords);
-        }
-        let repeated = coords.len() > d && coords[..d] == coords[coords.len() - d..];
-        (Ends::Closed, if repeated { &coords[..coords.len() - d] } else { coords })
+        curve_of(line, self.args.ends)
     }
 
     /// Tessellates the chunk's lines and writes its features.
@@ -273,6 +252,47 @@ impl Job<'_> {
         }
         out
     }
+}
+
+/// The geometry of an object (a Feature's `geometry`, or a geometry itself), and whether the
+/// object is the geometry; `whole`: the object is the input's only one.
+fn geometry_of(members: &Object, whole: bool) -> Result<(Geometry, bool), String> {
+    let ty = member(members, "type").and_then(|t| serde_json::from_str::<String>(t.get()).ok());
+    match ty.as_deref() {
+        Some("Feature") => match member(members, "geometry") {
+            Some(g) => Ok((Geometry::parse(g)?, false)),
+            None => Err("a Feature has no `geometry`".to_string()),
+        },
+        Some("FeatureCollection") if !whole => Err("a FeatureCollection inside a sequence or collection".to_string()),
+        Some("FeatureCollection") => Err("a FeatureCollection needs `features`".to_string()),
+        Some(_) => Ok((Geometry::from_members(members.clone())?, true)),
+        None => Err("an object without a `type`: expected a Feature or geometry".to_string()),
+    }
+}
+
+/// "SOURCE: feature N (id ID): MESSAGE".
+fn feature_error(source: &str, index: u64, members: &Object, message: &str) -> String {
+    let id = member(members, "id").map_or(String::new(), |id| format!(" (id {})", crate::formats::quote(id.get())));
+    format!("{source}: feature {index}{id}: {message}")
+}
+
+/// The end mode and positions of `line`'s curve: a ring (or a line with `ends` closed) is
+/// closed, its closing repeat (its last position its first) dropped; else open with `ends`.
+fn curve_of(line: &Line, ends: Ends) -> (Ends, &[f64]) {
+    let (d, coords) = (line.dims, &line.coords[..]);
+    if !(line.ring || ends == Ends::Closed) {
+        return (ends, coords);
+    }
+    let repeated = coords.len() > d && coords[..d] == coords[coords.len() - d..];
+    (Ends::Closed, if repeated { &coords[..coords.len() - d] } else { coords })
+}
+
+/// Refuses a line with fewer than 2 distinct positions (3 when closed).
+fn check_distinct(line: &Line, closed: bool) -> Result<(), String> {
+    if distinct_points(&line.coords, line.dims, if closed { 3 } else { 2 }) {
+        return Ok(());
+    }
+    Err(if closed { "a ring needs 3 distinct positions" } else { "a line needs 2 distinct positions" }.to_string())
 }
 
 /// Whether `coords` (`dims` per position) hold at least `needed` distinct positions.

@@ -263,8 +263,41 @@ fn geojson_goes_only_to_geojson_and_flags_that_do_not_fit_are_refused() {
         let o = run(&[args, &["-q", "--backend", "cpu"]].concat(), line);
         assert_eq!(o.status.code(), Some(2), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
     }
-    for command in ["bezier", "render", "mesh"] {
-        let o = run_binary(&[command, "--from", "geojson", "-o", "/tmp/never-written.png"], line.as_bytes());
-        assert_ne!(o.status.code(), Some(0), "{command}");
-    }
+}
+
+#[test]
+fn bezier_render_and_mesh_read_geojson_lines_and_rings() {
+    let dir = scratch("geojson-commands");
+    let input = dir.join("in.geojson");
+    std::fs::write(&input, COLLECTION.replace("[[0,0,1],[1,1,2],[2,0,3]]", "[[0,0],[1,1],[2,0]]")).unwrap();
+    let input = input.to_str().unwrap();
+    // bezier: every line a curve (ids the feature index), rings closed (segments = positions).
+    let o = run_binary(&["bezier", input, "-q"], b"");
+    let csv = ok(&o);
+    let curves: Vec<&str> = csv.lines().skip(1).map(|l| l.split(',').next().unwrap()).collect();
+    let count = |id: &str| curves.iter().filter(|&&c| c == id).count();
+    // Feature 0: 3 positions, 2 segments; 1: two rings of 4; 2: 2 + 1; 3: rings of 3; 4: 2.
+    assert_eq!([count("0"), count("1"), count("2"), count("3"), count("4")], [2, 8, 3, 6, 2], "{csv}");
+    let ply = dir.join("o.ply");
+    ok(&run_binary(&["mesh", input, "-o", ply.to_str().unwrap(), "--width", "0.1", "-q"], b""));
+    assert!(std::fs::metadata(&ply).unwrap().len() > 100);
+    // One dimension a file for these commands (tessellate takes both).
+    let o = run_binary(&["mesh", "--from", "geojson", "-o", ply.to_str().unwrap(), "-q"], COLLECTION.as_bytes());
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("feature 4 (id 5): line 0 is 3D after 2D lines"), "{err}");
+}
+
+#[test]
+#[cfg_attr(skip_gpu, ignore = "CARDINAL_TESS_SKIP_GPU=1")]
+fn render_draws_geojson() {
+    let _gpu = gpu();
+    let dir = scratch("geojson-render");
+    let png = dir.join("o.png");
+    let input = COLLECTION.replace("[[0,0,1],[1,1,2],[2,0,3]]", "[[0,0],[1,1],[2,0]]");
+    ok(&run_binary(
+        &["render", "--from", "geojson", "-o", png.to_str().unwrap(), "--size", "64x64", "-q"],
+        input.as_bytes(),
+    ));
+    assert!(std::fs::metadata(&png).unwrap().len() > 100);
 }
