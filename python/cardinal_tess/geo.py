@@ -44,7 +44,16 @@ def smooth(geometries, *, tolerance=None, spacing=None, samples=None, tension=0.
     """
     options = dict(tolerance=tolerance, spacing=spacing, samples=samples, tension=tension, alpha=alpha, backend=backend)
     array, rebuild = _as_array(geometries)
-    return rebuild(_smooth_array(array, options))
+    # In slices: each one's arrays stay in memory the allocator reuses (a single pass over a
+    # hundred thousand lines spends more on fresh pages than on the curves).
+    out = np.empty(len(array), dtype=object)
+    for start in range(0, len(array), _SLICE):
+        out[start : start + _SLICE] = _smooth_array(array[start : start + _SLICE], options)
+    return rebuild(out)
+
+
+# Geometries smoothed at a time.
+_SLICE = 4096
 
 
 def _as_array(geometries):
