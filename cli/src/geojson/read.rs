@@ -59,7 +59,10 @@ impl Items {
 fn read_text(input: impl Read, source: &str, tx: &SyncSender<Result<Item, String>>) -> Result<(), String> {
     let mut de = serde_json::Deserializer::from_reader(input);
     let seed = TopLevel { tx };
-    let at = |e: serde_json::Error| format!("{source}: {e}");
+    let at = |e: serde_json::Error| match (e.is_eof(), e.line(), e.column()) {
+        (true, 1, 0) => format!("{source} is empty: expected a GeoJSON object"),
+        _ => format!("{source}: {e}"),
+    };
     let whole = de.deserialize_map(seed).map_err(at)?;
     de.end().map_err(at)?;
     if let Some(object) = whole {

@@ -232,6 +232,7 @@ fn bad_input_names_the_feature_and_writes_nothing() {
         (feature("", r#"{"type":"LineString"}"#), vec!["feature 1", "no `coordinates`"]),
         (r#"{"type":"FeatureCollection","features":[{"type":"Feature","geometry":{"#.to_string(), vec!["EOF"]),
         ("[1,2]".to_string(), vec!["GeoJSON object"]),
+        ("".to_string(), vec!["stdin is empty: expected a GeoJSON object"]),
     ];
     for (input, words) in cases {
         let o = run(&["--from", "geojson", "-o", out.to_str().unwrap(), "--backend", "cpu", "-q"], &input);
