@@ -69,5 +69,57 @@ fn adaptive(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, tessellate, adaptive);
+/// Points per second of tolerance mode against uniform mode at the same point count (issue 23's
+/// "tolerance mode at uniform speed"), on 2000 random walks of 129 points: uniform S = 16, and
+/// the tolerance whose counts sum to about as many points; one thread and all cores.
+fn same_count(c: &mut Criterion) {
+    let mut batch = CurveBatch::new(Dims::D2);
+    let mut state = 12345u64;
+    let mut step = || {
+        state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((state >> 40) as f32 / (1u64 << 24) as f32) - 0.5
+    };
+    for _ in 0..2000 {
+        let (mut x, mut y) = (0.0f32, 0.0f32);
+        let walk: Vec<[f32; 2]> = (0..129)
+            .map(|_| {
+                [
+                    {
+                        x += step();
+                        x
+                    },
+                    {
+                        y += step();
+                        y
+                    },
+                ]
+            })
+            .collect();
+        batch.push_curve(&walk, Ends::Reflect).unwrap();
+    }
+    let uniform = TessellateOptions::DEFAULT.with_samples(16);
+    let target = cpu::tessellate(&batch, &uniform).unwrap().len();
+    let (mut lo, mut hi) = (1e-6f32, 1.0f32);
+    for _ in 0..40 {
+        let mid = (lo * hi).sqrt();
+        let n = cpu::tessellate(&batch, &TessellateOptions::DEFAULT.with_tolerance(mid)).unwrap().len();
+        if n > target { lo = mid } else { hi = mid }
+    }
+    let tolerance = TessellateOptions::DEFAULT.with_tolerance(hi);
+    let mut group = c.benchmark_group("same_count_2d");
+    group.sample_size(20);
+    for (name, options) in [("uniform", uniform), ("tolerance", tolerance)] {
+        let points = cpu::tessellate(&batch, &options).unwrap().len() as u64;
+        group.throughput(Throughput::Elements(points));
+        group.bench_with_input(BenchmarkId::new(format!("{name}_1t"), points), &batch, |b, batch| {
+            b.iter(|| cpu::tessellate(batch, &options).unwrap())
+        });
+        group.bench_with_input(BenchmarkId::new(format!("{name}_all_cores"), points), &batch, |b, batch| {
+            b.iter(|| cpu::tessellate_parallel(batch, &options).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, tessellate, adaptive, same_count);
 criterion_main!(benches);

@@ -61,10 +61,10 @@ impl<T: Real> Weights<T> {
 }
 
 impl<T: Real> SampleTable<T> {
-    /// The weights of the branches of [`sample_point`] and [`sample_tangent`]: the cardinal
-    /// basis for alpha = 0, the Hermite basis otherwise.
-    fn new(options: &TessellateOptions) -> Self {
-        let (k, s) = (T::from(options.tension), options.samples);
+    /// The weights of the branches of [`sample_point`] and [`sample_tangent`] for `s` samples a
+    /// segment: the cardinal basis for alpha = 0, the Hermite basis otherwise.
+    fn new(options: &TessellateOptions, s: u32) -> Self {
+        let k = T::from(options.tension);
         let uniform = options.alpha == 0.0;
         let u = |j| T::from(sample_u(j, s));
         let (points, derivatives) = if uniform {
@@ -102,19 +102,46 @@ fn weighted_points<T: Real, const D: usize>(q: &Window<T, D>, weights: &Weights<
     }
 }
 
-/// How a job evaluates its points: the scalar mirror, or the SIMD path with its weights.
+/// How a job evaluates its points: the scalar mirror, or the SIMD path with its weights (the
+/// same bits).
 enum Kernel<T> {
     Scalar,
     Simd(SampleTable<T>),
+    /// Tolerance mode: a table per count that its segments use, `tables[n]` for n samples.
+    SimdPerCount(Vec<Option<SampleTable<T>>>),
 }
 
+/// Sample weights tolerance mode may tabulate in all (its counts' n + 1 summed); past it, the
+/// scalar mirror (a batch whose segments use thousands of different counts).
+const MAX_TABLED_SAMPLES: usize = 1 << 18;
+
 impl<T: Real> Kernel<T> {
-    /// The SIMD path when asked for and every segment has the same S (its weights are per S);
-    /// tolerance mode's per-segment counts run the scalar mirror, which gives the same bits.
-    fn new(options: &TessellateOptions, simd: bool) -> Self {
-        match simd && options.tolerance.is_none() && options.spacing.is_none() {
-            true => Kernel::Simd(SampleTable::new(options)),
-            false => Kernel::Scalar,
+    /// The SIMD path when asked for, but in spacing mode (each point its own u): one table of
+    /// weights for uniform S, a table per count for tolerance mode's per-segment counts
+    /// (`samples`).
+    fn new(options: &TessellateOptions, simd: bool, samples: Option<&[u32]>) -> Self {
+        if !simd || options.spacing.is_some() {
+            return Kernel::Scalar;
+        }
+        let Some(counts) = samples.filter(|_| options.tolerance.is_some()) else {
+            return Kernel::Simd(SampleTable::new(options, options.samples));
+        };
+        let mut used = vec![false; counts.iter().copied().max().map_or(0, |n| n as usize + 1)];
+        counts.iter().for_each(|&n| used[n as usize] = true);
+        let tabled: usize = used.iter().enumerate().filter(|&(_, &u)| u).map(|(n, _)| n + 1).sum();
+        if tabled > MAX_TABLED_SAMPLES {
+            return Kernel::Scalar;
+        }
+        let tables = used.iter().enumerate().map(|(n, &u)| u.then(|| SampleTable::new(options, n as u32))).collect();
+        Kernel::SimdPerCount(tables)
+    }
+
+    /// The weights for segments of `s` samples, if this kernel has them.
+    fn table(&self, s: u32) -> Option<&SampleTable<T>> {
+        match self {
+            Kernel::Scalar => None,
+            Kernel::Simd(table) => Some(table),
+            Kernel::SimdPerCount(tables) => tables.get(s as usize).and_then(Option::as_ref),
         }
     }
 }
@@ -164,8 +191,8 @@ impl<T: Real + Send + Sync> Job<'_, T> {
                 }
                 continue;
             }
-            match &self.kernel {
-                Kernel::Scalar => {
+            match self.kernel.table(s) {
+                None => {
                     for (j, point) in points.chunks_exact_mut(D).enumerate() {
                         point.copy_from_slice(&sample_point(&w, &t, j as u32, s, k, alpha));
                     }
@@ -176,7 +203,7 @@ impl<T: Real + Send + Sync> Job<'_, T> {
                         }
                     }
                 }
-                Kernel::Simd(table) => {
+                Some(table) => {
                     let q = basis_inputs(&w, &t, alpha);
                     weighted_points(&q, &table.points, points);
                     points[..D].copy_from_slice(&w[1]);
@@ -251,7 +278,7 @@ impl Prepared {
     /// Lays out `batch` under `options` (validated here) and builds its windows.
     pub fn new(batch: &CurveBatch, options: &TessellateOptions) -> Result<Self> {
         let windows = layout::windows(batch);
-        let (layout, point_u) = cpu_layout::<f32>(batch, options, &windows)?;
+        let (layout, point_u) = cpu_layout::<f32>(batch, options, &windows, true)?;
         Ok(Prepared { dims: batch.dims(), options: *options, layout, windows, point_u })
     }
 
@@ -283,7 +310,7 @@ impl Prepared {
             samples: self.layout.segment_samples(),
             point_u: self.point_u.as_deref(),
             options: &self.options,
-            kernel: Kernel::new(&self.options, true),
+            kernel: Kernel::new(&self.options, true, self.layout.segment_samples()),
             parallel,
         };
         job.run_dims(self.dims, positions, tangents);
@@ -298,8 +325,14 @@ fn cpu_layout<T: SpacingReal>(
     batch: &CurveBatch,
     options: &TessellateOptions,
     windows: &[T],
+    parallel: bool,
 ) -> Result<(Layout, Option<Vec<T>>)> {
     options.validate()?;
+    if let Some(t) = options.tolerance {
+        // The counts on this job's threads (Layout::new counts on all cores).
+        let (counts, clamped) = tolerance::segment_counts_on(batch, options, t, parallel);
+        return Ok((Layout::with_counts(batch, options.samples, Some(counts), clamped)?, None));
+    }
     if options.spacing.is_none() {
         return Ok((Layout::new(batch, options)?, None));
     }
@@ -317,7 +350,7 @@ fn tessellate_in<T: SpacingReal + Send + Sync>(
 ) -> Result<Tessellation<T>> {
     options.validate()?;
     let windows: Vec<T> = layout::windows(batch);
-    let (layout, point_u) = cpu_layout(batch, options, &windows)?;
+    let (layout, point_u) = cpu_layout(batch, options, &windows, parallel)?;
     Ok(evaluate(batch, options, layout, &windows, point_u, (simd, parallel)))
 }
 
@@ -339,7 +372,7 @@ fn evaluate<T: SpacingReal + Send + Sync>(
         samples: layout.segment_samples(),
         point_u: point_u.as_deref(),
         options,
-        kernel: Kernel::new(options, simd),
+        kernel: Kernel::new(options, simd, layout.segment_samples()),
         parallel,
     };
     job.run_dims(batch.dims(), &mut out, tangents.as_deref_mut());

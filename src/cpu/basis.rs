@@ -29,6 +29,8 @@ pub trait Real:
     fn abs(self) -> Self;
     /// The larger of `self` and `other` (neither is NaN here).
     fn max(self, other: Self) -> Self;
+    /// As an f64, exactly.
+    fn to_f64(self) -> f64;
 
     /// Two 2D points per step: `out[4m + l] = sum_r pairs[m][r][l] q[r][l]`, lanes
     /// (x_j, y_j, x_j+1, y_j+1), left to right as `weighted`. f32 runs it four-wide in SIMD.
@@ -65,6 +67,9 @@ macro_rules! std_float_methods {
         }
         fn max(self, other: Self) -> Self {
             <$t>::max(self, other)
+        }
+        fn to_f64(self) -> f64 {
+            f64::from(self)
         }
     };
 }

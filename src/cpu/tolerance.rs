@@ -27,7 +27,8 @@ use crate::spline::TessellateOptions;
 /// To mirror it a shader must do the same operations in the same order: the branch-free sum
 /// `(D * 6 - T0 * 4) - T1 * 2`, the magnitude sum, the norm of the components scaled by 2^-64
 /// when the largest exceeds 2^60 (as `knot_interval`), the product by the `scale` uniform (never
-/// a division, which WGSL does not round exactly) and the same binary search. With IEEE
+/// a division, which WGSL does not round exactly) and the least n with n * n >= x (a binary
+/// search). With IEEE
 /// products, sums and comparisons (no fused multiply-add) its counts then equal these; where a
 /// compiler fuses or a `sqrt` differs by an ulp, a count can differ by one at a ceiling, and the
 /// margin keeps both above the bound.
@@ -67,8 +68,10 @@ fn norm<T: Real, const D: usize>(v: &[T; D]) -> T {
     squared.sqrt() * back
 }
 
-/// The least n in 1..=MAX_SAMPLES with n * n >= x (in `T`), by bisection (17 steps, no sqrt to
-/// round differently); MAX_SAMPLES and `true` when none is (x too large, or infinite or NaN).
+/// The least n in 1..=MAX_SAMPLES with n * n >= x (in `T`); MAX_SAMPLES and `true` when none is
+/// (x too large, or infinite or NaN). Shaders find it by bisection (17 steps, no sqrt to round
+/// differently); here a square root in f64 gives a guess a step or so away, and the same test
+/// walks to the same n (n * n only grows with n, so the least n that passes is one number).
 fn least_square_root<T: Real>(x: T) -> (u32, bool) {
     let max = TessellateOptions::MAX_SAMPLES;
     let fits = |n: u32| {
@@ -78,13 +81,15 @@ fn least_square_root<T: Real>(x: T) -> (u32, bool) {
     if !fits(max) {
         return (max, true);
     }
-    let (mut lo, mut hi) = (0u32, max);
-    // Invariant: fits(hi), and lo == 0 or !fits(lo).
-    while hi - lo > 1 {
-        let mid = lo + (hi - lo) / 2;
-        if fits(mid) { hi = mid } else { lo = mid }
+    let root = T::to_f64(x).max(0.0).sqrt().ceil();
+    let mut n = if root.is_finite() { (root as u32).clamp(1, max) } else { max };
+    while n > 1 && fits(n - 1) {
+        n -= 1;
     }
-    (hi.max(1), false)
+    while !fits(n) {
+        n += 1;
+    }
+    (n, false)
 }
 
 /// 1 / (8T) as an f32 rounded up (never below the exact value), the `scale` of
@@ -103,11 +108,22 @@ pub(crate) fn segment_counts(
     options: &TessellateOptions,
     t: f32,
 ) -> (Vec<u32>, usize) {
+    segment_counts_on(batch, options, t, true)
+}
+
+/// [`segment_counts`] on all cores (with the `parallel` feature) or, `parallel` false, on this
+/// thread.
+pub(crate) fn segment_counts_on(
+    batch: &crate::spline::CurveBatch,
+    options: &TessellateOptions,
+    t: f32,
+    parallel: bool,
+) -> (Vec<u32>, usize) {
     use crate::spline::Dims;
     match batch.dims() {
-        Dims::D2 => counts_in::<2>(batch, options, t),
-        Dims::D3 => counts_in::<3>(batch, options, t),
-        Dims::D4 => counts_in::<4>(batch, options, t),
+        Dims::D2 => counts_in::<2>(batch, options, t, parallel),
+        Dims::D3 => counts_in::<3>(batch, options, t, parallel),
+        Dims::D4 => counts_in::<4>(batch, options, t, parallel),
     }
 }
 
@@ -115,10 +131,43 @@ fn counts_in<const D: usize>(
     batch: &crate::spline::CurveBatch,
     options: &TessellateOptions,
     t: f32,
+    parallel: bool,
+) -> (Vec<u32>, usize) {
+    let curves: Vec<_> = batch.curves().collect();
+    #[cfg(feature = "parallel")]
+    if parallel && batch.point_count() > PARALLEL_POINTS {
+        use rayon::prelude::*;
+        // Groups of curves on all cores, joined in order (each count depends on its window only).
+        let groups: Vec<(Vec<u32>, usize)> =
+            curves.par_chunks(CURVES_PER_TASK).map(|group| curve_counts::<D>(group, options, t)).collect();
+        let mut counts = Vec::with_capacity(groups.iter().map(|g| g.0.len()).sum());
+        let mut clamped = 0;
+        for (c, k) in groups {
+            counts.extend_from_slice(&c);
+            clamped += k;
+        }
+        return (counts, clamped);
+    }
+    let _ = parallel;
+    curve_counts::<D>(&curves, options, t)
+}
+
+/// Batches with more control points than this count on all cores.
+#[cfg(feature = "parallel")]
+const PARALLEL_POINTS: usize = 1 << 16;
+/// Curves a parallel task counts.
+#[cfg(feature = "parallel")]
+const CURVES_PER_TASK: usize = 64;
+
+/// The counts of `curves`' segments, in order, and how many were clamped.
+fn curve_counts<const D: usize>(
+    curves: &[(&[f32], crate::spline::Ends)],
+    options: &TessellateOptions,
+    t: f32,
 ) -> (Vec<u32>, usize) {
     let (k, alpha, scale) = (options.tension, options.alpha, tolerance_scale(t));
     let (mut counts, mut clamped, mut window) = (Vec::new(), 0, Vec::<f32>::new());
-    for (coords, ends) in batch.curves() {
+    for &(coords, ends) in curves {
         window.clear();
         crate::layout::push_window(coords, D, ends, &mut window);
         for i in 0..ends.segments(coords.len() / D) {
@@ -129,4 +178,45 @@ fn counts_in<const D: usize>(
         }
     }
     (counts, clamped)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::least_square_root;
+    use crate::spline::TessellateOptions;
+
+    /// The bisection shaders run: the least n in 1..=MAX with n * n >= x in f32.
+    fn bisection(x: f32) -> (u32, bool) {
+        let max = TessellateOptions::MAX_SAMPLES;
+        let fits = |n: u32| (n as f32) * (n as f32) >= x;
+        if !fits(max) {
+            return (max, true);
+        }
+        let (mut lo, mut hi) = (0u32, max);
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            if fits(mid) { hi = mid } else { lo = mid }
+        }
+        (hi.max(1), false)
+    }
+
+    #[test]
+    fn the_square_root_walk_finds_the_bisections_count() {
+        let mut xs =
+            vec![0.0, -1.0, -0.0, 1e-30, 0.25, 1.0, 2.0, f32::NAN, f32::INFINITY, f32::MAX, 4.2949673e9, 4.294967e9];
+        for n in 1..=TessellateOptions::MAX_SAMPLES {
+            let square = (n as f32) * (n as f32);
+            xs.extend([square, f32::from_bits(square.to_bits() + 1), f32::from_bits(square.to_bits() - 1)]);
+        }
+        let mut state = 7u32;
+        for _ in 0..200_000 {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            xs.push(f32::from_bits(state & 0x7fff_ffff));
+        }
+        for x in xs {
+            assert_eq!(least_square_root(x), bisection(x), "x = {x:e}");
+        }
+    }
 }

@@ -327,6 +327,21 @@ fn f32_simd_paths_give_the_bits_of_the_scalar_mirror() {
             let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
             assert_eq!(bits(fast.positions()), bits(scalar.positions()), "dims {dims} k {k} alpha {alpha} S {samples}");
             assert_eq!(bits(fast.tangents().unwrap()), bits(scalar.tangents().unwrap()), "tangents, dims {dims}");
+            // Tolerance mode: a table of weights per count its segments use, the same bits;
+            // on one thread and all cores.
+            let adaptive = options.with_tolerance(0.002 * samples as f32);
+            let scalar = scalar_tessellate(&batch, &adaptive).unwrap();
+            assert!(scalar.len() > batch.point_count(), "segments get samples of their own");
+            for fast in
+                [cpu::tessellate(&batch, &adaptive).unwrap(), cpu::tessellate_parallel(&batch, &adaptive).unwrap()]
+            {
+                assert_eq!(
+                    bits(fast.positions()),
+                    bits(scalar.positions()),
+                    "tolerance, dims {dims} k {k} alpha {alpha}"
+                );
+                assert_eq!(bits(fast.tangents().unwrap()), bits(scalar.tangents().unwrap()), "tolerance tangents");
+            }
         }
     }
 }
