@@ -129,17 +129,7 @@ impl Sweeper {
             return Err(Error::TubeTooLarge { vertices: total });
         }
         mesh.reserve(vertices, indices);
-        let seam = if closed {
-            let mut measure = SeamMeasure::new();
-            measure.push(samples);
-            if measure.end_pass() {
-                measure.push(samples);
-                measure.end_pass();
-            }
-            Some(measure.into_seam(curve)?)
-        } else {
-            None
-        };
+        let seam = if closed { Some(SeamMeasure::of(samples, curve)?) } else { None };
         let mut sweep = self.start_curve(curve, seam);
         sweep.push(mesh, samples)?;
         sweep.finish(mesh)

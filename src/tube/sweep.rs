@@ -181,6 +181,18 @@ impl SeamMeasure {
         false
     }
 
+    /// The seam of a curve whose samples are all at hand (the passes made here); numbered
+    /// `curve` in errors.
+    pub fn of(samples: &[Sample], curve: usize) -> Result<Seam> {
+        let mut measure = SeamMeasure::new();
+        measure.push(samples);
+        if measure.end_pass() {
+            measure.push(samples);
+            measure.end_pass();
+        }
+        measure.into_seam(curve)
+    }
+
     /// The seam measured, after the last pass; [`Error::DegenerateTubeCurve`] (numbered
     /// `curve`) when no tangent was non-zero.
     pub fn into_seam(self, curve: usize) -> Result<Seam> {

@@ -161,15 +161,14 @@ impl Job<'_> {
     /// Adds `line`'s curve to the chunk: its batch and index there, or `None` for a degenerate
     /// line passed through.
     fn queue(&mut self, line: &Line) -> Result<Option<(usize, usize)>, String> {
-        let closed = line.ring || self.args.ends == Ends::Closed;
-        if let Err(what) = check_distinct(line, closed) {
+        let (ends, coords) = curve_of(line, self.args.ends);
+        if let Err(what) = check_distinct(line, ends == Ends::Closed) {
             return if self.keep_degenerate {
                 Ok(None)
             } else {
                 Err(format!("{what} (--keep-degenerate passes it through)"))
             };
         }
-        let (ends, coords) = self.curve_of(line);
         let b = line.dims - 2;
         let options = &self.args.options;
         self.pending_values += if options.tolerance.is_some() || options.spacing.is_some() {
@@ -183,10 +182,6 @@ impl Job<'_> {
         } * line.dims as u64;
         let c = self.batches[b].push_curve_f64(coords, ends).map_err(|e| e.to_string())?;
         Ok(Some((b, c)))
-    }
-
-    fn curve_of<'l>(&self, line: &'l Line) -> (Ends, &'l [f64]) {
-        curve_of(line, self.args.ends)
     }
 
     /// Tessellates the chunk's lines and writes its features.
@@ -244,7 +239,7 @@ impl Job<'_> {
     /// Line `line`'s smoothed positions from curve `c` of `t` (f64, the input's own positions
     /// where the output keeps them), a closed one closed again.
     fn smoothed(&self, line: &Line, t: &Tessellation, c: usize) -> Vec<f64> {
-        let (ends, coords) = self.curve_of(line);
+        let (ends, coords) = curve_of(line, self.args.ends);
         let mut out = Vec::with_capacity(t.curve_offsets()[c + 1] - t.curve_offsets()[c] + line.dims);
         t.curve_points_f64(c, coords, ends, &mut out);
         if ends == Ends::Closed {

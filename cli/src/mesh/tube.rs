@@ -73,13 +73,7 @@ impl<'s> Tubes<'s> {
                 }
                 finish(self.sweeper, sweep, false, parts).map_err(failed)?;
             } else if starts && ends {
-                let mut measure = SeamMeasure::new();
-                measure.push(&self.samples);
-                if measure.end_pass() {
-                    measure.push(&self.samples);
-                    measure.end_pass();
-                }
-                let seam = measure.into_seam(curve).map_err(|e| failed(e.into()))?;
+                let seam = SeamMeasure::of(&self.samples, curve).map_err(|e| failed(e.into()))?;
                 let mut sweep = self.sweeper.start_curve(curve, Some(seam));
                 sweep_slices(self.sweeper, &mut sweep, &self.samples, parts).map_err(failed)?;
                 finish(self.sweeper, sweep, true, parts).map_err(failed)?;
